@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(strata VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(STRATA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STRATA_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+# Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_library(STB_LIBRARY NAMES stb REQUIRED)  # Debian's libstb-dev ships the implementations
+
+# Built-in scenes: every file under scenes/ compiled into the binary.
+file(GLOB_RECURSE STRATA_SCENE_FILES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenes/*")
+set(EMBEDDED_SCENES_CPP "${CMAKE_BINARY_DIR}/generated/embedded_scenes.cpp")
+add_custom_command(
+  OUTPUT "${EMBEDDED_SCENES_CPP}"
+  COMMAND ${CMAKE_COMMAND} -DSCENES_DIR=${CMAKE_SOURCE_DIR}/scenes -DOUTPUT=${EMBEDDED_SCENES_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedScenes.cmake
+  DEPENDS ${STRATA_SCENE_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedScenes.cmake
+  COMMENT "Embedding built-in scenes")
+
+file(GLOB_RECURSE STRATA_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/strata/*.cpp")
+list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp)$")
+
+add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
+set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
+target_include_directories(strata_lib PUBLIC "${CMAKE_SOURCE_DIR}/src")
+target_compile_options(strata_lib PUBLIC -Wall -Wextra)
+target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(strata_lib
+  PUBLIC embree TBB::tbb
+  PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
+          CLI11::CLI11 fmt::fmt ${STB_LIBRARY})
+
+add_executable(strata src/strata/cli/main.cpp)
+target_link_libraries(strata PRIVATE strata_lib)
+
+if(STRATA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STRATA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

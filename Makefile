@@ -1,0 +1,31 @@
+# The two commands of the README. Everything else is plumbing for them.
+#   make run   — install missing packages, build Release, render the built-in Cornell box
+#   make test  — install missing packages, build, run the whole CTest suite
+BUILD ?= build
+JOBS ?= $(shell nproc)
+SPP ?= 64
+
+.PHONY: run test build deps bench clean format
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	@mkdir -p out
+	@$(BUILD)/strata render cornell-box --spp $(SPP) -o out/cornell-box.exr -o out/cornell-box.png
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	@$(BUILD)/bench/strata_bench
+
+format:
+	@clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	@rm -rf $(BUILD) out

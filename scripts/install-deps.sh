@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages strata builds with, only those that are missing.
+# Idempotent: a second run does nothing. Uses sudo when not root. Non-interactive (CI has no stdin).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libembree-dev        # ray queries (Embree 3)
+  libtbb-dev           # threads (oneTBB)
+  libopenexr-dev       # EXR output (OpenEXR 3)
+  libstb-dev           # PNG output (stb_image_write)
+  libtinyobjloader-dev # OBJ/MTL meshes
+  nlohmann-json3-dev   # scene files
+  libcli11-dev         # command line
+  libfmt-dev           # formatting
+  libgtest-dev         # unit tests
+  libbenchmark-dev     # micro-benchmarks
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" </dev/null

@@ -1,0 +1,221 @@
+#include "strata/cli/cli.h"
+
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "strata/cli/progress.h"
+#include "strata/core/atomic_file.h"
+#include "strata/core/error.h"
+#include "strata/geometry/accel.h"
+#include "strata/image/image.h"
+#include "strata/integrators/presets.h"
+#include "strata/render/renderer.h"
+#include "strata/scene/builtin_scenes.h"
+#include "strata/scene/loader.h"
+
+#ifndef STRATA_VERSION
+#define STRATA_VERSION "0.0.0"
+#endif
+
+namespace strata {
+
+namespace {
+
+struct RenderArgs {
+  std::string scene;
+  std::vector<std::string> outputs;
+  std::optional<int> spp, width, height, maxDepth, threads;
+  std::optional<uint64_t> seed;
+  std::string integrator = "reference";
+  bool russianRoulette = false, noRussianRoulette = false;
+  std::string statsPath;
+  bool quiet = false;
+};
+
+// Checked before rendering, so a typo in a path never costs a render.
+void checkOutputPath(const std::string& path, bool image) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(path).extension().string();
+  if (image && ext != ".exr" && ext != ".png" && ext != ".pfm")
+    throw InputError(path, "", "unknown output format '" + ext + "' (use .exr, .png or .pfm)");
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(path, "", "the output directory does not exist");
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory");
+}
+
+int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {
+  Scene scene = loadSceneByPathOrName(args.scene);
+  RenderSettings& s = scene.settings;
+  s.spp = args.spp.value_or(s.spp);
+  s.width = args.width.value_or(s.width);
+  s.height = args.height.value_or(s.height);
+  s.maxDepth = args.maxDepth.value_or(s.maxDepth);
+  s.seed = args.seed.value_or(s.seed);
+  if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
+    throw InputError("--width/--height", "", "film exceeds the limit of " +
+                                                 std::to_string(kMaxFilmPixels) + " pixels");
+
+  const Preset* preset = findPreset(args.integrator);
+  IntegratorSettings settings = preset->settings;
+  settings.maxDepth = s.maxDepth;
+  if (args.russianRoulette) settings.russianRoulette = true;
+  if (args.noRussianRoulette) settings.russianRoulette = false;
+
+  if (args.outputs.empty()) {
+    const std::string base = std::filesystem::path(scene.name).stem().string() == "scene"
+                                 ? std::filesystem::path(scene.name).parent_path().filename().string()
+                                 : std::filesystem::path(scene.name).stem().string();
+    std::filesystem::create_directories("out");
+    args.outputs = {"out/" + base + ".exr", "out/" + base + ".png"};
+  }
+  for (const std::string& out : args.outputs) checkOutputPath(out, true);
+  if (!args.statsPath.empty()) checkOutputPath(args.statsPath, false);
+
+  const Accel accel(scene);
+  const Camera camera(scene.camera, s.width, s.height);
+  const PathIntegrator integrator(scene, accel, settings);
+  Film film(s.width, s.height);
+  RenderOptions options;
+  options.spp = s.spp;
+  options.seed = s.seed;
+  options.threads = args.threads.value_or(0);
+  RenderProgress progress;
+  progress.samplesTotal = uint64_t(s.width) * s.height * s.spp;
+
+  RenderStats stats;
+  {
+    ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
+    stats = render(camera, integrator, film, options, &progress);
+  }
+
+  Image image;
+  image.width = s.width;
+  image.height = s.height;
+  image.rgb = film.meanRgb();
+  image.variance = film.varianceOfMeanRgb();
+  image.metadata = {{"spp", std::to_string(stats.spp)},
+                    {"integrator", args.integrator},
+                    {"seed", std::to_string(s.seed)},
+                    {"seconds", fmt::format("{:.3f}", stats.seconds)},
+                    {"scene", scene.name},
+                    {"max_depth", std::to_string(s.maxDepth)},
+                    {"version", STRATA_VERSION}};
+  for (const std::string& out : args.outputs) writeImage(image, out);
+
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!args.statsPath.empty()) {
+    const nlohmann::ordered_json j = {
+        {"scene", scene.name},
+        {"integrator", args.integrator},
+        {"width", s.width},
+        {"height", s.height},
+        {"spp", stats.spp},
+        {"max_depth", s.maxDepth},
+        {"seed", s.seed},
+        {"threads", stats.threads},
+        {"samples", stats.samples},
+        {"rays", stats.rays},
+        {"render_seconds", stats.seconds},
+        {"total_seconds", total},
+        {"samples_per_second", stats.samples / stats.seconds},
+        {"rays_per_second", stats.rays / stats.seconds},
+        {"skipped_degenerate_triangles", scene.skippedDegenerateTriangles},
+    };
+    writeFileAtomically(args.statsPath, j.dump(2) + "\n");
+  }
+  if (!args.quiet) {
+    std::string outs;
+    for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
+    fmt::print("{}: {}x{}, {} spp, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> {}\n",
+               scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
+               stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int runCli(int argc, char** argv) {
+  const auto start = std::chrono::steady_clock::now();
+  CLI::App app{"strata — a path tracer for studying variance reduction in Monte Carlo rendering"};
+  app.set_version_flag("--version", std::string("strata ") + STRATA_VERSION);
+  app.require_subcommand(1);
+
+  RenderArgs args;
+  CLI::App* render = app.add_subcommand("render", "render a scene file or a built-in scene");
+  render->add_option("scene", args.scene, "scene file (.json) or built-in scene name (see 'strata scenes')")
+      ->required();
+  render->add_option("-o,--output", args.outputs,
+                     "output image, by extension: .exr (linear float RGB + variance layer + "
+                     "metadata), .png (sRGB, clamped), .pfm; repeat for several. Default: "
+                     "out/NAME.exr and out/NAME.png");
+  render->add_option("--spp", args.spp, "samples per pixel (overrides the scene's render.spp)")
+      ->check(CLI::Range(1, kMaxSpp));
+  render->add_option("--width", args.width, "film width in pixels (overrides film.width)")
+      ->check(CLI::Range(1, kMaxFilmSide));
+  render->add_option("--height", args.height, "film height in pixels (overrides film.height)")
+      ->check(CLI::Range(1, kMaxFilmSide));
+  render->add_option("--max-depth", args.maxDepth,
+                     "maximum number of bounces: 0 = emission only, 1 = direct light only")
+      ->check(CLI::Range(0, kMaxDepth));
+  std::vector<std::string> presetNames;
+  std::string presetHelp = "estimator preset:";
+  for (const Preset& p : integratorPresets()) {
+    presetNames.push_back(p.name);
+    presetHelp += fmt::format("\n  {} — {}", p.name, p.description);
+  }
+  render->add_option("--integrator", args.integrator, presetHelp)
+      ->check(CLI::IsMember(presetNames))
+      ->default_str("reference");
+  CLI::Option* rr = render->add_flag(
+      "--rr", args.russianRoulette,
+      "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
+      "preset's; off for reference)");
+  render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
+  render->add_option("--seed", args.seed, "random seed (overrides render.seed; default 0)");
+  render->add_option("--threads", args.threads, "worker threads (default: all cores); the image "
+                                                "does not depend on it")
+      ->check(CLI::Range(1, 1024));
+  render->add_option("--stats", args.statsPath,
+                     "write timings and counts as JSON (render_seconds, samples, rays, …)");
+  render->add_flag("-q,--quiet", args.quiet, "no progress and no summary line");
+
+  app.add_subcommand("scenes", "list the built-in scenes");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "strata: error: command line: {}\n", e.what());
+    return kExitBadInput;
+  }
+
+  try {
+    if (app.got_subcommand("scenes")) {
+      for (const std::string& name : builtinSceneNames()) fmt::print("{}\n", name);
+      return kExitOk;
+    }
+    return renderCommand(args, start);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "strata: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "strata: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace strata

@@ -1,0 +1,60 @@
+#include "strata/cli/progress.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+namespace strata {
+
+ProgressReporter::Mode ProgressReporter::modeFor(bool quiet) {
+  if (quiet) return Mode::Quiet;
+  return isatty(STDERR_FILENO) ? Mode::Bar : Mode::Lines;
+}
+
+ProgressReporter::ProgressReporter(const RenderProgress& progress, Mode mode)
+    : progress_(progress), mode_(mode), start_(std::chrono::steady_clock::now()) {
+  if (mode_ != Mode::Quiet) thread_ = std::thread([this] { run(); });
+}
+
+ProgressReporter::~ProgressReporter() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  print(true);
+}
+
+void ProgressReporter::run() {
+  const auto interval = mode_ == Mode::Bar ? std::chrono::milliseconds(200) : std::chrono::seconds(10);
+  std::unique_lock lock(mutex_);
+  while (!wake_.wait_for(lock, interval, [this] { return stop_; })) print(false);
+}
+
+void ProgressReporter::print(bool final) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double done = static_cast<double>(progress_.samplesDone.load());
+  const double total = static_cast<double>(std::max<uint64_t>(progress_.samplesTotal, 1));
+  const double fraction = std::min(1.0, done / total);
+  const double rate = elapsed > 0 ? done / elapsed : 0;
+  const double eta = rate > 0 ? (total - done) / rate : 0;
+  if (mode_ == Mode::Bar) {
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth);
+    const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
+    fmt::print(stderr, "\r[{}] {:5.1f}%  {:.1f}s elapsed  ETA {:.1f}s  {:.2f} M samples/s ", bar,
+               100 * fraction, elapsed, eta, rate * 1e-6);
+    if (final) fmt::print(stderr, "\n");
+  } else if (!final) {
+    fmt::print(stderr, "progress: {:.1f}%  {:.1f}s elapsed  ETA {:.1f}s  {:.2f} M samples/s\n",
+               100 * fraction, elapsed, eta, rate * 1e-6);
+  }
+  std::fflush(stderr);
+}
+
+}  // namespace strata

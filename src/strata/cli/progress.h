@@ -1,0 +1,35 @@
+// Progress on stderr while rendering: a live bar (percent, elapsed, ETA, M samples/s) when stderr
+// is a terminal, a plain line every few seconds otherwise (logs, CI), nothing when quiet.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "strata/render/renderer.h"
+
+namespace strata {
+
+class ProgressReporter {
+ public:
+  enum class Mode { Quiet, Bar, Lines };
+  static Mode modeFor(bool quiet);  // Bar if stderr is a terminal
+
+  ProgressReporter(const RenderProgress& progress, Mode mode);
+  ~ProgressReporter();  // stops the display thread and ends the bar's line
+
+ private:
+  void run();
+  void print(bool final);
+
+  const RenderProgress& progress_;
+  Mode mode_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace strata

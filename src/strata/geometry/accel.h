@@ -1,0 +1,35 @@
+// Ray queries against the scene. The only place Embree is used: accel.cpp holds every rtc* call.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "strata/geometry/ray.h"
+#include "strata/scene/scene.h"
+
+namespace strata {
+
+struct Hit {
+  float t;
+  uint32_t primitive;  // index into Scene::mesh.triangles
+  float u, v;          // barycentrics of vertices 1 and 2
+};
+
+class Accel {
+ public:
+  explicit Accel(const Scene& scene);
+  ~Accel();
+  Accel(const Accel&) = delete;
+  Accel& operator=(const Accel&) = delete;
+
+  // Closest hit in (0, ray.tMax); false on a miss.
+  bool intersect(const Ray& ray, Hit& hit) const;
+  // Whether anything lies in (0, ray.tMax): the shadow-ray query.
+  bool occluded(const Ray& ray) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace strata

@@ -1,0 +1,34 @@
+#include "strata/geometry/interaction.h"
+
+#include <limits>
+
+namespace strata {
+
+namespace {
+// γ(n) of Higham's error analysis, as in pbrt-v4 §6.8: the bound on n rounded float operations.
+constexpr float gamma(int n) {
+  constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
+  return (n * eps) / (1 - n * eps);
+}
+}  // namespace
+
+SurfaceHit makeSurfaceHit(const Scene& scene, const Ray& ray, const Hit& hit) {
+  const TriangleMesh& mesh = scene.mesh;
+  const Vec3 p0 = mesh.vertex(hit.primitive, 0);
+  const Vec3 p1 = mesh.vertex(hit.primitive, 1);
+  const Vec3 p2 = mesh.vertex(hit.primitive, 2);
+  const float b0 = 1.0f - hit.u - hit.v;
+
+  SurfaceHit s;
+  s.p = p0 * b0 + p1 * hit.u + p2 * hit.v;
+  // pbrt-v4 bounds barycentric interpolation by γ(7)·Σ|bᵢ pᵢ|; Embree's barycentrics are not
+  // computed watertight, so we allow a few times that (tested in accel_test.cpp at several scales).
+  s.pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * (4.0f * gamma(7));
+  s.ng = normalize(cross(p1 - p0, p2 - p0));
+  s.frontFace = dot(s.ng, ray.direction) < 0;
+  s.n = s.frontFace ? s.ng : -s.ng;
+  s.materialId = mesh.materialIds[hit.primitive];
+  return s;
+}
+
+}  // namespace strata

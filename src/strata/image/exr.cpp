@@ -1,0 +1,89 @@
+// OpenEXR behind one file. Layout: channels R, G, B (float32, linear) and, when present, the layer
+// "variance" (variance.R/G/B: the variance of each pixel's mean, i.e. its squared standard error).
+// strata's metadata (spp, integrator, seed, seconds, …) goes into string attributes "strata:KEY".
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+
+#include <exception>
+
+#include "strata/core/atomic_file.h"
+#include "strata/core/error.h"
+#include "strata/image/image.h"
+
+namespace strata {
+
+namespace {
+constexpr const char* kChannels[3] = {"R", "G", "B"};
+constexpr const char* kVarianceChannels[3] = {"variance.R", "variance.G", "variance.B"};
+constexpr const char* kMetadataPrefix = "strata:";
+
+void insertSlices(Imf::FrameBuffer& fb, const char* const names[3], const float* base, int width) {
+  const size_t xStride = 3 * sizeof(float), yStride = xStride * size_t(width);
+  for (int c = 0; c < 3; ++c)
+    fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(base + c), xStride, yStride));
+}
+}  // namespace
+
+void writeExr(const Image& image, const std::string& path) {
+  writeAtomically(path, [&](const std::string& temp) {
+    try {
+      Imf::Header header(image.width, image.height);
+      header.compression() = Imf::ZIP_COMPRESSION;
+      for (const char* name : kChannels) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+      const bool withVariance = !image.variance.empty();
+      if (withVariance)
+        for (const char* name : kVarianceChannels)
+          header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+      for (const auto& [key, value] : image.metadata)
+        header.insert(kMetadataPrefix + key, Imf::StringAttribute(value));
+
+      Imf::FrameBuffer fb;
+      insertSlices(fb, kChannels, image.rgb.data(), image.width);
+      if (withVariance) insertSlices(fb, kVarianceChannels, image.variance.data(), image.width);
+      Imf::OutputFile file(temp.c_str(), header);
+      file.setFrameBuffer(fb);
+      file.writePixels(image.height);
+    } catch (const std::exception& e) {
+      throw InputError(path, "", std::string("cannot write EXR: ") + e.what());
+    }
+  });
+}
+
+Image readExr(const std::string& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    Image image;
+    image.width = dw.max.x - dw.min.x + 1;
+    image.height = dw.max.y - dw.min.y + 1;
+    image.rgb.assign(size_t(image.width) * image.height * 3, 0.0f);
+    const bool withVariance = file.header().channels().findChannel(kVarianceChannels[0]) != nullptr;
+    if (withVariance) image.variance.assign(image.rgb.size(), 0.0f);
+
+    // The frame buffer is addressed in data-window coordinates, hence the shifted base pointer.
+    const ptrdiff_t shift = (ptrdiff_t(dw.min.y) * image.width + dw.min.x) * 3;
+    Imf::FrameBuffer fb;
+    insertSlices(fb, kChannels, image.rgb.data() - shift, image.width);
+    if (withVariance) insertSlices(fb, kVarianceChannels, image.variance.data() - shift, image.width);
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+
+    for (auto it = file.header().begin(); it != file.header().end(); ++it) {
+      const std::string name = it.name();
+      if (name.rfind(kMetadataPrefix, 0) != 0) continue;
+      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+        image.metadata[name.substr(std::string(kMetadataPrefix).size())] = s->value();
+    }
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+}  // namespace strata

@@ -1,0 +1,28 @@
+// A float RGB image with optional per-pixel variance, and its readers and writers.
+// Each codec is behind its own file: exr.cpp (OpenEXR), png.cpp (stb), pfm.cpp (no library).
+// Every writer writes a temporary file beside the target and renames it: never a half-written file.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace strata {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgb;       // linear, row 0 at the top, 3 floats a pixel
+  std::vector<float> variance;  // variance of each pixel's mean, same layout; may be empty
+  std::map<std::string, std::string> metadata;  // written as EXR header attributes
+};
+
+// Chooses the format by the file's extension: .exr, .png, .pfm. Throws InputError otherwise.
+void writeImage(const Image& image, const std::string& path);
+// Reads an EXR written by strata (or any RGB EXR); throws InputError naming the file.
+Image readExr(const std::string& path);
+
+void writeExr(const Image& image, const std::string& path);
+void writePng(const Image& image, const std::string& path);
+void writePfm(const Image& image, const std::string& path);
+
+}  // namespace strata

@@ -1,0 +1,25 @@
+#include "strata/scene/camera.h"
+
+#include <cmath>
+
+namespace strata {
+
+Camera::Camera(const CameraDesc& desc, int width, int height)
+    : position_(desc.position),
+      forward_(normalize(desc.lookAt - desc.position)),
+      right_(normalize(cross(forward_, desc.up))),
+      up_(cross(right_, forward_)),
+      tanHalfFovY_(std::tan(0.5f * desc.fovYDegrees * kPi / 180.0f)),
+      aspect_(static_cast<float>(width) / static_cast<float>(height)),
+      width_(width),
+      height_(height) {}
+
+Ray Camera::generateRay(int x, int y, Point2 u) const {
+  const float sx = (2.0f * (static_cast<float>(x) + u.x) / static_cast<float>(width_) - 1.0f) *
+                   tanHalfFovY_ * aspect_;
+  const float sy = (1.0f - 2.0f * (static_cast<float>(y) + u.y) / static_cast<float>(height_)) *
+                   tanHalfFovY_;
+  return Ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
+}
+
+}  // namespace strata

@@ -1,0 +1,25 @@
+// Pinhole perspective camera. Convention (docs/scene-format.md): forward = normalize(look_at −
+// position), right = normalize(cross(forward, up)), image row 0 is the top, fov_y is vertical.
+#pragma once
+
+#include "strata/core/vec.h"
+#include "strata/geometry/ray.h"
+#include "strata/samplers/sampler.h"
+#include "strata/scene/scene.h"
+
+namespace strata {
+
+class Camera {
+ public:
+  Camera(const CameraDesc& desc, int width, int height);
+
+  // The ray through film position (x + u.x, y + u.y) in pixels: a box-filtered sample of pixel (x, y).
+  Ray generateRay(int x, int y, Point2 u) const;
+
+ private:
+  Vec3 position_, forward_, right_, up_;
+  float tanHalfFovY_, aspect_;
+  int width_, height_;
+};
+
+}  // namespace strata

@@ -1,0 +1,38 @@
+#include "strata/scene/file_source.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "strata/core/error.h"
+#include "strata/scene/builtin_scenes.h"
+
+namespace strata {
+
+std::string DiskFileSource::read(const std::string& path) const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  return content.str();
+}
+
+std::string EmbeddedFileSource::read(const std::string& path) const {
+  const std::string key = std::filesystem::path(path).lexically_normal().generic_string();
+  for (const EmbeddedFile& file : embeddedSceneFiles())
+    if (key == file.path) return std::string(file.content);
+  throw InputError(path, "", "no such built-in file");
+}
+
+std::string resolveRelative(const std::string& base, const std::string& relative) {
+  const std::filesystem::path rel(relative);
+  if (rel.is_absolute()) return relative;
+  return (std::filesystem::path(base).parent_path() / rel).lexically_normal().generic_string();
+}
+
+}  // namespace strata

@@ -1,0 +1,147 @@
+#include "strata/scene/loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "strata/core/error.h"
+#include "strata/scene/builtin_scenes.h"
+#include "strata/scene/json_reader.h"
+#include "strata/scene/obj_mesh.h"
+
+namespace strata {
+
+namespace {
+
+constexpr float kHuge = 1e30f;  // coordinates beyond this overflow squared distances in float
+
+CameraDesc parseCamera(const JsonNode& node) {
+  node.allowOnly({"type", "position", "look_at", "up", "fov_y"});
+  const JsonNode type = node.at("type");
+  if (type.string() != "perspective") type.fail("unknown camera type (expected \"perspective\")");
+  CameraDesc camera;
+  camera.position = node.at("position").vec3(-kHuge, kHuge);
+  camera.lookAt = node.at("look_at").vec3(-kHuge, kHuge);
+  camera.up = node.at("up").vec3(-kHuge, kHuge);
+  camera.fovYDegrees = static_cast<float>(node.at("fov_y").number(1e-3, 179.0));
+  const Vec3 forward = camera.lookAt - camera.position;
+  if (!(length(forward) > 0)) node.at("look_at").fail("must differ from the camera position");
+  if (!(length(cross(normalize(forward), camera.up)) > 1e-6f))
+    node.at("up").fail("must not be zero or parallel to the viewing direction");
+  return camera;
+}
+
+void parseFilm(const JsonNode& node, RenderSettings& settings) {
+  node.allowOnly({"width", "height"});
+  settings.width = static_cast<int>(node.at("width").integer(1, kMaxFilmSide));
+  settings.height = static_cast<int>(node.at("height").integer(1, kMaxFilmSide));
+  if (static_cast<long long>(settings.width) * settings.height > kMaxFilmPixels)
+    node.fail("film of " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+              " pixels exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
+}
+
+void parseRender(const JsonNode& node, RenderSettings& settings) {
+  node.allowOnly({"spp", "max_depth", "seed"});
+  settings.spp = static_cast<int>(node.at("spp").integer(1, kMaxSpp));
+  settings.maxDepth = static_cast<int>(node.at("max_depth").integer(0, kMaxDepth));
+  if (auto seed = node.find("seed"))
+    settings.seed = static_cast<uint64_t>(seed->integer(0, std::numeric_limits<int64_t>::max()));
+}
+
+Material parseMaterial(const std::string& name, const JsonNode& node) {
+  Material m;
+  m.name = name;
+  const JsonNode type = node.at("type");
+  const std::string t = type.string();
+  if (t == "diffuse") {
+    node.allowOnly({"type", "albedo", "emission"});
+    m.type = MaterialType::Diffuse;
+    m.albedo = node.at("albedo").vec3(0.0f, 1.0f);
+  } else {
+    type.fail("unknown material type \"" + t + "\" (expected \"diffuse\")");
+  }
+  if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kHuge);
+  return m;
+}
+
+std::optional<uint32_t> findMaterial(const Scene& scene, const std::string& name) {
+  for (uint32_t i = 0; i < scene.materials.size(); ++i)
+    if (scene.materials[i].name == name) return i;
+  return std::nullopt;
+}
+
+void parseShape(const FileSource& files, const std::string& scenePath, const JsonNode& node,
+                size_t sceneMaterialCount, Scene& scene) {
+  const JsonNode type = node.at("type");
+  const std::string t = type.string();
+  if (t != "obj") type.fail("unknown shape type \"" + t + "\" (expected \"obj\")");
+  node.allowOnly({"type", "file", "material"});
+
+  std::optional<uint32_t> material;
+  if (auto m = node.find("material")) {
+    material = findMaterial(scene, m->string());
+    if (!material || *material >= sceneMaterialCount)
+      m->fail("no material named \"" + m->string() + "\" in materials");
+  }
+  const JsonNode file = node.at("file");
+  const std::string relative = file.string();
+  if (relative.empty()) file.fail("must name a file");
+  const std::string objPath = resolveRelative(scenePath, relative);
+
+  ObjMaterialResolver resolver;
+  resolver.fromScene = [&](const std::string& name) -> std::optional<uint32_t> {
+    auto id = findMaterial(scene, name);
+    return id && *id < sceneMaterialCount ? id : std::nullopt;
+  };
+  resolver.addMtlMaterial = [&](const Material& m) {
+    scene.materials.push_back(m);
+    return static_cast<uint32_t>(scene.materials.size() - 1);
+  };
+  std::string content;
+  try {
+    content = files.read(objPath);
+  } catch (const InputError& e) {
+    file.fail(std::string("cannot read the mesh: ") + e.what());
+  }
+  appendObjMesh(files, objPath, content, material, resolver, scene);
+}
+
+}  // namespace
+
+Scene loadScene(const FileSource& files, const std::string& path) {
+  const JsonNode root = JsonNode::parse(files.read(path), path);
+  if (!root.isObject()) root.fail("a scene file must be a JSON object");
+  root.allowOnly({"camera", "film", "render", "materials", "shapes"});
+
+  Scene scene;
+  scene.name = path;
+  scene.camera = parseCamera(root.at("camera"));
+  parseFilm(root.at("film"), scene.settings);
+  parseRender(root.at("render"), scene.settings);
+  if (auto materials = root.find("materials"))
+    for (const auto& [name, node] : materials->members())
+      scene.materials.push_back(parseMaterial(name, node));
+  const size_t sceneMaterialCount = scene.materials.size();
+  if (auto shapes = root.find("shapes"))
+    for (const JsonNode& shape : shapes->elements())
+      parseShape(files, path, shape, sceneMaterialCount, scene);
+  return scene;
+}
+
+Scene loadSceneByPathOrName(const std::string& pathOrName) {
+  const bool looksLikePath = pathOrName.find('/') != std::string::npos ||
+                             pathOrName.find('.') != std::string::npos ||
+                             std::filesystem::exists(pathOrName);
+  if (looksLikePath) return loadScene(DiskFileSource(), pathOrName);
+  for (const std::string& name : builtinSceneNames())
+    if (name == pathOrName) {
+      Scene scene = loadScene(EmbeddedFileSource(), builtinScenePath(name));
+      scene.name = name;
+      return scene;
+    }
+  std::string names;
+  for (const std::string& name : builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
+  throw InputError(pathOrName, "", "no such scene file or built-in scene (built-ins: " + names + ")");
+}
+
+}  // namespace strata

@@ -1,0 +1,185 @@
+// tinyobjloader behind one file. We drive its callback API one line at a time: that keeps the OBJ
+// line number for every message, and gives us the usemtl *name* even when no MTL defines it
+// (scene.json materials are looked up by that name first).
+#include "strata/scene/obj_mesh.h"
+
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+namespace {
+
+Material materialFromMtl(const tinyobj::material_t& m) {
+  Material material;
+  material.name = m.name;
+  material.type = MaterialType::Diffuse;
+  material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  material.emission = {m.emission[0], m.emission[1], m.emission[2]};
+  return material;
+}
+
+void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
+  const std::string place = "newmtl " + m.name;
+  if (!isFinite(m.albedo) || minComponent(m.albedo) < 0 || maxComponent(m.albedo) > 1)
+    throw InputError(mtlPath, place, "Kd must lie in [0, 1]");
+  if (!isFinite(m.emission) || minComponent(m.emission) < 0)
+    throw InputError(mtlPath, place, "Ke must be finite and non-negative");
+}
+
+// Reads "mtllib" files through the FileSource, relative to the OBJ.
+class MtlReader : public tinyobj::MaterialReader {
+ public:
+  MtlReader(const FileSource& files, std::string objPath, const int& line)
+      : files_(files), objPath_(std::move(objPath)), line_(line) {}
+
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* materialMap, std::string* warn,
+                  std::string*) override {
+    const std::string path = resolveRelative(objPath_, name);
+    std::string content;
+    try {
+      content = files_.read(path);
+    } catch (const InputError&) {
+      throw InputError(objPath_, "line " + std::to_string(line_),
+                       "cannot read the material library '" + name + "' (" + path + ")");
+    }
+    std::istringstream in(content);
+    tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
+    mtlPaths.push_back(path);
+    return true;
+  }
+  std::vector<std::string> mtlPaths;
+
+ private:
+  const FileSource& files_;
+  std::string objPath_;
+  const int& line_;
+};
+
+struct ObjState {
+  ObjState(const std::string& path_, std::optional<uint32_t> overrideMaterial_,
+           const ObjMaterialResolver& resolver_, Scene& scene_)
+      : path(path_), overrideMaterial(overrideMaterial_), resolver(resolver_), scene(scene_) {}
+
+  const std::string& path;
+  const std::optional<uint32_t> overrideMaterial;
+  const ObjMaterialResolver& resolver;
+  Scene& scene;
+  int line = 0;
+  uint32_t firstVertex = 0;  // index of this file's vertex 1 in scene.mesh.positions
+  std::vector<bool> finiteVertex;
+  std::map<std::string, tinyobj::material_t> mtlMaterials;
+  std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
+  std::string mtlPath;
+  std::optional<uint32_t> current;  // material of the faces that follow
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(path, "line " + std::to_string(line), message);
+  }
+
+  uint32_t vertexCount() const { return static_cast<uint32_t>(finiteVertex.size()); }
+
+  // OBJ indices count from 1; negative ones count back from the last vertex defined so far.
+  uint32_t resolveIndex(int raw) const {
+    const long long n = vertexCount();
+    const long long i = raw > 0 ? raw - 1LL : n + raw;
+    if (raw == 0) fail("vertex index 0 is not allowed (OBJ indices start at 1)");
+    if (i < 0 || i >= n)
+      fail("vertex index " + std::to_string(raw) + " is out of range (" + std::to_string(n) +
+           " vertices defined so far)");
+    return static_cast<uint32_t>(i);
+  }
+
+  uint32_t useMaterial(const std::string& name) {
+    if (auto it = resolved.find(name); it != resolved.end()) return it->second;
+    std::optional<uint32_t> id = resolver.fromScene(name);
+    if (!id) {
+      auto mtl = mtlMaterials.find(name);
+      if (mtl == mtlMaterials.end())
+        fail("material '" + name + "' is defined neither in the scene's materials nor in an MTL");
+      Material m = materialFromMtl(mtl->second);
+      checkMtlMaterial(m, mtlPath);
+      id = resolver.addMtlMaterial(m);
+    }
+    return resolved[name] = *id;
+  }
+
+  void addFace(const tinyobj::index_t* indices, int count) {
+    if (count < 3) fail("a face needs at least 3 vertices");
+    const std::optional<uint32_t> material = overrideMaterial ? overrideMaterial : current;
+    if (!material) fail("face without a material (no usemtl before it, no \"material\" in the scene)");
+    std::vector<uint32_t> v(count);
+    for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
+    TriangleMesh& mesh = scene.mesh;
+    for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
+      const uint32_t a = v[0], b = v[k], c = v[k + 1];
+      if (!finiteVertex[a] || !finiteVertex[b] || !finiteVertex[c]) {
+        ++scene.skippedDegenerateTriangles;
+        continue;
+      }
+      const Vec3 pa = mesh.positions[firstVertex + a], pb = mesh.positions[firstVertex + b],
+                 pc = mesh.positions[firstVertex + c];
+      const float area2 = length(cross(pb - pa, pc - pa));
+      if (!(area2 > 0) || !std::isfinite(area2)) {
+        ++scene.skippedDegenerateTriangles;
+        continue;
+      }
+      mesh.triangles.push_back({firstVertex + a, firstVertex + b, firstVertex + c});
+      mesh.materialIds.push_back(*material);
+    }
+  }
+};
+
+}  // namespace
+
+void appendObjMesh(const FileSource& files, const std::string& path, const std::string& content,
+                   std::optional<uint32_t> overrideMaterial, const ObjMaterialResolver& resolver,
+                   Scene& scene) {
+  if (content.find('\0') != std::string::npos)
+    throw InputError(path, "", "binary data in an OBJ file (expected text)");
+
+  ObjState state(path, overrideMaterial, resolver, scene);
+  state.firstVertex = static_cast<uint32_t>(scene.mesh.positions.size());
+
+  tinyobj::callback_t cb;
+  cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
+                    tinyobj::real_t) {
+    auto& s = *static_cast<ObjState*>(user);
+    const Vec3 p{x, y, z};
+    s.scene.mesh.positions.push_back(p);
+    s.finiteVertex.push_back(isFinite(p));
+  };
+  cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
+    static_cast<ObjState*>(user)->addFace(indices, count);
+  };
+  cb.usemtl_cb = [](void* user, const char* name, int) {
+    auto& s = *static_cast<ObjState*>(user);
+    s.current = s.useMaterial(name);
+  };
+  cb.mtllib_cb = [](void* user, const tinyobj::material_t* materials, int count) {
+    auto& s = *static_cast<ObjState*>(user);
+    for (int i = 0; i < count; ++i) s.mtlMaterials.emplace(materials[i].name, materials[i]);
+  };
+
+  MtlReader mtlReader(files, path, state.line);
+  std::istringstream in(content);
+  std::string line;
+  while (std::getline(in, line)) {
+    ++state.line;
+    std::istringstream lineStream(line);
+    std::string warn, err;
+    const size_t mtlFilesBefore = mtlReader.mtlPaths.size();
+    if (!tinyobj::LoadObjWithCallback(lineStream, cb, &state, &mtlReader, &warn, &err))
+      state.fail(err.empty() ? "cannot parse this line" : err);
+    if (mtlReader.mtlPaths.size() > mtlFilesBefore) state.mtlPath = mtlReader.mtlPaths.back();
+  }
+}
+
+}  // namespace strata

@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests live beside the code they test (src/strata/**/NAME_test.cpp); the support code
+# (the shared χ² helper, small test scenes) is here in tests/.
+file(GLOB_RECURSE STRATA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/strata/*_test.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+add_executable(strata_tests ${STRATA_TEST_SOURCES} support/chi2.cpp support/stats.cpp)
+target_include_directories(strata_tests PRIVATE "${CMAKE_SOURCE_DIR}")
+target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt)
+target_compile_definitions(strata_tests PRIVATE
+  STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_BINARY="$<TARGET_FILE:strata>")
+add_dependencies(strata_tests strata)
+gtest_discover_tests(strata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The real process, as a user runs it: exit codes and the one-line error.
+add_test(NAME cli.version COMMAND strata --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^strata [0-9]+\\.[0-9]+")
+add_test(NAME cli.bad_input_exits_2
+         COMMAND sh -c "$<TARGET_FILE:strata> render does-not-exist.json; test $? -eq 2")
