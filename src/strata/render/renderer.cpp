@@ -20,6 +20,8 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
                    const RenderOptions& options, RenderProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  // Allow more threads than cores when asked (determinism tests use 3 on 2 cores).
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
   tbb::task_arena arena(threads);
   std::atomic<uint64_t> rays{0};
   const int width = film.width(), height = film.height();

@@ -1,6 +1,8 @@
 #include "strata/scene/json_reader.h"
 
 #include <cmath>
+#include <fmt/core.h>
+
 #include <nlohmann/json.hpp>
 
 #include "strata/core/error.h"
@@ -139,8 +141,7 @@ double JsonNode::number(double min, double max) const {
   if (!J(value_).is_number()) fail("must be a number, not " + typeName(J(value_)));
   const double v = J(value_).get<double>();
   if (!std::isfinite(v) || v < min || v > max)
-    fail("must lie in [" + nlohmann::json(min).dump() + ", " + nlohmann::json(max).dump() +
-         "], got " + J(value_).dump());
+    fail(fmt::format("must lie in [{}, {}], got {}", min, max, J(value_).dump()));
   return v;
 }
 

@@ -1,0 +1,56 @@
+// Robust ray spawning: a ray leaving a surface must never hit that same surface again (for a flat
+// triangle that is impossible geometrically, so any such hit is floating-point self-intersection).
+// Checked on the Cornell box at scene scales from micrometres to hundreds of kilometres.
+#include "strata/geometry/accel.h"
+
+#include <gtest/gtest.h>
+
+#include "strata/geometry/interaction.h"
+#include "strata/sampling/warps.h"
+#include "strata/scene/camera.h"
+#include "strata/scene/loader.h"
+
+namespace strata {
+namespace {
+
+class SelfIntersection : public testing::TestWithParam<float> {};
+
+TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
+  const float scale = GetParam();
+  Scene scene = loadSceneByPathOrName("cornell-box");
+  for (Vec3& p : scene.mesh.positions) p = p * scale;
+  scene.camera.position = scene.camera.position * scale;
+  scene.camera.lookAt = scene.camera.lookAt * scale;
+  const Accel accel(scene);
+  const Camera camera(scene.camera, 64, 64);
+
+  int hits = 0, selfHits = 0, shadowSelfHits = 0;
+  for (int k = 0; k < 64 * 64 * 8; ++k) {
+    Sampler sampler(11, k, 0);
+    const Ray primary = camera.generateRay(k % 64, (k / 64) % 64, sampler.get2D());
+    Hit hit;
+    if (!accel.intersect(primary, hit)) continue;
+    const SurfaceHit s = makeSurfaceHit(scene, primary, hit);
+    // Grazing directions are the hard case: sample the whole hemisphere uniformly.
+    const Vec3 w = Frame(s.n).toWorld(sampleUniformHemisphere(sampler.get2D()));
+    Hit next;
+    ++hits;
+    if (accel.intersect(Ray{s.spawnOrigin(w), w}, next) && next.primitive == hit.primitive)
+      ++selfHits;
+    // A shadow ray from the surface point to the camera must not be blocked by the surface.
+    const Vec3 origin = s.spawnOrigin(-primary.direction);
+    const Vec3 toEye = scene.camera.position - origin;
+    if (accel.occluded(Ray{origin, normalize(toEye), length(toEye) * (1 - 1e-4f)})) ++shadowSelfHits;
+  }
+  EXPECT_GT(hits, 64 * 64 * 7);
+  EXPECT_EQ(selfHits, 0);
+  EXPECT_EQ(shadowSelfHits, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scales, SelfIntersection, testing::Values(1e-3f, 1.0f, 1e3f, 1e5f),
+                         [](const auto& info) {
+                           return "scale" + std::to_string(static_cast<int>(std::log10(info.param)) + 3);
+                         });
+
+}  // namespace
+}  // namespace strata

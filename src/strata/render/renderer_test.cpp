@@ -1,0 +1,60 @@
+#include "strata/render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "strata/scene/loader.h"
+#include "tests/support/render.h"
+
+namespace strata {
+namespace {
+
+TEST(Renderer, PassesDoubleUpToTheCapAndHitTheTarget) {
+  std::vector<int> passes;
+  for (int done = 0, k = 0; done < 200; ++k) {
+    passes.push_back(samplesInPass(k, done, 200, 64));
+    done += passes.back();
+  }
+  EXPECT_EQ(passes, (std::vector<int>{1, 2, 4, 8, 16, 32, 64, 64, 9}));
+}
+
+// Same seed, different thread counts: every pixel's statistics must be identical to the bit.
+TEST(Renderer, ImageIsBitIdenticalForAnyThreadCount) {
+  Scene scene = loadSceneByPathOrName("cornell-box");
+  scene.settings.width = 48;
+  scene.settings.height = 40;
+  IntegratorSettings settings;
+  settings.maxDepth = 8;
+  const auto one = test::renderScene(scene, settings, 6, 1, 7);
+  const auto two = test::renderScene(scene, settings, 6, 2, 7);
+  const auto three = test::renderScene(scene, settings, 6, 3, 7);
+  EXPECT_EQ(one.stats.rays, two.stats.rays);
+  size_t differing = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const PixelStats &a = one.film.at(x, y), &b = two.film.at(x, y), &c = three.film.at(x, y);
+      differing += std::memcmp(a.mean, b.mean, sizeof a.mean) != 0 ||
+                   std::memcmp(a.m2, b.m2, sizeof a.m2) != 0 ||
+                   std::memcmp(a.mean, c.mean, sizeof a.mean) != 0;
+    }
+  EXPECT_EQ(differing, 0u);
+  // …and a different seed gives a different image (the seed is really used).
+  const auto other = test::renderScene(scene, settings, 6, 2, 8);
+  EXPECT_NE(other.film.meanRgb(), one.film.meanRgb());
+}
+
+TEST(Renderer, CountsSamplesAndRays) {
+  Scene scene = loadSceneByPathOrName("furnace");
+  IntegratorSettings settings;
+  settings.maxDepth = 3;
+  const auto r = test::renderScene(scene, settings, 5);
+  EXPECT_EQ(r.stats.spp, 5);
+  EXPECT_EQ(r.stats.samples, 32u * 32u * 5u);
+  // In a closed box every path takes exactly max_depth + 1 ray queries.
+  EXPECT_EQ(r.stats.rays, r.stats.samples * 4);
+  EXPECT_EQ(r.film.at(3, 4).count, 5u);
+}
+
+}  // namespace
+}  // namespace strata

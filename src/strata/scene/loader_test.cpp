@@ -1,0 +1,96 @@
+#include "strata/scene/loader.h"
+
+#include <gtest/gtest.h>
+
+#include "strata/core/error.h"
+#include "tests/support/render.h"
+
+namespace strata {
+namespace {
+
+const Material& byName(const Scene& scene, const std::string& name) {
+  for (const Material& m : scene.materials)
+    if (m.name == name) return m;
+  throw std::runtime_error("no material " + name);
+}
+
+// The reference example of the format, from the repository's copy of the measured Cornell box.
+TEST(Loader, CornellBoxFromDisk) {
+  const Scene scene = loadSceneByPathOrName(STRATA_SOURCE_DIR "/scenes/cornell-box/scene.json");
+  // 16 quads: floor, ceiling, back wall, red and green walls, light, 5 + 5 block faces.
+  EXPECT_EQ(scene.mesh.size(), 32u);
+  EXPECT_EQ(scene.mesh.positions.size(), 64u);
+  EXPECT_EQ(scene.skippedDegenerateTriangles, 0u);
+  ASSERT_EQ(scene.materials.size(), 4u);
+  EXPECT_EQ(byName(scene, "white").albedo, Color(0.725f, 0.71f, 0.68f));
+  EXPECT_EQ(byName(scene, "red").albedo, Color(0.63f, 0.065f, 0.05f));
+  EXPECT_EQ(byName(scene, "green").albedo, Color(0.14f, 0.45f, 0.091f));
+  EXPECT_EQ(byName(scene, "light").albedo, Color(0.78f, 0.78f, 0.78f));
+  EXPECT_EQ(byName(scene, "light").emission, Color(17, 12, 4));
+  EXPECT_FALSE(byName(scene, "white").isEmissive());
+  EXPECT_EQ(scene.camera.position, Vec3(278, 273, -800));
+  EXPECT_EQ(scene.camera.lookAt, Vec3(278, 273, 0));
+  EXPECT_EQ(scene.camera.up, Vec3(0, 1, 0));
+  EXPECT_FLOAT_EQ(scene.camera.fovYDegrees, 39.3077f);
+  EXPECT_EQ(scene.settings.width, 512);
+  EXPECT_EQ(scene.settings.height, 512);
+  EXPECT_EQ(scene.settings.spp, 64);
+  EXPECT_EQ(scene.settings.maxDepth, 64);
+  // The light's two triangles face down into the box (its emitting, counter-clockwise side).
+  int lightTriangles = 0;
+  for (size_t t = 0; t < scene.mesh.size(); ++t) {
+    if (scene.materials[scene.mesh.materialIds[t]].name != "light") continue;
+    ++lightTriangles;
+    const Vec3 n = cross(scene.mesh.vertex(t, 1) - scene.mesh.vertex(t, 0),
+                         scene.mesh.vertex(t, 2) - scene.mesh.vertex(t, 0));
+    EXPECT_LT(n.y, 0.0f);
+  }
+  EXPECT_EQ(lightTriangles, 2);
+}
+
+TEST(Loader, BuiltinCornellBoxIsTheSameScene) {
+  const Scene disk = loadSceneByPathOrName(STRATA_SOURCE_DIR "/scenes/cornell-box/scene.json");
+  const Scene builtin = loadSceneByPathOrName("cornell-box");
+  EXPECT_EQ(builtin.name, "cornell-box");
+  ASSERT_EQ(builtin.mesh.size(), disk.mesh.size());
+  for (size_t i = 0; i < disk.mesh.positions.size(); ++i)
+    EXPECT_EQ(builtin.mesh.positions[i], disk.mesh.positions[i]);
+  EXPECT_EQ(builtin.mesh.materialIds, disk.mesh.materialIds);
+}
+
+// Scene materials win over the MTL; faces with a shape-level material use it; n-gons fan out.
+TEST(Loader, MaterialResolutionAndTriangulation) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/m.mtl", "newmtl a\nKd 0.1 0.2 0.3\nnewmtl b\nKd 0.5 0.5 0.5\nKe 1 2 3\n");
+  test::writeFile(dir + "/m.obj",
+                  "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 0.5 0\n"
+                  "usemtl a\nf 1 2 3 4 5\nusemtl b\nf -5 -4 -3\n");
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1, "seed": 3},
+    "materials": {"a": {"type": "diffuse", "albedo": [0.9, 0.8, 0.7]}},
+    "shapes": [{"type": "obj", "file": "m.obj"}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/s.json");
+  EXPECT_EQ(scene.mesh.size(), 4u);  // a pentagon (3 triangles) and a triangle
+  EXPECT_EQ(scene.settings.seed, 3u);
+  EXPECT_EQ(scene.materials[scene.mesh.materialIds[0]].albedo, Color(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(scene.materials[scene.mesh.materialIds[3]].emission, Color(1, 2, 3));
+  EXPECT_EQ(scene.mesh.triangles[3], (std::array<uint32_t, 3>{0, 1, 2}));  // negative indices
+}
+
+TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/m.obj",
+                  "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\nf 1 2 4\nf 1 4 5\n");
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
+    "materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+    "shapes": [{"type": "obj", "file": "m.obj", "material": "a"}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/s.json");
+  EXPECT_EQ(scene.mesh.size(), 1u);
+  EXPECT_EQ(scene.skippedDegenerateTriangles, 2u);
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,33 @@
+// Renders a scene in-process for tests, and the statistics tests compare images with.
+#pragma once
+
+#include <string>
+
+#include "strata/image/film.h"
+#include "strata/integrators/path_integrator.h"
+#include "strata/render/renderer.h"
+#include "strata/scene/scene.h"
+
+namespace strata::test {
+
+struct Rendered {
+  Film film;
+  RenderStats stats;
+};
+
+Rendered renderScene(const Scene& scene, const IntegratorSettings& settings, int spp,
+                     int threads = 0, uint64_t seed = 0);
+
+// Mean over all pixels and channel `c`, with the variance of that mean from the per-pixel
+// variances (pixels are independent: Var(mean) = Σ Var(pixel) / N²).
+struct Estimate {
+  double mean;
+  double variance;
+};
+Estimate imageMean(const Film& film, int channel);
+
+// Writes a scene file (and any extra files beside it) into a fresh temporary directory.
+std::string makeTempDir();
+void writeFile(const std::string& path, const std::string& content);
+
+}  // namespace strata::test
