@@ -37,12 +37,20 @@ struct TriangleMesh {
   Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
 };
 
+// An analytic sphere; its outside is its front face (where an emissive sphere emits).
+struct Sphere {
+  Vec3 center;
+  float radius;
+  uint32_t materialId;
+};
+
 struct Scene {
   std::string name;  // file path or built-in name, for messages and metadata
   CameraDesc camera;
   RenderSettings settings;
   std::vector<Material> materials;
   TriangleMesh mesh;
+  std::vector<Sphere> spheres;
   size_t skippedDegenerateTriangles = 0;  // zero-area or non-finite faces left out at load time
 };
 
