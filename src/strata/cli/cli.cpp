@@ -12,6 +12,7 @@
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
 #include "strata/geometry/accel.h"
+#include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/integrators/presets.h"
 #include "strata/render/renderer.h"
@@ -33,6 +34,11 @@ struct RenderArgs {
   std::optional<uint64_t> seed;
   std::string integrator = "reference";
   bool russianRoulette = false, noRussianRoulette = false;
+  bool nee = false, noNee = false;
+  std::optional<MisMode> mis;
+  std::optional<LightSelection> lightSelection;
+  std::optional<DirectionSampling> directions;
+  std::optional<TriangleSampling> triangleSampling;
   std::string statsPath;
   bool quiet = false;
 };
@@ -67,6 +73,12 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   settings.maxDepth = s.maxDepth;
   if (args.russianRoulette) settings.russianRoulette = true;
   if (args.noRussianRoulette) settings.russianRoulette = false;
+  if (args.nee) settings.nextEventEstimation = true;
+  if (args.noNee) settings.nextEventEstimation = false;
+  settings.mis = args.mis.value_or(settings.mis);
+  settings.lightSelection = args.lightSelection.value_or(settings.lightSelection);
+  settings.directions = args.directions.value_or(settings.directions);
+  settings.triangleSampling = args.triangleSampling.value_or(settings.triangleSampling);
 
   if (args.outputs.empty()) {
     const std::string base = std::filesystem::path(scene.name).stem().string() == "scene"
@@ -94,6 +106,14 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
     stats = render(camera, integrator, film, options, &progress);
   }
+
+  if (stats.droppedSamples > 0)
+    fmt::print(stderr, "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, sample {})\n",
+               stats.droppedSamples, stats.firstDroppedPixel % s.width, stats.firstDroppedPixel / s.width,
+               stats.firstDroppedSample);
+  if (scene.skippedDegenerateTriangles > 0 && !args.quiet)
+    fmt::print(stderr, "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
+               scene.skippedDegenerateTriangles);
 
   Image image;
   image.width = s.width;
@@ -128,6 +148,7 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
         {"samples_per_second", stats.samples / stats.seconds},
         {"rays_per_second", stats.rays / stats.seconds},
         {"skipped_degenerate_triangles", scene.skippedDegenerateTriangles},
+        {"dropped_samples", stats.droppedSamples},
     };
     writeFileAtomically(args.statsPath, j.dump(2) + "\n");
   }
@@ -138,6 +159,22 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
                scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
                stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
   }
+  return kExitOk;
+}
+
+int compareCommand(const std::string& testPath, const std::string& referencePath,
+                   const std::string& heatmapPath) {
+  if (!heatmapPath.empty()) checkOutputPath(heatmapPath, true);
+  const Image test = readExr(testPath);
+  const Image reference = readExr(referencePath);
+  const ImageComparison c = compareImages(test, reference, testPath);
+  fmt::print("MSE     {:.6g}\n", c.mse);
+  fmt::print("relMSE  {:.6g}   (mean of (t-r)^2 / (r^2 + {}))\n", c.relMse, kRelMseEpsilon);
+  fmt::print("bias    R {:+.6g}  G {:+.6g}  B {:+.6g}   (mean of t-r)\n", c.bias[0], c.bias[1], c.bias[2]);
+  if (c.hasZ)
+    fmt::print("z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from both variance layers)\n",
+               c.z[0], c.z[1], c.z[2]);
+  if (!heatmapPath.empty()) writeImage(relMseHeatmap(test, reference), heatmapPath);
   return kExitOk;
 }
 
@@ -175,10 +212,45 @@ int runCli(int argc, char** argv) {
   render->add_option("--integrator", args.integrator, presetHelp)
       ->check(CLI::IsMember(presetNames))
       ->default_str("reference");
+  render->add_flag("--nee", args.nee, "next event estimation on (default: the preset's)");
+  render->add_flag("--no-nee", args.noNee, "next event estimation off")->excludes("--nee");
+  render
+      ->add_option("--mis", args.mis,
+                   "how NEE and BSDF-sampled light hits combine: none (NEE rule of slide 29), "
+                   "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
+                   "preset's")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, MisMode>{
+              {"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}},
+          CLI::ignore_case));
+  render
+      ->add_option("--light-select", args.lightSelection,
+                   "light selection for NEE: uniform (1/N) or power (light array proportional to "
+                   "area x luminance); default power")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, LightSelection>{{"uniform", LightSelection::Uniform},
+                                                {"power", LightSelection::Power}},
+          CLI::ignore_case));
+  render
+      ->add_option("--directions", args.directions,
+                   "continuation directions at non-specular vertices: uniform (hemisphere) or "
+                   "bsdf (importance sampled); default: the preset's")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, DirectionSampling>{{"uniform", DirectionSampling::UniformHemisphere},
+                                                   {"bsdf", DirectionSampling::Bsdf}},
+          CLI::ignore_case));
+  render
+      ->add_option("--triangle-sampling", args.triangleSampling,
+                   "points on triangle lights: area (uniform area, converted to solid angle) or "
+                   "spherical (uniform solid angle, Arvo 1995); default area")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, TriangleSampling>{{"area", TriangleSampling::Area},
+                                                  {"spherical", TriangleSampling::SphericalTriangle}},
+          CLI::ignore_case));
   CLI::Option* rr = render->add_flag(
       "--rr", args.russianRoulette,
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
-      "preset's; off for reference)");
+      "preset's: off for reference, on for the others)");
   render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
   render->add_option("--seed", args.seed, "random seed (overrides render.seed; default 0)");
   render->add_option("--threads", args.threads, "worker threads (default: all cores); the image "
@@ -189,6 +261,16 @@ int runCli(int argc, char** argv) {
   render->add_flag("-q,--quiet", args.quiet, "no progress and no summary line");
 
   app.add_subcommand("scenes", "list the built-in scenes");
+
+  std::string compareTest, compareReference, heatmapPath;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "compare an EXR with a reference EXR: MSE, relMSE = mean (t-r)^2/(r^2+0.01), per-channel "
+      "mean bias and its z-score (when both carry variance layers)");
+  compare->add_option("test", compareTest, "the image under test (.exr)")->required();
+  compare->add_option("reference", compareReference, "the reference image (.exr)")->required();
+  compare->add_option("--heatmap", heatmapPath,
+                      "write the per-pixel relMSE as a false-colour PNG (log scale 1e-4..10)");
 
   try {
     app.parse(argc, argv);
@@ -208,6 +290,8 @@ int runCli(int argc, char** argv) {
       for (const std::string& name : builtinSceneNames()) fmt::print("{}\n", name);
       return kExitOk;
     }
+    if (app.got_subcommand("compare"))
+      return compareCommand(compareTest, compareReference, heatmapPath);
     return renderCommand(args, start);
   } catch (const InputError& e) {
     fmt::print(stderr, "strata: error: {}\n", e.what());

@@ -20,6 +20,8 @@ void throwOnEmbreeError(RTCDevice device, const char* what) {
     throw std::runtime_error(std::string("Embree error ") + std::to_string(error) + " in " + what);
 }
 
+constexpr unsigned kTriangleGeometry = 0, kSphereGeometry = 1;
+
 RTCRayHit toRtcRayHit(const Ray& ray) {
   RTCRayHit rh{};
   rh.ray.org_x = ray.origin.x;
@@ -40,7 +42,8 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
 
 }  // namespace
 
-Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+Accel::Accel(const Scene& scene)
+    : impl_(std::make_unique<Impl>()), triangleCount_(static_cast<uint32_t>(scene.mesh.size())) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("cannot create the Embree device");
   impl_->scene = rtcNewScene(impl_->device);
@@ -62,7 +65,25 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     for (size_t i = 0; i < mesh.size(); ++i)
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
     rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(impl_->scene, geometry, 0);
+    rtcAttachGeometryByID(impl_->scene, geometry, kTriangleGeometry);
+    rtcReleaseGeometry(geometry);
+  }
+  if (!scene.spheres.empty()) {
+    // Embree's sphere primitive (a point with a radius) reports both the entry and the exit hit,
+    // so rays inside a glass sphere find its far side.
+    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* spheres = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
+        scene.spheres.size()));
+    for (size_t i = 0; i < scene.spheres.size(); ++i) {
+      const Sphere& sphere = scene.spheres[i];
+      spheres[4 * i + 0] = sphere.center.x;
+      spheres[4 * i + 1] = sphere.center.y;
+      spheres[4 * i + 2] = sphere.center.z;
+      spheres[4 * i + 3] = sphere.radius;
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(impl_->scene, geometry, kSphereGeometry);
     rtcReleaseGeometry(geometry);
   }
   rtcCommitScene(impl_->scene);
@@ -80,7 +101,9 @@ bool Accel::intersect(const Ray& ray, Hit& hit) const {
   RTCRayHit rh = toRtcRayHit(ray);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  hit = Hit{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+  const uint32_t primitive =
+      rh.hit.geomID == kSphereGeometry ? triangleCount_ + rh.hit.primID : rh.hit.primID;
+  hit = Hit{rh.ray.tfar, primitive, rh.hit.u, rh.hit.v};
   return true;
 }
 

@@ -11,8 +11,8 @@ namespace strata {
 
 struct Hit {
   float t;
-  uint32_t primitive;  // index into Scene::mesh.triangles
-  float u, v;          // barycentrics of vertices 1 and 2
+  uint32_t primitive;  // triangles first, then spheres: see Scene::isSphere
+  float u, v;          // barycentrics of vertices 1 and 2 (triangles)
 };
 
 class Accel {
@@ -30,6 +30,7 @@ class Accel {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  uint32_t triangleCount_;
 };
 
 }  // namespace strata

@@ -13,21 +13,30 @@ constexpr float gamma(int n) {
 }  // namespace
 
 SurfaceHit makeSurfaceHit(const Scene& scene, const Ray& ray, const Hit& hit) {
-  const TriangleMesh& mesh = scene.mesh;
-  const Vec3 p0 = mesh.vertex(hit.primitive, 0);
-  const Vec3 p1 = mesh.vertex(hit.primitive, 1);
-  const Vec3 p2 = mesh.vertex(hit.primitive, 2);
-  const float b0 = 1.0f - hit.u - hit.v;
-
   SurfaceHit s;
-  s.p = p0 * b0 + p1 * hit.u + p2 * hit.v;
-  // pbrt-v4 bounds barycentric interpolation by γ(7)·Σ|bᵢ pᵢ|; Embree's barycentrics are not
-  // computed watertight, so we allow a few times that (tested in accel_test.cpp at several scales).
-  s.pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * (4.0f * gamma(7));
-  s.ng = normalize(cross(p1 - p0, p2 - p0));
+  s.primitive = hit.primitive;
+  s.materialId = scene.materialOf(hit.primitive);
+  if (scene.isSphere(hit.primitive)) {
+    // Re-project o + t·d onto the sphere: removes the error of t along the radius (pbrt-v4 §6.8.5).
+    const Sphere& sphere = scene.sphere(hit.primitive);
+    const Vec3 radial = normalize(ray.origin + ray.direction * hit.t - sphere.center);
+    s.p = sphere.center + radial * sphere.radius;
+    s.pError = (abs(s.p) + abs(sphere.center)) * (4.0f * gamma(5));
+    s.ng = radial;
+  } else {
+    const TriangleMesh& mesh = scene.mesh;
+    const Vec3 p0 = mesh.vertex(hit.primitive, 0);
+    const Vec3 p1 = mesh.vertex(hit.primitive, 1);
+    const Vec3 p2 = mesh.vertex(hit.primitive, 2);
+    const float b0 = 1.0f - hit.u - hit.v;
+    s.p = p0 * b0 + p1 * hit.u + p2 * hit.v;
+    // pbrt-v4 bounds barycentric interpolation by γ(7)·Σ|bᵢ pᵢ|; Embree's barycentrics are not
+    // computed watertight, so we allow a few times that (tested in accel_test.cpp at several scales).
+    s.pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * (4.0f * gamma(7));
+    s.ng = normalize(cross(p1 - p0, p2 - p0));
+  }
   s.frontFace = dot(s.ng, ray.direction) < 0;
   s.n = s.frontFace ? s.ng : -s.ng;
-  s.materialId = mesh.materialIds[hit.primitive];
   return s;
 }
 

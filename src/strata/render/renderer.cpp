@@ -16,6 +16,20 @@ int samplesInPass(int passIndex, int done, int target, int maxPerPass) {
   return std::min({doubling, maxPerPass, target - done});
 }
 
+namespace {
+// The dropped sample with the smallest (sample index, pixel) — deterministic whatever the threads.
+struct FirstDropped {
+  std::atomic<uint64_t> key{UINT64_MAX};
+  uint64_t pixels = 0;
+  void record(uint64_t pixel, uint64_t sample) {
+    const uint64_t k = sample * pixels + pixel;
+    uint64_t current = key.load();
+    while (k < current && !key.compare_exchange_weak(current, k)) {
+    }
+  }
+};
+}  // namespace
+
 RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film& film,
                    const RenderOptions& options, RenderProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -23,7 +37,9 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
   // Allow more threads than cores when asked (determinism tests use 3 on 2 cores).
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
   tbb::task_arena arena(threads);
-  std::atomic<uint64_t> rays{0};
+  std::atomic<uint64_t> rays{0}, dropped{0};
+  FirstDropped firstDropped;
+  firstDropped.pixels = uint64_t(film.width()) * film.height();
   const int width = film.width(), height = film.height();
   constexpr int kTile = 16;
 
@@ -44,10 +60,18 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
                 for (int i = first; i < first + count; ++i) {
                   Sampler sampler(options.seed, pixelIndex, uint64_t(i));
                   const Ray ray = camera.generateRay(x, y, sampler.get2D());
-                  pixel.add(integrator.radiance(ray, sampler, counters));
+                  const Color L = integrator.radiance(ray, sampler, counters);
+                  // A NaN or negative sample would poison the pixel for good: drop and count it.
+                  if (!isFinite(L) || minComponent(L) < 0) {
+                    ++counters.droppedSamples;
+                    firstDropped.record(pixelIndex, uint64_t(i));
+                    continue;
+                  }
+                  pixel.add(L);
                 }
               }
             rays += counters.rays;
+            dropped += counters.droppedSamples;
             if (progress)
               progress->samplesDone += uint64_t(tile.rows().size()) * tile.cols().size() * count;
           },
@@ -57,6 +81,12 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
   }
   stats.samples = uint64_t(width) * height * stats.spp;
   stats.rays = rays;
+  stats.droppedSamples = dropped;
+  if (stats.droppedSamples > 0) {
+    const uint64_t key = firstDropped.key.load();
+    stats.firstDroppedPixel = key % (uint64_t(width) * height);
+    stats.firstDroppedSample = key / (uint64_t(width) * height);
+  }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }

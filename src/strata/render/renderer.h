@@ -34,6 +34,8 @@ struct RenderStats {
   uint64_t rays = 0;
   double seconds = 0;
   int threads = 0;
+  uint64_t droppedSamples = 0;  // non-finite or negative radiance samples, never added to the film
+  uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
 };
 
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.

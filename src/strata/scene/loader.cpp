@@ -57,8 +57,21 @@ Material parseMaterial(const std::string& name, const JsonNode& node) {
     node.allowOnly({"type", "albedo", "emission"});
     m.type = MaterialType::Diffuse;
     m.albedo = node.at("albedo").vec3(0.0f, 1.0f);
+  } else if (t == "mirror") {
+    node.allowOnly({"type", "reflectance", "emission"});
+    m.type = MaterialType::Mirror;
+    m.reflectance = node.at("reflectance").vec3(0.0f, 1.0f);
+  } else if (t == "dielectric") {
+    node.allowOnly({"type", "ior", "emission"});
+    m.type = MaterialType::Dielectric;
+    m.ior = static_cast<float>(node.at("ior").number(1.0, 4.0));
+  } else if (t == "glossy") {
+    node.allowOnly({"type", "reflectance", "roughness", "emission"});
+    m.type = MaterialType::Glossy;
+    m.reflectance = node.at("reflectance").vec3(0.0f, 1.0f);
+    m.roughness = static_cast<float>(node.at("roughness").number(1e-4, 1.0));
   } else {
-    type.fail("unknown material type \"" + t + "\" (expected \"diffuse\")");
+    type.fail("unknown material type \"" + t + "\" (expected diffuse, mirror, dielectric or glossy)");
   }
   if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kHuge);
   return m;
@@ -70,19 +83,32 @@ std::optional<uint32_t> findMaterial(const Scene& scene, const std::string& name
   return std::nullopt;
 }
 
+uint32_t requireMaterial(const Scene& scene, const JsonNode& node, size_t sceneMaterialCount) {
+  const std::optional<uint32_t> id = findMaterial(scene, node.string());
+  if (!id || *id >= sceneMaterialCount)
+    node.fail("no material named \"" + node.string() + "\" in materials");
+  return *id;
+}
+
+void parseSphere(const JsonNode& node, size_t sceneMaterialCount, Scene& scene) {
+  node.allowOnly({"type", "center", "radius", "material"});
+  Sphere sphere;
+  sphere.center = node.at("center").vec3(-kHuge, kHuge);
+  sphere.radius = static_cast<float>(node.at("radius").number(1e-20, kHuge));
+  sphere.materialId = requireMaterial(scene, node.at("material"), sceneMaterialCount);
+  scene.spheres.push_back(sphere);
+}
+
 void parseShape(const FileSource& files, const std::string& scenePath, const JsonNode& node,
                 size_t sceneMaterialCount, Scene& scene) {
   const JsonNode type = node.at("type");
   const std::string t = type.string();
-  if (t != "obj") type.fail("unknown shape type \"" + t + "\" (expected \"obj\")");
+  if (t == "sphere") return parseSphere(node, sceneMaterialCount, scene);
+  if (t != "obj") type.fail("unknown shape type \"" + t + "\" (expected \"obj\" or \"sphere\")");
   node.allowOnly({"type", "file", "material"});
 
   std::optional<uint32_t> material;
-  if (auto m = node.find("material")) {
-    material = findMaterial(scene, m->string());
-    if (!material || *material >= sceneMaterialCount)
-      m->fail("no material named \"" + m->string() + "\" in materials");
-  }
+  if (auto m = node.find("material")) material = requireMaterial(scene, *m, sceneMaterialCount);
   const JsonNode file = node.at("file");
   const std::string relative = file.string();
   if (relative.empty()) file.fail("must name a file");

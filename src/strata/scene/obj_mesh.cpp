@@ -5,6 +5,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -16,21 +17,43 @@ namespace strata {
 
 namespace {
 
+// MTL → strata (docs/scene-format.md): one lobe per material, chosen in this order —
+// illum 7 → dielectric (ior = Ni); illum 3 or 5 → mirror (reflectance = Ks, or 1 without Ks);
+// Ks non-black → glossy (reflectance = Ks, GGX α = sqrt(2 / (Ns + 2)), the Blinn–Phong exponent
+// to Beckmann/GGX width match of Walter et al. 2007); otherwise diffuse (albedo = Kd).
+// Ke is the emitted radiance of any of them.
 Material materialFromMtl(const tinyobj::material_t& m) {
   Material material;
   material.name = m.name;
-  material.type = MaterialType::Diffuse;
-  material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  const Color ks{m.specular[0], m.specular[1], m.specular[2]};
+  if (m.illum == 7) {
+    material.type = MaterialType::Dielectric;
+    material.ior = m.ior > 1.0f ? m.ior : 1.5f;
+  } else if (m.illum == 3 || m.illum == 5) {
+    material.type = MaterialType::Mirror;
+    material.reflectance = isBlack(ks) ? Color(1.0f) : ks;
+  } else if (!isBlack(ks)) {
+    material.type = MaterialType::Glossy;
+    material.reflectance = ks;
+    material.roughness = std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f));
+  } else {
+    material.type = MaterialType::Diffuse;
+    material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  }
   material.emission = {m.emission[0], m.emission[1], m.emission[2]};
   return material;
 }
 
 void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
   const std::string place = "newmtl " + m.name;
-  if (!isFinite(m.albedo) || minComponent(m.albedo) < 0 || maxComponent(m.albedo) > 1)
-    throw InputError(mtlPath, place, "Kd must lie in [0, 1]");
+  auto inUnitRange = [](const Color& c) {
+    return isFinite(c) && minComponent(c) >= 0 && maxComponent(c) <= 1;
+  };
+  if (!inUnitRange(m.albedo)) throw InputError(mtlPath, place, "Kd must lie in [0, 1]");
+  if (!inUnitRange(m.reflectance)) throw InputError(mtlPath, place, "Ks must lie in [0, 1]");
   if (!isFinite(m.emission) || minComponent(m.emission) < 0)
     throw InputError(mtlPath, place, "Ke must be finite and non-negative");
+  if (!(m.ior >= 1.0f && m.ior <= 4.0f)) throw InputError(mtlPath, place, "Ni must lie in [1, 4]");
 }
 
 // Reads "mtllib" files through the FileSource, relative to the OBJ.

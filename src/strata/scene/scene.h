@@ -52,6 +52,14 @@ struct Scene {
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
   size_t skippedDegenerateTriangles = 0;  // zero-area or non-finite faces left out at load time
+
+  // Primitives are numbered triangles first, then spheres.
+  size_t primitiveCount() const { return mesh.size() + spheres.size(); }
+  bool isSphere(uint32_t primitive) const { return primitive >= mesh.size(); }
+  const Sphere& sphere(uint32_t primitive) const { return spheres[primitive - mesh.size()]; }
+  uint32_t materialOf(uint32_t primitive) const {
+    return isSphere(primitive) ? sphere(primitive).materialId : mesh.materialIds[primitive];
+  }
 };
 
 }  // namespace strata
