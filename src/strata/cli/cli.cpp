@@ -3,6 +3,9 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <csignal>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -15,6 +18,7 @@
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/integrators/presets.h"
+#include "strata/render/checkpoint.h"
 #include "strata/render/renderer.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/loader.h"
@@ -41,6 +45,34 @@ struct RenderArgs {
   std::optional<TriangleSampling> triangleSampling;
   std::string statsPath;
   bool quiet = false;
+  double timeBudget = 0;
+  std::string checkpointPath, resumePath;
+  double checkpointEvery = 60;
+};
+
+// SIGINT / SIGTERM: the first asks the render to stop after the tiles in flight (the images of
+// the samples so far are then written as usual); the second exits at once — every output is
+// written to a temporary file and renamed, so even then no half-written file is left behind.
+std::atomic<bool> gStopRequested{false};
+
+void onSignal(int) {
+  if (gStopRequested.exchange(true)) _exit(kExitInterrupted);
+}
+
+struct SignalGuard {
+  struct sigaction previousInt {}, previousTerm {};
+  SignalGuard() {
+    gStopRequested = false;
+    struct sigaction action {};
+    action.sa_handler = onSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previousInt);
+    sigaction(SIGTERM, &action, &previousTerm);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &previousInt, nullptr);
+    sigaction(SIGTERM, &previousTerm, nullptr);
+  }
 };
 
 // Checked before rendering, so a typo in a path never costs a render.
@@ -59,7 +91,8 @@ void checkOutputPath(const std::string& path, bool image) {
 int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {
   Scene scene = loadSceneByPathOrName(args.scene);
   RenderSettings& s = scene.settings;
-  s.spp = args.spp.value_or(s.spp);
+  // A time budget without an explicit --spp renders as many samples as the budget allows.
+  s.spp = args.spp.value_or(args.timeBudget > 0 ? kMaxSpp : s.spp);
   s.width = args.width.value_or(s.width);
   s.height = args.height.value_or(s.height);
   s.maxDepth = args.maxDepth.value_or(s.maxDepth);
@@ -94,18 +127,38 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   const Camera camera(scene.camera, s.width, s.height);
   const PathIntegrator integrator(scene, accel, settings);
   Film film(s.width, s.height);
+  const uint64_t fingerprint = renderFingerprint(scene, settings);
+  if (!args.resumePath.empty()) loadCheckpoint(args.resumePath, film, fingerprint);
+  const std::string checkpointPath = !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
+
   RenderOptions options;
   options.spp = s.spp;
   options.seed = s.seed;
   options.threads = args.threads.value_or(0);
+  options.timeBudgetSeconds = args.timeBudget;
+  options.stop = &gStopRequested;
+  auto lastCheckpoint = std::chrono::steady_clock::now();
+  if (!checkpointPath.empty())
+    options.afterPass = [&](const Film& f) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - lastCheckpoint).count() < args.checkpointEvery) return;
+      saveCheckpoint(checkpointPath, f, fingerprint);
+      lastCheckpoint = now;
+    };
   RenderProgress progress;
   progress.samplesTotal = uint64_t(s.width) * s.height * s.spp;
+  progress.samplesDone = film.minSamples() * uint64_t(s.width) * s.height;
 
   RenderStats stats;
   {
+    const SignalGuard signals;
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
     stats = render(camera, integrator, film, options, &progress);
   }
+  if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, fingerprint);
+  if (stats.interrupted)
+    fmt::print(stderr, "strata: interrupted: writing the image of {} spp{}\n", stats.spp,
+               stats.sppMax > stats.spp ? fmt::format(" ({} in some pixels)", stats.sppMax) : "");
 
   if (stats.droppedSamples > 0)
     fmt::print(stderr, "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, sample {})\n",
@@ -121,6 +174,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   image.rgb = film.meanRgb();
   image.variance = film.varianceOfMeanRgb();
   image.metadata = {{"spp", std::to_string(stats.spp)},
+                    {"spp_max", std::to_string(stats.sppMax)},
+                    {"interrupted", stats.interrupted ? "true" : "false"},
                     {"integrator", args.integrator},
                     {"seed", std::to_string(s.seed)},
                     {"seconds", fmt::format("{:.3f}", stats.seconds)},
@@ -138,12 +193,16 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
         {"width", s.width},
         {"height", s.height},
         {"spp", stats.spp},
+        {"spp_requested", s.spp},
+        {"interrupted", stats.interrupted},
+        {"time_budget_exhausted", stats.budgetExhausted},
         {"max_depth", s.maxDepth},
         {"seed", s.seed},
         {"threads", stats.threads},
         {"samples", stats.samples},
         {"rays", stats.rays},
         {"render_seconds", stats.seconds},
+        {"last_pass_start_seconds", stats.lastPassStartSeconds},
         {"total_seconds", total},
         {"samples_per_second", stats.samples / stats.seconds},
         {"rays_per_second", stats.rays / stats.seconds},
@@ -159,7 +218,7 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
                scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
                stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
   }
-  return kExitOk;
+  return stats.interrupted ? kExitInterrupted : kExitOk;
 }
 
 int compareCommand(const std::string& testPath, const std::string& referencePath,
@@ -259,6 +318,19 @@ int runCli(int argc, char** argv) {
   render->add_option("--stats", args.statsPath,
                      "write timings and counts as JSON (render_seconds, samples, rays, …)");
   render->add_flag("-q,--quiet", args.quiet, "no progress and no summary line");
+  render
+      ->add_option("--time-budget", args.timeBudget,
+                   "render passes until SECONDS have passed (no pass starts after it), up to --spp "
+                   "if given, else without an spp limit; stats report the spp reached")
+      ->check(CLI::PositiveNumber);
+  render->add_option("--checkpoint", args.checkpointPath,
+                     "save the accumulation state to FILE (atomically) every --checkpoint-every "
+                     "seconds and at the end, for --resume");
+  render->add_option("--checkpoint-every", args.checkpointEvery, "seconds between checkpoints (default 60)")
+      ->check(CLI::NonNegativeNumber);
+  render->add_option("--resume", args.resumePath,
+                     "continue the render saved in FILE (same scene and settings; --spp may be "
+                     "larger); the result is bit-identical to an uninterrupted render");
 
   app.add_subcommand("scenes", "list the built-in scenes");
 

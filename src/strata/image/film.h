@@ -11,7 +11,8 @@
 namespace strata {
 
 struct PixelStats {
-  uint64_t count = 0;
+  uint64_t count = 0;    // samples added
+  uint64_t dropped = 0;  // non-finite or negative samples left out (see renderer.h)
   double mean[3] = {0, 0, 0};
   double m2[3] = {0, 0, 0};  // Σ (x − mean)², Welford's running sum of squared deviations
 
@@ -24,6 +25,9 @@ struct PixelStats {
       m2[i] += delta * (x[i] - mean[i]);
     }
   }
+  // Index of this pixel's next sample: samples are taken in index order, so a render can stop
+  // anywhere and resume bit-identically.
+  uint64_t nextSample() const { return count + dropped; }
   // Unbiased sample variance of one sample, s².
   double sampleVariance(int channel) const {
     return count > 1 ? m2[channel] / static_cast<double>(count - 1) : 0.0;
@@ -42,6 +46,12 @@ class Film {
   int height() const { return height_; }
   PixelStats& at(int x, int y) { return pixels_[size_t(y) * width_ + x]; }
   const PixelStats& at(int x, int y) const { return pixels_[size_t(y) * width_ + x]; }
+
+  // Samples taken by the pixel that has taken the fewest / the most.
+  uint64_t minSamples() const;
+  uint64_t maxSamples() const;
+  std::vector<PixelStats>& pixels() { return pixels_; }
+  const std::vector<PixelStats>& pixels() const { return pixels_; }
 
   // Pixel means as float RGB rows (top row first), and the variance of each mean.
   std::vector<float> meanRgb() const;

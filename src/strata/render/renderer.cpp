@@ -17,6 +17,7 @@ int samplesInPass(int passIndex, int done, int target, int maxPerPass) {
 }
 
 namespace {
+
 // The dropped sample with the smallest (sample index, pixel) — deterministic whatever the threads.
 struct FirstDropped {
   std::atomic<uint64_t> key{UINT64_MAX};
@@ -28,66 +29,96 @@ struct FirstDropped {
     }
   }
 };
+
+struct PassCounters {
+  std::atomic<uint64_t> rays{0}, samples{0}, dropped{0};
+  FirstDropped firstDropped;
+};
+
+// Brings every pixel of the tile up to `target` samples, each from its own next sample index.
+void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t target,
+                const Camera& camera, const PathIntegrator& integrator, Film& film,
+                const RenderOptions& options, PassCounters& pass, RenderProgress* progress) {
+  PathCounters counters;
+  uint64_t samples = 0;
+  for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
+    for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+      const uint64_t pixelIndex = uint64_t(y) * width + x;
+      PixelStats& pixel = film.at(x, y);
+      for (uint64_t i = pixel.nextSample(); i < target; ++i) {
+        Sampler sampler(options.seed, pixelIndex, i);
+        const Ray ray = camera.generateRay(x, y, sampler.get2D());
+        const Color L = integrator.radiance(ray, sampler, counters);
+        ++samples;
+        // A NaN or negative sample would poison the pixel for good: drop and count it.
+        if (!isFinite(L) || minComponent(L) < 0) {
+          ++pixel.dropped;
+          ++counters.droppedSamples;
+          pass.firstDropped.record(pixelIndex, i);
+          continue;
+        }
+        pixel.add(L);
+      }
+    }
+  pass.rays += counters.rays;
+  pass.samples += samples;
+  pass.dropped += counters.droppedSamples;
+  if (progress) progress->samplesDone += samples;
+}
+
 }  // namespace
 
 RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film& film,
                    const RenderOptions& options, RenderProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   // Allow more threads than cores when asked (determinism tests use 3 on 2 cores).
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
   tbb::task_arena arena(threads);
-  std::atomic<uint64_t> rays{0}, dropped{0};
-  FirstDropped firstDropped;
-  firstDropped.pixels = uint64_t(film.width()) * film.height();
   const int width = film.width(), height = film.height();
   constexpr int kTile = 16;
+  auto stopRequested = [&] { return options.stop && options.stop->load(); };
 
+  PassCounters counters;
+  counters.firstDropped.pixels = uint64_t(width) * height;
   RenderStats stats;
   stats.threads = threads;
-  for (int pass = 0; stats.spp < options.spp; ++pass) {
-    const int first = stats.spp;
-    const int count = samplesInPass(pass, first, options.spp, options.maxSamplesPerPass);
+  int done = static_cast<int>(film.minSamples());
+  for (int pass = 0; done < options.spp && !stopRequested(); ++pass) {
+    const double now = elapsed();
+    if (options.timeBudgetSeconds > 0 && pass > 0 && now >= options.timeBudgetSeconds) {
+      stats.budgetExhausted = true;
+      break;
+    }
+    stats.lastPassStartSeconds = now;
+    const uint64_t target = done + samplesInPass(pass, done, options.spp, options.maxSamplesPerPass);
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
-            PathCounters counters;
-            for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
-              for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-                const uint64_t pixelIndex = uint64_t(y) * width + x;
-                PixelStats& pixel = film.at(x, y);
-                for (int i = first; i < first + count; ++i) {
-                  Sampler sampler(options.seed, pixelIndex, uint64_t(i));
-                  const Ray ray = camera.generateRay(x, y, sampler.get2D());
-                  const Color L = integrator.radiance(ray, sampler, counters);
-                  // A NaN or negative sample would poison the pixel for good: drop and count it.
-                  if (!isFinite(L) || minComponent(L) < 0) {
-                    ++counters.droppedSamples;
-                    firstDropped.record(pixelIndex, uint64_t(i));
-                    continue;
-                  }
-                  pixel.add(L);
-                }
-              }
-            rays += counters.rays;
-            dropped += counters.droppedSamples;
-            if (progress)
-              progress->samplesDone += uint64_t(tile.rows().size()) * tile.cols().size() * count;
+            if (!stopRequested())
+              renderTile(tile, width, target, camera, integrator, film, options, counters, progress);
           },
           tbb::simple_partitioner());
     });
-    stats.spp += count;
+    done = static_cast<int>(film.minSamples());
+    if (options.afterPass) options.afterPass(film);
   }
-  stats.samples = uint64_t(width) * height * stats.spp;
-  stats.rays = rays;
-  stats.droppedSamples = dropped;
+  stats.interrupted = stopRequested() && done < options.spp;
+  stats.spp = done;
+  stats.sppMax = static_cast<int>(film.maxSamples());
+  stats.samples = counters.samples;
+  stats.rays = counters.rays;
+  stats.droppedSamples = counters.dropped;
   if (stats.droppedSamples > 0) {
-    const uint64_t key = firstDropped.key.load();
+    const uint64_t key = counters.firstDropped.key.load();
     stats.firstDroppedPixel = key % (uint64_t(width) * height);
     stats.firstDroppedSample = key / (uint64_t(width) * height);
   }
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.seconds = elapsed();
   return stats;
 }
 

@@ -1,8 +1,11 @@
 // Drives the integrator over the film: progressive sample passes (1, 2, 4, … spp, capped), each
-// pass over the whole image in parallel 16×16 tiles (oneTBB). After every pass the film holds a
-// valid image of all passes so far. Pixel p's sample i always uses the random numbers of
-// (seed, p, i), and a pixel's samples are added in index order, so the result is bit-identical
-// for any thread count and any tile schedule.
+// pass over the whole image in parallel 16×16 tiles (oneTBB). Pixel p's sample i always uses the
+// random numbers of (seed, p, i) and a pixel's samples are added in index order, so the result is
+// bit-identical for any thread count, any tile schedule, and across stop and resume: every pixel
+// simply continues from its own next sample index (PixelStats::nextSample).
+//
+// A render stops early, between tiles, when `stop` is set (SIGINT), or between passes when the
+// time budget is spent. Every pixel is then still an unbiased estimate of its own samples.
 #pragma once
 
 #include <atomic>
@@ -16,10 +19,13 @@
 namespace strata {
 
 struct RenderOptions {
-  int spp = 16;
+  int spp = 16;  // target samples per pixel (counting those the film already holds)
   uint64_t seed = 0;
   int threads = 0;  // 0: all cores
   int maxSamplesPerPass = 64;
+  double timeBudgetSeconds = 0;               // 0: none; else no new pass starts after it
+  const std::atomic<bool>* stop = nullptr;    // set by a signal handler: abandon remaining tiles
+  std::function<void(const Film&)> afterPass;  // e.g. periodic checkpoints
 };
 
 // Live counters another thread may read while rendering (progress display).
@@ -29,11 +35,15 @@ struct RenderProgress {
 };
 
 struct RenderStats {
-  int spp = 0;  // samples per pixel completed
-  uint64_t samples = 0;
+  int spp = 0;     // samples every pixel has (the film's minimum)
+  int sppMax = 0;  // the most any pixel has (more than spp only after an interrupted pass)
+  uint64_t samples = 0;  // samples taken in this run
   uint64_t rays = 0;
   double seconds = 0;
+  double lastPassStartSeconds = 0;  // when the last pass began (≤ the time budget, if any)
   int threads = 0;
+  bool interrupted = false;     // stopped by `stop`
+  bool budgetExhausted = false;  // stopped by the time budget before reaching spp
   uint64_t droppedSamples = 0;  // non-finite or negative radiance samples, never added to the film
   uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
 };

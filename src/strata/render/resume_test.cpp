@@ -1,0 +1,188 @@
+// Nothing lost: stop anywhere (even in the middle of a pass), checkpoint, resume — and the image
+// is bit-identical to an uninterrupted render. Also the real process under SIGINT, and the time
+// budget.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "strata/cli/cli.h"
+#include "strata/core/error.h"
+#include "strata/geometry/accel.h"
+#include "strata/image/image.h"
+#include "strata/integrators/presets.h"
+#include "strata/render/checkpoint.h"
+#include "strata/render/renderer.h"
+#include "strata/scene/loader.h"
+#include "tests/support/render.h"
+
+extern char** environ;
+
+namespace strata {
+namespace {
+
+bool identical(const Film& a, const Film& b) {
+  return a.pixels().size() == b.pixels().size() &&
+         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(PixelStats)) == 0;
+}
+
+TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
+  Scene scene = loadSceneByPathOrName("cornell-spheres");
+  scene.settings.width = 20;
+  scene.settings.height = 18;
+  const IntegratorSettings settings = findPreset("mis")->settings;
+  const Accel accel(scene);
+  const Camera camera(scene.camera, 20, 18);
+  const PathIntegrator integrator(scene, accel, settings);
+  auto renderTo = [&](Film& film, int spp) {
+    RenderOptions options;
+    options.spp = spp;
+    options.seed = 5;
+    return render(camera, integrator, film, options);
+  };
+  Film straight(20, 18);
+  renderTo(straight, 11);
+
+  // A film stopped in the middle of a pass: the top rows have 7 samples, the rest 3.
+  Film partial(20, 18), ahead(20, 18);
+  renderTo(partial, 3);
+  renderTo(ahead, 7);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 20; ++x) partial.at(x, y) = ahead.at(x, y);
+
+  // Through a checkpoint file and back.
+  const std::string dir = test::makeTempDir();
+  const uint64_t fingerprint = renderFingerprint(scene, settings);
+  saveCheckpoint(dir + "/ck", partial, fingerprint);
+  Film resumed(20, 18);
+  loadCheckpoint(dir + "/ck", resumed, fingerprint);
+  EXPECT_TRUE(identical(resumed, partial));
+  const RenderStats stats = renderTo(resumed, 11);
+  EXPECT_EQ(stats.samples, uint64_t(20 * 8 * 4 + 20 * 10 * 8));  // only the missing samples
+  EXPECT_TRUE(identical(resumed, straight));
+  // The test can fail: an unresumed film differs.
+  EXPECT_FALSE(identical(ahead, straight));
+}
+
+TEST(Resume, ADifferentRenderIsRefused) {
+  Scene scene = loadSceneByPathOrName("furnace");
+  IntegratorSettings settings = findPreset("nee")->settings;
+  const std::string dir = test::makeTempDir();
+  Film film(32, 32);
+  saveCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings));
+  scene.settings.seed = 1;
+  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  scene.settings.seed = 0;
+  settings.mis = MisMode::Power;
+  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  test::writeFile(dir + "/garbage", "not a checkpoint at all");
+  EXPECT_THROW(loadCheckpoint(dir + "/garbage", film, 0), InputError);
+}
+
+// Through the command line: checkpoint a short render, resume it to more spp.
+TEST(Resume, CommandLineCheckpointAndResume) {
+  const std::string dir = test::makeTempDir();
+  auto run = [](std::vector<std::string> args) {
+    args.insert(args.begin(), "strata");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    return runCli(int(argv.size()), argv.data());
+  };
+  const std::vector<std::string> common = {"render", "cornell-box", "--width", "24", "--height", "16",
+                                           "--integrator", "nee", "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ASSERT_EQ(run(with({"--spp", "9", "-o", dir + "/straight.exr"})), kExitOk);
+  ASSERT_EQ(run(with({"--spp", "4", "--checkpoint", dir + "/ck", "-o", dir + "/first.exr"})), kExitOk);
+  ASSERT_EQ(run(with({"--spp", "9", "--resume", dir + "/ck", "-o", dir + "/resumed.exr"})), kExitOk);
+  const Image a = readExr(dir + "/straight.exr"), b = readExr(dir + "/resumed.exr");
+  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_EQ(a.variance, b.variance);
+  EXPECT_EQ(b.metadata.at("spp"), "9");
+  // A different seed is refused with exit code 2.
+  EXPECT_EQ(run(with({"--spp", "9", "--seed", "4", "--resume", dir + "/ck", "-o", dir + "/x.exr"})),
+            kExitBadInput);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
+}
+
+int spawnStrata(const std::vector<std::string>& args, pid_t* pid) {
+  std::vector<std::string> all = {STRATA_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return posix_spawn(pid, STRATA_BINARY, nullptr, nullptr, argv.data(), environ);
+}
+
+int waitExitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The real process: SIGINT during a long render writes a valid EXR of the passes so far and
+// exits with 130.
+TEST(Signals, InterruptWritesAValidImageAndExits130) {
+  const std::string dir = test::makeTempDir();
+  pid_t pid;
+  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
+                         "1000000", "--quiet", "-o", dir + "/i.exr", "--stats", dir + "/i.json"},
+                        &pid),
+            0);
+  // Wait until it has rendered something (the first passes are short), then interrupt.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
+  const Image image = readExr(dir + "/i.exr");
+  const int spp = std::stoi(image.metadata.at("spp"));
+  EXPECT_GT(spp, 0);
+  EXPECT_LT(spp, 1000000);
+  EXPECT_EQ(image.metadata.at("interrupted"), "true");
+  const auto stats = nlohmann::json::parse(std::ifstream(dir + "/i.json"));
+  EXPECT_EQ(stats["spp"].get<int>(), spp);
+  EXPECT_TRUE(stats["interrupted"].get<bool>());
+}
+
+// A second SIGINT exits at once; whatever is on disk then is never a half-written image.
+TEST(Signals, SecondInterruptExitsAtOnceWithoutACorruptFile) {
+  const std::string dir = test::makeTempDir();
+  pid_t pid;
+  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
+                         "1000000", "--quiet", "-o", dir + "/j.exr"},
+                        &pid),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  kill(pid, SIGINT);
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
+  if (std::filesystem::exists(dir + "/j.exr")) EXPECT_NO_THROW(readExr(dir + "/j.exr"));
+}
+
+// No pass starts after the budget is spent (a logical property, not a timing threshold).
+TEST(TimeBudget, NoPassStartsAfterTheBudget) {
+  const std::string dir = test::makeTempDir();
+  pid_t pid;
+  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "32", "--height", "32",
+                         "--time-budget", "1", "--quiet", "-o", dir + "/t.exr", "--stats",
+                         dir + "/t.json"},
+                        &pid),
+            0);
+  EXPECT_EQ(waitExitCode(pid), kExitOk);
+  const auto stats = nlohmann::json::parse(std::ifstream(dir + "/t.json"));
+  EXPECT_TRUE(stats["time_budget_exhausted"].get<bool>());
+  EXPECT_LT(stats["last_pass_start_seconds"].get<double>(), 1.0);
+  EXPECT_GE(stats["render_seconds"].get<double>(), 1.0);
+  EXPECT_GT(stats["spp"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace strata
