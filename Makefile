@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench clean format
+.PHONY: run test build deps bench study clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -23,6 +23,9 @@ test: build
 
 bench: build
 	@$(BUILD)/bench/strata_bench
+
+study: build
+	@$(BUILD)/bench/strata_study docs/images | tee docs/study.md
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

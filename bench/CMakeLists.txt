@@ -1,3 +1,8 @@
 find_package(benchmark REQUIRED)
+find_package(fmt REQUIRED)
 add_executable(strata_bench bench_rays.cpp)
 target_link_libraries(strata_bench PRIVATE strata_lib benchmark::benchmark)
+
+# The estimator study behind the README's tables and images (`make study`).
+add_executable(strata_study study_estimators.cpp)
+target_link_libraries(strata_study PRIVATE strata_lib fmt::fmt)

@@ -37,7 +37,7 @@ Scene shrink(Scene scene, int maxDepth) {
 
 std::vector<TestScene> testScenes() {
   std::vector<TestScene> scenes;
-  scenes.push_back({"furnace", shrink(loadSceneByPathOrName("furnace"), 6), 1024, 256});
+  scenes.push_back({"furnace", shrink(loadSceneByPathOrName("furnace"), 6), 8192, 2048});
   scenes.push_back({"cornell-box", shrink(loadSceneByPathOrName("cornell-box"), 6), 16384, 1024});
   // A glossy plate under two lights of very different size.
   Scene glossy = shrink(loadSceneByPathOrName("two-lights"), 4);

@@ -164,7 +164,9 @@ TEST(Signals, SecondInterruptExitsAtOnceWithoutACorruptFile) {
   kill(pid, SIGINT);
   kill(pid, SIGINT);
   EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
-  if (std::filesystem::exists(dir + "/j.exr")) EXPECT_NO_THROW(readExr(dir + "/j.exr"));
+  if (std::filesystem::exists(dir + "/j.exr")) {
+    EXPECT_NO_THROW(readExr(dir + "/j.exr"));
+  }
 }
 
 // No pass starts after the budget is spent (a logical property, not a timing threshold).
