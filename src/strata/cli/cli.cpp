@@ -221,6 +221,16 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
 
+// A CLI11 transformer from names to enum values whose help shows just the names: {a,b,c}.
+template <typename Enum>
+CLI::CheckedTransformer choices(std::vector<std::pair<std::string, Enum>> names) {
+  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(names.begin(), names.end()), CLI::ignore_case);
+  std::string list;
+  for (const auto& [name, value] : names) list += (list.empty() ? "" : ",") + name;
+  t.description("{" + list + "}");
+  return t;
+}
+
 int compareCommand(const std::string& testPath, const std::string& referencePath,
                    const std::string& heatmapPath) {
   if (!heatmapPath.empty()) checkOutputPath(heatmapPath, true);
@@ -231,7 +241,7 @@ int compareCommand(const std::string& testPath, const std::string& referencePath
   fmt::print("relMSE  {:.6g}   (mean of (t-r)^2 / (r^2 + {}))\n", c.relMse, kRelMseEpsilon);
   fmt::print("bias    R {:+.6g}  G {:+.6g}  B {:+.6g}   (mean of t-r)\n", c.bias[0], c.bias[1], c.bias[2]);
   if (c.hasZ)
-    fmt::print("z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from both variance layers)\n",
+    fmt::print("z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from the variance layers)\n",
                c.z[0], c.z[1], c.z[2]);
   if (!heatmapPath.empty()) writeImage(relMseHeatmap(test, reference), heatmapPath);
   return kExitOk;
@@ -278,34 +288,26 @@ int runCli(int argc, char** argv) {
                    "how NEE and BSDF-sampled light hits combine: none (NEE rule of slide 29), "
                    "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
                    "preset's")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, MisMode>{
-              {"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}},
-          CLI::ignore_case));
+      ->transform(choices<MisMode>(
+          {{"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}}));
   render
       ->add_option("--light-select", args.lightSelection,
                    "light selection for NEE: uniform (1/N) or power (light array proportional to "
                    "area x luminance); default power")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, LightSelection>{{"uniform", LightSelection::Uniform},
-                                                {"power", LightSelection::Power}},
-          CLI::ignore_case));
+      ->transform(choices<LightSelection>(
+          {{"uniform", LightSelection::Uniform}, {"power", LightSelection::Power}}));
   render
       ->add_option("--directions", args.directions,
                    "continuation directions at non-specular vertices: uniform (hemisphere) or "
                    "bsdf (importance sampled); default: the preset's")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, DirectionSampling>{{"uniform", DirectionSampling::UniformHemisphere},
-                                                   {"bsdf", DirectionSampling::Bsdf}},
-          CLI::ignore_case));
+      ->transform(choices<DirectionSampling>(
+          {{"uniform", DirectionSampling::UniformHemisphere}, {"bsdf", DirectionSampling::Bsdf}}));
   render
       ->add_option("--triangle-sampling", args.triangleSampling,
                    "points on triangle lights: area (uniform area, converted to solid angle) or "
                    "spherical (uniform solid angle, Arvo 1995); default area")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, TriangleSampling>{{"area", TriangleSampling::Area},
-                                                  {"spherical", TriangleSampling::SphericalTriangle}},
-          CLI::ignore_case));
+      ->transform(choices<TriangleSampling>(
+          {{"area", TriangleSampling::Area}, {"spherical", TriangleSampling::SphericalTriangle}}));
   CLI::Option* rr = render->add_flag(
       "--rr", args.russianRoulette,
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
@@ -338,7 +340,7 @@ int runCli(int argc, char** argv) {
   CLI::App* compare = app.add_subcommand(
       "compare",
       "compare an EXR with a reference EXR: MSE, relMSE = mean (t-r)^2/(r^2+0.01), per-channel "
-      "mean bias and its z-score (when both carry variance layers)");
+      "mean bias and its z-score (when the test image carries a variance layer)");
   compare->add_option("test", compareTest, "the image under test (.exr)")->required();
   compare->add_option("reference", compareReference, "the reference image (.exr)")->required();
   compare->add_option("--heatmap", heatmapPath,

@@ -31,7 +31,10 @@ ImageComparison compareImages(const Image& test, const Image& reference,
   checkSameSize(test, reference, testName);
   ImageComparison out;
   const size_t pixels = size_t(test.width) * test.height;
-  out.hasZ = !test.variance.empty() && !reference.variance.empty();
+  // The reference's variance is added when it has a variance layer; a reference without one (another
+  // renderer's image) is taken as exact, which makes |z| larger: the conservative direction.
+  out.hasZ = !test.variance.empty();
+  const bool referenceVariance = !reference.variance.empty();
   std::array<double, 3> varianceOfBias{};
   for (size_t p = 0; p < pixels; ++p) {
     out.relMse += pixelRelMse(test, reference, p);
@@ -39,7 +42,9 @@ ImageComparison compareImages(const Image& test, const Image& reference,
       const double d = double(test.rgb[3 * p + c]) - reference.rgb[3 * p + c];
       out.mse += d * d;
       out.bias[c] += d;
-      if (out.hasZ) varianceOfBias[c] += double(test.variance[3 * p + c]) + reference.variance[3 * p + c];
+      if (out.hasZ)
+        varianceOfBias[c] += double(test.variance[3 * p + c]) +
+                             (referenceVariance ? reference.variance[3 * p + c] : 0.0);
     }
   }
   out.mse /= 3.0 * pixels;

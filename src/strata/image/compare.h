@@ -3,8 +3,9 @@
 //   relMSE  = mean over pixels and channels of (t − r)² / (r² + ε), ε = 0.01 — relative error
 //             that stays finite on black pixels (the convention of Rousselle et al. 2011)
 //   bias    = per-channel mean of (t − r) over pixels
-//   z       = per-channel bias / its standard error from both images' variance layers, when both
-//             have one: |z| beyond ~4 means the images do not estimate the same thing.
+//   z       = per-channel bias / its standard error from the variance layers (the test's, plus the
+//             reference's if it has one): |z| beyond ~4 means the images do not estimate the same
+//             thing.
 #pragma once
 
 #include <array>
