@@ -1,0 +1,910 @@
+#include "strata/lights/light.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strata/lights/light_sampler.h"
+#include "strata/sampling/warps.h"
+#include "tests/support/chi2.h"
+#include "tests/support/stats.h"
+
+namespace strata {
+namespace {
+
+using test::Chi2Options;
+using test::chi2TestDirections;
+
+constexpr double kAlpha = 0.01;
+// Šidák over every χ² case of this file: 8 triangle + 3 sphere direction tests, 3 spherical-triangle
+// sub-triangle tests, the radial test of a tiny distant sphere, and 2 light-array frequency tests.
+constexpr int kChi2Cases = 17;
+const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
+
+// ---- lights and an independent, analytic way to find them along a direction -----------------
+
+// The test configuration is built in a canonical frame — a large triangle in the plane y = 0,
+// emitting towards −y, shading points at y < 0 — and then turned by one fixed rotation into world
+// space (the triangle also turned by 25° within its plane). The χ² helper bins world directions on
+// a (cos θ, φ) grid, and its expected counts are only as good as the grid's view of the light's
+// silhouette. Two orientations are bad: a triangle edge running along a grid row or column (in the
+// axis-aligned set-up, a horizontal edge seen from the front gave p ≈ 1e-45 at 1e7 samples for
+// Area and SphericalTriangle sampling alike), and an edge passing close to a pole, where it becomes
+// a thin strip along the z = ±1 row that no integration point reaches (a first generic rotation put
+// one edge 0.011 rad from the pole: samples in a bin with zero expectation). The rotation used was
+// chosen (by a small search) to keep every edge's great circle, from every χ² shading point, at
+// least 26° from both poles; LightChi2.GeometryKeepsEdgesAwayFromThePoles checks that.
+Vec3 toWorld(double x, double y, double z) {
+  // In-plane turn by 25° about y, then Rodrigues' rotation by 111° about (0.1, 0.8, 0.5).
+  const double t = 25 * M_PI / 180;
+  const double px = x * std::cos(t) - z * std::sin(t), pz = x * std::sin(t) + z * std::cos(t);
+  const double v[3] = {px, y, pz};
+  const double n = std::sqrt(0.01 + 0.64 + 0.25), k[3] = {0.1 / n, 0.8 / n, 0.5 / n};
+  const double a = 111 * M_PI / 180, c = std::cos(a), sn = std::sin(a);
+  const double kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+  const double kx[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]};
+  double r[3];
+  for (int i = 0; i < 3; ++i) r[i] = v[i] * c + kx[i] * sn + k[i] * kv * (1 - c);
+  return {float(r[0]), float(r[1]), float(r[2])};
+}
+
+// Corners (−1, −1), (1, −1), (0, 1) in (x, z) of the canonical plane y = 0: area 2, size ~2,
+// counter-clockwise seen from −y.
+Light bigTriangle() {
+  Light l{};
+  l.shape = Light::Shape::Triangle;
+  l.p0 = toWorld(-1, 0, -1);
+  l.p1 = toWorld(1, 0, -1);
+  l.p2 = toWorld(0, 0, 1);
+  l.emission = {2, 3, 4};
+  l.area = 0.5f * length(cross(l.p1 - l.p0, l.p2 - l.p0));
+  return l;
+}
+
+Light triangleLight(Vec3 p0, Vec3 p1, Vec3 p2) {
+  Light l = bigTriangle();
+  l.p0 = p0;
+  l.p1 = p1;
+  l.p2 = p2;
+  l.area = 0.5f * length(cross(p1 - p0, p2 - p0));
+  return l;
+}
+
+Light sphereLight(Vec3 center, float radius) {
+  Light l{};
+  l.shape = Light::Shape::Sphere;
+  l.center = center;
+  l.radius = radius;
+  l.emission = {5, 5, 5};
+  l.area = 4 * kPi * radius * radius;
+  return l;
+}
+
+Vec3 triangleNormal(const Light& l) { return normalize(cross(l.p1 - l.p0, l.p2 - l.p0)); }
+
+// Ray/triangle (Möller–Trumbore) in double: distance along unit w, or nullopt on a miss.
+std::optional<double> hitTriangle(const Light& l, const Vec3& o, const Vec3& w) {
+  const double e1[3] = {double(l.p1.x) - l.p0.x, double(l.p1.y) - l.p0.y, double(l.p1.z) - l.p0.z};
+  const double e2[3] = {double(l.p2.x) - l.p0.x, double(l.p2.y) - l.p0.y, double(l.p2.z) - l.p0.z};
+  const double d[3] = {w.x, w.y, w.z};
+  const double s[3] = {double(o.x) - l.p0.x, double(o.y) - l.p0.y, double(o.z) - l.p0.z};
+  auto crossD = [](const double* a, const double* b, double* r) {
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  auto dotD = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  double p[3], q[3];
+  crossD(d, e2, p);
+  const double det = dotD(e1, p);
+  if (det == 0) return std::nullopt;
+  const double u = dotD(s, p) / det;
+  crossD(s, e1, q);
+  const double v = dotD(d, q) / det;
+  const double t = dotD(e2, q) / det;
+  if (u < 0 || v < 0 || u + v > 1 || t <= 0) return std::nullopt;
+  return t;
+}
+
+// Ray/sphere in double: the first intersection in front of o (the exit point from inside).
+std::optional<double> hitSphere(const Light& l, const Vec3& o, const Vec3& w) {
+  const double oc[3] = {double(o.x) - l.center.x, double(o.y) - l.center.y, double(o.z) - l.center.z};
+  const double b = oc[0] * w.x + oc[1] * w.y + oc[2] * w.z;
+  const double c = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - double(l.radius) * l.radius;
+  const double disc = b * b - c;
+  if (disc < 0) return std::nullopt;
+  const double sq = std::sqrt(disc);
+  // q-form avoids cancellation for a distant sphere: t₁t₂ = c.
+  const double qq = -b - std::copysign(sq, b);
+  double t0 = qq, t1 = qq != 0 ? c / qq : 0;
+  if (t0 > t1) std::swap(t0, t1);
+  if (t0 > 0) return t0;
+  if (t1 > 0) return t1;
+  return std::nullopt;
+}
+
+struct LightHit {
+  Vec3 p, n;
+};
+
+std::optional<LightHit> findOnLight(const Light& l, const Vec3& o, const Vec3& w) {
+  const std::optional<double> t = l.shape == Light::Shape::Triangle ? hitTriangle(l, o, w)
+                                                                    : hitSphere(l, o, w);
+  if (!t) return std::nullopt;
+  const Vec3 p(float(o.x + *t * w.x), float(o.y + *t * w.y), float(o.z + *t * w.z));
+  const Vec3 n = l.shape == Light::Shape::Triangle ? triangleNormal(l) : normalize(p - l.center);
+  return LightHit{p, n};
+}
+
+// The density the light claims for direction w from ref: 0 where w misses the light.
+double pdfAlong(const Light& l, const Vec3& ref, const Vec3& w, TriangleSampling mode) {
+  const std::optional<LightHit> h = findOnLight(l, ref, w);
+  return h ? l.pdf(ref, h->p, h->n, mode) : 0.0;
+}
+
+// Solid angle of the triangle (a, b, c) at ref, Van Oosterom & Strackee with unit vectors, in double
+// (written independently of light.cpp's version).
+using D3 = std::array<double, 3>;
+D3 toD3(const Vec3& v) { return {v.x, v.y, v.z}; }
+double solidAngle(const D3& p0, const D3& p1, const D3& p2, const Vec3& ref) {
+  double a[3][3];
+  const D3* p[3] = {&p0, &p1, &p2};
+  for (int i = 0; i < 3; ++i) {
+    const double v[3] = {(*p[i])[0] - ref.x, (*p[i])[1] - ref.y, (*p[i])[2] - ref.z};
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k) a[i][k] = v[k] / len;
+  }
+  auto dotD = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const double triple = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                        a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                        a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  const double denom = 1 + dotD(a[0], a[1]) + dotD(a[1], a[2]) + dotD(a[2], a[0]);
+  return 2 * std::atan2(std::fabs(triple), denom);
+}
+double triangleSolidAngle(const Light& l, const Vec3& ref) {
+  return solidAngle(toD3(l.p0), toD3(l.p1), toD3(l.p2), ref);
+}
+
+// 1 − cos θ_max of the cone a sphere subtends from outside, in double without cancellation.
+double sphereOneMinusCos(const Light& l, const Vec3& ref) {
+  const double dx = double(l.center.x) - ref.x, dy = double(l.center.y) - ref.y,
+               dz = double(l.center.z) - ref.z;
+  const double s2 = double(l.radius) * l.radius / (dx * dx + dy * dy + dz * dz);
+  return s2 / (1 + std::sqrt(1 - s2));
+}
+
+double sphereSolidAngle(const Light& l, const Vec3& ref) {
+  const double dx = double(l.center.x) - ref.x, dy = double(l.center.y) - ref.y,
+               dz = double(l.center.z) - ref.z;
+  if (dx * dx + dy * dy + dz * dz <= double(l.radius) * l.radius) return 4 * M_PI;  // inside
+  return 2 * M_PI * sphereOneMinusCos(l, ref);
+}
+
+// ---- χ²: sample() against pdf() -------------------------------------------------------------
+
+// Expected counts. chi2TestDirections integrates the pdf over each (cos θ, φ) bin by the midpoint
+// rule on integrationResolution² sub-cells, calling pdf once per sub-cell midpoint. A light's pdf
+// jumps to 0 at its silhouette — and, for Area sampling close to a triangle, rises like
+// 1/sin³(elevation) towards it — where the midpoint rule is only first-order accurate; worse, a
+// sliver of the light between midpoints gets no expected count at all, so a single sample there
+// fails the test ("samples in bin … where the pdf is zero"). All of these were seen with plain
+// midpoints: a corner poking into a bin, the needle-thin corners of a triangle seen edge-on, and an
+// edge at its extreme z bulging across a bin boundary by 1/100 of a sub-cell.
+//
+// This wrapper, called at a sub-cell midpoint, returns the pdf AVERAGED over that sub-cell instead,
+// so that the helper's sum is the integral. Where the light's silhouette may cross a cell — the
+// midpoint is within the cell's angular radius (× 1.5) of an edge arc of the triangle, or of the
+// rim of a sphere's cone, a bound rather than a probe — the cell is split in four, recursively, down
+// to 1/1024 of a sub-cell; elsewhere the pdf is smooth, cells are split (down to 1/64) while it
+// varies by more than 2 % over a cell's corners, and each is integrated by (2 · midpoint + mean of
+// the corners) / 3, exact for quadratics. The χ² statistic itself is the shared helper's.
+struct Silhouette {
+  struct Arc {
+    Vec3 a, b, n;  // unit end points and the unit normal of their great circle
+  };
+  std::vector<Arc> arcs;  // a triangle's edges as seen from ref
+  bool cone = false;      // a sphere seen from outside: the rim of its cone
+  Vec3 axis;
+  double cosMax = 0;
+};
+
+Silhouette silhouetteOf(const Light& l, const Vec3& ref) {
+  Silhouette s;
+  if (l.shape == Light::Shape::Triangle) {
+    const Vec3 c[3] = {normalize(l.p0 - ref), normalize(l.p1 - ref), normalize(l.p2 - ref)};
+    for (int i = 0; i < 3; ++i)
+      s.arcs.push_back({c[i], c[(i + 1) % 3], normalize(cross(c[i], c[(i + 1) % 3]))});
+  } else if (length(ref - l.center) > l.radius) {
+    s.cone = true;
+    s.axis = normalize(l.center - ref);
+    s.cosMax = 1 - sphereOneMinusCos(l, ref);
+  }
+  return s;
+}
+
+class SubcellAveragedPdf {
+ public:
+  SubcellAveragedPdf(std::function<double(const Vec3&)> pdf, const Chi2Options& o, Silhouette sil)
+      : pdf_(std::move(pdf)),
+        dz_(2.0 / (o.cosThetaBins * o.integrationResolution)),
+        dphi_(2 * M_PI / (o.phiBins * o.integrationResolution)),
+        sil_(std::move(sil)) {}
+
+  double operator()(const Vec3& w) const {
+    const double z0 = -1 + std::floor((double(w.z) + 1) / dz_) * dz_;
+    const double phi0 = std::floor(phiOf(w) / dphi_) * dphi_;
+    return average(z0, z0 + dz_, phi0, phi0 + dphi_, 0, pdf_(w));
+  }
+
+ private:
+  static constexpr int kMaxDepth = 10;      // 1/1024 of a sub-cell, at the silhouette
+  static constexpr int kMaxSteepDepth = 6;  // 1/64, where the pdf is merely steep
+
+  // Average of the pdf over the cell [z0, z1] × [p0, p1], whose midpoint value is `mid`: split in
+  // four while the silhouette may cross it, or while the pdf varies by more than 2 % over its
+  // corners (the midpoint rule underestimates a convex pdf such as Area sampling's near an edge).
+  double average(double z0, double z1, double p0, double p1, int depth, double mid) const {
+    bool split = depth < kMaxDepth && mayCrossSilhouette(z0, z1, p0, p1);
+    if (!split && mid > 0) {
+      double lo = mid, hi = mid, corners = 0;
+      for (double z : {z0, z1})
+        for (double p : {p0, p1}) {
+          const double v = pdf_(direction(z, p));
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          corners += 0.25 * v;
+        }
+      split = depth < kMaxSteepDepth && hi > 1.02 * lo;
+      // (2 · midpoint + mean of the corners) / 3 is exact for a quadratic pdf over the cell.
+      if (!split && lo > 0) return (2 * mid + corners) / 3;
+    }
+    if (!split) return mid;
+    const double zm = 0.5 * (z0 + z1), pm = 0.5 * (p0 + p1);
+    double sum = 0;
+    for (const auto& [a0, a1] : {std::pair{z0, zm}, std::pair{zm, z1}})
+      for (const auto& [b0, b1] : {std::pair{p0, pm}, std::pair{pm, p1}})
+        sum += average(a0, a1, b0, b1, depth + 1, pdf_(direction(0.5 * (a0 + a1), 0.5 * (b0 + b1))));
+    return 0.25 * sum;
+  }
+
+  // Whether the silhouette may pass through the cell [z0, z1] × [p0, p1]: its midpoint lies within
+  // 1.5 × the cell's angular radius of an edge arc or of the cone's rim. (Distance on the unit
+  // sphere bounds |n·w| and |axis·w − cos θ_max|: both change by at most the angle moved.)
+  bool mayCrossSilhouette(double z0, double z1, double p0, double p1) const {
+    const double dtheta = std::acos(std::clamp(z0, -1.0, 1.0)) - std::acos(std::clamp(z1, -1.0, 1.0));
+    const double rMax = (z0 <= 0 && z1 >= 0) ? 1.0
+                        : std::sqrt(1 - std::min(z0 * z0, z1 * z1));
+    const double reach = 1.5 * std::hypot(0.5 * dtheta, 0.5 * rMax * (p1 - p0));
+    const Vec3 w = direction(0.5 * (z0 + z1), 0.5 * (p0 + p1));
+    for (const Silhouette::Arc& arc : sil_.arcs) {
+      if (std::fabs(dot(arc.n, w)) > reach) continue;
+      // Near the great circle; is it near the arc? The foot of w on the circle lies between the
+      // end points, or w is near an end point.
+      const bool between = dot(cross(arc.a, w), arc.n) >= -reach && dot(cross(w, arc.b), arc.n) >= -reach;
+      if (between || length(w - arc.a) <= reach || length(w - arc.b) <= reach) return true;
+    }
+    return sil_.cone && std::fabs(double(dot(sil_.axis, w)) - sil_.cosMax) <= reach;
+  }
+
+  static double phiOf(const Vec3& w) {
+    const double phi = std::atan2(double(w.y), double(w.x));
+    return phi < 0 ? phi + 2 * M_PI : phi;
+  }
+  static Vec3 direction(double z, double phi) {
+    z = std::clamp(z, -1.0, 1.0);
+    const double r = std::sqrt(std::max(0.0, 1 - z * z));
+    return Vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
+  }
+
+  std::function<double(const Vec3&)> pdf_;
+  double dz_, dphi_;
+  Silhouette sil_;
+};
+
+// The default 20 × 40 bins, for lights that subtend a large solid angle. Resolution 16 suffices:
+// SubcellAveragedPdf refines where the pdf has edges or is steep.
+Chi2Options coarseBins() {
+  Chi2Options o;
+  o.integrationResolution = 16;
+  return o;
+}
+
+// Bins for lights subtending ~0.02–0.06 sr: equal-area cells of 4.2e-4 sr (~0.02 × 0.021 rad at
+// the equator; these lights sit at 40–45° latitude), so the light covers ~100–200 cells instead of
+// 1–4 of the default 20 × 40.
+Chi2Options fineBins() {
+  Chi2Options o;
+  o.cosThetaBins = 100;
+  o.phiBins = 300;
+  o.integrationResolution = 16;
+  return o;
+}
+
+test::Chi2Result runChi2(const char* name, const Light& l, const Vec3& ref, TriangleSampling mode,
+                         const Chi2Options& o = {}, bool averageSubcells = true) {
+  const std::function<double(const Vec3&)> pdf = [&](const Vec3& w) {
+    return pdfAlong(l, ref, w, mode);
+  };
+  const test::Chi2Result r = chi2TestDirections(
+      [&](Point2 u) -> std::optional<Vec3> {
+        const std::optional<LightSample> s = l.sample(ref, u, mode);
+        if (!s) return std::nullopt;
+        return s->wi;
+      },
+      averageSubcells ? std::function<double(const Vec3&)>(
+                            SubcellAveragedPdf(pdf, o, silhouetteOf(l, ref)))
+                      : pdf,
+      o);
+  std::printf("[chi2] %-34s %s\n", name, r.describe().c_str());
+  return r;
+}
+
+void expectChi2Passes(const char* name, const Light& l, const Vec3& ref, TriangleSampling mode,
+                      const Chi2Options& o = {}, bool averageSubcells = true) {
+  const test::Chi2Result r = runChi2(name, l, ref, mode, o, averageSubcells);
+  EXPECT_TRUE(r.passes(kCaseAlpha)) << name << ": " << r.describe();
+  // Every sample from a front-facing point succeeds, so the pdf integrates to 1.
+  EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-4) << name << ": " << r.describe();
+}
+
+// Shading points around the big triangle (its size is ~2), given in canonical coordinates.
+const Vec3 kNear = toWorld(0.13, -0.2, -0.27);  // 0.2 = 0.1 × size in front of it: Ω ≈ 4.6 sr
+const Vec3 kFar = toWorld(0.2, -6.0, 0.2);      // 3 × size away: Ω ≈ 0.054 sr
+const Vec3 kGrazing = toWorld(3.0, -0.3, 0.1);  // off to the side, cos θ_light ≈ 0.1: Ω ≈ 0.023 sr
+const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);    // the non-emitting side
+
+// The precondition of the triangle χ² cases (see toWorld): from each shading point, the great
+// circle through every edge stays well away from the bin grid's poles, i.e. the edge's plane
+// normal n (through ref) has |n_z| ≥ 0.4 (max |z| on the circle = sqrt(1 − n_z²) ≤ 0.92).
+TEST(LightChi2, GeometryKeepsEdgesAwayFromThePoles) {
+  const Light l = bigTriangle();
+  const Vec3 corners[3] = {l.p0, l.p1, l.p2};
+  for (const Vec3& ref : {kNear, kFar, kGrazing})
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 n = normalize(cross(corners[i] - ref, corners[(i + 1) % 3] - ref));
+      EXPECT_GE(std::fabs(n.z), 0.4f) << "edge " << i;
+    }
+}
+
+TEST(LightChi2, TriangleAreaNear) {
+  expectChi2Passes("triangle area near", bigTriangle(), kNear, TriangleSampling::Area, coarseBins());
+}
+TEST(LightChi2, TriangleAreaFar) {
+  expectChi2Passes("triangle area far", bigTriangle(), kFar, TriangleSampling::Area, fineBins());
+}
+TEST(LightChi2, TriangleAreaGrazing) {
+  expectChi2Passes("triangle area grazing", bigTriangle(), kGrazing, TriangleSampling::Area,
+                   fineBins());
+}
+TEST(LightChi2, TriangleSphericalNear) {
+  expectChi2Passes("triangle spherical near", bigTriangle(), kNear, TriangleSampling::SphericalTriangle,
+                   coarseBins());
+}
+TEST(LightChi2, TriangleSphericalFar) {
+  expectChi2Passes("triangle spherical far", bigTriangle(), kFar, TriangleSampling::SphericalTriangle,
+                   fineBins());
+}
+TEST(LightChi2, TriangleSphericalGrazing) {
+  expectChi2Passes("triangle spherical grazing", bigTriangle(), kGrazing,
+                   TriangleSampling::SphericalTriangle, fineBins());
+}
+
+// From behind every sample fails and the pdf is 0 everywhere: the χ² test sees all the mass in
+// the "failed" cell, where 1 − ∫pdf = 1 expects it.
+TEST(LightChi2, TriangleFromBehindGivesNothing) {
+  for (TriangleSampling mode : {TriangleSampling::Area, TriangleSampling::SphericalTriangle}) {
+    const char* name = mode == TriangleSampling::Area ? "triangle area behind" : "triangle spherical behind";
+    const test::Chi2Result r =
+        runChi2(name, bigTriangle(), kBehind, mode, {}, /*averageSubcells=*/false);  // pdf ≡ 0
+    EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+    EXPECT_EQ(r.pdfIntegral, 0.0) << r.describe();
+    for (int k = 0; k < 1000; ++k) {
+      Sampler s(7, 0, k);
+      EXPECT_FALSE(bigTriangle().sample(kBehind, s.get2D(), mode).has_value());
+    }
+  }
+}
+
+TEST(LightChi2, SphereNear) {
+  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const Vec3 ref = l.center - normalize(Vec3(1, 2, -0.5f)) * (1.5f * l.radius);  // d = 1.5 r
+  expectChi2Passes("sphere near (d = 1.5 r)", l, ref, TriangleSampling::Area, coarseBins());
+}
+
+// d = 50 r: the cone is 1.26e-3 sr, 1 − cos θ_max ≈ 2e-4, far below one default bin. The sphere is
+// put straight above the shading point (world +z, no rotation needed), where the equal-area bins
+// are rings, and cos θ is cut into ~95 000 bins so that the cap spans 9.5 rings × 40 sectors. The
+// cap's edge then sits in the middle of a ring: with integration resolution 2 every sub-cell is
+// wholly inside or outside the cap, so the plain midpoint rule is exact for the constant pdf (no
+// sub-cell averaging needed) and the cheap resolution costs nothing in accuracy.
+TEST(LightChi2, SphereFar) {
+  const Light l = sphereLight({0.25f, -0.5f, 11.0f}, 0.2f);
+  const Vec3 ref{0.25f, -0.5f, 1.0f};  // d = 10 = 50 r
+  const double oneMinusCos = sphereOneMinusCos(l, ref);
+  Chi2Options o;
+  o.cosThetaBins = 2 * int(std::lround(9.5 / oneMinusCos));  // ring width 2/bins, cap 9.5 rings
+  o.phiBins = 40;
+  o.integrationResolution = 2;
+  expectChi2Passes("sphere far (d = 50 r)", l, ref, TriangleSampling::Area, o, /*averageSubcells=*/false);
+}
+
+TEST(LightChi2, SphereFromInside) {
+  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const Vec3 ref = l.center + Vec3(0.2f, -0.25f, 0.3f);
+  expectChi2Passes("sphere from inside", l, ref, TriangleSampling::Area, coarseBins());
+}
+
+// Spherical-triangle sampling against exact expectations, with no quadrature at all: the triangle
+// is cut into 64 sub-triangles (an 8 × 8 barycentric grid) and a sampler uniform in solid angle
+// must hit each with probability Ω(sub-triangle)/Ω, both by Van Oosterom–Strackee. Far more
+// sensitive to a wrong warp than the direction histogram, whose cells straddle the silhouette.
+void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
+  const Light l = bigTriangle();
+  constexpr int kK = 8, kN = 1'000'000;
+  const D3 p0 = toD3(l.p0), e1 = {double(l.p1.x) - p0[0], double(l.p1.y) - p0[1], double(l.p1.z) - p0[2]},
+           e2 = {double(l.p2.x) - p0[0], double(l.p2.y) - p0[1], double(l.p2.z) - p0[2]};
+  auto point = [&](double b1, double b2) {
+    return D3{p0[0] + b1 * e1[0] + b2 * e2[0], p0[1] + b1 * e1[1] + b2 * e2[1], p0[2] + b1 * e1[2] + b2 * e2[2]};
+  };
+  // Cell (i, j, upper): lower = corners (i, j), (i+1, j), (i, j+1) of the grid; upper = (i+1, j),
+  // (i+1, j+1), (i, j+1), which exists only for i + j ≤ K − 2.
+  auto cell = [&](int i, int j, int upper) { return (i * kK + j) * 2 + upper; };
+  std::vector<double> expected(2 * kK * kK, 0.0), observed(2 * kK * kK, 0.0);
+  const double omega = triangleSolidAngle(l, ref);
+  for (int i = 0; i < kK; ++i)
+    for (int j = 0; i + j < kK; ++j) {
+      const double g = 1.0 / kK;
+      expected[cell(i, j, 0)] =
+          solidAngle(point(i * g, j * g), point((i + 1) * g, j * g), point(i * g, (j + 1) * g), ref) / omega;
+      if (i + j <= kK - 2)
+        expected[cell(i, j, 1)] = solidAngle(point((i + 1) * g, j * g), point((i + 1) * g, (j + 1) * g),
+                                             point(i * g, (j + 1) * g), ref) / omega;
+    }
+  const double e11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+  const double e22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+  const double e12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+  for (int k = 0; k < kN; ++k) {
+    Sampler sampler(51, 0, k);
+    const auto s = l.sample(ref, sampler.get2D(), TriangleSampling::SphericalTriangle);
+    ASSERT_TRUE(s.has_value());
+    // Barycentrics of the sample (normal equations of p − p0 = b1 e1 + b2 e2).
+    const double d[3] = {s->p.x - p0[0], s->p.y - p0[1], s->p.z - p0[2]};
+    const double d1 = d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2];
+    const double d2 = d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2];
+    const double det = e11 * e22 - e12 * e12;
+    const double b1 = (d1 * e22 - d2 * e12) / det * kK, b2 = (d2 * e11 - d1 * e12) / det * kK;
+    int i = std::clamp(int(std::floor(b1)), 0, kK - 1), j = std::clamp(int(std::floor(b2)), 0, kK - 1);
+    if (i + j > kK - 1) j = kK - 1 - i;  // rounding just outside the hypotenuse
+    const int upper = (b1 - i) + (b2 - j) > 1 && i + j <= kK - 2;
+    observed[cell(i, j, upper)] += 1;
+  }
+  double chi2 = 0;
+  int cells = 0;
+  for (size_t c = 0; c < expected.size(); ++c) {
+    if (expected[c] == 0) continue;
+    const double e = kN * expected[c];
+    chi2 += (observed[c] - e) * (observed[c] - e) / e;
+    ++cells;
+  }
+  EXPECT_EQ(cells, kK * kK);
+  const double p = test::gammaQ(0.5 * (cells - 1), 0.5 * chi2);
+  std::printf("[chi2] %-34s chi2 = %.2f, dof = %d, p = %.4g\n", name, chi2, cells - 1, p);
+  EXPECT_GE(p, kCaseAlpha) << name << ": chi2 = " << chi2;
+}
+
+TEST(LightChi2, SphericalTriangleHitsSubTrianglesByTheirSolidAngle) {
+  expectSubTrianglesMatchSolidAngles("spherical sub-triangles near", kNear);
+  expectSubTrianglesMatchSolidAngles("spherical sub-triangles far", kFar);
+  expectSubTrianglesMatchSolidAngles("spherical sub-triangles grazing", kGrazing);
+}
+
+// The χ² test must be able to fail: Area samples near the triangle against the area pdf
+// converted without the cosine (d²/A instead of d²/(A cos θ_light)).
+TEST(LightChi2, RejectsAreaPdfWithoutCosine) {
+  const Light l = bigTriangle();
+  Chi2Options o = coarseBins();
+  o.sampleCount = 100'000;
+  const test::Chi2Result r = chi2TestDirections(
+      [&](Point2 u) -> std::optional<Vec3> {
+        const std::optional<LightSample> s = l.sample(kNear, u, TriangleSampling::Area);
+        if (!s) return std::nullopt;
+        return s->wi;
+      },
+      SubcellAveragedPdf(
+          [&](const Vec3& w) -> double {
+            const std::optional<LightHit> h = findOnLight(l, kNear, w);
+            if (!h) return 0.0;
+            const Vec3 d = h->p - kNear;
+            return dot(d, d) / l.area;
+          },
+          o, silhouetteOf(l, kNear)),
+      o);
+  std::printf("[chi2] %-34s %s\n", "wrong pdf (no cosine), must fail", r.describe().c_str());
+  // Rejected by the statistic itself, not by a sample where the (wrong) pdf is zero.
+  EXPECT_TRUE(r.failure.empty()) << r.describe();
+  EXPECT_LT(r.pValue, kCaseAlpha) << r.describe();
+}
+
+// A sphere as small and distant as veach-mis's smallest light (r = 0.0333 at d = 10, 1 − cos θ_max
+// ≈ 5.5e-6, below what a float cos θ near 1 can resolve): 1 − cos θ of the samples, as a fraction
+// of 1 − cos θ_max, must be uniform. Ten equal-probability rings, χ² with gammaQ.
+TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
+  const Light l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+  const Vec3 ref{2.25f, 8.0f, 0.0f};  // d = 10
+  const double omc = sphereOneMinusCos(l, ref);
+  const double ax = double(l.center.x) - ref.x, ay = double(l.center.y) - ref.y,
+               az = double(l.center.z) - ref.z;
+  const double alen = std::sqrt(ax * ax + ay * ay + az * az);
+  constexpr int kRings = 10, kN = 1'000'000;
+  std::vector<double> count(kRings, 0);
+  for (int k = 0; k < kN; ++k) {
+    Sampler sampler(11, 0, k);
+    const std::optional<LightSample> s = l.sample(ref, sampler.get2D(), TriangleSampling::Area);
+    ASSERT_TRUE(s.has_value());
+    // Angle to the axis, accurately: atan2(|w × a|, w · a).
+    const double w[3] = {s->wi.x, s->wi.y, s->wi.z}, a[3] = {ax / alen, ay / alen, az / alen};
+    const double cx = w[1] * a[2] - w[2] * a[1], cy = w[2] * a[0] - w[0] * a[2],
+                 cz = w[0] * a[1] - w[1] * a[0];
+    const double theta = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
+                                    w[0] * a[0] + w[1] * a[1] + w[2] * a[2]);
+    const double oneMinusCos = 2 * std::sin(theta / 2) * std::sin(theta / 2);
+    const double f = oneMinusCos / omc;
+    ASSERT_LE(f, 1.0 + 1e-3) << "sample outside the cone";
+    count[std::min(kRings - 1, int(f * kRings))] += 1;
+  }
+  double chi2 = 0;
+  for (double c : count) chi2 += (c - kN / kRings) * (c - kN / kRings) / (kN / kRings);
+  const double p = test::gammaQ(0.5 * (kRings - 1), 0.5 * chi2);
+  std::printf("[chi2] %-34s chi2 = %.2f, dof = %d, p = %.4g\n", "tiny distant sphere, radial", chi2,
+              kRings - 1, p);
+  EXPECT_GE(p, kCaseAlpha) << "chi2 = " << chi2;
+}
+
+// ---- consistency of each sample with pdf() and with the light's geometry ---------------------
+
+void expectSampleConsistent(const Light& l, const Vec3& ref, const LightSample& s,
+                            TriangleSampling mode) {
+  ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0) << s.pdf;
+  const float pdf = l.pdf(ref, s.p, s.n, mode);
+  EXPECT_NEAR(pdf, s.pdf, 1e-3f * s.pdf);
+  EXPECT_NEAR(length(s.p - ref), s.distance, 1e-5f * s.distance);
+  EXPECT_NEAR(length(s.wi), 1.0f, 1e-5f);
+  EXPECT_NEAR(length(s.n), 1.0f, 1e-5f);
+  const Vec3 back = ref + s.wi * s.distance;
+  EXPECT_NEAR(length(back - s.p), 0.0f, 1e-5f * (s.distance + length(ref)));
+  if (l.shape == Light::Shape::Triangle) {
+    const Vec3 n = triangleNormal(l);
+    EXPECT_NEAR(length(s.n - n), 0.0f, 1e-5f);
+    const float scale = length(l.p0) + length(l.p1) + length(l.p2);
+    EXPECT_NEAR(dot(n, s.p - l.p0), 0.0f, 1e-5f * scale) << "p off the triangle's plane";
+    // Inside: the three edge functions agree in sign with the normal.
+    const Vec3 e[3] = {l.p1 - l.p0, l.p2 - l.p1, l.p0 - l.p2};
+    const Vec3 v[3] = {l.p0, l.p1, l.p2};
+    for (int i = 0; i < 3; ++i)
+      EXPECT_GE(dot(cross(e[i], s.p - v[i]), n), -1e-5f * scale * scale) << "p outside edge " << i;
+    EXPECT_EQ(s.radiance, l.emission);
+    EXPECT_LT(dot(s.wi, n), 0.0f) << "a sample must see the emitting side";
+  } else {
+    EXPECT_NEAR(length(s.p - l.center), l.radius, 1e-5f * (length(l.center) + l.radius));
+    EXPECT_NEAR(length(s.n - normalize(s.p - l.center)), 0.0f, 1e-4f);
+    const bool inside = length(ref - l.center) <= l.radius;
+    if (inside) {
+      EXPECT_EQ(s.radiance, Color(0.0f)) << "the inside does not emit";
+    } else {
+      EXPECT_EQ(s.radiance, l.emission);
+      EXPECT_LE(dot(s.wi, s.n), 1e-3f) << "a sample from outside must be on the visible side";
+    }
+  }
+}
+
+TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
+  const Light l = bigTriangle();
+  int front = 0, behind = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Sampler rs(21, 0, i);
+    // Shading points in [−3, 3]³ (canonical frame, y < 0 in front), a quarter of them within 0.05
+    // of the plane (grazing and close); none within 1e-4, where float rounding of the rotated
+    // point could put it on either side.
+    const double x = 6.0 * rs.get1D() - 3, z = 6.0 * rs.get1D() - 3;
+    const double y = i % 4 == 0 ? 0.1 * rs.get1D() - 0.05 : 6.0 * rs.get1D() - 3;
+    if (std::fabs(y) < 1e-4) continue;
+    const Vec3 ref = toWorld(x, y, z);
+    const bool inFront = y < 0;
+    (inFront ? front : behind) += 1;
+    for (TriangleSampling mode : {TriangleSampling::Area, TriangleSampling::SphericalTriangle}) {
+      for (int k = 0; k < 20; ++k) {
+        const std::optional<LightSample> s = l.sample(ref, rs.get2D(), mode);
+        if (!inFront) {
+          EXPECT_FALSE(s.has_value()) << "sampled from behind";
+          continue;
+        }
+        ASSERT_TRUE(s.has_value()) << "no sample from the front, ref = " << ref.x << " " << ref.y
+                                   << " " << ref.z;
+        expectSampleConsistent(l, ref, *s, mode);
+        if (HasFailure()) return;
+      }
+      if (!inFront) {
+        EXPECT_EQ(l.pdf(ref, Vec3(0, 0, 0), triangleNormal(l), mode), 0.0f);
+      }
+    }
+  }
+  EXPECT_GT(front, 500);
+  EXPECT_GT(behind, 500);
+}
+
+TEST(LightConsistency, SphereSamplesMatchPdfAndLieOnTheLight) {
+  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Sampler rs(22, 0, i);
+    // Distances from 0 to ~60 r, in every direction.
+    const Vec3 dir = sampleUniformSphere(rs.get2D());
+    const float d = l.radius * (i % 3 == 0 ? 1.2f * rs.get1D() : std::exp(4.1f * rs.get1D()));
+    const Vec3 ref = l.center + dir * d;
+    inside += length(ref - l.center) <= l.radius;
+    for (int k = 0; k < 20; ++k) {
+      const std::optional<LightSample> s = l.sample(ref, rs.get2D(), TriangleSampling::Area);
+      ASSERT_TRUE(s.has_value());
+      expectSampleConsistent(l, ref, *s, TriangleSampling::Area);
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(inside, 300);
+}
+
+// A triangle subtending less than the spherical-sampling threshold: SphericalTriangle mode falls
+// back to Area sampling, and sample() and pdf() must both make that choice.
+TEST(LightConsistency, SphericalModeFallsBackToAreaForTinySolidAngles) {
+  const Light tiny = triangleLight({0, 0, 0}, {1e-3f, 0, 0}, {0, 1e-3f, 0});  // faces +z
+  const Vec3 ref{0.3f, -0.2f, 1.0f};
+  ASSERT_LT(triangleSolidAngle(tiny, ref), 1e-5);
+  for (int k = 0; k < 1000; ++k) {
+    Sampler rs(23, 0, k);
+    const Point2 u = rs.get2D();
+    const auto a = tiny.sample(ref, u, TriangleSampling::Area);
+    const auto s = tiny.sample(ref, u, TriangleSampling::SphericalTriangle);
+    ASSERT_TRUE(a && s);
+    EXPECT_EQ(a->p, s->p);
+    EXPECT_EQ(a->pdf, s->pdf);
+    EXPECT_EQ(tiny.pdf(ref, s->p, s->n, TriangleSampling::SphericalTriangle), s->pdf);
+    expectSampleConsistent(tiny, ref, *s, TriangleSampling::SphericalTriangle);
+  }
+  // A triangle a few times above the threshold is sampled spherically: pdf = 1/Ω exactly.
+  const Light small = triangleLight({0, 0, 0}, {0.03f, 0, 0}, {0, 0.03f, 0});
+  const double omega = triangleSolidAngle(small, ref);
+  ASSERT_GT(omega, 2e-4);
+  for (int k = 0; k < 1000; ++k) {
+    Sampler rs(24, 0, k);
+    const auto s = small.sample(ref, rs.get2D(), TriangleSampling::SphericalTriangle);
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(s->pdf, 1.0 / omega, 1e-5 / omega);
+    expectSampleConsistent(small, ref, *s, TriangleSampling::SphericalTriangle);
+  }
+}
+
+// pdf() of a distant small sphere keeps its precision: 1/(2π(1 − cos θ_max)) to 1e-5 relative,
+// where computing 1 − cos θ_max in float would be off by up to ~1 %.
+TEST(LightConsistency, DistantSpherePdfIsPrecise) {
+  for (double ratio : {50.0, 300.0, 3000.0, 30000.0}) {
+    const Light l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+    const Vec3 ref = l.center + Vec3(0.6f, 0.8f, 0) * float(ratio * l.radius);
+    const double expected = 1.0 / (2 * M_PI * sphereOneMinusCos(l, ref));
+    Sampler rs(25, 0, 0);
+    const auto s = l.sample(ref, rs.get2D(), TriangleSampling::Area);
+    ASSERT_TRUE(s) << ratio;
+    EXPECT_NEAR(s->pdf, expected, 1e-5 * expected) << "d = " << ratio << " r";
+    EXPECT_EQ(l.pdf(ref, s->p, s->n, TriangleSampling::Area), s->pdf);
+    expectSampleConsistent(l, ref, *s, TriangleSampling::Area);
+  }
+}
+
+// ---- E[1/pdf] = the subtended solid angle ----------------------------------------------------
+
+TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
+  struct Case {
+    const char* name;
+    Light light;
+    Vec3 ref;
+    TriangleSampling mode;
+  };
+  const Light sphere = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const Light xs = sphereLight({-3.75f, 0, 0}, 0.03333f);
+  const std::vector<Case> cases = {
+      {"triangle area near", bigTriangle(), kNear, TriangleSampling::Area},
+      {"triangle area far", bigTriangle(), kFar, TriangleSampling::Area},
+      {"triangle area grazing", bigTriangle(), kGrazing, TriangleSampling::Area},
+      {"triangle spherical near", bigTriangle(), kNear, TriangleSampling::SphericalTriangle},
+      {"triangle spherical far", bigTriangle(), kFar, TriangleSampling::SphericalTriangle},
+      {"triangle spherical grazing", bigTriangle(), kGrazing, TriangleSampling::SphericalTriangle},
+      {"sphere near", sphere, sphere.center + Vec3(0, 0, 1.5f * sphere.radius), TriangleSampling::Area},
+      {"sphere far", sphere, sphere.center + Vec3(0, 50 * sphere.radius, 0), TriangleSampling::Area},
+      {"sphere inside (4π)", sphere, sphere.center + Vec3(0.2f, -0.25f, 0.3f), TriangleSampling::Area},
+      {"veach-mis xs sphere", xs, Vec3(2.25f, 8.0f, 0.0f), TriangleSampling::Area},
+  };
+  const double z = test::zThreshold(kAlpha, int(cases.size()));
+  constexpr int kN = 200'000;
+  for (const Case& c : cases) {
+    double sum = 0, sum2 = 0;
+    for (int k = 0; k < kN; ++k) {
+      Sampler rs(31, 0, k);
+      const auto s = c.light.sample(c.ref, rs.get2D(), c.mode);
+      const double x = s ? 1.0 / s->pdf : 0.0;
+      sum += x;
+      sum2 += x * x;
+    }
+    const double mean = sum / kN;
+    const double sigma = std::sqrt(std::max(0.0, sum2 / kN - mean * mean) / (kN - 1));
+    const double omega = c.light.shape == Light::Shape::Triangle ? triangleSolidAngle(c.light, c.ref)
+                                                                 : sphereSolidAngle(c.light, c.ref);
+    // z·σ of the Monte Carlo estimate, plus 1e-5 relative for the float pdf: where 1/pdf is a
+    // constant (spherical triangle, cone) σ is ~0 and only rounding is left.
+    std::printf("[solid angle] %-28s E[1/pdf] = %.7g, Ω = %.7g, σ = %.3g\n", c.name, mean, omega, sigma);
+    EXPECT_NEAR(mean, omega, z * sigma + 1e-5 * omega) << c.name;
+  }
+}
+
+// ---- collectLights -----------------------------------------------------------------------------
+
+TEST(LightCollect, OneLightPerEmissivePrimitiveTrianglesFirst) {
+  Scene scene;
+  scene.materials.resize(3);
+  scene.materials[1].emission = {1, 2, 3};
+  scene.materials[2].emission = {0, 0, 0.5f};
+  scene.mesh.positions = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, 1}};
+  scene.mesh.triangles = {{0, 1, 2}, {0, 1, 2}, {0, 2, 3}, {1, 2, 3}};
+  scene.mesh.materialIds = {0, 1, 0, 2};
+  scene.spheres = {{{5, 5, 5}, 0.5f, 2}, {{1, 1, 1}, 1.0f, 0}, {{-1, 0, 0}, 2.0f, 1}};
+  const std::vector<Light> lights = collectLights(scene);
+  ASSERT_EQ(lights.size(), 4u);
+  EXPECT_EQ(lights[0].shape, Light::Shape::Triangle);
+  EXPECT_EQ(lights[0].primitive, 1u);
+  EXPECT_EQ(lights[0].emission, Color(1, 2, 3));
+  EXPECT_FLOAT_EQ(lights[0].area, 3.0f);
+  EXPECT_EQ(lights[0].p0, Vec3(0, 0, 0));
+  EXPECT_EQ(lights[0].p1, Vec3(2, 0, 0));
+  EXPECT_EQ(lights[0].p2, Vec3(0, 3, 0));
+  EXPECT_EQ(lights[1].shape, Light::Shape::Triangle);
+  EXPECT_EQ(lights[1].primitive, 3u);
+  EXPECT_FLOAT_EQ(lights[1].area, 0.5f * length(cross(Vec3(-2, 3, 0), Vec3(-2, 0, 1))));
+  EXPECT_EQ(lights[2].shape, Light::Shape::Sphere);
+  EXPECT_EQ(lights[2].primitive, 0u);
+  EXPECT_EQ(lights[2].center, Vec3(5, 5, 5));
+  EXPECT_FLOAT_EQ(lights[2].area, 4 * kPi * 0.25f);
+  EXPECT_EQ(lights[3].primitive, 2u);
+  EXPECT_FLOAT_EQ(lights[3].radius, 2.0f);
+  EXPECT_FLOAT_EQ(lights[3].area, 16 * kPi);
+  EXPECT_EQ(lights[3].emission, Color(1, 2, 3));
+  EXPECT_FLOAT_EQ(lights[3].power().y, 2 * kPi * 16 * kPi);
+}
+
+// ---- the light array ---------------------------------------------------------------------------
+
+Light lightWithImportance(float area, Color emission) {
+  Light l = sphereLight({0, 0, 0}, std::sqrt(area / (4 * kPi)));
+  l.area = area;
+  l.emission = emission;
+  return l;
+}
+
+// The slot table as pick() exposes it: pick at every slot's midpoint.
+std::vector<uint32_t> slotTable(const LightSampler& ls, uint32_t slots) {
+  std::vector<uint32_t> t(slots);
+  for (uint32_t k = 0; k < slots; ++k) t[k] = ls.pick(float((k + 0.5) / slots));
+  return t;
+}
+
+// χ² of 1e6 picks against pmf(), p-value from gammaQ.
+double pickChi2PValue(const LightSampler& ls, uint32_t n, const char* name) {
+  constexpr int kN = 1'000'000;
+  std::vector<double> count(n, 0);
+  for (int k = 0; k < kN; ++k) {
+    Sampler rs(41, 0, k);
+    const uint32_t i = ls.pick(rs.get1D());
+    if (i >= n) {
+      ADD_FAILURE() << "pick out of range: " << i;
+      return 0;
+    }
+    count[i] += 1;
+  }
+  double chi2 = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const double e = kN * double(ls.pmf(i));
+    chi2 += (count[i] - e) * (count[i] - e) / e;
+  }
+  const double p = test::gammaQ(0.5 * (n - 1), 0.5 * chi2);
+  std::printf("[chi2] %-34s chi2 = %.2f, dof = %u, p = %.4g\n", name, chi2, n - 1, p);
+  return p;
+}
+
+TEST(LightSampler, PowerArrayHasExactSlotsAndMatchingFrequencies) {
+  // Importances: one light of 10, 99 of 1, one of 1e-9 and one black light (both get 1 slot).
+  std::vector<Light> lights;
+  lights.push_back(lightWithImportance(2.0f, Color(5.0f)));
+  for (int i = 0; i < 99; ++i) lights.push_back(lightWithImportance(0.5f, Color(2.0f)));
+  lights.push_back(lightWithImportance(1e-9f, Color(1.0f)));
+  lights.push_back(lightWithImportance(1.0f, Color(0.0f)));
+  const uint32_t n = uint32_t(lights.size());
+  const uint32_t m = uint32_t(LightSampler::kSlotsPerLight) * n;
+  const LightSampler ls(lights, LightSelection::Power);
+  ASSERT_FALSE(ls.empty());
+
+  const std::vector<uint32_t> table = slotTable(ls, m);
+  std::vector<uint32_t> slots(n, 0);
+  for (uint32_t k = 0; k < m; ++k) {
+    ASSERT_LT(table[k], n);
+    if (k > 0) {
+      ASSERT_GE(table[k], table[k - 1]) << "each light owns one contiguous run";
+    }
+    ++slots[table[k]];
+  }
+  double pmfSum = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    EXPECT_GE(slots[i], 1u);
+    EXPECT_EQ(ls.pmf(i), float(slots[i]) / float(m)) << i;
+    EXPECT_GE(ls.pmf(i), 1.0f / float(m)) << i;
+    pmfSum += ls.pmf(i);
+  }
+  EXPECT_NEAR(pmfSum, 1.0, 1e-6);
+  EXPECT_EQ(std::accumulate(slots.begin(), slots.end(), 0u), m);
+  EXPECT_EQ(slots[n - 2], 1u);
+  EXPECT_EQ(slots[n - 1], 1u);
+
+  // Largest remainder: the lights with importance share the M − 2 slots left by the two 1-slot
+  // lights, each within one slot of its quota; the bright one gets ~10× a dim one's.
+  const double quotaBig = (m - 2) * 10.0 / 109.0, quotaDim = (m - 2) * 1.0 / 109.0;
+  EXPECT_LT(std::fabs(slots[0] - quotaBig), 1.0);
+  for (uint32_t i = 1; i < 100; ++i) EXPECT_LT(std::fabs(slots[i] - quotaDim), 1.0) << i;
+  const double ratio = double(slots[0]) / slots[1];
+  EXPECT_GE(ratio, (quotaBig - 1) / (quotaDim + 1));
+  EXPECT_LE(ratio, (quotaBig + 1) / (quotaDim - 1));
+  std::printf("[light array] M = %u, bright light %u slots, dim lights %u/%u slots\n", m, slots[0],
+              slots[1], slots[99]);
+
+  EXPECT_GE(pickChi2PValue(ls, n, "light array power picks"), kCaseAlpha);
+  EXPECT_EQ(ls.pmf(n), 0.0f);
+}
+
+TEST(LightSampler, TenTimesTheImportanceGetsAboutTenTimesTheSlots) {
+  const std::vector<Light> lights = {lightWithImportance(1.0f, Color(10.0f)),
+                                     lightWithImportance(1.0f, Color(1.0f))};
+  const LightSampler ls(lights, LightSelection::Power);
+  const float m = float(2 * LightSampler::kSlotsPerLight);
+  // Quotas 29.09 and 2.91 of 32 slots: 29 and 3.
+  EXPECT_EQ(ls.pmf(0) * m, 29.0f);
+  EXPECT_EQ(ls.pmf(1) * m, 3.0f);
+}
+
+TEST(LightSampler, UniformIsOneOverN) {
+  std::vector<Light> lights;
+  for (int i = 0; i < 7; ++i) lights.push_back(lightWithImportance(float(i + 1), Color(float(i))));
+  const LightSampler ls(lights, LightSelection::Uniform);
+  for (uint32_t i = 0; i < 7; ++i) EXPECT_EQ(ls.pmf(i), 1.0f / 7.0f);
+  EXPECT_GE(pickChi2PValue(ls, 7, "light array uniform picks"), kCaseAlpha);
+  EXPECT_EQ(ls.pick(0.0f), 0u);
+  EXPECT_EQ(ls.pick(std::nextafter(1.0f, 0.0f)), 6u);
+}
+
+TEST(LightSampler, AllImportancesZeroFallsBackToUniform) {
+  const std::vector<Light> lights(5, lightWithImportance(1.0f, Color(0.0f)));
+  const LightSampler ls(lights, LightSelection::Power);
+  for (uint32_t i = 0; i < 5; ++i) EXPECT_EQ(ls.pmf(i), 1.0f / 5.0f);
+  for (uint32_t k = 0; k < 80; ++k) EXPECT_EQ(ls.pick(float((k + 0.5) / 80)), k / 16);
+}
+
+TEST(LightSampler, EmptyLightList) {
+  for (LightSelection sel : {LightSelection::Uniform, LightSelection::Power}) {
+    const LightSampler ls({}, sel);
+    EXPECT_TRUE(ls.empty());
+    EXPECT_EQ(ls.pmf(0), 0.0f);
+  }
+}
+
+}  // namespace
+}  // namespace strata
