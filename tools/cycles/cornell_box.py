@@ -167,6 +167,70 @@ for ob in imported:
 
 
 # --------------------------------------------------------------------------
+# Emitters: re-mesh as a fine grid of ~1 mm triangles (same plane, outline,
+# winding and area). WHY: Blender 3.4's Cycles samples a mesh-light triangle
+# by solid angle (Arvo) whenever
+#     longest_edge^2 > (dot(N, V0 - P) / dot(N, N))^2 ,  N = cross(e0, e1)
+# (kernel/light/triangle.h; note the "distance" is divided by |N|^2, i.e. it
+# is distance / (2 * area)), and computes that solid angle, used as 1/pdf,
+# with fast_acosf (abs. error up to ~4.5e-5 rad per angle). For the Cornell
+# light's two big triangles that is always the spherical branch, and the
+# error is systematic: direct light on the back wall below the light came
+# out 1.1-1.2 % too dark (block (112,64): Cycles 0.16940 vs the analytic
+# polygon-irradiance value 0.17131 and strata 0.17151), the floor ~0.15 %
+# too bright. Smaller triangles make it worse in the spherical branch (a
+# 21x21 subdivision lost 60 % on the back wall), but with cells of
+# a x b <= 1 mm the test selects *area* sampling (exact pdf t^2/(cos A))
+# for every point more than a*b*sqrt(a^2+b^2) <= 1.4 mm off the light's
+# plane; only a negligible strip right at the light's height (where the
+# light is seen edge-on and contributes ~0) still takes the spherical path.
+# With the grid, Cycles' direct light on that block is 0.17116, matching the
+# analytic value within noise. Newer Cycles (3.5+) computes the solid angle
+# with a stable atan2 formula instead.
+# --------------------------------------------------------------------------
+EMITTER_CELL_MM = 1.0
+for ob in imported:
+    name = ob.name.split(".")[0]
+    mats = [m.name.split(".")[0] for m in ob.data.materials]
+    if not any(c > 0.0 for m in mats for c in file_mats[m]["Ke"]):
+        continue
+    assert len(mats) == 1, "emitter object with several materials: %s" % name
+    mw = ob.matrix_world
+    inv = mw.inverted()
+    bm = bmesh.new()
+    n_tris = 0
+    normals = []
+    for face in file_objects[name]["faces"]:
+        assert len(face) == 4, "emitter grid handles quads only"
+        q = [Vector(v) for v in face]
+        nrm = (q[1] - q[0]).cross(q[2] - q[0]).normalized()
+        assert all(abs(nrm.dot(v - q[0])) < 1e-4 for v in q), "non-planar emitter quad"
+        normals.append(nrm)
+        # parameters: s along q0->q1 (and q3->q2), u along q0->q3 (and q1->q2)
+        ns = max(1, math.ceil(max((q[1] - q[0]).length, (q[2] - q[3]).length) / EMITTER_CELL_MM))
+        nu = max(1, math.ceil(max((q[3] - q[0]).length, (q[2] - q[1]).length) / EMITTER_CELL_MM))
+        grid = [[bm.verts.new(inv @ ((q[0] * (1 - s) + q[1] * s) * (1 - u) +
+                                     (q[3] * (1 - s) + q[2] * s) * u))
+                 for s in [j / ns for j in range(ns + 1)]]
+                for u in [i / nu for i in range(nu + 1)]]
+        for i in range(nu):
+            for j in range(ns):
+                a, b, c, d = grid[i][j], grid[i][j + 1], grid[i + 1][j + 1], grid[i + 1][j]
+                # same winding as q0 q1 q2 q3 -> same emitting side
+                bm.faces.new((a, b, c))
+                bm.faces.new((a, c, d))
+                n_tris += 2
+    bm.to_mesh(ob.data)
+    bm.free()
+    for p in ob.data.polygons:
+        p.material_index = 0
+        p.use_smooth = False
+        assert any((mw.to_3x3() @ p.normal).normalized().dot(n) > 0.999 for n in normals)
+    print("[cornell_box] emitter %s re-meshed as %d triangles (cells <= %g mm), area %.3f"
+          % (name, n_tris, EMITTER_CELL_MM, sum(p.area for p in ob.data.polygons)))
+
+
+# --------------------------------------------------------------------------
 # Materials
 # --------------------------------------------------------------------------
 def build_material(mat, kd, ke):

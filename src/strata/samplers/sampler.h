@@ -19,9 +19,12 @@ struct Point2 {
 class IndependentSampler {
  public:
   IndependentSampler(uint64_t seed, uint64_t pixelIndex, uint64_t sampleIndex)
-      : key_(hashCombine(hashCombine(mix64(seed), pixelIndex), sampleIndex)) {}
+      : key_(mix64(hashCombine(hashCombine(mix64(seed), pixelIndex), sampleIndex))) {}
 
-  float get1D() { return toUnitFloat(hashCombine(key_, dimension_++)); }
+  // Dimension k is output k of a SplitMix64 stream keyed by the hashed (seed, pixel, index):
+  // mix64(key + (k + 1)·γ) — a generator that passes BigCrush (Steele et al. 2014), so the
+  // dimensions of one sample are as independent as those of different samples.
+  float get1D() { return toUnitFloat(mix64(key_ + (uint64_t(++dimension_)) * kGoldenGamma)); }
   Point2 get2D() {
     const float a = get1D();
     return {a, get1D()};
@@ -29,6 +32,7 @@ class IndependentSampler {
   uint32_t dimension() const { return dimension_; }
 
  private:
+  static constexpr uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ull;
   uint64_t key_;
   uint32_t dimension_ = 0;
 };
