@@ -16,7 +16,7 @@ build: deps
 
 run: build
 	@mkdir -p out
-	@$(BUILD)/strata render cornell-box --spp $(SPP) -o out/cornell-box.exr -o out/cornell-box.png
+	@$(BUILD)/strata render cornell-box --integrator mis --spp $(SPP) -o out/cornell-box.exr -o out/cornell-box.png
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

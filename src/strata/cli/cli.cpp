@@ -48,6 +48,8 @@ struct RenderArgs {
   double timeBudget = 0;
   std::string checkpointPath, resumePath;
   double checkpointEvery = 60;
+  std::vector<int> debugPixel;
+  std::optional<uint64_t> debugSample;
 };
 
 // SIGINT / SIGTERM: the first asks the render to stop after the tiles in flight (the images of
@@ -88,6 +90,35 @@ void checkOutputPath(const std::string& path, bool image) {
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory");
 }
 
+// Replays one sample single-threaded and prints each vertex of its path: the same random numbers
+// (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
+int debugSampleCommand(const Scene& scene, const IntegratorSettings& settings, const RenderArgs& args) {
+  const int x = args.debugPixel[0], y = args.debugPixel[1];
+  if (x < 0 || y < 0 || x >= scene.settings.width || y >= scene.settings.height)
+    throw InputError("--debug-pixel", "", fmt::format("pixel {} {} is outside the {}x{} film", x, y,
+                                                      scene.settings.width, scene.settings.height));
+  const uint64_t index = args.debugSample.value_or(0);
+  const Accel accel(scene);
+  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
+  const PathIntegrator integrator(scene, accel, settings);
+  Sampler sampler(scene.settings.seed, uint64_t(y) * scene.settings.width + x, index);
+  const Ray ray = camera.generateRay(x, y, sampler.get2D());
+  PathCounters counters;
+  std::vector<TraceVertex> trace;
+  const Color L = integrator.radiance(ray, sampler, counters, &trace);
+  auto rgb = [](const Color& c) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", c.x, c.y, c.z); };
+  fmt::print("pixel {} {}, sample {}, seed {}, integrator {}\n", x, y, index, scene.settings.seed,
+             args.integrator);
+  for (const TraceVertex& v : trace)
+    fmt::print("  vertex {}: p {} material {} {}  emission {} (weight {:.4g})  nee {}  pdf {:.6g}{}  "
+               "throughput {}\n",
+               v.depth, rgb(v.position), v.material, v.frontFace ? "front" : "back",
+               rgb(v.emissionAdded), v.emissionWeight, rgb(v.directLight), v.directionPdf,
+               v.specular ? " (specular)" : "", rgb(v.throughput));
+  fmt::print("radiance {}{}\n", rgb(L), isFinite(L) && minComponent(L) >= 0 ? "" : "  <- dropped in renders");
+  return kExitOk;
+}
+
 int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {
   Scene scene = loadSceneByPathOrName(args.scene);
   RenderSettings& s = scene.settings;
@@ -112,6 +143,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   settings.lightSelection = args.lightSelection.value_or(settings.lightSelection);
   settings.directions = args.directions.value_or(settings.directions);
   settings.triangleSampling = args.triangleSampling.value_or(settings.triangleSampling);
+
+  if (!args.debugPixel.empty()) return debugSampleCommand(scene, settings, args);
 
   if (args.outputs.empty()) {
     const std::string base = std::filesystem::path(scene.name).stem().string() == "scene"
@@ -330,6 +363,13 @@ int runCli(int argc, char** argv) {
                      "seconds and at the end, for --resume");
   render->add_option("--checkpoint-every", args.checkpointEvery, "seconds between checkpoints (default 60)")
       ->check(CLI::NonNegativeNumber);
+  CLI::Option* debugPixel =
+      render->add_option("--debug-pixel", args.debugPixel,
+                         "replay one sample of pixel X Y single-threaded and print every vertex "
+                         "of its path (position, material, weights, pdfs); writes no image")
+          ->expected(2);
+  render->add_option("--debug-sample", args.debugSample, "the sample index for --debug-pixel (default 0)")
+      ->needs(debugPixel);
   render->add_option("--resume", args.resumePath,
                      "continue the render saved in FILE (same scene and settings; --spp may be "
                      "larger); the result is bit-identical to an uninterrupted render");

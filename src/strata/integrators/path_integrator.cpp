@@ -104,7 +104,8 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, Sampler& sampler,
 }
 
 // The lecture's iterative form: throughput T and estimate E, one vertex per iteration.
-Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters) const {
+Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters,
+                               std::vector<TraceVertex>* trace) const {
   Color throughput(1.0f), estimate(0.0f);
   std::optional<Vertex> previous;  // none: the camera
   for (int depth = 0;; ++depth) {
@@ -114,11 +115,22 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     const SurfaceHit surface = makeSurfaceHit(scene_, ray, hit);
     const Material& material = scene_.materials[surface.materialId];
 
+    TraceVertex* record = nullptr;
+    if (trace) {
+      trace->push_back(TraceVertex{depth, surface.p, material.name, surface.frontFace, Color(0.0f),
+                                   1.0f, Color(0.0f), 0.0f, false, throughput});
+      record = &trace->back();
+    }
+
     // Emission found by the path itself (front faces only: emitters are one-sided).
     if (material.isEmissive() && surface.frontFace) {
       const float w =
           previous ? emissionWeight(*previous, surface.primitive, surface.p, surface.ng) : 1.0f;
       estimate += throughput * material.emission * w;
+      if (record) {
+        record->emissionAdded = throughput * material.emission * w;
+        record->emissionWeight = w;
+      }
     }
     if (depth == settings_.maxDepth) break;
 
@@ -126,8 +138,11 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     v.wo = v.frame.toLocal(-ray.direction);
 
     // Next event estimation at every non-specular vertex.
-    if (settings_.nextEventEstimation && !v.bsdf.isSpecular())
-      estimate += throughput * sampleDirectLight(v, sampler, counters);
+    if (settings_.nextEventEstimation && !v.bsdf.isSpecular()) {
+      const Color direct = throughput * sampleDirectLight(v, sampler, counters);
+      estimate += direct;
+      if (record) record->directLight = direct;
+    }
 
     // Continue the path.
     const Point2 uDirection = sampler.get2D();
@@ -146,6 +161,12 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
       throughput *= v.bsdf.eval(v.wo, wi) * (wi.z / v.directionPdf);
     }
 
+    if (record) {
+      record->directionPdf = v.directionPdf;
+      record->specular = v.specularBounce;
+      record->throughput = throughput;
+    }
+
     // Russian roulette: survive with probability q, divide by q, so E[T] is unchanged.
     const float uRoulette = sampler.get1D();
     if (settings_.russianRoulette && depth + 1 >= kRouletteDepth) {
@@ -153,6 +174,7 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
       if (uRoulette >= q) break;
       throughput = throughput / q;
     }
+    if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
     const Vec3 wiWorld = v.frame.toWorld(wi);
     ray = Ray{surface.spawnOrigin(wiWorld), wiWorld};

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "strata/geometry/accel.h"
@@ -42,6 +43,20 @@ struct IntegratorSettings {
   float misWeightScaleForTests = 1.0f;
 };
 
+// One vertex of a replayed path (`strata render --debug-pixel X Y --debug-sample I`).
+struct TraceVertex {
+  int depth;
+  Vec3 position;
+  std::string material;
+  bool frontFace;
+  Color emissionAdded;   // throughput · Le · emission weight added at this vertex
+  float emissionWeight;  // the NEE rule / MIS weight applied to it (1 when not emissive)
+  Color directLight;     // NEE contribution added here (throughput included)
+  float directionPdf;    // pdf of the continuation direction (0 for a delta lobe)
+  bool specular;
+  Color throughput;      // after this vertex's scattering (and Russian roulette)
+};
+
 // Per-thread counters, summed by the renderer.
 struct PathCounters {
   uint64_t rays = 0;  // every ray query, shadow rays included
@@ -53,7 +68,9 @@ class PathIntegrator {
   PathIntegrator(const Scene& scene, const Accel& accel, const IntegratorSettings& settings);
 
   // One sample of the radiance arriving along `ray` (the estimator of the pixel integral).
-  Color radiance(Ray ray, Sampler& sampler, PathCounters& counters) const;
+  // With `trace`, every vertex is recorded (for debugging one sample; not on the hot path).
+  Color radiance(Ray ray, Sampler& sampler, PathCounters& counters,
+                 std::vector<TraceVertex>* trace = nullptr) const;
 
   const IntegratorSettings& settings() const { return settings_; }
 

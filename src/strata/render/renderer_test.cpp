@@ -4,6 +4,8 @@
 
 #include <cstring>
 
+#include "strata/geometry/accel.h"
+#include "strata/integrators/presets.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 
@@ -54,6 +56,40 @@ TEST(Renderer, CountsSamplesAndRays) {
   // In a closed box every path takes exactly max_depth + 1 ray queries.
   EXPECT_EQ(r.stats.rays, r.stats.samples * 4);
   EXPECT_EQ(r.film.at(3, 4).count, 5u);
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// Any single sample can be replayed: sample i of pixel p, traced on its own, is exactly the value
+// the render added (with 1 spp, the pixel's mean).
+TEST(Renderer, AnySampleCanBeReplayed) {
+  Scene scene = loadSceneByPathOrName("cornell-spheres");
+  scene.settings.width = 24;
+  scene.settings.height = 20;
+  IntegratorSettings settings = findPreset("mis")->settings;
+  settings.maxDepth = 10;
+  const auto rendered = test::renderScene(scene, settings, 1, 2, 3);
+  const Accel accel(scene);
+  const Camera camera(scene.camera, 24, 20);
+  const PathIntegrator integrator(scene, accel, settings);
+  int nonBlack = 0;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 24; ++x) {
+      Sampler sampler(3, uint64_t(y) * 24 + x, 0);
+      const Ray ray = camera.generateRay(x, y, sampler.get2D());
+      PathCounters counters;
+      std::vector<TraceVertex> trace;
+      const Color L = integrator.radiance(ray, sampler, counters, &trace);
+      ASSERT_EQ(double(L.x), rendered.film.at(x, y).mean[0]) << x << " " << y;
+      ASSERT_EQ(double(L.z), rendered.film.at(x, y).mean[2]) << x << " " << y;
+      ASSERT_FALSE(trace.empty());
+      nonBlack += !isBlack(L);
+    }
+  EXPECT_GT(nonBlack, 24 * 20 / 2);
 }
 
 }  // namespace
