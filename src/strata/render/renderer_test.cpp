@@ -86,7 +86,9 @@ TEST(Renderer, AnySampleCanBeReplayed) {
       const Color L = integrator.radiance(ray, sampler, counters, &trace);
       ASSERT_EQ(double(L.x), rendered.film.at(x, y).mean[0]) << x << " " << y;
       ASSERT_EQ(double(L.z), rendered.film.at(x, y).mean[2]) << x << " " << y;
-      if (!isBlack(L)) ASSERT_FALSE(trace.empty());
+      if (!isBlack(L)) {
+        ASSERT_FALSE(trace.empty());
+      }
       nonBlack += !isBlack(L);
     }
   EXPECT_GT(nonBlack, 24 * 20 / 2);
