@@ -92,5 +92,47 @@ TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {
   EXPECT_EQ(scene.skippedDegenerateTriangles, 2u);
 }
 
+// The other reference example of the format: glossy plates from scene materials (no MTL), spheres.
+TEST(Loader, VeachMisAsItIs) {
+  const Scene scene = loadSceneByPathOrName(STRATA_SOURCE_DIR "/scenes/veach-mis/scene.json");
+  ASSERT_EQ(scene.spheres.size(), 5u);
+  EXPECT_FLOAT_EQ(scene.spheres[1].radius, 0.03333f);
+  EXPECT_EQ(scene.materials[scene.spheres[1].materialId].emission, Color(901.803f));
+  EXPECT_EQ(byName(scene, "plate1").type, MaterialType::Glossy);
+  EXPECT_FLOAT_EQ(byName(scene, "plate1").roughness, 0.005f);
+  EXPECT_FLOAT_EQ(byName(scene, "plate4").roughness, 0.1f);
+  for (uint32_t id : scene.mesh.materialIds) EXPECT_LT(id, scene.materials.size());
+  EXPECT_EQ(scene.settings.width, 768);
+}
+
+// MTL → material mapping of docs/scene-format.md.
+TEST(Loader, MtlMapping) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/m.mtl",
+                  "newmtl glass\nillum 7\nNi 1.33\n"
+                  "newmtl chrome\nillum 5\nKs 0.9 0.8 0.7\n"
+                  "newmtl mirror\nillum 3\n"
+                  "newmtl shiny\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 198\n"
+                  "newmtl matte\nKd 0.3 0.4 0.5\nKe 1 2 3\n");
+  std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (const char* m : {"glass", "chrome", "mirror", "shiny", "matte"})
+    obj += std::string("usemtl ") + m + "\nf 1 2 3\n";
+  test::writeFile(dir + "/m.obj", obj);
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
+    "shapes": [{"type": "obj", "file": "m.obj"}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/s.json");
+  EXPECT_EQ(byName(scene, "glass").type, MaterialType::Dielectric);
+  EXPECT_FLOAT_EQ(byName(scene, "glass").ior, 1.33f);
+  EXPECT_EQ(byName(scene, "chrome").type, MaterialType::Mirror);
+  EXPECT_EQ(byName(scene, "chrome").reflectance, Color(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(byName(scene, "mirror").reflectance, Color(1.0f));
+  EXPECT_EQ(byName(scene, "shiny").type, MaterialType::Glossy);
+  EXPECT_FLOAT_EQ(byName(scene, "shiny").roughness, 0.1f);  // sqrt(2 / (198 + 2)), as veach-mis's plate4
+  EXPECT_EQ(byName(scene, "matte").type, MaterialType::Diffuse);
+  EXPECT_EQ(byName(scene, "matte").emission, Color(1, 2, 3));
+}
+
 }  // namespace
 }  // namespace strata
