@@ -1,6 +1,7 @@
 // Robust ray spawning: a ray leaving a surface must never hit that same surface again (for a flat
-// triangle that is impossible geometrically, so any such hit is floating-point self-intersection).
-// Checked on the Cornell box at scene scales from micrometres to hundreds of kilometres.
+// triangle, or a sphere left on its outer side, that is impossible geometrically, so any such hit
+// is floating-point self-intersection). Checked on the Cornell box with two spheres at scene
+// scales from micrometres to hundreds of kilometres.
 #include "strata/geometry/accel.h"
 
 #include <gtest/gtest.h>
@@ -17,14 +18,18 @@ class SelfIntersection : public testing::TestWithParam<float> {};
 
 TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
   const float scale = GetParam();
-  Scene scene = loadSceneByPathOrName("cornell-box");
+  Scene scene = loadSceneByPathOrName("cornell-spheres");
   for (Vec3& p : scene.mesh.positions) p = p * scale;
+  for (Sphere& sphere : scene.spheres) {
+    sphere.center = sphere.center * scale;
+    sphere.radius *= scale;
+  }
   scene.camera.position = scene.camera.position * scale;
   scene.camera.lookAt = scene.camera.lookAt * scale;
   const Accel accel(scene);
   const Camera camera(scene.camera, 64, 64);
 
-  int hits = 0, selfHits = 0, shadowSelfHits = 0;
+  int hits = 0, sphereHits = 0, selfHits = 0, shadowSelfHits = 0;
   for (int k = 0; k < 64 * 64 * 8; ++k) {
     Sampler sampler(11, k, 0);
     const Ray primary = camera.generateRay(k % 64, (k / 64) % 64, sampler.get2D());
@@ -35,6 +40,7 @@ TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
     const Vec3 w = Frame(s.n).toWorld(sampleUniformHemisphere(sampler.get2D()));
     Hit next;
     ++hits;
+    sphereHits += scene.isSphere(hit.primitive);
     if (accel.intersect(Ray{s.spawnOrigin(w), w}, next) && next.primitive == hit.primitive)
       ++selfHits;
     // A shadow ray from the surface point to the camera must not be blocked by the surface.
@@ -43,6 +49,7 @@ TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
     if (accel.occluded(Ray{origin, normalize(toEye), length(toEye) * (1 - 1e-4f)})) ++shadowSelfHits;
   }
   EXPECT_GT(hits, 64 * 64 * 7);
+  EXPECT_GT(sphereHits, 1000);  // the spheres cover about a tenth of the image: they are exercised
   EXPECT_EQ(selfHits, 0);
   EXPECT_EQ(shadowSelfHits, 0);
 }
