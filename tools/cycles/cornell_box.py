@@ -187,6 +187,15 @@ for ob in imported:
 # With the grid, Cycles' direct light on that block is 0.17116, matching the
 # analytic value within noise. Newer Cycles (3.5+) computes the solid angle
 # with a stable atan2 formula instead.
+# KNOWN RESIDUAL: points within ~1.4 mm of the light's plane (the top strip
+# of the walls, just under the ceiling) still take the spherical branch, now
+# with tiny triangles, and come out far too bright; via interreflection this
+# makes the band of image rows ~32-63 (ceiling + top of walls) 1-2.6 % too
+# bright vs strata. 0.25 mm cells remove that strip but darken the back wall
+# again (~0.5-1 %, probably shadow rays grazing coplanar neighbour triangles)
+# and are 4x slower. Trust this image below row ~64 (256 px) only; a proper
+# fix needs a different light representation (e.g. an area lamp) or a newer
+# Cycles.
 # --------------------------------------------------------------------------
 EMITTER_CELL_MM = 1.0
 for ob in imported:
