@@ -25,7 +25,7 @@ bench: build
 	@$(BUILD)/bench/strata_bench
 
 study: build
-	@$(BUILD)/bench/strata_study docs/images | tee docs/study.md
+	@mkdir -p out/study && $(BUILD)/bench/strata_study out/study | tee out/study/study.md
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')
