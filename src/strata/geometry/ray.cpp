@@ -1,14 +1,21 @@
 #include "strata/geometry/ray.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace strata {
 
 namespace {
-// The next float away from zero (or toward it), so the offset point is never rounded back.
+// The adjacent float in the direction of `direction`'s sign, so the offset point is never rounded
+// back onto the surface. Bit arithmetic on the IEEE representation (pbrt-v4's NextFloatUp/Down):
+// std::nextafter is a library call, and this runs for every spawned ray.
 float nextFloatAway(float v, float direction) {
-  return std::nextafter(v, direction > 0 ? std::numeric_limits<float>::infinity()
-                                         : -std::numeric_limits<float>::infinity());
+  if (std::isinf(v)) return v;
+  if (v == 0.0f) v = direction > 0 ? 0.0f : -0.0f;  // step from the zero on the right side
+  uint32_t bits = std::bit_cast<uint32_t>(v);
+  bits += (!std::signbit(v) == (direction > 0)) ? 1 : -1;
+  return std::bit_cast<float>(bits);
 }
 }  // namespace
 

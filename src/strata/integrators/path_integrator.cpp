@@ -107,7 +107,9 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, Sampler& sampler,
 Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters,
                                std::vector<TraceVertex>* trace) const {
   Color throughput(1.0f), estimate(0.0f);
-  std::optional<Vertex> previous;  // none: the camera
+  // Two vertex slots used in turn (no copy per bounce); `previous` is null at the camera.
+  std::optional<Vertex> slots[2];
+  const Vertex* previous = nullptr;
   for (int depth = 0;; ++depth) {
     Hit hit;
     ++counters.rays;
@@ -134,7 +136,8 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     }
     if (depth == settings_.maxDepth) break;
 
-    Vertex v{surface, Frame(surface.n), Bsdf(material, surface.frontFace), {}, false, 0.0f};
+    Vertex& v = slots[depth & 1].emplace(
+        Vertex{surface, Frame(surface.n), Bsdf(material, surface.frontFace), {}, false, 0.0f});
     v.wo = v.frame.toLocal(-ray.direction);
 
     // Next event estimation at every non-specular vertex.
@@ -178,7 +181,7 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     if (isBlack(throughput)) break;
     const Vec3 wiWorld = v.frame.toWorld(wi);
     ray = Ray{surface.spawnOrigin(wiWorld), wiWorld};
-    previous.emplace(v);
+    previous = &v;
   }
   return estimate;
 }

@@ -27,41 +27,41 @@ Vec3 reflect(const Vec3& w, const Vec3& m) { return 2.0f * dot(w, m) * m - w; }
 
 }  // namespace
 
-Bsdf::Bsdf(const Material& material, bool entering) : material_(material), entering_(entering) {}
+Bsdf::Bsdf(const Material& material, bool entering) : material_(&material), entering_(entering) {}
 
 Color Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
   if (isSpecular() || wo.z <= 0 || wi.z <= 0) return Color(0.0f);
-  if (material_.type == MaterialType::Diffuse) return material_.albedo * kInvPi;
+  if (material_->type == MaterialType::Diffuse) return material_->albedo * kInvPi;
   // f = R D G2 / (4 cos θo cos θi) with the height-correlated Smith G2 = 1 / (1 + Λo + Λi)
   // (Heitz 2014, eq. 99) = 2 cos θo cos θi / (root_o cos θi + root_i cos θo): the cosines cancel.
-  const float alpha = glossyAlpha(material_);
+  const float alpha = glossyAlpha(*material_);
   const Vec3 m = normalize(wo + wi);
   const float denominator = 2.0f * (smithRoot(wo, alpha) * wi.z + smithRoot(wi, alpha) * wo.z);
-  return material_.reflectance * (ggxD(m, alpha) / denominator);
+  return material_->reflectance * (ggxD(m, alpha) / denominator);
 }
 
 float Bsdf::pdf(const Vec3& wo, const Vec3& wi) const {
   if (isSpecular() || wo.z <= 0 || wi.z <= 0) return 0.0f;
-  if (material_.type == MaterialType::Diffuse) return pdfCosineHemisphere(wi);
+  if (material_->type == MaterialType::Diffuse) return pdfCosineHemisphere(wi);
   // Visible normals mapped through the reflection Jacobian dω_m/dω_i = 1 / (4 wo·m):
   // D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cos θo) = D(m) / (2 (cos θo + root_o)).
-  const float alpha = glossyAlpha(material_);
+  const float alpha = glossyAlpha(*material_);
   return ggxD(normalize(wo + wi), alpha) / (2.0f * (wo.z + smithRoot(wo, alpha)));
 }
 
 std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, Point2 u, float uLobe) const {
   // The frame faces wo, so wo.z ≤ 0 only at (or rounding past) the horizon: nothing to scatter.
   if (wo.z <= 0) return std::nullopt;
-  switch (material_.type) {
+  switch (material_->type) {
     case MaterialType::Diffuse: {
       const Vec3 wi = sampleCosineHemisphere(u);
       if (wi.z <= 0) return std::nullopt;
-      return BsdfSample{wi, material_.albedo, pdfCosineHemisphere(wi), false};
+      return BsdfSample{wi, material_->albedo, pdfCosineHemisphere(wi), false};
     }
     case MaterialType::Mirror:
-      return BsdfSample{{-wo.x, -wo.y, wo.z}, material_.reflectance, 0.0f, true};
+      return BsdfSample{{-wo.x, -wo.y, wo.z}, material_->reflectance, 0.0f, true};
     case MaterialType::Dielectric: {
-      const float eta = entering_ ? material_.ior : 1.0f / material_.ior;
+      const float eta = entering_ ? material_->ior : 1.0f / material_->ior;
       // Choosing each lobe with its own Fresnel weight makes both weights F/F and (1−F)/(1−F);
       // refraction keeps only the 1/eta² radiance compression. Total internal reflection returns
       // F = 1, and uLobe < 1 then always reflects.
@@ -74,14 +74,14 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, Point2 u, float uLobe) co
     case MaterialType::Glossy:
       break;
   }
-  const float alpha = glossyAlpha(material_);
+  const float alpha = glossyAlpha(*material_);
   const Vec3 wi = reflect(wo, sampleGgxVisibleNormal(wo, alpha, u));
   if (wi.z <= 0) return std::nullopt;
   // f cos θi / pdf = R G2 / G1(wo) = R cos θi (cos θo + root_o) / (root_o cos θi + root_i cos θo).
   // root_i ≥ cos θi bounds this by R, so it cannot blow up at grazing angles.
   const float rootO = smithRoot(wo, alpha), rootI = smithRoot(wi, alpha);
   const float g2OverG1 = wi.z * (wo.z + rootO) / (rootO * wi.z + rootI * wo.z);
-  return BsdfSample{wi, material_.reflectance * g2OverG1, pdf(wo, wi), false};
+  return BsdfSample{wi, material_->reflectance * g2OverG1, pdf(wo, wi), false};
 }
 
 // Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces", eq. 33:

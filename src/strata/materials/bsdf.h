@@ -37,10 +37,10 @@ class Bsdf {
   // u picks the direction, uLobe the lobe (reflection or refraction of a dielectric).
   std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe) const;
 
-  bool isSpecular() const { return material_.isSpecular(); }
+  bool isSpecular() const { return material_->isSpecular(); }
 
  private:
-  const Material& material_;
+  const Material* material_;  // a pointer, so a Bsdf (and a path vertex) can be reassigned
   bool entering_;
 };
 
