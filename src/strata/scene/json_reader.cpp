@@ -52,16 +52,55 @@ void checkNesting(const std::string& text, const std::string& file) {
 JsonNode::JsonNode(std::shared_ptr<const Document> doc, const void* value, std::string path)
     : doc_(std::move(doc)), value_(value), path_(std::move(path)) {}
 
+namespace {
+// nlohmann's DOM builder, except that every error is recorded instead of thrown. Through the SAX
+// interface a number overflow (1e400, out_of_range.406) arrives with its byte position like any
+// syntax error; ordered_json::parse would throw it as out_of_range, with no position, past the
+// parse_error handler (it used to reach the CLI as an internal error).
+struct RecordingDomParser : nlohmann::detail::json_sax_dom_parser<ordered_json> {
+  explicit RecordingDomParser(ordered_json& root)
+      : nlohmann::detail::json_sax_dom_parser<ordered_json>(root, /*allow_exceptions=*/false) {}
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string&, const Exception& e) {
+    if (!failed) {
+      failed = true;
+      byte = position;
+      what = e.what();
+    }
+    return false;
+  }
+  bool failed = false;
+  std::size_t byte = 0;
+  std::string what;
+};
+
+// "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error while parsing
+// value - invalid literal; last read: 'tru'" → "syntax error while parsing value - …": the
+// position is reported separately, as line and column from the start of the file.
+std::string jsonErrorMessage(const std::string& what) {
+  std::string message = what;
+  if (message.rfind("[json.exception.", 0) == 0) {
+    const auto bracket = message.find("] ");
+    if (bracket != std::string::npos) message = message.substr(bracket + 2);
+  }
+  if (message.rfind("parse error", 0) == 0) {
+    const auto colon = message.find(": ");
+    if (colon != std::string::npos) message = message.substr(colon + 2);
+  }
+  return message;
+}
+}  // namespace
+
 JsonNode JsonNode::parse(const std::string& text, const std::string& file) {
   checkNesting(text, file);
   auto doc = std::make_shared<Document>();
   doc->file = file;
-  try {
-    doc->root = ordered_json::parse(text);
-  } catch (const ordered_json::parse_error& e) {
+  RecordingDomParser parser(doc->root);
+  ordered_json::sax_parse(text, &parser);
+  if (parser.failed) {
     // nlohmann reports a byte offset; people want line and column.
     size_t line = 1, column = 1;
-    const size_t end = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    const size_t end = std::min<size_t>(parser.byte > 0 ? parser.byte - 1 : 0, text.size());
     for (size_t i = 0; i < end; ++i) {
       if (text[i] == '\n') {
         ++line;
@@ -70,11 +109,8 @@ JsonNode JsonNode::parse(const std::string& text, const std::string& file) {
         ++column;
       }
     }
-    std::string what = e.what();
-    const auto colon = what.rfind(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(file, "line " + std::to_string(line) + ", column " + std::to_string(column),
-                     "invalid JSON: " + what);
+                     "invalid JSON: " + jsonErrorMessage(parser.what));
   }
   const ordered_json* root = &doc->root;
   return JsonNode(std::move(doc), root, "");
@@ -156,7 +192,7 @@ int64_t JsonNode::integer(int64_t min, int64_t max) const {
   return v;
 }
 
-Vec3 JsonNode::vec3(float min, float max) const {
+Vec3 JsonNode::vec3(double min, double max) const {
   const std::vector<JsonNode> e = elements();
   if (e.size() != 3) fail("must be an array of 3 numbers, got " + std::to_string(e.size()));
   return Vec3(static_cast<float>(e[0].number(min, max)), static_cast<float>(e[1].number(min, max)),

@@ -34,7 +34,7 @@ class JsonNode {
   std::string string() const;
   double number(double min, double max) const;  // finite and within [min, max]
   int64_t integer(int64_t min, int64_t max) const;
-  Vec3 vec3(float min, float max) const;  // [x, y, z], each finite and within [min, max]
+  Vec3 vec3(double min, double max) const;  // [x, y, z], each finite and within [min, max]
 
   [[noreturn]] void fail(const std::string& message) const;
 
