@@ -14,6 +14,14 @@ std::string DiskFileSource::read(const std::string& path) const {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, not a file");
+  // A scene may name any path: /dev/zero or /dev/urandom would be read until memory runs out,
+  // a FIFO nobody writes to blocks forever. Only regular files are read, and only up to a size
+  // far beyond any scene this renderer is meant for (a sparse file can claim terabytes).
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxInputFileBytes)
+    throw InputError(path, "", "is " + std::to_string(size) + " bytes, more than the limit of " +
+                                   std::to_string(kMaxInputFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   std::ostringstream content;

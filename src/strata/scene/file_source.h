@@ -15,6 +15,9 @@ class FileSource {
   virtual std::string read(const std::string& path) const = 0;
 };
 
+// DiskFileSource reads regular files only, of at most this size (scene, OBJ and MTL alike).
+inline constexpr unsigned long long kMaxInputFileBytes = 1ULL << 30;  // 1 GiB
+
 class DiskFileSource : public FileSource {
  public:
   std::string read(const std::string& path) const override;
