@@ -9,6 +9,10 @@
 
 namespace strata {
 
+// Why `desc` cannot make a camera, checked in double precision like the basis itself.
+enum class CameraProblem { None, LookAtEqualsPosition, UpParallel };
+CameraProblem cameraProblem(const CameraDesc& desc);
+
 class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);

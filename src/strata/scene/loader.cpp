@@ -6,28 +6,36 @@
 
 #include "strata/core/error.h"
 #include "strata/scene/builtin_scenes.h"
+#include "strata/scene/camera.h"
 #include "strata/scene/json_reader.h"
 #include "strata/scene/obj_mesh.h"
+#include "strata/scene/printable.h"
 
 namespace strata {
 
 namespace {
 
-constexpr float kHuge = 1e30f;  // coordinates beyond this overflow squared distances in float
+constexpr double kHuge = 1e30;  // bound of directions and radiances (positions: kMaxCoordinate)
 
 CameraDesc parseCamera(const JsonNode& node) {
   node.allowOnly({"type", "position", "look_at", "up", "fov_y"});
   const JsonNode type = node.at("type");
   if (type.string() != "perspective") type.fail("unknown camera type (expected \"perspective\")");
   CameraDesc camera;
-  camera.position = node.at("position").vec3(-kHuge, kHuge);
-  camera.lookAt = node.at("look_at").vec3(-kHuge, kHuge);
+  camera.position = node.at("position").vec3(-kMaxCoordinate, kMaxCoordinate);
+  camera.lookAt = node.at("look_at").vec3(-kMaxCoordinate, kMaxCoordinate);
   camera.up = node.at("up").vec3(-kHuge, kHuge);
   camera.fovYDegrees = static_cast<float>(node.at("fov_y").number(1e-3, 179.0));
-  const Vec3 forward = camera.lookAt - camera.position;
-  if (!(length(forward) > 0)) node.at("look_at").fail("must differ from the camera position");
-  if (!(length(cross(normalize(forward), camera.up)) > 1e-6f))
-    node.at("up").fail("must not be zero or parallel to the viewing direction");
+  // Checked by the camera itself, in double precision: in float, |look_at - position|^2
+  // overflows from distances of about 1e19 on, and a far but valid camera was refused.
+  switch (cameraProblem(camera)) {
+    case CameraProblem::LookAtEqualsPosition:
+      node.at("look_at").fail("must differ from the camera position");
+    case CameraProblem::UpParallel:
+      node.at("up").fail("must not be zero or parallel to the viewing direction");
+    case CameraProblem::None:
+      break;
+  }
   return camera;
 }
 
@@ -93,8 +101,8 @@ uint32_t requireMaterial(const Scene& scene, const JsonNode& node, size_t sceneM
 void parseSphere(const JsonNode& node, size_t sceneMaterialCount, Scene& scene) {
   node.allowOnly({"type", "center", "radius", "material"});
   Sphere sphere;
-  sphere.center = node.at("center").vec3(-kHuge, kHuge);
-  sphere.radius = static_cast<float>(node.at("radius").number(1e-20, kHuge));
+  sphere.center = node.at("center").vec3(-kMaxCoordinate, kMaxCoordinate);
+  sphere.radius = static_cast<float>(node.at("radius").number(1e-20, kMaxCoordinate));
   sphere.materialId = requireMaterial(scene, node.at("material"), sceneMaterialCount);
   scene.spheres.push_back(sphere);
 }
@@ -132,9 +140,7 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
   appendObjMesh(files, objPath, content, material, resolver, scene);
 }
 
-}  // namespace
-
-Scene loadScene(const FileSource& files, const std::string& path) {
+Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   const JsonNode root = JsonNode::parse(files.read(path), path);
   if (!root.isObject()) root.fail("a scene file must be a JSON object");
   root.allowOnly({"camera", "film", "render", "materials", "shapes"});
@@ -154,6 +160,27 @@ Scene loadScene(const FileSource& files, const std::string& path) {
   return scene;
 }
 
+// Messages quote the input (JSON keys and strings, file names, usemtl names): one with a newline
+// or an escape sequence in it must still reach the user as one printable line.
+[[noreturn]] void rethrowPrintable(const InputError& e) {
+  const std::string what = e.what();
+  // InputError joins its parts with ": ", so splitting at the first one and joining the halves
+  // again reproduces the message exactly, now escaped.
+  const size_t colon = what.find(": ");
+  if (colon == std::string::npos) throw InputError(printable(what), "", "invalid input");
+  throw InputError(printable(what.substr(0, colon)), "", printable(what.substr(colon + 2)));
+}
+
+}  // namespace
+
+Scene loadScene(const FileSource& files, const std::string& path) {
+  try {
+    return loadSceneUnchecked(files, path);
+  } catch (const InputError& e) {
+    rethrowPrintable(e);
+  }
+}
+
 Scene loadSceneByPathOrName(const std::string& pathOrName) {
   const bool looksLikePath = pathOrName.find('/') != std::string::npos ||
                              pathOrName.find('.') != std::string::npos ||
@@ -167,7 +194,7 @@ Scene loadSceneByPathOrName(const std::string& pathOrName) {
     }
   std::string names;
   for (const std::string& name : builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
-  throw InputError(pathOrName, "", "no such scene file or built-in scene (built-ins: " + names + ")");
+  throw InputError(printable(pathOrName), "", "no such scene file or built-in scene (built-ins: " + names + ")");
 }
 
 }  // namespace strata

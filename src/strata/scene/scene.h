@@ -12,6 +12,12 @@
 
 namespace strata {
 
+// Positions (camera, look_at, sphere centres, mesh vertices) and radii are limited to this
+// magnitude: Embree refuses rays whose origin lies beyond about 1.8e18 (it asserts, and the
+// process aborts), and every hit point becomes a ray origin. With |centre| and radius both within
+// the limit, every surface point stays well inside Embree's range.
+inline constexpr double kMaxCoordinate = 1e17;
+
 struct CameraDesc {
   Vec3 position{0, 0, 0};
   Vec3 lookAt{0, 0, 1};
