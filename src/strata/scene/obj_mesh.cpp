@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -74,11 +75,14 @@ class MtlReader : public tinyobj::MaterialReader {
                        "cannot read the material library '" + name + "' (" + path + ")");
     }
     std::istringstream in(content);
+    const size_t before = materials->size();
     tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
-    mtlPaths.push_back(path);
+    // Each material's own file, for its messages (with two mtllib lines, the last one read used
+    // to be named for every material). The first definition of a name wins, as in mtlMaterials.
+    for (size_t i = before; i < materials->size(); ++i) mtlPathOf.emplace((*materials)[i].name, path);
     return true;
   }
-  std::vector<std::string> mtlPaths;
+  std::map<std::string, std::string> mtlPathOf;  // material name → the MTL file defining it
 
  private:
   const FileSource& files_;
@@ -100,7 +104,7 @@ struct ObjState {
   std::vector<bool> finiteVertex;
   std::map<std::string, tinyobj::material_t> mtlMaterials;
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
-  std::string mtlPath;
+  const std::map<std::string, std::string>* mtlPathOf = nullptr;
   std::optional<uint32_t> current;  // material of the faces that follow
 
   [[noreturn]] void fail(const std::string& message) const {
@@ -128,7 +132,7 @@ struct ObjState {
       if (mtl == mtlMaterials.end())
         fail("material '" + name + "' is defined neither in the scene's materials nor in an MTL");
       Material m = materialFromMtl(mtl->second);
-      checkMtlMaterial(m, mtlPath);
+      checkMtlMaterial(m, mtlPathOf->at(name));
       id = resolver.addMtlMaterial(m);
     }
     return resolved[name] = *id;
@@ -160,6 +164,32 @@ struct ObjState {
   }
 };
 
+// tinyobjloader reads face indices with atoi, which is undefined beyond the range of int and in
+// practice wraps: "f 1 2 4294967298" reached us as the valid index 2. An index that long is out of
+// range of any mesh, so a face line is checked before tinyobjloader sees it.
+void checkFaceIndices(const std::string& line, const ObjState& state) {
+  size_t i = line.find_first_not_of(" \t");
+  if (i == std::string::npos || line[i] != 'f' || i + 1 >= line.size() ||
+      (line[i + 1] != ' ' && line[i + 1] != '\t'))
+    return;
+  for (i += 1; i < line.size();) {
+    i = line.find_first_not_of(" \t\r", i);
+    if (i == std::string::npos) break;
+    const size_t end = std::min(line.find_first_of(" \t\r", i), line.size());
+    const std::string token = line.substr(i, end - i);  // v, v/vt, v//vn or v/vt/vn
+    const std::string vertex = token.substr(0, token.find('/'));
+    size_t k = vertex.empty() || (vertex[0] != '+' && vertex[0] != '-') ? 0 : 1;  // as atoi
+    long long value = 0;
+    for (; k < vertex.size() && vertex[k] >= '0' && vertex[k] <= '9'; ++k) {
+      value = value * 10 + (vertex[k] - '0');
+      if (value > std::numeric_limits<int>::max())
+        state.fail("vertex index " + vertex + " is out of range (" +
+                   std::to_string(state.vertexCount()) + " vertices defined so far)");
+    }
+    i = end;
+  }
+}
+
 }  // namespace
 
 void appendObjMesh(const FileSource& files, const std::string& path, const std::string& content,
@@ -177,7 +207,9 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     auto& s = *static_cast<ObjState*>(user);
     const Vec3 p{x, y, z};
     s.scene.mesh.positions.push_back(p);
-    s.finiteVertex.push_back(isFinite(p));
+    // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
+    // a non-finite one (its faces are skipped and counted).
+    s.finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
   };
   cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
     static_cast<ObjState*>(user)->addFace(indices, count);
@@ -192,16 +224,16 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
 
   MtlReader mtlReader(files, path, state.line);
+  state.mtlPathOf = &mtlReader.mtlPathOf;
   std::istringstream in(content);
   std::string line;
   while (std::getline(in, line)) {
     ++state.line;
+    checkFaceIndices(line, state);
     std::istringstream lineStream(line);
     std::string warn, err;
-    const size_t mtlFilesBefore = mtlReader.mtlPaths.size();
     if (!tinyobj::LoadObjWithCallback(lineStream, cb, &state, &mtlReader, &warn, &err))
       state.fail(err.empty() ? "cannot parse this line" : err);
-    if (mtlReader.mtlPaths.size() > mtlFilesBefore) state.mtlPath = mtlReader.mtlPaths.back();
   }
 }
 

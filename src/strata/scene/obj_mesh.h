@@ -19,7 +19,8 @@ struct ObjMaterialResolver {
 
 // Appends the triangles of the OBJ text `content` (read from `path`; MTL files are read through
 // `files` relative to it) to scene.mesh. `overrideMaterial`, when set,
-// is used for every face. Quads and n-gons are fan-triangulated. Zero-area and non-finite faces are
+// is used for every face. Quads and n-gons are fan-triangulated. Zero-area faces and faces with a
+// non-finite vertex or one beyond kMaxCoordinate (scene.h) are
 // skipped and counted in scene.skippedDegenerateTriangles.
 void appendObjMesh(const FileSource& files, const std::string& path, const std::string& content,
                    std::optional<uint32_t> overrideMaterial, const ObjMaterialResolver& resolver,
