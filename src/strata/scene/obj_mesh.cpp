@@ -36,7 +36,9 @@ Material materialFromMtl(const tinyobj::material_t& m) {
   } else if (!isBlack(ks)) {
     material.type = MaterialType::Glossy;
     material.reflectance = ks;
-    material.roughness = std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f));
+    material.roughness = m.shininess <= 1e8f
+                             ? std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f))
+                             : 0.0f;  // refused by checkMtlMaterial: Ns beyond 1e8, inf or NaN
   } else {
     material.type = MaterialType::Diffuse;
     material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
@@ -55,6 +57,11 @@ void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
   if (!isFinite(m.emission) || minComponent(m.emission) < 0)
     throw InputError(mtlPath, place, "Ke must be finite and non-negative");
   if (!(m.ior >= 1.0f && m.ior <= 4.0f)) throw InputError(mtlPath, place, "Ni must lie in [1, 4]");
+  // α = sqrt(2 / (Ns + 2)): Ns = inf gave α = 0 and Ns = NaN (tinyobjloader reads "0e999" as
+  // 0 · inf) gave α = NaN, both of which break GGX. Ns <= 1e8 keeps α >= 1.4e-4, within the
+  // [1e-4, 1] that scene.json's "roughness" allows.
+  if (m.type == MaterialType::Glossy && !(m.roughness >= 1e-4f && m.roughness <= 1.0f))
+    throw InputError(mtlPath, place, "Ns must be a finite number of at most 1e8");
 }
 
 // Reads "mtllib" files through the FileSource, relative to the OBJ.
