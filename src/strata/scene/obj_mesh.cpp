@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "strata/core/error.h"
@@ -64,6 +65,93 @@ void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
     throw InputError(mtlPath, place, "Ns must be a finite number of at most 1e8");
 }
 
+// tinyobjloader is fragile beyond what strata reads of it: its number parser overflows a signed
+// int (undefined behaviour) on a ten-digit exponent such as "0.e-2147483648" (found by
+// fuzz/fuzz_scene), and it reads face indices with atoi, which wraps beyond the range of int
+// ("f 1 2 4294967298" became the valid index 2). So each line is looked at before it gets there:
+// only the statements strata uses are passed on (normals, texture coordinates, groups, texture
+// maps… are ignored anyway), and their numbers are checked first.
+
+// Lines as tinyobjloader splits them: at '\n', '\r' and "\r\n".
+std::vector<std::string_view> statementLines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  size_t start = 0;
+  for (size_t i = 0; i <= text.size(); ++i)
+    if (i == text.size() || text[i] == '\n' || text[i] == '\r') {
+      lines.push_back(text.substr(start, i - start));
+      start = i + 1;
+    }
+  return lines;
+}
+
+// The words of a line, split at spaces and tabs (tinyobjloader's IS_SPACE); the first is the
+// statement keyword, which tinyobjloader only recognises when a space or tab follows it.
+std::vector<std::string_view> wordsOf(std::string_view line) {
+  std::vector<std::string_view> words;
+  for (size_t i = 0; i < line.size();) {
+    i = line.find_first_not_of(" \t", i);
+    if (i == std::string_view::npos) break;
+    const size_t end = std::min(line.find_first_of(" \t", i), line.size());
+    words.push_back(line.substr(i, end - i));
+    i = end;
+  }
+  if (!words.empty() && words[0].data() + words[0].size() == line.data() + line.size())
+    words[0] = {};  // a keyword with nothing after it is no statement
+  return words;
+}
+
+std::string shown(std::string_view word) {
+  return word.size() <= 32 ? std::string(word) : std::string(word.substr(0, 32)) + "...";
+}
+
+// An exponent with more than 9 significant digits is where tinyobjloader's parser overflows; any
+// such number is 0, inf or NaN as a float anyway.
+bool exponentTooLong(std::string_view word) {
+  const size_t e = word.find_first_of("eE");
+  if (e == std::string_view::npos) return false;
+  size_t i = e + 1;
+  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+  while (i < word.size() && word[i] == '0') ++i;
+  size_t digits = 0;
+  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++digits, ++i;
+  return digits > 9;
+}
+
+// The MTL statements strata maps (materialFromMtl); the others are dropped before LoadMtl.
+bool isMtlStatementUsed(std::string_view keyword) {
+  return keyword == "newmtl" || keyword == "Kd" || keyword == "Ks" || keyword == "Ke" ||
+         keyword == "Ns" || keyword == "Ni" || keyword == "illum";
+}
+
+// The MTL text as LoadMtl gets it: used statements only, their numbers checked.
+std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
+  std::string kept, material;
+  int line = 0;
+  size_t lineStart = 0;
+  for (size_t lineEnd = 0; lineStart <= content.size(); lineStart = lineEnd + 1) {
+    lineEnd = std::min(content.find('\n', lineStart), content.size());
+    ++line;
+    for (std::string_view statement :
+         statementLines(content.substr(lineStart, lineEnd - lineStart))) {
+      const std::vector<std::string_view> words = wordsOf(statement);
+      if (words.empty() || !isMtlStatementUsed(words[0])) continue;
+      if (words[0] == "newmtl") {
+        material = std::string(statement.substr(statement.find("newmtl") + 7));
+        material.erase(material.find_last_not_of(" \t") + 1);
+      } else {
+        for (size_t k = 1; k < words.size(); ++k)
+          if (exponentTooLong(words[k]))
+            throw InputError(mtlPath,
+                             (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
+                                 std::to_string(line),
+                             "number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+      }
+      kept.append(statement).push_back('\n');
+    }
+  }
+  return kept;
+}
+
 // Reads "mtllib" files through the FileSource, relative to the OBJ.
 class MtlReader : public tinyobj::MaterialReader {
  public:
@@ -81,7 +169,7 @@ class MtlReader : public tinyobj::MaterialReader {
       throw InputError(objPath_, "line " + std::to_string(line_),
                        "cannot read the material library '" + name + "' (" + path + ")");
     }
-    std::istringstream in(content);
+    std::istringstream in(checkedMtl(content, path));
     const size_t before = materials->size();
     tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
     // Each material's own file, for its messages (with two mtllib lines, the last one read used
@@ -171,29 +259,18 @@ struct ObjState {
   }
 };
 
-// tinyobjloader reads face indices with atoi, which is undefined beyond the range of int and in
-// practice wraps: "f 1 2 4294967298" reached us as the valid index 2. An index that long is out of
-// range of any mesh, so a face line is checked before tinyobjloader sees it.
-void checkFaceIndices(const std::string& line, const ObjState& state) {
-  size_t i = line.find_first_not_of(" \t");
-  if (i == std::string::npos || line[i] != 'f' || i + 1 >= line.size() ||
-      (line[i + 1] != ' ' && line[i + 1] != '\t'))
-    return;
-  for (i += 1; i < line.size();) {
-    i = line.find_first_not_of(" \t\r", i);
-    if (i == std::string::npos) break;
-    const size_t end = std::min(line.find_first_of(" \t\r", i), line.size());
-    const std::string token = line.substr(i, end - i);  // v, v/vt, v//vn or v/vt/vn
-    const std::string vertex = token.substr(0, token.find('/'));
+// Face indices (the v of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
+void checkFaceIndices(const std::vector<std::string_view>& words, const ObjState& state) {
+  for (size_t w = 1; w < words.size(); ++w) {
+    const std::string_view vertex = words[w].substr(0, words[w].find('/'));
     size_t k = vertex.empty() || (vertex[0] != '+' && vertex[0] != '-') ? 0 : 1;  // as atoi
     long long value = 0;
     for (; k < vertex.size() && vertex[k] >= '0' && vertex[k] <= '9'; ++k) {
       value = value * 10 + (vertex[k] - '0');
       if (value > std::numeric_limits<int>::max())
-        state.fail("vertex index " + vertex + " is out of range (" +
+        state.fail("vertex index " + shown(vertex) + " is out of range (" +
                    std::to_string(state.vertexCount()) + " vertices defined so far)");
     }
-    i = end;
   }
 }
 
@@ -236,11 +313,24 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   std::string line;
   while (std::getline(in, line)) {
     ++state.line;
-    checkFaceIndices(line, state);
-    std::istringstream lineStream(line);
-    std::string warn, err;
-    if (!tinyobj::LoadObjWithCallback(lineStream, cb, &state, &mtlReader, &warn, &err))
-      state.fail(err.empty() ? "cannot parse this line" : err);
+    for (std::string_view statement : statementLines(line)) {
+      const std::vector<std::string_view> words = wordsOf(statement);
+      if (words.empty()) continue;
+      const std::string_view keyword = words[0];
+      if (keyword == "v") {
+        for (size_t k = 1; k < words.size(); ++k)
+          if (exponentTooLong(words[k]))
+            state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+      } else if (keyword == "f") {
+        checkFaceIndices(words, state);
+      } else if (keyword != "usemtl" && keyword != "mtllib") {
+        continue;  // not read by strata: never reaches tinyobjloader
+      }
+      std::istringstream statementStream{std::string(statement)};
+      std::string warn, err;
+      if (!tinyobj::LoadObjWithCallback(statementStream, cb, &state, &mtlReader, &warn, &err))
+        state.fail(err.empty() ? "cannot parse this line" : err);
+    }
   }
 }
 
