@@ -11,6 +11,7 @@ endif()
 
 option(STRATA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STRATA_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(STRATA_BUILD_FUZZ "Build the libFuzzer scene-loader harness (clang; see fuzz/)" OFF)
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
 find_package(embree 3 REQUIRED)
@@ -54,4 +55,7 @@ if(STRATA_BUILD_TESTS)
 endif()
 if(STRATA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(STRATA_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

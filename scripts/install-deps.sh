@@ -15,6 +15,8 @@ packages=(
   libfmt-dev           # formatting
   libgtest-dev         # unit tests
   libbenchmark-dev     # micro-benchmarks
+  clang                # scripts/fuzz-smoke.sh: libFuzzer harness (fuzz/)
+  libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
 )
 
 missing=()

@@ -1,0 +1,162 @@
+// libFuzzer harness for the scene loader: loadScene() on hostile bytes must either return a
+// well-formed Scene or throw InputError with one printable line. Anything else — a crash, an
+// ASan/UBSan report, another exception, a multi-line or empty message, a Scene that breaks its
+// own invariants — is a finding (abort).
+//
+// Input format: the bytes are split into up to three files at separator lines, a line that is
+// exactly "----" (LF-terminated, or at the very end):
+//
+//   { "camera": …, "shapes": [{"type": "obj", "file": "mesh.obj"}] }     → scene.json
+//   ----
+//   mtllib mesh.mtl / v … / f …                                           → mesh.obj
+//   ----
+//   newmtl red / Kd …                                                     → mesh.mtl
+//
+// Part 1 is scene.json (the file loaded). Part 2, when present, is served for mesh.obj and for
+// any other path ending in ".obj"; part 3 likewise for ".mtl" (so the built-in scenes, whose
+// meshes have other names, are seeds as they are). Separators after the second belong to the
+// MTL. A file whose part is absent does not exist ("no such file"); a path ending in "/" or "."
+// is a directory. Seeds: scripts/fuzz-smoke.sh assembles them from scenes/ and tests/corpus*.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "strata/core/error.h"
+#include "strata/scene/camera.h"
+#include "strata/scene/file_source.h"
+#include "strata/scene/loader.h"
+
+namespace {
+
+using strata::InputError;
+
+class MemoryFileSource : public strata::FileSource {
+ public:
+  std::string scene;
+  std::optional<std::string> obj, mtl;
+
+  std::string read(const std::string& path) const override {
+    const std::string normal = std::filesystem::path(path).lexically_normal().generic_string();
+    if (normal.empty() || normal.back() == '/' || normal == "." || normal == "..")
+      throw InputError(path, "", "is a directory, not a file");
+    auto endsWith = [&](std::string_view suffix) {
+      return normal.size() >= suffix.size() &&
+             normal.compare(normal.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (normal == "scene.json") return scene;
+    if (endsWith(".obj") && obj) return *obj;
+    if (endsWith(".mtl") && mtl) return *mtl;
+    throw InputError(path, "", "no such file");
+  }
+};
+
+MemoryFileSource split(std::string_view data) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t lineStart = 0; parts.size() < 2 && lineStart <= data.size();) {
+    const size_t end = data.find('\n', lineStart);
+    const std::string_view line =
+        data.substr(lineStart, end == std::string_view::npos ? std::string_view::npos : end - lineStart);
+    if (line == "----") {
+      parts.emplace_back(data.substr(start, lineStart - start));
+      start = end == std::string_view::npos ? data.size() : end + 1;
+    }
+    if (end == std::string_view::npos) break;
+    lineStart = end + 1;
+  }
+  parts.emplace_back(data.substr(start));
+  MemoryFileSource files;
+  files.scene = parts[0];
+  if (parts.size() > 1) files.obj = parts[1];
+  if (parts.size() > 2) files.mtl = parts[2];
+  return files;
+}
+
+[[noreturn]] void finding(const std::string& what) {
+  std::fprintf(stderr, "fuzz_scene: FINDING: %s\n", what.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+void check(bool ok, const char* what) {
+  if (!ok) finding(std::string("scene invariant broken: ") + what);
+}
+
+bool finite(const strata::Vec3& v) { return strata::isFinite(v); }
+bool inRange(const strata::Vec3& v) {
+  return finite(v) && strata::maxComponent(strata::abs(v)) <= strata::kMaxCoordinate;
+}
+
+// What the renderer relies on once loadScene has returned.
+void checkScene(const strata::Scene& scene) {
+  const strata::RenderSettings& s = scene.settings;
+  check(s.width >= 1 && s.width <= strata::kMaxFilmSide, "film width");
+  check(s.height >= 1 && s.height <= strata::kMaxFilmSide, "film height");
+  check(static_cast<long long>(s.width) * s.height <= strata::kMaxFilmPixels, "film pixels");
+  check(s.spp >= 1 && s.spp <= strata::kMaxSpp, "spp");
+  check(s.maxDepth >= 0 && s.maxDepth <= strata::kMaxDepth, "max_depth");
+  for (const strata::Material& m : scene.materials) {
+    check(finite(m.albedo) && strata::minComponent(m.albedo) >= 0 && strata::maxComponent(m.albedo) <= 1,
+          "albedo");
+    check(finite(m.reflectance) && strata::minComponent(m.reflectance) >= 0 &&
+              strata::maxComponent(m.reflectance) <= 1, "reflectance");
+    check(finite(m.emission) && strata::minComponent(m.emission) >= 0, "emission");
+    check(m.ior >= 1 && m.ior <= 4, "ior");
+    check(m.roughness > 0 && m.roughness <= 1, "roughness");
+  }
+  const strata::TriangleMesh& mesh = scene.mesh;
+  check(mesh.materialIds.size() == mesh.triangles.size(), "one material per triangle");
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    check(mesh.materialIds[t] < scene.materials.size(), "triangle material id");
+    for (int k = 0; k < 3; ++k) {
+      check(mesh.triangles[t][k] < mesh.positions.size(), "vertex index");
+      check(inRange(mesh.vertex(t, k)), "vertex of a kept triangle");
+    }
+    const strata::Vec3 n = strata::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0),
+                                         mesh.vertex(t, 2) - mesh.vertex(t, 0));
+    check(strata::length(n) > 0 && std::isfinite(strata::length(n)), "triangle area");
+  }
+  for (const strata::Sphere& sphere : scene.spheres) {
+    check(inRange(sphere.center), "sphere centre");
+    check(sphere.radius > 0 && sphere.radius <= strata::kMaxCoordinate, "sphere radius");
+    check(sphere.materialId < scene.materials.size(), "sphere material id");
+  }
+  // Every camera ray must be one Embree accepts: finite, origin in range, unit direction.
+  const strata::Camera camera(scene.camera, s.width, s.height);
+  for (const auto& [x, y] : {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}}) {
+    const strata::Ray ray = camera.generateRay(x, y, {0.5f, 0.5f});
+    check(inRange(ray.origin), "camera ray origin");
+    check(finite(ray.direction) && std::abs(strata::length(ray.direction) - 1) < 1e-3f, "camera ray direction");
+  }
+}
+
+void checkMessage(const std::string& what) {
+  if (what.empty()) finding("InputError with an empty message");
+  for (const char c : what)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      finding("InputError message with a control character (not one printable line): " + what);
+  if (what.find(": ") == std::string::npos) finding("InputError message without FILE: — " + what);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const MemoryFileSource files = split(std::string_view(reinterpret_cast<const char*>(data), size));
+  try {
+    const strata::Scene scene = strata::loadScene(files, "scene.json");
+    checkScene(scene);
+  } catch (const InputError& e) {
+    checkMessage(e.what());  // expected: bad input, reported as one line
+  } catch (const std::exception& e) {
+    finding(std::string("unexpected exception: ") + e.what());
+  }
+  return 0;
+}

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Fuzz smoke test of the scene loader: builds fuzz/fuzz_scene (libFuzzer, clang, ASan + UBSan) in
+# build-fuzz/ and runs it for 60 s from seeds assembled here from scenes/, tests/corpus/ and
+# tests/corpus-valid/ (written to build-fuzz/seeds/ on every run; nothing of it is committed).
+# Exit 0: no finding. Non-zero: a finding; the input is in build-fuzz/findings/ and
+#   build-fuzz/fuzz/fuzz_scene build-fuzz/findings/crash-…  reproduces it.
+# Idempotent: configure and build only redo what changed; build-fuzz/fuzz-corpus/ keeps the inputs
+# found so far for the next run. Needs clang (scripts/install-deps.sh installs it).
+# Environment: FUZZ_SECONDS (default 60), FUZZ_BUILD (default build-fuzz), JOBS (default 2).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${FUZZ_BUILD:-build-fuzz}
+seconds=${FUZZ_SECONDS:-60}
+
+if ! command -v clang++ >/dev/null; then
+  echo "fuzz-smoke: clang++ not found: run scripts/install-deps.sh" >&2
+  exit 2
+fi
+
+echo "fuzz-smoke: building $build/fuzz/fuzz_scene"
+CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_BUILD_FUZZ=ON \
+  -DSTRATA_BUILD_TESTS=OFF -DSTRATA_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS='-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer' \
+  >/dev/null
+cmake --build "$build" -j "${JOBS:-2}" --target fuzz_scene >/dev/null
+
+# Seeds in the harness's format (fuzz/fuzz_scene.cpp): scene.json, then "----", the first OBJ of
+# the folder, "----", its first MTL.
+seeds="$build/seeds"
+rm -rf "$seeds"
+mkdir -p "$seeds" "$build/fuzz-corpus" "$build/findings"
+n=0
+for dir in scenes/*/ tests/corpus/*/ tests/corpus-valid/*/; do
+  scene="${dir}scene.json"
+  [ -f "$scene" ] || continue  # a case whose scene.json is a directory has nothing to seed
+  obj=$(find "$dir" -maxdepth 2 -type f -name '*.obj' | LC_ALL=C sort | head -n 1)
+  mtl=$(find "$dir" -maxdepth 2 -type f -name '*.mtl' | LC_ALL=C sort | head -n 1)
+  n=$((n + 1))
+  {
+    cat "$scene"
+    if [ -n "$obj" ] || [ -n "$mtl" ]; then
+      printf '\n----\n'
+      [ -n "$obj" ] && cat "$obj"
+      if [ -n "$mtl" ]; then
+        printf '\n----\n'
+        cat "$mtl"
+      fi
+    fi
+  } >"$seeds/seed-$(printf '%03d' "$n")"
+done
+echo "fuzz-smoke: $n seeds; fuzzing for $seconds s"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+log="$build/fuzz.log"
+set +e
+"$build/fuzz/fuzz_scene" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+  -max_len=16384 -dict=fuzz/scene.dict -artifact_prefix="$build/findings/" -print_final_stats=1 \
+  "$build/fuzz-corpus" "$seeds" >"$log" 2>&1
+rc=$?
+set -e
+grep -E '^stat::number_of_executed_units|^stat::new_units_added|^stat::peak_rss_mb|Done [0-9]+ runs' "$log" || true
+if [ "$rc" -ne 0 ]; then
+  echo "fuzz-smoke: FINDING (libFuzzer exit code $rc); the end of $log:" >&2
+  tail -n 40 "$log" >&2
+  ls -1 "$build"/findings/ >&2 || true
+  exit 1
+fi
+echo "fuzz-smoke: no finding"
