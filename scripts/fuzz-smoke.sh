@@ -33,8 +33,8 @@ n=0
 for dir in scenes/*/ tests/corpus/*/ tests/corpus-valid/*/; do
   scene="${dir}scene.json"
   [ -f "$scene" ] || continue  # a case whose scene.json is a directory has nothing to seed
-  obj=$(find "$dir" -maxdepth 2 -type f -name '*.obj' | LC_ALL=C sort | head -n 1)
-  mtl=$(find "$dir" -maxdepth 2 -type f -name '*.mtl' | LC_ALL=C sort | head -n 1)
+  obj=$(find "$dir" -maxdepth 2 -type f -name '*.obj' | LC_ALL=C sort | sed -n 1p)
+  mtl=$(find "$dir" -maxdepth 2 -type f -name '*.mtl' | LC_ALL=C sort | sed -n 1p)
   n=$((n + 1))
   {
     cat "$scene"
