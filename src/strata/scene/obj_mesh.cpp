@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "strata/core/error.h"
@@ -35,7 +37,9 @@ Material materialFromMtl(const tinyobj::material_t& m) {
   } else if (!isBlack(ks)) {
     material.type = MaterialType::Glossy;
     material.reflectance = ks;
-    material.roughness = std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f));
+    material.roughness = m.shininess <= 1e8f
+                             ? std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f))
+                             : 0.0f;  // refused by checkMtlMaterial: Ns beyond 1e8, inf or NaN
   } else {
     material.type = MaterialType::Diffuse;
     material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
@@ -54,6 +58,98 @@ void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
   if (!isFinite(m.emission) || minComponent(m.emission) < 0)
     throw InputError(mtlPath, place, "Ke must be finite and non-negative");
   if (!(m.ior >= 1.0f && m.ior <= 4.0f)) throw InputError(mtlPath, place, "Ni must lie in [1, 4]");
+  // α = sqrt(2 / (Ns + 2)): Ns = inf gave α = 0 and Ns = NaN (tinyobjloader reads "0e999" as
+  // 0 · inf) gave α = NaN, both of which break GGX. Ns <= 1e8 keeps α >= 1.4e-4, within the
+  // [1e-4, 1] that scene.json's "roughness" allows.
+  if (m.type == MaterialType::Glossy && !(m.roughness >= 1e-4f && m.roughness <= 1.0f))
+    throw InputError(mtlPath, place, "Ns must be a finite number of at most 1e8");
+}
+
+// tinyobjloader is fragile beyond what strata reads of it: its number parser overflows a signed
+// int (undefined behaviour) on a ten-digit exponent such as "0.e-2147483648" (found by
+// fuzz/fuzz_scene), and it reads face indices with atoi, which wraps beyond the range of int
+// ("f 1 2 4294967298" became the valid index 2). So each line is looked at before it gets there:
+// only the statements strata uses are passed on (normals, texture coordinates, groups, texture
+// maps… are ignored anyway), and their numbers are checked first.
+
+// Lines as tinyobjloader splits them: at '\n', '\r' and "\r\n".
+std::vector<std::string_view> statementLines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  size_t start = 0;
+  for (size_t i = 0; i <= text.size(); ++i)
+    if (i == text.size() || text[i] == '\n' || text[i] == '\r') {
+      lines.push_back(text.substr(start, i - start));
+      start = i + 1;
+    }
+  return lines;
+}
+
+// The words of a line, split at spaces and tabs (tinyobjloader's IS_SPACE); the first is the
+// statement keyword, which tinyobjloader only recognises when a space or tab follows it.
+std::vector<std::string_view> wordsOf(std::string_view line) {
+  std::vector<std::string_view> words;
+  for (size_t i = 0; i < line.size();) {
+    i = line.find_first_not_of(" \t", i);
+    if (i == std::string_view::npos) break;
+    const size_t end = std::min(line.find_first_of(" \t", i), line.size());
+    words.push_back(line.substr(i, end - i));
+    i = end;
+  }
+  if (!words.empty() && words[0].data() + words[0].size() == line.data() + line.size())
+    words[0] = {};  // a keyword with nothing after it is no statement
+  return words;
+}
+
+std::string shown(std::string_view word) {
+  return word.size() <= 32 ? std::string(word) : std::string(word.substr(0, 32)) + "...";
+}
+
+// An exponent with more than 9 significant digits is where tinyobjloader's parser overflows; any
+// such number is 0, inf or NaN as a float anyway.
+bool exponentTooLong(std::string_view word) {
+  const size_t e = word.find_first_of("eE");
+  if (e == std::string_view::npos) return false;
+  size_t i = e + 1;
+  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+  while (i < word.size() && word[i] == '0') ++i;
+  size_t digits = 0;
+  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++digits, ++i;
+  return digits > 9;
+}
+
+// The MTL statements strata maps (materialFromMtl); the others are dropped before LoadMtl.
+bool isMtlStatementUsed(std::string_view keyword) {
+  return keyword == "newmtl" || keyword == "Kd" || keyword == "Ks" || keyword == "Ke" ||
+         keyword == "Ns" || keyword == "Ni" || keyword == "illum";
+}
+
+// The MTL text as LoadMtl gets it: used statements only, their numbers checked.
+std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
+  std::string kept, material;
+  int line = 0;
+  size_t lineStart = 0;
+  for (size_t lineEnd = 0; lineStart <= content.size(); lineStart = lineEnd + 1) {
+    lineEnd = std::min(content.find('\n', lineStart), content.size());
+    ++line;
+    for (std::string_view statement :
+         statementLines(content.substr(lineStart, lineEnd - lineStart))) {
+      const std::vector<std::string_view> words = wordsOf(statement);
+      if (words.empty() || !isMtlStatementUsed(words[0])) continue;
+      if (words[0] == "newmtl") {
+        material = std::string(statement.substr(statement.find("newmtl") + 7));
+        material.erase(material.find_last_not_of(" \t") + 1);
+      } else {
+        for (size_t k = 1; k < words.size(); ++k)
+          if (exponentTooLong(words[k]))
+            throw InputError(mtlPath,
+                             (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
+                                 std::to_string(line),
+                             "number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+      }
+      kept.append(statement).push_back('\n');
+    }
+  }
+  return kept;
 }
 
 // Reads "mtllib" files through the FileSource, relative to the OBJ.
@@ -73,12 +169,15 @@ class MtlReader : public tinyobj::MaterialReader {
       throw InputError(objPath_, "line " + std::to_string(line_),
                        "cannot read the material library '" + name + "' (" + path + ")");
     }
-    std::istringstream in(content);
+    std::istringstream in(checkedMtl(content, path));
+    const size_t before = materials->size();
     tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
-    mtlPaths.push_back(path);
+    // Each material's own file, for its messages (with two mtllib lines, the last one read used
+    // to be named for every material). The first definition of a name wins, as in mtlMaterials.
+    for (size_t i = before; i < materials->size(); ++i) mtlPathOf.emplace((*materials)[i].name, path);
     return true;
   }
-  std::vector<std::string> mtlPaths;
+  std::map<std::string, std::string> mtlPathOf;  // material name → the MTL file defining it
 
  private:
   const FileSource& files_;
@@ -100,7 +199,7 @@ struct ObjState {
   std::vector<bool> finiteVertex;
   std::map<std::string, tinyobj::material_t> mtlMaterials;
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
-  std::string mtlPath;
+  const std::map<std::string, std::string>* mtlPathOf = nullptr;
   std::optional<uint32_t> current;  // material of the faces that follow
 
   [[noreturn]] void fail(const std::string& message) const {
@@ -128,7 +227,7 @@ struct ObjState {
       if (mtl == mtlMaterials.end())
         fail("material '" + name + "' is defined neither in the scene's materials nor in an MTL");
       Material m = materialFromMtl(mtl->second);
-      checkMtlMaterial(m, mtlPath);
+      checkMtlMaterial(m, mtlPathOf->at(name));
       id = resolver.addMtlMaterial(m);
     }
     return resolved[name] = *id;
@@ -160,6 +259,21 @@ struct ObjState {
   }
 };
 
+// Face indices (the v of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
+void checkFaceIndices(const std::vector<std::string_view>& words, const ObjState& state) {
+  for (size_t w = 1; w < words.size(); ++w) {
+    const std::string_view vertex = words[w].substr(0, words[w].find('/'));
+    size_t k = vertex.empty() || (vertex[0] != '+' && vertex[0] != '-') ? 0 : 1;  // as atoi
+    long long value = 0;
+    for (; k < vertex.size() && vertex[k] >= '0' && vertex[k] <= '9'; ++k) {
+      value = value * 10 + (vertex[k] - '0');
+      if (value > std::numeric_limits<int>::max())
+        state.fail("vertex index " + shown(vertex) + " is out of range (" +
+                   std::to_string(state.vertexCount()) + " vertices defined so far)");
+    }
+  }
+}
+
 }  // namespace
 
 void appendObjMesh(const FileSource& files, const std::string& path, const std::string& content,
@@ -177,7 +291,9 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     auto& s = *static_cast<ObjState*>(user);
     const Vec3 p{x, y, z};
     s.scene.mesh.positions.push_back(p);
-    s.finiteVertex.push_back(isFinite(p));
+    // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
+    // a non-finite one (its faces are skipped and counted).
+    s.finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
   };
   cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
     static_cast<ObjState*>(user)->addFace(indices, count);
@@ -192,16 +308,29 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
 
   MtlReader mtlReader(files, path, state.line);
+  state.mtlPathOf = &mtlReader.mtlPathOf;
   std::istringstream in(content);
   std::string line;
   while (std::getline(in, line)) {
     ++state.line;
-    std::istringstream lineStream(line);
-    std::string warn, err;
-    const size_t mtlFilesBefore = mtlReader.mtlPaths.size();
-    if (!tinyobj::LoadObjWithCallback(lineStream, cb, &state, &mtlReader, &warn, &err))
-      state.fail(err.empty() ? "cannot parse this line" : err);
-    if (mtlReader.mtlPaths.size() > mtlFilesBefore) state.mtlPath = mtlReader.mtlPaths.back();
+    for (std::string_view statement : statementLines(line)) {
+      const std::vector<std::string_view> words = wordsOf(statement);
+      if (words.empty()) continue;
+      const std::string_view keyword = words[0];
+      if (keyword == "v") {
+        for (size_t k = 1; k < words.size(); ++k)
+          if (exponentTooLong(words[k]))
+            state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+      } else if (keyword == "f") {
+        checkFaceIndices(words, state);
+      } else if (keyword != "usemtl" && keyword != "mtllib") {
+        continue;  // not read by strata: never reaches tinyobjloader
+      }
+      std::istringstream statementStream{std::string(statement)};
+      std::string warn, err;
+      if (!tinyobj::LoadObjWithCallback(statementStream, cb, &state, &mtlReader, &warn, &err))
+        state.fail(err.empty() ? "cannot parse this line" : err);
+    }
   }
 }
 
