@@ -9,7 +9,7 @@
 
 namespace strata {
 
-// Why `desc` cannot make a camera, checked in double precision like the basis itself.
+// Why `desc` cannot make a camera (the loader reports it with the JSON path).
 enum class CameraProblem { None, LookAtEqualsPosition, UpParallel };
 CameraProblem cameraProblem(const CameraDesc& desc);
 

@@ -24,10 +24,9 @@ CameraDesc parseCamera(const JsonNode& node) {
   CameraDesc camera;
   camera.position = node.at("position").vec3(-kMaxCoordinate, kMaxCoordinate);
   camera.lookAt = node.at("look_at").vec3(-kMaxCoordinate, kMaxCoordinate);
-  camera.up = node.at("up").vec3(-kHuge, kHuge);
+  camera.up = node.at("up").vec3(-kMaxCoordinate, kMaxCoordinate);
   camera.fovYDegrees = static_cast<float>(node.at("fov_y").number(1e-3, 179.0));
-  // Checked by the camera itself, in double precision: in float, |look_at - position|^2
-  // overflows from distances of about 1e19 on, and a far but valid camera was refused.
+  // Checked by the camera itself, so the loader refuses exactly what the camera cannot build.
   switch (cameraProblem(camera)) {
     case CameraProblem::LookAtEqualsPosition:
       node.at("look_at").fail("must differ from the camera position");
