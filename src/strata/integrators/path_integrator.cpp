@@ -167,7 +167,6 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     if (record) {
       record->directionPdf = v.directionPdf;
       record->specular = v.specularBounce;
-      record->throughput = throughput;
     }
 
     // Russian roulette: survive with probability q, divide by q, so E[T] is unchanged.
