@@ -57,7 +57,8 @@ std::vector<std::string> primaryMaterials(const Scene& scene, const Accel& accel
     for (int x = 0; x < scene.settings.width; ++x) {
       const Ray ray = camera.generateRay(x, y, {0.5f, 0.5f});
       Hit hit;
-      labels.push_back(accel.intersect(ray, hit) ? scene.materials[scene.materialOf(hit.primitive)].name : "");
+      labels.push_back(
+          accel.intersect(ray, hit) ? scene.materials[scene.materialOf(hit.primitive)].name : "");
     }
   return labels;
 }
@@ -85,11 +86,14 @@ void study(const std::string& sceneName, int width, int height, int spp, int ref
   const Accel accel(scene);
   fmt::print(stderr, "{}: reference mis at {} spp…\n", sceneName, referenceSpp);
   const Result reference = renderWith(scene, accel, findPreset("mis")->settings, referenceSpp, 999);
-  writeImage(reference.image, fmt::format("{}/{}-reference-mis-{}spp.png", outDir, sceneName, referenceSpp));
-  writeExr(reference.image, fmt::format("{}/{}-reference-mis-{}spp.exr", outDir, sceneName, referenceSpp));
+  writeImage(reference.image,
+             fmt::format("{}/{}-reference-mis-{}spp.png", outDir, sceneName, referenceSpp));
+  writeExr(reference.image,
+           fmt::format("{}/{}-reference-mis-{}spp.exr", outDir, sceneName, referenceSpp));
   const std::vector<std::string> labels = primaryMaterials(scene, accel);
 
-  fmt::print("\n### {} ({}×{}), relMSE against `mis` at {} spp\n\n", sceneName, width, height, referenceSpp);
+  fmt::print("\n### {} ({}×{}), relMSE against `mis` at {} spp\n\n", sceneName, width, height,
+             referenceSpp);
   std::string header = fmt::format(
       "| preset | equal spp ({}) relMSE | M samples/s | equal time ({} s) relMSE | spp reached |",
       spp, seconds);
@@ -101,14 +105,16 @@ void study(const std::string& sceneName, int width, int height, int spp, int ref
   fmt::print("{}\n{}\n", header, separator);
   for (const char* preset : {"reference", "bsdf", "nee", "mis"}) {
     const Result eqSpp = renderWith(scene, accel, findPreset(preset)->settings, spp, 1);
-    const Result eqTime = renderWith(scene, accel, findPreset(preset)->settings, kMaxSpp, 2, seconds);
+    const Result eqTime =
+        renderWith(scene, accel, findPreset(preset)->settings, kMaxSpp, 2, seconds);
     writeImage(eqSpp.image, fmt::format("{}/{}-{}-{}spp.png", outDir, sceneName, preset, spp));
     writeImage(relMseHeatmap(eqSpp.image, reference.image),
                fmt::format("{}/{}-{}-{}spp-error.png", outDir, sceneName, preset, spp));
-    std::string row = fmt::format("| `{}` | {:.4g} | {:.2f} | {:.4g} | {} |", preset,
-                                  regionRelMse(eqSpp.image, reference.image, labels, ""),
-                                  eqSpp.stats.samples / eqSpp.stats.seconds * 1e-6,
-                                  regionRelMse(eqTime.image, reference.image, labels, ""), eqTime.stats.spp);
+    std::string row =
+        fmt::format("| `{}` | {:.4g} | {:.2f} | {:.4g} | {} |", preset,
+                    regionRelMse(eqSpp.image, reference.image, labels, ""),
+                    eqSpp.stats.samples / eqSpp.stats.seconds * 1e-6,
+                    regionRelMse(eqTime.image, reference.image, labels, ""), eqTime.stats.spp);
     for (const std::string& r : regions)
       row += fmt::format(" {:.4g} |", regionRelMse(eqSpp.image, reference.image, labels, r));
     fmt::print("{}\n", row);
@@ -128,6 +134,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   const int k = quick ? 4 : 1;
   study("cornell-box", 256 / k, 256 / k, 16, 4096 / k, 10.0 / k, {}, out);
-  study("veach-mis", 384 / k, 256 / k, 16, 2048 / k, 10.0 / k, {"plate1", "plate2", "plate3", "plate4"}, out);
+  study("veach-mis", 384 / k, 256 / k, 16, 2048 / k, 10.0 / k,
+        {"plate1", "plate2", "plate3", "plate4"}, out);
   return 0;
 }

@@ -63,8 +63,8 @@ MemoryFileSource split(std::string_view data) {
   size_t start = 0;
   for (size_t lineStart = 0; parts.size() < 2 && lineStart <= data.size();) {
     const size_t end = data.find('\n', lineStart);
-    const std::string_view line =
-        data.substr(lineStart, end == std::string_view::npos ? std::string_view::npos : end - lineStart);
+    const std::string_view line = data.substr(
+        lineStart, end == std::string_view::npos ? std::string_view::npos : end - lineStart);
     if (line == "----") {
       parts.emplace_back(data.substr(start, lineStart - start));
       start = end == std::string_view::npos ? data.size() : end + 1;
@@ -104,10 +104,12 @@ void checkScene(const strata::Scene& scene) {
   check(s.spp >= 1 && s.spp <= strata::kMaxSpp, "spp");
   check(s.maxDepth >= 0 && s.maxDepth <= strata::kMaxDepth, "max_depth");
   for (const strata::Material& m : scene.materials) {
-    check(finite(m.albedo) && strata::minComponent(m.albedo) >= 0 && strata::maxComponent(m.albedo) <= 1,
+    check(finite(m.albedo) && strata::minComponent(m.albedo) >= 0 &&
+              strata::maxComponent(m.albedo) <= 1,
           "albedo");
     check(finite(m.reflectance) && strata::minComponent(m.reflectance) >= 0 &&
-              strata::maxComponent(m.reflectance) <= 1, "reflectance");
+              strata::maxComponent(m.reflectance) <= 1,
+          "reflectance");
     check(finite(m.emission) && strata::minComponent(m.emission) >= 0, "emission");
     check(m.ior >= 1 && m.ior <= 4, "ior");
     check(m.roughness > 0 && m.roughness <= 1, "roughness");
@@ -120,8 +122,8 @@ void checkScene(const strata::Scene& scene) {
       check(mesh.triangles[t][k] < mesh.positions.size(), "vertex index");
       check(inRange(mesh.vertex(t, k)), "vertex of a kept triangle");
     }
-    const strata::Vec3 n = strata::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0),
-                                         mesh.vertex(t, 2) - mesh.vertex(t, 0));
+    const strata::Vec3 n =
+        strata::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0), mesh.vertex(t, 2) - mesh.vertex(t, 0));
     check(strata::length(n) > 0 && std::isfinite(strata::length(n)), "triangle area");
   }
   for (const strata::Sphere& sphere : scene.spheres) {
@@ -134,7 +136,8 @@ void checkScene(const strata::Scene& scene) {
   for (const auto& [x, y] : {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}}) {
     const strata::Ray ray = camera.generateRay(x, y, {0.5f, 0.5f});
     check(inRange(ray.origin), "camera ray origin");
-    check(finite(ray.direction) && std::abs(strata::length(ray.direction) - 1) < 1e-3f, "camera ray direction");
+    check(finite(ray.direction) && std::abs(strata::length(ray.direction) - 1) < 1e-3f,
+          "camera ray direction");
   }
 }
 

@@ -160,7 +160,8 @@ TEST_P(CorpusValid, RendersWithExitCode0) {
   ASSERT_TRUE(fs::exists(tmp + "/out.exr"));
   const Image image = readExr(tmp + "/out.exr");
   EXPECT_EQ(image.rgb.size(), static_cast<size_t>(image.width) * image.height * 3);
-  EXPECT_TRUE(std::all_of(image.rgb.begin(), image.rgb.end(), [](float v) { return std::isfinite(v); }));
+  EXPECT_TRUE(
+      std::all_of(image.rgb.begin(), image.rgb.end(), [](float v) { return std::isfinite(v); }));
   for (const fs::directory_entry& entry : fs::directory_iterator(tmp))
     EXPECT_EQ(entry.path().filename().string(), "out.exr") << "left behind: " << entry.path();
   fs::remove_all(tmp);
@@ -169,7 +170,8 @@ TEST_P(CorpusValid, RendersWithExitCode0) {
 INSTANTIATE_TEST_SUITE_P(Cases, CorpusValid, testing::ValuesIn(caseDirs("corpus-valid")), testName);
 
 // Hostile files that git cannot hold, made at run time.
-const char* kScene = R"({"camera": {"type": "perspective", "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40},
+const char* kScene =
+    R"({"camera": {"type": "perspective", "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40},
  "film": {"width": 4, "height": 4}, "render": {"spp": 1, "max_depth": 1},
  "materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
  "shapes": [{"type": "obj", "file": "mesh.obj", "material": "a"}]}
@@ -196,8 +198,9 @@ TEST(CorpusGenerated, MeshIsASparseFileOf2GiB) {
   test::writeFile(dir + "/scene.json", kScene);
   test::writeFile(dir + "/mesh.obj", "v 0 0 0\n");
   fs::resize_file(dir + "/mesh.obj", 2ULL << 30);  // sparse: no disk used, but 2 GiB to read
-  expectRejected(dir + "/scene.json", dir + "/scene.json: shapes[0].file: cannot read the mesh: " +
-                                          dir + "/mesh.obj: is 2147483648 bytes, more than the limit");
+  expectRejected(dir + "/scene.json",
+                 dir + "/scene.json: shapes[0].file: cannot read the mesh: " + dir +
+                     "/mesh.obj: is 2147483648 bytes, more than the limit");
   fs::remove_all(dir);
 }
 
@@ -205,8 +208,8 @@ TEST(CorpusGenerated, MeshIsASymlinkLoop) {
   const std::string dir = test::makeTempDir();
   test::writeFile(dir + "/scene.json", kScene);
   fs::create_symlink("mesh.obj", dir + "/mesh.obj");
-  expectRejected(dir + "/scene.json", dir + "/scene.json: shapes[0].file: cannot read the mesh: " +
-                                          dir + "/mesh.obj: ");
+  expectRejected(dir + "/scene.json",
+                 dir + "/scene.json: shapes[0].file: cannot read the mesh: " + dir + "/mesh.obj: ");
   fs::remove_all(dir);
 }
 

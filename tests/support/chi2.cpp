@@ -17,8 +17,7 @@ std::string Chi2Result::describe() const {
 }
 
 Chi2Result chi2TestDirections(const std::function<std::optional<Vec3>(Point2)>& sample,
-                              const std::function<double(const Vec3&)>& pdf,
-                              const Chi2Options& o) {
+                              const std::function<double(const Vec3&)>& pdf, const Chi2Options& o) {
   const int bins = o.cosThetaBins * o.phiBins;
   auto binOf = [&](const Vec3& w) {
     const double z = std::clamp<double>(w.z, -1.0, 1.0);

@@ -1,12 +1,11 @@
 #include "strata/cli/cli.h"
 
 #include <fmt/core.h>
-
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
-#include <csignal>
+#include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -62,7 +61,8 @@ void onSignal(int) {
 }
 
 struct SignalGuard {
-  struct sigaction previousInt {}, previousTerm {};
+  struct sigaction previousInt {
+  }, previousTerm{};
   SignalGuard() {
     gStopRequested = false;
     struct sigaction action {};
@@ -92,11 +92,13 @@ void checkOutputPath(const std::string& path, bool image) {
 
 // Replays one sample single-threaded and prints each vertex of its path: the same random numbers
 // (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
-int debugSampleCommand(const Scene& scene, const IntegratorSettings& settings, const RenderArgs& args) {
+int debugSampleCommand(const Scene& scene, const IntegratorSettings& settings,
+                       const RenderArgs& args) {
   const int x = args.debugPixel[0], y = args.debugPixel[1];
   if (x < 0 || y < 0 || x >= scene.settings.width || y >= scene.settings.height)
-    throw InputError("--debug-pixel", "", fmt::format("pixel {} {} is outside the {}x{} film", x, y,
-                                                      scene.settings.width, scene.settings.height));
+    throw InputError("--debug-pixel", "",
+                     fmt::format("pixel {} {} is outside the {}x{} film", x, y,
+                                 scene.settings.width, scene.settings.height));
   const uint64_t index = args.debugSample.value_or(0);
   const Accel accel(scene);
   const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
@@ -110,12 +112,14 @@ int debugSampleCommand(const Scene& scene, const IntegratorSettings& settings, c
   fmt::print("pixel {} {}, sample {}, seed {}, integrator {}\n", x, y, index, scene.settings.seed,
              args.integrator);
   for (const TraceVertex& v : trace)
-    fmt::print("  vertex {}: p {} material {} {}  emission {} (weight {:.4g})  nee {}  pdf {:.6g}{}  "
-               "throughput {}\n",
-               v.depth, rgb(v.position), v.material, v.frontFace ? "front" : "back",
-               rgb(v.emissionAdded), v.emissionWeight, rgb(v.directLight), v.directionPdf,
-               v.specular ? " (specular)" : "", rgb(v.throughput));
-  fmt::print("radiance {}{}\n", rgb(L), isFinite(L) && minComponent(L) >= 0 ? "" : "  <- dropped in renders");
+    fmt::print(
+        "  vertex {}: p {} material {} {}  emission {} (weight {:.4g})  nee {}  pdf {:.6g}{}  "
+        "throughput {}\n",
+        v.depth, rgb(v.position), v.material, v.frontFace ? "front" : "back", rgb(v.emissionAdded),
+        v.emissionWeight, rgb(v.directLight), v.directionPdf, v.specular ? " (specular)" : "",
+        rgb(v.throughput));
+  fmt::print("radiance {}{}\n", rgb(L),
+             isFinite(L) && minComponent(L) >= 0 ? "" : "  <- dropped in renders");
   return kExitOk;
 }
 
@@ -129,8 +133,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   s.maxDepth = args.maxDepth.value_or(s.maxDepth);
   s.seed = args.seed.value_or(s.seed);
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
-    throw InputError("--width/--height", "", "film exceeds the limit of " +
-                                                 std::to_string(kMaxFilmPixels) + " pixels");
+    throw InputError("--width/--height", "",
+                     "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
 
   const Preset* preset = findPreset(args.integrator);
   IntegratorSettings settings = preset->settings;
@@ -147,9 +151,10 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   if (!args.debugPixel.empty()) return debugSampleCommand(scene, settings, args);
 
   if (args.outputs.empty()) {
-    const std::string base = std::filesystem::path(scene.name).stem().string() == "scene"
-                                 ? std::filesystem::path(scene.name).parent_path().filename().string()
-                                 : std::filesystem::path(scene.name).stem().string();
+    const std::string base =
+        std::filesystem::path(scene.name).stem().string() == "scene"
+            ? std::filesystem::path(scene.name).parent_path().filename().string()
+            : std::filesystem::path(scene.name).stem().string();
     std::filesystem::create_directories("out");
     args.outputs = {"out/" + base + ".exr", "out/" + base + ".png"};
   }
@@ -162,7 +167,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   Film film(s.width, s.height);
   const uint64_t fingerprint = renderFingerprint(scene, settings);
   if (!args.resumePath.empty()) loadCheckpoint(args.resumePath, film, fingerprint);
-  const std::string checkpointPath = !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
+  const std::string checkpointPath =
+      !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
 
   RenderOptions options;
   options.spp = s.spp;
@@ -174,7 +180,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   if (!checkpointPath.empty())
     options.afterPass = [&](const Film& f) {
       const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - lastCheckpoint).count() < args.checkpointEvery) return;
+      if (std::chrono::duration<double>(now - lastCheckpoint).count() < args.checkpointEvery)
+        return;
       saveCheckpoint(checkpointPath, f, fingerprint);
       lastCheckpoint = now;
     };
@@ -194,11 +201,14 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
                stats.sppMax > stats.spp ? fmt::format(" ({} in some pixels)", stats.sppMax) : "");
 
   if (stats.droppedSamples > 0)
-    fmt::print(stderr, "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, sample {})\n",
-               stats.droppedSamples, stats.firstDroppedPixel % s.width, stats.firstDroppedPixel / s.width,
-               stats.firstDroppedSample);
+    fmt::print(stderr,
+               "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, "
+               "sample {})\n",
+               stats.droppedSamples, stats.firstDroppedPixel % s.width,
+               stats.firstDroppedPixel / s.width, stats.firstDroppedSample);
   if (scene.skippedDegenerateTriangles > 0 && !args.quiet)
-    fmt::print(stderr, "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
+    fmt::print(stderr,
+               "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
                scene.skippedDegenerateTriangles);
 
   Image image;
@@ -247,9 +257,10 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   if (!args.quiet) {
     std::string outs;
     for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
-    fmt::print("{}: {}x{}, {} spp, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> {}\n",
-               scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
-               stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
+    fmt::print(
+        "{}: {}x{}, {} spp, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> {}\n",
+        scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
+        stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
   }
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
@@ -257,7 +268,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
 // A CLI11 transformer from names to enum values whose help shows just the names: {a,b,c}.
 template <typename Enum>
 CLI::CheckedTransformer choices(std::vector<std::pair<std::string, Enum>> names) {
-  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(names.begin(), names.end()), CLI::ignore_case);
+  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(names.begin(), names.end()),
+                            CLI::ignore_case);
   std::string list;
   for (const auto& [name, value] : names) list += (list.empty() ? "" : ",") + name;
   t.description("{" + list + "}");
@@ -272,10 +284,13 @@ int compareCommand(const std::string& testPath, const std::string& referencePath
   const ImageComparison c = compareImages(test, reference, testPath);
   fmt::print("MSE     {:.6g}\n", c.mse);
   fmt::print("relMSE  {:.6g}   (mean of (t-r)^2 / (r^2 + {}))\n", c.relMse, kRelMseEpsilon);
-  fmt::print("bias    R {:+.6g}  G {:+.6g}  B {:+.6g}   (mean of t-r)\n", c.bias[0], c.bias[1], c.bias[2]);
+  fmt::print("bias    R {:+.6g}  G {:+.6g}  B {:+.6g}   (mean of t-r)\n", c.bias[0], c.bias[1],
+             c.bias[2]);
   if (c.hasZ)
-    fmt::print("z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from the variance layers)\n",
-               c.z[0], c.z[1], c.z[2]);
+    fmt::print(
+        "z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from the variance "
+        "layers)\n",
+        c.z[0], c.z[1], c.z[2]);
   if (!heatmapPath.empty()) writeImage(relMseHeatmap(test, reference), heatmapPath);
   return kExitOk;
 }
@@ -290,7 +305,9 @@ int runCli(int argc, char** argv) {
 
   RenderArgs args;
   CLI::App* render = app.add_subcommand("render", "render a scene file or a built-in scene");
-  render->add_option("scene", args.scene, "scene file (.json) or built-in scene name (see 'strata scenes')")
+  render
+      ->add_option("scene", args.scene,
+                   "scene file (.json) or built-in scene name (see 'strata scenes')")
       ->required();
   render->add_option("-o,--output", args.outputs,
                      "output image, by extension: .exr (linear float RGB + variance layer + "
@@ -302,8 +319,9 @@ int runCli(int argc, char** argv) {
       ->check(CLI::Range(1, kMaxFilmSide));
   render->add_option("--height", args.height, "film height in pixels (overrides film.height)")
       ->check(CLI::Range(1, kMaxFilmSide));
-  render->add_option("--max-depth", args.maxDepth,
-                     "maximum number of bounces: 0 = emission only, 1 = direct light only")
+  render
+      ->add_option("--max-depth", args.maxDepth,
+                   "maximum number of bounces: 0 = emission only, 1 = direct light only")
       ->check(CLI::Range(0, kMaxDepth));
   std::vector<std::string> presetNames;
   std::string presetHelp = "estimator preset:";
@@ -347,8 +365,10 @@ int runCli(int argc, char** argv) {
       "preset's: off for reference, on for the others)");
   render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
   render->add_option("--seed", args.seed, "random seed (overrides render.seed; default 0)");
-  render->add_option("--threads", args.threads, "worker threads (default: all cores); the image "
-                                                "does not depend on it")
+  render
+      ->add_option("--threads", args.threads,
+                   "worker threads (default: all cores); the image "
+                   "does not depend on it")
       ->check(CLI::Range(1, 1024));
   render->add_option("--stats", args.statsPath,
                      "write timings and counts as JSON (render_seconds, samples, rays, …)");
@@ -361,14 +381,19 @@ int runCli(int argc, char** argv) {
   render->add_option("--checkpoint", args.checkpointPath,
                      "save the accumulation state to FILE (atomically) every --checkpoint-every "
                      "seconds and at the end, for --resume");
-  render->add_option("--checkpoint-every", args.checkpointEvery, "seconds between checkpoints (default 60)")
+  render
+      ->add_option("--checkpoint-every", args.checkpointEvery,
+                   "seconds between checkpoints (default 60)")
       ->check(CLI::NonNegativeNumber);
   CLI::Option* debugPixel =
-      render->add_option("--debug-pixel", args.debugPixel,
-                         "replay one sample of pixel X Y single-threaded and print every vertex "
-                         "of its path (position, material, weights, pdfs); writes no image")
+      render
+          ->add_option("--debug-pixel", args.debugPixel,
+                       "replay one sample of pixel X Y single-threaded and print every vertex "
+                       "of its path (position, material, weights, pdfs); writes no image")
           ->expected(2);
-  render->add_option("--debug-sample", args.debugSample, "the sample index for --debug-pixel (default 0)")
+  render
+      ->add_option("--debug-sample", args.debugSample,
+                   "the sample index for --debug-pixel (default 0)")
       ->needs(debugPixel);
   render->add_option("--resume", args.resumePath,
                      "continue the render saved in FILE (same scene and settings; --spp may be "

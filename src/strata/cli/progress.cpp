@@ -30,7 +30,8 @@ ProgressReporter::~ProgressReporter() {
 }
 
 void ProgressReporter::run() {
-  const auto interval = mode_ == Mode::Bar ? std::chrono::milliseconds(200) : std::chrono::seconds(10);
+  const auto interval =
+      mode_ == Mode::Bar ? std::chrono::milliseconds(200) : std::chrono::seconds(10);
   std::unique_lock lock(mutex_);
   while (!wake_.wait_for(lock, interval, [this] { return stop_; })) print(false);
 }

@@ -11,7 +11,8 @@
 
 namespace strata {
 
-void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+void writeAtomically(const std::string& path,
+                     const std::function<void(const std::string&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   // The extension stays last so that libraries choosing a codec by extension still see it.

@@ -20,8 +20,6 @@ constexpr uint64_t hashCombine(uint64_t h, uint64_t v) {
 }
 
 // The top 24 bits as a float in [0, 1): exactly representable, never 1.
-constexpr float toUnitFloat(uint64_t bits) {
-  return static_cast<float>(bits >> 40) * 0x1p-24f;
-}
+constexpr float toUnitFloat(uint64_t bits) { return static_cast<float>(bits >> 40) * 0x1p-24f; }
 
 }  // namespace strata

@@ -52,9 +52,9 @@ Accel::Accel(const Scene& scene)
   const TriangleMesh& mesh = scene.mesh;
   if (mesh.size() > 0) {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
       vertices[3 * i + 0] = mesh.positions[i].x;
       vertices[3 * i + 1] = mesh.positions[i].y;
@@ -72,9 +72,9 @@ Accel::Accel(const Scene& scene)
     // Embree's sphere primitive (a point with a radius) reports both the entry and the exit hit,
     // so rays inside a glass sphere find its far side.
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* spheres = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
-        scene.spheres.size()));
+    auto* spheres = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                4 * sizeof(float), scene.spheres.size()));
     for (size_t i = 0; i < scene.spheres.size(); ++i) {
       const Sphere& sphere = scene.spheres[i];
       spheres[4 * i + 0] = sphere.center.x;

@@ -46,7 +46,8 @@ TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
     // A shadow ray from the surface point to the camera must not be blocked by the surface.
     const Vec3 origin = s.spawnOrigin(-primary.direction);
     const Vec3 toEye = scene.camera.position - origin;
-    if (accel.occluded(Ray{origin, normalize(toEye), length(toEye) * (1 - 1e-4f)})) ++shadowSelfHits;
+    if (accel.occluded(Ray{origin, normalize(toEye), length(toEye) * (1 - 1e-4f)}))
+      ++shadowSelfHits;
   }
   EXPECT_GT(hits, 64 * 64 * 7);
   EXPECT_GT(sphereHits, 1000);  // the spheres cover about a tenth of the image: they are exercised
@@ -56,7 +57,8 @@ TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
 
 INSTANTIATE_TEST_SUITE_P(Scales, SelfIntersection, testing::Values(1e-3f, 1.0f, 1e3f, 1e5f),
                          [](const auto& info) {
-                           return "scale" + std::to_string(static_cast<int>(std::log10(info.param)) + 3);
+                           return "scale" +
+                                  std::to_string(static_cast<int>(std::log10(info.param)) + 3);
                          });
 
 }  // namespace

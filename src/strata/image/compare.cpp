@@ -10,10 +10,10 @@ namespace strata {
 namespace {
 void checkSameSize(const Image& test, const Image& reference, const std::string& testName) {
   if (test.width != reference.width || test.height != reference.height)
-    throw InputError(testName, "", "image is " + std::to_string(test.width) + "x" +
-                                       std::to_string(test.height) + ", the reference " +
-                                       std::to_string(reference.width) + "x" +
-                                       std::to_string(reference.height));
+    throw InputError(testName, "",
+                     "image is " + std::to_string(test.width) + "x" + std::to_string(test.height) +
+                         ", the reference " + std::to_string(reference.width) + "x" +
+                         std::to_string(reference.height));
 }
 
 double pixelRelMse(const Image& t, const Image& r, size_t pixel) {
@@ -31,8 +31,9 @@ ImageComparison compareImages(const Image& test, const Image& reference,
   checkSameSize(test, reference, testName);
   ImageComparison out;
   const size_t pixels = size_t(test.width) * test.height;
-  // The reference's variance is added when it has a variance layer; a reference without one (another
-  // renderer's image) is taken as exact, which makes |z| larger: the conservative direction.
+  // The reference's variance is added when it has a variance layer; a reference without one
+  // (another renderer's image) is taken as exact, which makes |z| larger: the conservative
+  // direction.
   out.hasZ = !test.variance.empty();
   const bool referenceVariance = !reference.variance.empty();
   std::array<double, 3> varianceOfBias{};
@@ -73,7 +74,8 @@ Image relMseHeatmap(const Image& test, const Image& reference) {
   for (size_t p = 0; p < size_t(test.width) * test.height; ++p) {
     const double e = pixelRelMse(test, reference, p);
     // log10 from −4 to 1 onto the colour stops.
-    const double s = std::clamp((std::log10(std::max(e, 1e-12)) + 4.0) / 5.0, 0.0, 1.0) * (kStops.size() - 1);
+    const double s =
+        std::clamp((std::log10(std::max(e, 1e-12)) + 4.0) / 5.0, 0.0, 1.0) * (kStops.size() - 1);
     const size_t i = std::min<size_t>(size_t(s), kStops.size() - 2);
     const float f = float(s - i);
     for (int c = 0; c < 3; ++c) {

@@ -68,7 +68,8 @@ Image readExr(const std::string& path) {
     const ptrdiff_t shift = (ptrdiff_t(dw.min.y) * image.width + dw.min.x) * 3;
     Imf::FrameBuffer fb;
     insertSlices(fb, kChannels, image.rgb.data() - shift, image.width);
-    if (withVariance) insertSlices(fb, kVarianceChannels, image.variance.data() - shift, image.width);
+    if (withVariance)
+      insertSlices(fb, kVarianceChannels, image.variance.data() - shift, image.width);
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
 

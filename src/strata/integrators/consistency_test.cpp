@@ -49,7 +49,8 @@ std::vector<TestScene> testScenes() {
     }
   glossy.camera.lookAt = Vec3(1.5f, 0, 0);
   scenes.push_back({"glossy-two-lights", glossy, 8192, 1024});
-  scenes.push_back({"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});
+  scenes.push_back(
+      {"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});
   return scenes;
 }
 
@@ -64,14 +65,20 @@ std::vector<Config> configs() {
     for (LightSelection selection : {LightSelection::Uniform, LightSelection::Power})
       for (MisMode mis : {MisMode::Balance, MisMode::Power}) {
         IntegratorSettings s = findPreset(preset)->settings;
-        if (std::string(preset) == "bsdf" && (selection != LightSelection::Power || mis != MisMode::Balance))
+        if (std::string(preset) == "bsdf" &&
+            (selection != LightSelection::Power || mis != MisMode::Balance))
           continue;  // light selection and heuristic do not matter without NEE
         if (std::string(preset) == "nee" && mis != MisMode::Balance) continue;
         if (std::string(preset) == "mis") s.mis = mis;
         s.lightSelection = selection;
-        out.push_back({std::string(preset) + (s.nextEventEstimation ? selection == LightSelection::Power ? "-power" : "-uniform" : "") +
-                           (std::string(preset) == "mis" ? mis == MisMode::Power ? "-powerheuristic" : "-balance" : ""),
-                       s});
+        out.push_back(
+            {std::string(preset) +
+                 (s.nextEventEstimation ? selection == LightSelection::Power ? "-power" : "-uniform"
+                                        : "") +
+                 (std::string(preset) == "mis"
+                      ? mis == MisMode::Power ? "-powerheuristic" : "-balance"
+                      : ""),
+             s});
       }
   IntegratorSettings spherical = findPreset("mis")->settings;
   spherical.triangleSampling = TriangleSampling::SphericalTriangle;
@@ -117,7 +124,8 @@ double maxBlockZ(const Film& test, const Film& reference, std::string* where) {
 TEST(Consistency, EveryConfigurationConvergesToTheReference) {
   const std::vector<TestScene> scenes = testScenes();
   const std::vector<Config> cfgs = configs();
-  const double z = test::zThreshold(kAlpha, int(scenes.size() * cfgs.size()) * kComparisonsPerImage);
+  const double z =
+      test::zThreshold(kAlpha, int(scenes.size() * cfgs.size()) * kComparisonsPerImage);
   for (const TestScene& ts : scenes) {
     IntegratorSettings reference = findPreset("reference")->settings;
     reference.maxDepth = ts.scene.settings.maxDepth;
@@ -137,7 +145,8 @@ TEST(Consistency, EveryConfigurationConvergesToTheReference) {
 // that sum to 1.02 instead of 1.
 TEST(Consistency, BiasedMisWeightsAreCaught) {
   const std::vector<TestScene> scenes = testScenes();
-  const double z = test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
+  const double z =
+      test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
   const TestScene& furnace = scenes[0];
   IntegratorSettings reference = findPreset("reference")->settings;
   reference.maxDepth = furnace.scene.settings.maxDepth;

@@ -23,7 +23,9 @@ struct D3 {
 };
 D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 cross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+D3 cross(D3 a, D3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 D3 unit(D3 a) {
   const double l = std::sqrt(dot(a, a));
   return {a.x / l, a.y / l, a.z / l};
@@ -48,9 +50,10 @@ TEST(DirectLight, EveryPresetMatchesLambertsPolygonFormula) {
   const Scene scene = loadSceneByPathOrName("cornell-box");
   const Accel accel(scene);
   // The Cornell light's corners (cornell-box.obj), and two points it sees unshadowed.
-  const std::vector<D3> light = {{343, 548.7, 227}, {343, 548.7, 332}, {213, 548.7, 332}, {213, 548.7, 227}};
-  const std::array<Point, 2> points = {{{"back wall", {278, 400, 559.2}, {0, 0, -1}},
-                                        {"floor", {450, 0, 60}, {0, 1, 0}}}};
+  const std::vector<D3> light = {
+      {343, 548.7, 227}, {343, 548.7, 332}, {213, 548.7, 332}, {213, 548.7, 227}};
+  const std::array<Point, 2> points = {
+      {{"back wall", {278, 400, 559.2}, {0, 0, -1}}, {"floor", {450, 0, 60}, {0, 1, 0}}}};
   const Color emission(17, 12, 4), white(0.725f, 0.71f, 0.68f);
   const std::array<const char*, 4> presets = {"reference", "bsdf", "nee", "mis"};
   const double z = test::zThreshold(0.01, int(points.size() * presets.size() * 3));

@@ -20,9 +20,9 @@ struct PathIntegrator::Vertex {
   SurfaceHit surface;
   Frame frame;
   Bsdf bsdf;
-  Vec3 wo;                      // local, towards the previous vertex
-  bool specularBounce = true;   // the camera counts as specular: nothing could sample x1's light
-  float directionPdf = 0;       // solid-angle pdf of the continuation direction
+  Vec3 wo;                     // local, towards the previous vertex
+  bool specularBounce = true;  // the camera counts as specular: nothing could sample x1's light
+  float directionPdf = 0;      // solid-angle pdf of the continuation direction
 };
 
 PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel,

@@ -54,7 +54,7 @@ struct TraceVertex {
   Color directLight;     // NEE contribution added here (throughput included)
   float directionPdf;    // pdf of the continuation direction (0 for a delta lobe)
   bool specular;
-  Color throughput;      // after this vertex's scattering (and Russian roulette)
+  Color throughput;  // after this vertex's scattering (and Russian roulette)
 };
 
 // Per-thread counters, summed by the renderer.

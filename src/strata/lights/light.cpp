@@ -53,7 +53,8 @@ Vec3 triangleNormal(const Light& l) { return normalize(cross(l.p1 - l.p0, l.p2 -
 // Solid-angle density at `ref` of uniform area sampling, for the point p with unit normal n:
 // pdf_ω = d² / (A · cos θ_light), cos θ_light = dot(n, −wi). One-sided: 0 unless cos θ_light > 0.
 // Two-sided (the inside of a sphere) uses |cos θ_light|. 0 when the density is not finite.
-float areaPdfToSolidAngle(const Vec3& ref, const Vec3& p, const Vec3& n, float area, bool oneSided) {
+float areaPdfToSolidAngle(const Vec3& ref, const Vec3& p, const Vec3& n, float area,
+                          bool oneSided) {
   const Vec3 d = p - ref;
   const float dist2 = dot(d, d);
   if (!(dist2 > 0) || !(area > 0)) return 0;
@@ -142,9 +143,9 @@ std::optional<D3> sampleSphericalTriangle(const D3& a, const D3& b, const D3& c,
 // Taylor series is s²/2 + s⁴/8 + …, s = r/d; the closed form needs no switch-over point.)
 struct SphereCone {
   bool outside;
-  double dist2;          // |center − ref|²
-  double sin2ThetaMax;   // r² / d²
-  double oneMinusCos;    // 1 − cos θ_max
+  double dist2;         // |center − ref|²
+  double sin2ThetaMax;  // r² / d²
+  double oneMinusCos;   // 1 − cos θ_max
 };
 
 SphereCone sphereCone(const Light& l, const Vec3& ref) {
@@ -182,8 +183,8 @@ std::optional<LightSample> sampleSphere(const Light& l, const Vec3& ref, Point2 
     const double sinThetaMax = std::sqrt(cone.sin2ThetaMax);
     // The angle α at the centre between the direction to ref and the sampled point, from the
     // angles rather than a ray–sphere intersection (which loses the point for distant spheres).
-    const double cosAlpha = sin2Theta / sinThetaMax +
-                            cosTheta * safeSqrt(1 - sin2Theta / cone.sin2ThetaMax);
+    const double cosAlpha =
+        sin2Theta / sinThetaMax + cosTheta * safeSqrt(1 - sin2Theta / cone.sin2ThetaMax);
     const double sinAlpha = safeSqrt(1 - cosAlpha * cosAlpha);
     const double phi = 2 * M_PI * double(u.y);
     const D3 axis = (1.0 / std::sqrt(cone.dist2)) * (toD(l.center) - toD(ref));  // ref → centre
@@ -231,7 +232,8 @@ std::optional<LightSample> finishTriangleSample(const Light& l, const Vec3& ref,
 std::optional<LightSample> sampleTriangleArea(const Light& l, const Vec3& ref, Point2 u) {
   const Point2 b = sampleUniformTriangle(u);
   const Vec3 p = l.p0 * b.x + l.p1 * b.y + l.p2 * (1.0f - b.x - b.y);
-  return finishTriangleSample(l, ref, p, areaPdfToSolidAngle(ref, p, triangleNormal(l), l.area, true));
+  return finishTriangleSample(l, ref, p,
+                              areaPdfToSolidAngle(ref, p, triangleNormal(l), l.area, true));
 }
 
 std::optional<LightSample> sampleTriangleSpherical(const Light& l, const Vec3& ref, Point2 u,

@@ -26,12 +26,12 @@ namespace strata {
 enum class TriangleSampling { Area, SphericalTriangle };
 
 struct LightSample {
-  Vec3 p;         // the point on the light
-  Vec3 n;         // the light's unit geometric normal at p (its emitting side)
-  Vec3 wi;        // unit direction from the shading point to p
-  float distance; // from the shading point to p
-  Color radiance; // emitted radiance towards the shading point (0 when seen from behind)
-  float pdf;      // solid-angle density of wi at the shading point
+  Vec3 p;          // the point on the light
+  Vec3 n;          // the light's unit geometric normal at p (its emitting side)
+  Vec3 wi;         // unit direction from the shading point to p
+  float distance;  // from the shading point to p
+  Color radiance;  // emitted radiance towards the shading point (0 when seen from behind)
+  float pdf;       // solid-angle density of wi at the shading point
 };
 
 struct Light {
@@ -49,7 +49,8 @@ struct Light {
   std::optional<LightSample> sample(const Vec3& ref, Point2 u, TriangleSampling mode) const;
   // Density sample() would give to the direction from `ref` that reaches the light at point
   // `pOnLight` (with light normal `nOnLight`); 0 if that side does not emit.
-  float pdf(const Vec3& ref, const Vec3& pOnLight, const Vec3& nOnLight, TriangleSampling mode) const;
+  float pdf(const Vec3& ref, const Vec3& pOnLight, const Vec3& nOnLight,
+            TriangleSampling mode) const;
 };
 
 // Every emissive triangle and sphere of the scene, in primitive order.

@@ -23,8 +23,9 @@ using test::Chi2Options;
 using test::chi2TestDirections;
 
 constexpr double kAlpha = 0.01;
-// Šidák over every χ² case of this file: 8 triangle + 3 sphere direction tests, 3 spherical-triangle
-// sub-triangle tests, the radial test of a tiny distant sphere, and 2 light-array frequency tests.
+// Šidák over every χ² case of this file: 8 triangle + 3 sphere direction tests, 3
+// spherical-triangle sub-triangle tests, the radial test of a tiny distant sphere, and 2
+// light-array frequency tests.
 constexpr int kChi2Cases = 17;
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 
@@ -49,7 +50,8 @@ Vec3 toWorld(double x, double y, double z) {
   const double n = std::sqrt(0.01 + 0.64 + 0.25), k[3] = {0.1 / n, 0.8 / n, 0.5 / n};
   const double a = 111 * M_PI / 180, c = std::cos(a), sn = std::sin(a);
   const double kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-  const double kx[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]};
+  const double kx[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2],
+                        k[0] * v[1] - k[1] * v[0]};
   double r[3];
   for (int i = 0; i < 3; ++i) r[i] = v[i] * c + kx[i] * sn + k[i] * kv * (1 - c);
   return {float(r[0]), float(r[1]), float(r[2])};
@@ -100,7 +102,9 @@ std::optional<double> hitTriangle(const Light& l, const Vec3& o, const Vec3& w) 
     r[1] = a[2] * b[0] - a[0] * b[2];
     r[2] = a[0] * b[1] - a[1] * b[0];
   };
-  auto dotD = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto dotD = [](const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
   double p[3], q[3];
   crossD(d, e2, p);
   const double det = dotD(e1, p);
@@ -115,7 +119,8 @@ std::optional<double> hitTriangle(const Light& l, const Vec3& o, const Vec3& w) 
 
 // Ray/sphere in double: the first intersection in front of o (the exit point from inside).
 std::optional<double> hitSphere(const Light& l, const Vec3& o, const Vec3& w) {
-  const double oc[3] = {double(o.x) - l.center.x, double(o.y) - l.center.y, double(o.z) - l.center.z};
+  const double oc[3] = {double(o.x) - l.center.x, double(o.y) - l.center.y,
+                        double(o.z) - l.center.z};
   const double b = oc[0] * w.x + oc[1] * w.y + oc[2] * w.z;
   const double c = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - double(l.radius) * l.radius;
   const double disc = b * b - c;
@@ -135,8 +140,8 @@ struct LightHit {
 };
 
 std::optional<LightHit> findOnLight(const Light& l, const Vec3& o, const Vec3& w) {
-  const std::optional<double> t = l.shape == Light::Shape::Triangle ? hitTriangle(l, o, w)
-                                                                    : hitSphere(l, o, w);
+  const std::optional<double> t =
+      l.shape == Light::Shape::Triangle ? hitTriangle(l, o, w) : hitSphere(l, o, w);
   if (!t) return std::nullopt;
   const Vec3 p(float(o.x + *t * w.x), float(o.y + *t * w.y), float(o.z + *t * w.z));
   const Vec3 n = l.shape == Light::Shape::Triangle ? triangleNormal(l) : normalize(p - l.center);
@@ -149,8 +154,8 @@ double pdfAlong(const Light& l, const Vec3& ref, const Vec3& w, TriangleSampling
   return h ? l.pdf(ref, h->p, h->n, mode) : 0.0;
 }
 
-// Solid angle of the triangle (a, b, c) at ref, Van Oosterom & Strackee with unit vectors, in double
-// (written independently of light.cpp's version).
+// Solid angle of the triangle (a, b, c) at ref, Van Oosterom & Strackee with unit vectors, in
+// double (written independently of light.cpp's version).
 using D3 = std::array<double, 3>;
 D3 toD3(const Vec3& v) { return {v.x, v.y, v.z}; }
 double solidAngle(const D3& p0, const D3& p1, const D3& p2, const Vec3& ref) {
@@ -161,7 +166,9 @@ double solidAngle(const D3& p0, const D3& p1, const D3& p2, const Vec3& ref) {
     const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     for (int k = 0; k < 3; ++k) a[i][k] = v[k] / len;
   }
-  auto dotD = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  auto dotD = [](const double* x, const double* y) {
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  };
   const double triple = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
                         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
                         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
@@ -201,10 +208,10 @@ double sphereSolidAngle(const Light& l, const Vec3& ref) {
 // This wrapper, called at a sub-cell midpoint, returns the pdf AVERAGED over that sub-cell instead,
 // so that the helper's sum is the integral. Where the light's silhouette may cross a cell — the
 // midpoint is within the cell's angular radius (× 1.5) of an edge arc of the triangle, or of the
-// rim of a sphere's cone, a bound rather than a probe — the cell is split in four, recursively, down
-// to 1/1024 of a sub-cell; elsewhere the pdf is smooth, cells are split (down to 1/64) while it
-// varies by more than 2 % over a cell's corners, and each is integrated by (2 · midpoint + mean of
-// the corners) / 3, exact for quadratics. The χ² statistic itself is the shared helper's.
+// rim of a sphere's cone, a bound rather than a probe — the cell is split in four, recursively,
+// down to 1/1024 of a sub-cell; elsewhere the pdf is smooth, cells are split (down to 1/64) while
+// it varies by more than 2 % over a cell's corners, and each is integrated by (2 · midpoint + mean
+// of the corners) / 3, exact for quadratics. The χ² statistic itself is the shared helper's.
 struct Silhouette {
   struct Arc {
     Vec3 a, b, n;  // unit end points and the unit normal of their great circle
@@ -270,7 +277,8 @@ class SubcellAveragedPdf {
     double sum = 0;
     for (const auto& [a0, a1] : {std::pair{z0, zm}, std::pair{zm, z1}})
       for (const auto& [b0, b1] : {std::pair{p0, pm}, std::pair{pm, p1}})
-        sum += average(a0, a1, b0, b1, depth + 1, pdf_(direction(0.5 * (a0 + a1), 0.5 * (b0 + b1))));
+        sum +=
+            average(a0, a1, b0, b1, depth + 1, pdf_(direction(0.5 * (a0 + a1), 0.5 * (b0 + b1))));
     return 0.25 * sum;
   }
 
@@ -278,16 +286,17 @@ class SubcellAveragedPdf {
   // 1.5 × the cell's angular radius of an edge arc or of the cone's rim. (Distance on the unit
   // sphere bounds |n·w| and |axis·w − cos θ_max|: both change by at most the angle moved.)
   bool mayCrossSilhouette(double z0, double z1, double p0, double p1) const {
-    const double dtheta = std::acos(std::clamp(z0, -1.0, 1.0)) - std::acos(std::clamp(z1, -1.0, 1.0));
-    const double rMax = (z0 <= 0 && z1 >= 0) ? 1.0
-                        : std::sqrt(1 - std::min(z0 * z0, z1 * z1));
+    const double dtheta =
+        std::acos(std::clamp(z0, -1.0, 1.0)) - std::acos(std::clamp(z1, -1.0, 1.0));
+    const double rMax = (z0 <= 0 && z1 >= 0) ? 1.0 : std::sqrt(1 - std::min(z0 * z0, z1 * z1));
     const double reach = 1.5 * std::hypot(0.5 * dtheta, 0.5 * rMax * (p1 - p0));
     const Vec3 w = direction(0.5 * (z0 + z1), 0.5 * (p0 + p1));
     for (const Silhouette::Arc& arc : sil_.arcs) {
       if (std::fabs(dot(arc.n, w)) > reach) continue;
       // Near the great circle; is it near the arc? The foot of w on the circle lies between the
       // end points, or w is near an end point.
-      const bool between = dot(cross(arc.a, w), arc.n) >= -reach && dot(cross(w, arc.b), arc.n) >= -reach;
+      const bool between =
+          dot(cross(arc.a, w), arc.n) >= -reach && dot(cross(w, arc.b), arc.n) >= -reach;
       if (between || length(w - arc.a) <= reach || length(w - arc.b) <= reach) return true;
     }
     return sil_.cone && std::fabs(double(dot(sil_.axis, w)) - sil_.cosMax) <= reach;
@@ -338,9 +347,9 @@ test::Chi2Result runChi2(const char* name, const Light& l, const Vec3& ref, Tria
         if (!s) return std::nullopt;
         return s->wi;
       },
-      averageSubcells ? std::function<double(const Vec3&)>(
-                            SubcellAveragedPdf(pdf, o, silhouetteOf(l, ref)))
-                      : pdf,
+      averageSubcells
+          ? std::function<double(const Vec3&)>(SubcellAveragedPdf(pdf, o, silhouetteOf(l, ref)))
+          : pdf,
       o);
   std::printf("[chi2] %-34s %s\n", name, r.describe().c_str());
   return r;
@@ -358,7 +367,7 @@ void expectChi2Passes(const char* name, const Light& l, const Vec3& ref, Triangl
 const Vec3 kNear = toWorld(0.13, -0.2, -0.27);  // 0.2 = 0.1 × size in front of it: Ω ≈ 4.6 sr
 const Vec3 kFar = toWorld(0.2, -6.0, 0.2);      // 3 × size away: Ω ≈ 0.054 sr
 const Vec3 kGrazing = toWorld(3.0, -0.3, 0.1);  // off to the side, cos θ_light ≈ 0.1: Ω ≈ 0.023 sr
-const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);    // the non-emitting side
+const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
 
 // The precondition of the triangle χ² cases (see toWorld): from each shading point, the great
 // circle through every edge stays well away from the bin grid's poles, i.e. the edge's plane
@@ -374,7 +383,8 @@ TEST(LightChi2, GeometryKeepsEdgesAwayFromThePoles) {
 }
 
 TEST(LightChi2, TriangleAreaNear) {
-  expectChi2Passes("triangle area near", bigTriangle(), kNear, TriangleSampling::Area, coarseBins());
+  expectChi2Passes("triangle area near", bigTriangle(), kNear, TriangleSampling::Area,
+                   coarseBins());
 }
 TEST(LightChi2, TriangleAreaFar) {
   expectChi2Passes("triangle area far", bigTriangle(), kFar, TriangleSampling::Area, fineBins());
@@ -384,12 +394,12 @@ TEST(LightChi2, TriangleAreaGrazing) {
                    fineBins());
 }
 TEST(LightChi2, TriangleSphericalNear) {
-  expectChi2Passes("triangle spherical near", bigTriangle(), kNear, TriangleSampling::SphericalTriangle,
-                   coarseBins());
+  expectChi2Passes("triangle spherical near", bigTriangle(), kNear,
+                   TriangleSampling::SphericalTriangle, coarseBins());
 }
 TEST(LightChi2, TriangleSphericalFar) {
-  expectChi2Passes("triangle spherical far", bigTriangle(), kFar, TriangleSampling::SphericalTriangle,
-                   fineBins());
+  expectChi2Passes("triangle spherical far", bigTriangle(), kFar,
+                   TriangleSampling::SphericalTriangle, fineBins());
 }
 TEST(LightChi2, TriangleSphericalGrazing) {
   expectChi2Passes("triangle spherical grazing", bigTriangle(), kGrazing,
@@ -400,7 +410,8 @@ TEST(LightChi2, TriangleSphericalGrazing) {
 // the "failed" cell, where 1 − ∫pdf = 1 expects it.
 TEST(LightChi2, TriangleFromBehindGivesNothing) {
   for (TriangleSampling mode : {TriangleSampling::Area, TriangleSampling::SphericalTriangle}) {
-    const char* name = mode == TriangleSampling::Area ? "triangle area behind" : "triangle spherical behind";
+    const char* name =
+        mode == TriangleSampling::Area ? "triangle area behind" : "triangle spherical behind";
     const test::Chi2Result r =
         runChi2(name, bigTriangle(), kBehind, mode, {}, /*averageSubcells=*/false);  // pdf ≡ 0
     EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
@@ -432,7 +443,8 @@ TEST(LightChi2, SphereFar) {
   o.cosThetaBins = 2 * int(std::lround(9.5 / oneMinusCos));  // ring width 2/bins, cap 9.5 rings
   o.phiBins = 40;
   o.integrationResolution = 2;
-  expectChi2Passes("sphere far (d = 50 r)", l, ref, TriangleSampling::Area, o, /*averageSubcells=*/false);
+  expectChi2Passes("sphere far (d = 50 r)", l, ref, TriangleSampling::Area, o,
+                   /*averageSubcells=*/false);
 }
 
 TEST(LightChi2, SphereFromInside) {
@@ -448,10 +460,12 @@ TEST(LightChi2, SphereFromInside) {
 void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
   const Light l = bigTriangle();
   constexpr int kK = 8, kN = 1'000'000;
-  const D3 p0 = toD3(l.p0), e1 = {double(l.p1.x) - p0[0], double(l.p1.y) - p0[1], double(l.p1.z) - p0[2]},
+  const D3 p0 = toD3(l.p0),
+           e1 = {double(l.p1.x) - p0[0], double(l.p1.y) - p0[1], double(l.p1.z) - p0[2]},
            e2 = {double(l.p2.x) - p0[0], double(l.p2.y) - p0[1], double(l.p2.z) - p0[2]};
   auto point = [&](double b1, double b2) {
-    return D3{p0[0] + b1 * e1[0] + b2 * e2[0], p0[1] + b1 * e1[1] + b2 * e2[1], p0[2] + b1 * e1[2] + b2 * e2[2]};
+    return D3{p0[0] + b1 * e1[0] + b2 * e2[0], p0[1] + b1 * e1[1] + b2 * e2[1],
+              p0[2] + b1 * e1[2] + b2 * e2[2]};
   };
   // Cell (i, j, upper): lower = corners (i, j), (i+1, j), (i, j+1) of the grid; upper = (i+1, j),
   // (i+1, j+1), (i, j+1), which exists only for i + j ≤ K − 2.
@@ -461,11 +475,14 @@ void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
   for (int i = 0; i < kK; ++i)
     for (int j = 0; i + j < kK; ++j) {
       const double g = 1.0 / kK;
-      expected[cell(i, j, 0)] =
-          solidAngle(point(i * g, j * g), point((i + 1) * g, j * g), point(i * g, (j + 1) * g), ref) / omega;
+      expected[cell(i, j, 0)] = solidAngle(point(i * g, j * g), point((i + 1) * g, j * g),
+                                           point(i * g, (j + 1) * g), ref) /
+                                omega;
       if (i + j <= kK - 2)
-        expected[cell(i, j, 1)] = solidAngle(point((i + 1) * g, j * g), point((i + 1) * g, (j + 1) * g),
-                                             point(i * g, (j + 1) * g), ref) / omega;
+        expected[cell(i, j, 1)] =
+            solidAngle(point((i + 1) * g, j * g), point((i + 1) * g, (j + 1) * g),
+                       point(i * g, (j + 1) * g), ref) /
+            omega;
     }
   const double e11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
   const double e22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
@@ -480,7 +497,8 @@ void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
     const double d2 = d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2];
     const double det = e11 * e22 - e12 * e12;
     const double b1 = (d1 * e22 - d2 * e12) / det * kK, b2 = (d2 * e11 - d1 * e12) / det * kK;
-    int i = std::clamp(int(std::floor(b1)), 0, kK - 1), j = std::clamp(int(std::floor(b2)), 0, kK - 1);
+    int i = std::clamp(int(std::floor(b1)), 0, kK - 1),
+        j = std::clamp(int(std::floor(b2)), 0, kK - 1);
     if (i + j > kK - 1) j = kK - 1 - i;  // rounding just outside the hypotenuse
     const int upper = (b1 - i) + (b2 - j) > 1 && i + j <= kK - 2;
     observed[cell(i, j, upper)] += 1;
@@ -552,8 +570,8 @@ TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
     const double w[3] = {s->wi.x, s->wi.y, s->wi.z}, a[3] = {ax / alen, ay / alen, az / alen};
     const double cx = w[1] * a[2] - w[2] * a[1], cy = w[2] * a[0] - w[0] * a[2],
                  cz = w[0] * a[1] - w[1] * a[0];
-    const double theta = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
-                                    w[0] * a[0] + w[1] * a[1] + w[2] * a[2]);
+    const double theta =
+        std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), w[0] * a[0] + w[1] * a[1] + w[2] * a[2]);
     const double oneMinusCos = 2 * std::sin(theta / 2) * std::sin(theta / 2);
     const double f = oneMinusCos / omc;
     ASSERT_LE(f, 1.0 + 1e-3) << "sample outside the cone";
@@ -625,8 +643,8 @@ TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
           EXPECT_FALSE(s.has_value()) << "sampled from behind";
           continue;
         }
-        ASSERT_TRUE(s.has_value()) << "no sample from the front, ref = " << ref.x << " " << ref.y
-                                   << " " << ref.z;
+        ASSERT_TRUE(s.has_value())
+            << "no sample from the front, ref = " << ref.x << " " << ref.y << " " << ref.z;
         expectSampleConsistent(l, ref, *s, mode);
         if (HasFailure()) return;
       }
@@ -723,9 +741,12 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
       {"triangle spherical near", bigTriangle(), kNear, TriangleSampling::SphericalTriangle},
       {"triangle spherical far", bigTriangle(), kFar, TriangleSampling::SphericalTriangle},
       {"triangle spherical grazing", bigTriangle(), kGrazing, TriangleSampling::SphericalTriangle},
-      {"sphere near", sphere, sphere.center + Vec3(0, 0, 1.5f * sphere.radius), TriangleSampling::Area},
-      {"sphere far", sphere, sphere.center + Vec3(0, 50 * sphere.radius, 0), TriangleSampling::Area},
-      {"sphere inside (4π)", sphere, sphere.center + Vec3(0.2f, -0.25f, 0.3f), TriangleSampling::Area},
+      {"sphere near", sphere, sphere.center + Vec3(0, 0, 1.5f * sphere.radius),
+       TriangleSampling::Area},
+      {"sphere far", sphere, sphere.center + Vec3(0, 50 * sphere.radius, 0),
+       TriangleSampling::Area},
+      {"sphere inside (4π)", sphere, sphere.center + Vec3(0.2f, -0.25f, 0.3f),
+       TriangleSampling::Area},
       {"veach-mis xs sphere", xs, Vec3(2.25f, 8.0f, 0.0f), TriangleSampling::Area},
   };
   const double z = test::zThreshold(kAlpha, int(cases.size()));
@@ -741,11 +762,13 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
     }
     const double mean = sum / kN;
     const double sigma = std::sqrt(std::max(0.0, sum2 / kN - mean * mean) / (kN - 1));
-    const double omega = c.light.shape == Light::Shape::Triangle ? triangleSolidAngle(c.light, c.ref)
-                                                                 : sphereSolidAngle(c.light, c.ref);
+    const double omega = c.light.shape == Light::Shape::Triangle
+                             ? triangleSolidAngle(c.light, c.ref)
+                             : sphereSolidAngle(c.light, c.ref);
     // z·σ of the Monte Carlo estimate, plus 1e-5 relative for the float pdf: where 1/pdf is a
     // constant (spherical triangle, cone) σ is ~0 and only rounding is left.
-    std::printf("[solid angle] %-28s E[1/pdf] = %.7g, Ω = %.7g, σ = %.3g\n", c.name, mean, omega, sigma);
+    std::printf("[solid angle] %-28s E[1/pdf] = %.7g, Ω = %.7g, σ = %.3g\n", c.name, mean, omega,
+                sigma);
     EXPECT_NEAR(mean, omega, z * sigma + 1e-5 * omega) << c.name;
   }
 }

@@ -26,7 +26,9 @@ struct Material {
   Color emission{0.0f};     // emitted radiance, W·sr⁻¹·m⁻² per channel
 
   bool isEmissive() const { return !isBlack(emission); }
-  bool isSpecular() const { return type == MaterialType::Mirror || type == MaterialType::Dielectric; }
+  bool isSpecular() const {
+    return type == MaterialType::Mirror || type == MaterialType::Dielectric;
+  }
 };
 
 }  // namespace strata

@@ -102,7 +102,8 @@ void loadCheckpoint(const std::string& path, Film& film, uint64_t fingerprint) {
                      "the checkpoint belongs to a different render (scene, camera, film size, seed "
                      "or integrator settings differ); refusing to resume");
   std::vector<PixelStats>& pixels = film.pixels();
-  if (!in.read(reinterpret_cast<char*>(pixels.data()), std::streamsize(pixels.size() * sizeof(PixelStats))) ||
+  if (!in.read(reinterpret_cast<char*>(pixels.data()),
+               std::streamsize(pixels.size() * sizeof(PixelStats))) ||
       in.peek() != std::char_traits<char>::eof())
     throw InputError(path, "", "the checkpoint is truncated or damaged");
 }

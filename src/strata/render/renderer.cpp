@@ -94,13 +94,15 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
       break;
     }
     stats.lastPassStartSeconds = now;
-    const uint64_t target = done + samplesInPass(pass, done, options.spp, options.maxSamplesPerPass);
+    const uint64_t target =
+        done + samplesInPass(pass, done, options.spp, options.maxSamplesPerPass);
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
             if (!stopRequested())
-              renderTile(tile, width, target, camera, integrator, film, options, counters, progress);
+              renderTile(tile, width, target, camera, integrator, film, options, counters,
+                         progress);
           },
           tbb::simple_partitioner());
     });

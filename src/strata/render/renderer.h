@@ -23,8 +23,8 @@ struct RenderOptions {
   uint64_t seed = 0;
   int threads = 0;  // 0: all cores
   int maxSamplesPerPass = 64;
-  double timeBudgetSeconds = 0;               // 0: none; else no new pass starts after it
-  const std::atomic<bool>* stop = nullptr;    // set by a signal handler: abandon remaining tiles
+  double timeBudgetSeconds = 0;                // 0: none; else no new pass starts after it
+  const std::atomic<bool>* stop = nullptr;     // set by a signal handler: abandon remaining tiles
   std::function<void(const Film&)> afterPass;  // e.g. periodic checkpoints
 };
 
@@ -35,16 +35,16 @@ struct RenderProgress {
 };
 
 struct RenderStats {
-  int spp = 0;     // samples every pixel has (the film's minimum)
-  int sppMax = 0;  // the most any pixel has (more than spp only after an interrupted pass)
+  int spp = 0;           // samples every pixel has (the film's minimum)
+  int sppMax = 0;        // the most any pixel has (more than spp only after an interrupted pass)
   uint64_t samples = 0;  // samples taken in this run
   uint64_t rays = 0;
   double seconds = 0;
   double lastPassStartSeconds = 0;  // when the last pass began (≤ the time budget, if any)
   int threads = 0;
-  bool interrupted = false;     // stopped by `stop`
+  bool interrupted = false;      // stopped by `stop`
   bool budgetExhausted = false;  // stopped by the time budget before reaching spp
-  uint64_t droppedSamples = 0;  // non-finite or negative radiance samples, never added to the film
+  uint64_t droppedSamples = 0;   // non-finite or negative radiance samples, never added to the film
   uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
 };
 

@@ -29,7 +29,8 @@ namespace {
 
 bool identical(const Film& a, const Film& b) {
   return a.pixels().size() == b.pixels().size() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(PixelStats)) == 0;
+         std::memcmp(a.pixels().data(), b.pixels().data(),
+                     a.pixels().size() * sizeof(PixelStats)) == 0;
 }
 
 TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
@@ -94,16 +95,18 @@ TEST(Resume, CommandLineCheckpointAndResume) {
     for (std::string& a : args) argv.push_back(a.data());
     return runCli(int(argv.size()), argv.data());
   };
-  const std::vector<std::string> common = {"render", "cornell-box", "--width", "24", "--height", "16",
-                                           "--integrator", "nee", "--quiet"};
+  const std::vector<std::string> common = {
+      "render", "cornell-box", "--width", "24", "--height", "16", "--integrator", "nee", "--quiet"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = common;
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
   ASSERT_EQ(run(with({"--spp", "9", "-o", dir + "/straight.exr"})), kExitOk);
-  ASSERT_EQ(run(with({"--spp", "4", "--checkpoint", dir + "/ck", "-o", dir + "/first.exr"})), kExitOk);
-  ASSERT_EQ(run(with({"--spp", "9", "--resume", dir + "/ck", "-o", dir + "/resumed.exr"})), kExitOk);
+  ASSERT_EQ(run(with({"--spp", "4", "--checkpoint", dir + "/ck", "-o", dir + "/first.exr"})),
+            kExitOk);
+  ASSERT_EQ(run(with({"--spp", "9", "--resume", dir + "/ck", "-o", dir + "/resumed.exr"})),
+            kExitOk);
   const Image a = readExr(dir + "/straight.exr"), b = readExr(dir + "/resumed.exr");
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.variance, b.variance);
@@ -173,11 +176,11 @@ TEST(Signals, SecondInterruptExitsAtOnceWithoutACorruptFile) {
 TEST(TimeBudget, NoPassStartsAfterTheBudget) {
   const std::string dir = test::makeTempDir();
   pid_t pid;
-  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "32", "--height", "32",
-                         "--time-budget", "1", "--quiet", "-o", dir + "/t.exr", "--stats",
-                         dir + "/t.json"},
-                        &pid),
-            0);
+  ASSERT_EQ(
+      spawnStrata({"render", "cornell-box", "--width", "32", "--height", "32", "--time-budget", "1",
+                   "--quiet", "-o", dir + "/t.exr", "--stats", dir + "/t.json"},
+                  &pid),
+      0);
   EXPECT_EQ(waitExitCode(pid), kExitOk);
   const auto stats = nlohmann::json::parse(std::ifstream(dir + "/t.json"));
   EXPECT_TRUE(stats["time_budget_exhausted"].get<bool>());

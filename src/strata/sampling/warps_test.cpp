@@ -19,15 +19,17 @@ constexpr int kChi2Cases = 4;
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 
 TEST(Warps, UniformHemisphereMatchesItsPdf) {
-  const auto r = chi2TestDirections([](Point2 u) { return std::optional(sampleUniformHemisphere(u)); },
-                                    [](const Vec3& w) { return pdfUniformHemisphere(w); });
+  const auto r =
+      chi2TestDirections([](Point2 u) { return std::optional(sampleUniformHemisphere(u)); },
+                         [](const Vec3& w) { return pdfUniformHemisphere(w); });
   EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-3) << r.describe();
 }
 
 TEST(Warps, CosineHemisphereMatchesItsPdf) {
-  const auto r = chi2TestDirections([](Point2 u) { return std::optional(sampleCosineHemisphere(u)); },
-                                    [](const Vec3& w) { return pdfCosineHemisphere(w); });
+  const auto r =
+      chi2TestDirections([](Point2 u) { return std::optional(sampleCosineHemisphere(u)); },
+                         [](const Vec3& w) { return pdfCosineHemisphere(w); });
   EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-3) << r.describe();
 }
@@ -52,8 +54,9 @@ TEST(Warps, UniformConeMatchesItsPdf) {
 TEST(Warps, Chi2RejectsAWrongPdf) {
   Chi2Options o;
   o.sampleCount = 100'000;
-  const auto r = chi2TestDirections([](Point2 u) { return std::optional(sampleUniformHemisphere(u)); },
-                                    [](const Vec3& w) { return pdfCosineHemisphere(w); }, o);
+  const auto r =
+      chi2TestDirections([](Point2 u) { return std::optional(sampleUniformHemisphere(u)); },
+                         [](const Vec3& w) { return pdfCosineHemisphere(w); }, o);
   EXPECT_FALSE(r.passes(kCaseAlpha)) << r.describe();
 }
 

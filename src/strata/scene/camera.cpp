@@ -27,8 +27,8 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
 Ray Camera::generateRay(int x, int y, Point2 u) const {
   const float sx = (2.0f * (static_cast<float>(x) + u.x) / static_cast<float>(width_) - 1.0f) *
                    tanHalfFovY_ * aspect_;
-  const float sy = (1.0f - 2.0f * (static_cast<float>(y) + u.y) / static_cast<float>(height_)) *
-                   tanHalfFovY_;
+  const float sy =
+      (1.0f - 2.0f * (static_cast<float>(y) + u.y) / static_cast<float>(height_)) * tanHalfFovY_;
   return Ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
 }
 

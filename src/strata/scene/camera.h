@@ -17,7 +17,8 @@ class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);
 
-  // The ray through film position (x + u.x, y + u.y) in pixels: a box-filtered sample of pixel (x, y).
+  // The ray through film position (x + u.x, y + u.y) in pixels: a box-filtered sample of pixel (x,
+  // y).
   Ray generateRay(int x, int y, Point2 u) const;
 
  private:

@@ -20,8 +20,9 @@ std::string DiskFileSource::read(const std::string& path) const {
   if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "is not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (!ec && size > kMaxInputFileBytes)
-    throw InputError(path, "", "is " + std::to_string(size) + " bytes, more than the limit of " +
-                                   std::to_string(kMaxInputFileBytes));
+    throw InputError(path, "",
+                     "is " + std::to_string(size) + " bytes, more than the limit of " +
+                         std::to_string(kMaxInputFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   std::ostringstream content;

@@ -1,8 +1,8 @@
 #include "strata/scene/json_reader.h"
 
-#include <cmath>
 #include <fmt/core.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "strata/core/error.h"
@@ -20,8 +20,12 @@ namespace {
 const ordered_json& J(const void* p) { return *static_cast<const ordered_json*>(p); }
 
 std::string typeName(const ordered_json& j) {
-  return j.is_number() ? "a number" : j.is_string() ? "a string" : j.is_array() ? "an array"
-       : j.is_object() ? "an object" : j.is_boolean() ? "a boolean" : "null";
+  return j.is_number()    ? "a number"
+         : j.is_string()  ? "a string"
+         : j.is_array()   ? "an array"
+         : j.is_object()  ? "an object"
+         : j.is_boolean() ? "a boolean"
+                          : "null";
 }
 
 // Deep nesting is never meaningful in a scene file; refusing it early keeps hostile input from
@@ -33,9 +37,12 @@ void checkNesting(const std::string& text, const std::string& file) {
   for (char c : text) {
     if (c == '\n') ++line;
     if (inString) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') inString = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        inString = false;
     } else if (c == '"') {
       inString = true;
     } else if (c == '[' || c == '{') {
@@ -122,9 +129,7 @@ void JsonNode::fail(const std::string& message) const {
 
 bool JsonNode::isObject() const { return J(value_).is_object(); }
 bool JsonNode::isArray() const { return J(value_).is_array(); }
-bool JsonNode::has(const std::string& key) const {
-  return isObject() && J(value_).contains(key);
-}
+bool JsonNode::has(const std::string& key) const { return isObject() && J(value_).contains(key); }
 
 std::optional<JsonNode> JsonNode::find(const std::string& key) const {
   if (!isObject()) fail("must be an object, not " + typeName(J(value_)));
@@ -151,8 +156,8 @@ std::vector<std::pair<std::string, JsonNode>> JsonNode::members() const {
   if (!isObject()) fail("must be an object, not " + typeName(J(value_)));
   std::vector<std::pair<std::string, JsonNode>> out;
   for (auto it = J(value_).begin(); it != J(value_).end(); ++it)
-    out.emplace_back(it.key(), JsonNode(doc_, &it.value(),
-                                        path_.empty() ? it.key() : path_ + "." + it.key()));
+    out.emplace_back(
+        it.key(), JsonNode(doc_, &it.value(), path_.empty() ? it.key() : path_ + "." + it.key()));
   return out;
 }
 
@@ -183,7 +188,8 @@ double JsonNode::number(double min, double max) const {
 
 int64_t JsonNode::integer(int64_t min, int64_t max) const {
   const ordered_json& j = J(value_);
-  if (!j.is_number_integer()) fail("must be a whole number, not " + (j.is_number() ? j.dump() : typeName(j)));
+  if (!j.is_number_integer())
+    fail("must be a whole number, not " + (j.is_number() ? j.dump() : typeName(j)));
   if (j.is_number_unsigned() && j.get<uint64_t>() > static_cast<uint64_t>(max))
     fail("must lie in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + j.dump());
   const int64_t v = j.get<int64_t>();

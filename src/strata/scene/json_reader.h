@@ -24,9 +24,9 @@ class JsonNode {
   bool isArray() const;
   bool has(const std::string& key) const;
 
-  JsonNode at(const std::string& key) const;     // required member of an object
+  JsonNode at(const std::string& key) const;  // required member of an object
   std::optional<JsonNode> find(const std::string& key) const;
-  std::vector<JsonNode> elements() const;         // of an array
+  std::vector<JsonNode> elements() const;                         // of an array
   std::vector<std::pair<std::string, JsonNode>> members() const;  // of an object, in file order
   // Fails on any member not in `allowed` (catches typos such as "fov" for "fov_y").
   void allowOnly(std::initializer_list<const char*> allowed) const;

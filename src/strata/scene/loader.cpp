@@ -78,7 +78,8 @@ Material parseMaterial(const std::string& name, const JsonNode& node) {
     m.reflectance = node.at("reflectance").vec3(0.0f, 1.0f);
     m.roughness = static_cast<float>(node.at("roughness").number(1e-4, 1.0));
   } else {
-    type.fail("unknown material type \"" + t + "\" (expected diffuse, mirror, dielectric or glossy)");
+    type.fail("unknown material type \"" + t +
+              "\" (expected diffuse, mirror, dielectric or glossy)");
   }
   if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kHuge);
   return m;
@@ -193,7 +194,8 @@ Scene loadSceneByPathOrName(const std::string& pathOrName) {
     }
   std::string names;
   for (const std::string& name : builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
-  throw InputError(printable(pathOrName), "", "no such scene file or built-in scene (built-ins: " + names + ")");
+  throw InputError(printable(pathOrName), "",
+                   "no such scene file or built-in scene (built-ins: " + names + ")");
 }
 
 }  // namespace strata

@@ -129,7 +129,8 @@ TEST(Loader, MtlMapping) {
   EXPECT_EQ(byName(scene, "chrome").reflectance, Color(0.9f, 0.8f, 0.7f));
   EXPECT_EQ(byName(scene, "mirror").reflectance, Color(1.0f));
   EXPECT_EQ(byName(scene, "shiny").type, MaterialType::Glossy);
-  EXPECT_FLOAT_EQ(byName(scene, "shiny").roughness, 0.1f);  // sqrt(2 / (198 + 2)), as veach-mis's plate4
+  EXPECT_FLOAT_EQ(byName(scene, "shiny").roughness,
+                  0.1f);  // sqrt(2 / (198 + 2)), as veach-mis's plate4
   EXPECT_EQ(byName(scene, "matte").type, MaterialType::Diffuse);
   EXPECT_EQ(byName(scene, "matte").emission, Color(1, 2, 3));
 }

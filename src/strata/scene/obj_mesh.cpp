@@ -141,10 +141,11 @@ std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
       } else {
         for (size_t k = 1; k < words.size(); ++k)
           if (exponentTooLong(words[k]))
-            throw InputError(mtlPath,
-                             (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
-                                 std::to_string(line),
-                             "number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+            throw InputError(
+                mtlPath,
+                (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
+                    std::to_string(line),
+                "number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
       }
       kept.append(statement).push_back('\n');
     }
@@ -174,7 +175,8 @@ class MtlReader : public tinyobj::MaterialReader {
     tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
     // Each material's own file, for its messages (with two mtllib lines, the last one read used
     // to be named for every material). The first definition of a name wins, as in mtlMaterials.
-    for (size_t i = before; i < materials->size(); ++i) mtlPathOf.emplace((*materials)[i].name, path);
+    for (size_t i = before; i < materials->size(); ++i)
+      mtlPathOf.emplace((*materials)[i].name, path);
     return true;
   }
   std::map<std::string, std::string> mtlPathOf;  // material name → the MTL file defining it
@@ -236,7 +238,8 @@ struct ObjState {
   void addFace(const tinyobj::index_t* indices, int count) {
     if (count < 3) fail("a face needs at least 3 vertices");
     const std::optional<uint32_t> material = overrideMaterial ? overrideMaterial : current;
-    if (!material) fail("face without a material (no usemtl before it, no \"material\" in the scene)");
+    if (!material)
+      fail("face without a material (no usemtl before it, no \"material\" in the scene)");
     std::vector<uint32_t> v(count);
     for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
     TriangleMesh& mesh = scene.mesh;
