@@ -27,10 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int code;
-  std::string err;
-};
+using test::CliResult;
 
 // A hang is a finding like a crash: rather than wait for CTest's timeout, name the case and stop.
 class Watchdog {
@@ -67,14 +64,7 @@ CliResult run(std::vector<std::string> args) {
   std::string what;
   for (const std::string& a : args) what += (what.empty() ? "" : " ") + a;
   const Watchdog watchdog("strata " + what, std::chrono::seconds(120));
-  args.insert(args.begin(), "strata");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStderr();
-  testing::internal::CaptureStdout();
-  const int code = runCli(static_cast<int>(argv.size()), argv.data());
-  testing::internal::GetCapturedStdout();
-  return {code, testing::internal::GetCapturedStderr()};
+  return test::runStrata(std::move(args));
 }
 
 std::vector<std::string> caseDirs(const std::string& corpus) {

@@ -1,11 +1,13 @@
 #include "tests/support/render.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "strata/cli/cli.h"
 #include "strata/geometry/accel.h"
 #include "strata/scene/camera.h"
 
@@ -34,6 +36,17 @@ Estimate imageMean(const Film& film, int c) {
       var += film.at(x, y).varianceOfMean(c);
     }
   return {sum / n, var / (n * n)};
+}
+
+CliResult runStrata(std::vector<std::string> args) {
+  args.insert(args.begin(), "strata");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  const int code = runCli(static_cast<int>(argv.size()), argv.data());
+  std::string out = testing::internal::GetCapturedStdout();
+  return {code, testing::internal::GetCapturedStderr(), std::move(out)};
 }
 
 std::string makeTempDir() {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "strata/image/film.h"
 #include "strata/integrators/path_integrator.h"
@@ -25,6 +26,13 @@ struct Estimate {
   double variance;
 };
 Estimate imageMean(const Film& film, int channel);
+
+// Runs the strata command line in-process (runCli) and captures what it printed.
+struct CliResult {
+  int code;
+  std::string err, out;
+};
+CliResult runStrata(std::vector<std::string> args);
 
 // Writes a scene file (and any extra files beside it) into a fresh temporary directory.
 std::string makeTempDir();

@@ -12,21 +12,8 @@
 namespace strata {
 namespace {
 
-struct CliResult {
-  int code;
-  std::string err;
-};
-
-CliResult run(std::vector<std::string> args) {
-  args.insert(args.begin(), "strata");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStderr();
-  testing::internal::CaptureStdout();
-  const int code = runCli(static_cast<int>(argv.size()), argv.data());
-  testing::internal::GetCapturedStdout();
-  return {code, testing::internal::GetCapturedStderr()};
-}
+using test::CliResult;
+CliResult run(std::vector<std::string> args) { return test::runStrata(std::move(args)); }
 
 const char* kCamera =
     R"("camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40})";

@@ -89,12 +89,7 @@ TEST(Resume, ADifferentRenderIsRefused) {
 // Through the command line: checkpoint a short render, resume it to more spp.
 TEST(Resume, CommandLineCheckpointAndResume) {
   const std::string dir = test::makeTempDir();
-  auto run = [](std::vector<std::string> args) {
-    args.insert(args.begin(), "strata");
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    return runCli(int(argv.size()), argv.data());
-  };
+  auto run = [](std::vector<std::string> args) { return test::runStrata(std::move(args)).code; };
   const std::vector<std::string> common = {
       "render", "cornell-box", "--width", "24", "--height", "16", "--integrator", "nee", "--quiet"};
   auto with = [&](std::vector<std::string> extra) {
