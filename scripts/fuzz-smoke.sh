@@ -6,7 +6,8 @@
 #   build-fuzz/fuzz/fuzz_scene build-fuzz/findings/crash-…  reproduces it.
 # Idempotent: configure and build only redo what changed; build-fuzz/fuzz-corpus/ keeps the inputs
 # found so far for the next run. Needs clang (scripts/install-deps.sh installs it).
-# Environment: FUZZ_SECONDS (default 60), FUZZ_BUILD (default build-fuzz), JOBS (default 2).
+# Environment: FUZZ_SECONDS (default 60), FUZZ_SEED (default 1: the same mutations in every CI
+# run, so CI stays reproducible), FUZZ_BUILD (default build-fuzz), JOBS (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${FUZZ_BUILD:-build-fuzz}
@@ -54,7 +55,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 log="$build/fuzz.log"
 set +e
-"$build/fuzz/fuzz_scene" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+"$build/fuzz/fuzz_scene" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
   -max_len=16384 -dict=fuzz/scene.dict -artifact_prefix="$build/findings/" -print_final_stats=1 \
   "$build/fuzz-corpus" "$seeds" >"$log" 2>&1
 rc=$?
