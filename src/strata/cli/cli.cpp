@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -16,11 +18,14 @@
 #include "strata/geometry/accel.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
+#include "strata/integrators/path_integrator.h"
 #include "strata/integrators/presets.h"
+#include "strata/lights/light_samplers.h"
 #include "strata/render/checkpoint.h"
 #include "strata/render/renderer.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/loader.h"
+#include "strata/scene/printable.h"
 
 #ifndef STRATA_VERSION
 #define STRATA_VERSION "0.0.0"
@@ -34,12 +39,11 @@ struct RenderArgs {
   std::string scene;
   std::vector<std::string> outputs;
   std::optional<int> spp, width, height, maxDepth, threads;
-  std::optional<uint64_t> seed;
-  std::string integrator = "reference";
+  std::optional<int64_t> seed;
+  std::optional<std::string> integrator, sampler, lightSelect;
   bool russianRoulette = false, noRussianRoulette = false;
   bool nee = false, noNee = false;
   std::optional<MisMode> mis;
-  std::optional<LightSelection> lightSelection;
   std::optional<DirectionSampling> directions;
   std::optional<TriangleSampling> triangleSampling;
   std::string statsPath;
@@ -90,95 +94,177 @@ void checkOutputPath(const std::string& path, bool image) {
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory");
 }
 
-// Replays one sample single-threaded and prints each vertex of its path: the same random numbers
-// (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
-int debugSampleCommand(const Scene& scene, const IntegratorSettings& settings,
-                       const RenderArgs& args) {
-  const int x = args.debugPixel[0], y = args.debugPixel[1];
-  if (x < 0 || y < 0 || x >= scene.settings.width || y >= scene.settings.height)
-    throw InputError("--debug-pixel", "",
-                     fmt::format("pixel {} {} is outside the {}x{} film", x, y,
-                                 scene.settings.width, scene.settings.height));
-  const uint64_t index = args.debugSample.value_or(0);
-  const Accel accel(scene);
-  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
-  const PathIntegrator integrator(scene, accel, settings);
-  Sampler sampler(scene.settings.seed, uint64_t(y) * scene.settings.width + x, index);
-  const Ray ray = camera.generateRay(x, y, sampler.get2D());
-  PathCounters counters;
-  std::vector<TraceVertex> trace;
-  const Color L = integrator.radiance(ray, sampler, counters, &trace);
-  auto rgb = [](const Color& c) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", c.x, c.y, c.z); };
-  fmt::print("pixel {} {}, sample {}, seed {}, integrator {}\n", x, y, index, scene.settings.seed,
-             args.integrator);
-  for (const TraceVertex& v : trace)
-    fmt::print(
-        "  vertex {}: p {} material {} {}  emission {} (weight {:.4g})  nee {}  pdf {:.6g}{}  "
-        "throughput {}\n",
-        v.depth, rgb(v.position), v.material, v.frontFace ? "front" : "back", rgb(v.emissionAdded),
-        v.emissionWeight, rgb(v.directLight), v.directionPdf, v.specular ? " (specular)" : "",
-        rgb(v.throughput));
-  fmt::print("radiance {}{}\n", rgb(L),
-             isFinite(L) && minComponent(L) >= 0 ? "" : "  <- dropped in renders");
-  return kExitOk;
-}
-
-int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {
-  Scene scene = loadSceneByPathOrName(args.scene);
-  RenderSettings& s = scene.settings;
+// The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's
+// switches, then every switch given on the command line. Warns about given switches that change
+// nothing for the result.
+Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
+  Settings s = withPreset(scene.settings, args.integrator.value_or(integratorPresets()[0].name));
   // A time budget without an explicit --spp renders as many samples as the budget allows.
   s.spp = args.spp.value_or(args.timeBudget > 0 ? kMaxSpp : s.spp);
   s.width = args.width.value_or(s.width);
   s.height = args.height.value_or(s.height);
   s.maxDepth = args.maxDepth.value_or(s.maxDepth);
   s.seed = args.seed.value_or(s.seed);
+  s.sampler = args.sampler.value_or(s.sampler);
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
     throw InputError("--width/--height", "",
                      "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
+  if (args.nee) s.nee = true;
+  if (args.noNee) s.nee = false;
+  if (args.russianRoulette) s.russianRoulette = true;
+  if (args.noRussianRoulette) s.russianRoulette = false;
+  s.mis = args.mis.value_or(s.mis);
+  s.lightSelect = args.lightSelect.value_or(s.lightSelect);
+  s.directions = args.directions.value_or(s.directions);
+  s.triangleSampling = args.triangleSampling.value_or(s.triangleSampling);
 
-  const Preset* preset = findPreset(args.integrator);
-  IntegratorSettings settings = preset->settings;
-  settings.maxDepth = s.maxDepth;
-  if (args.russianRoulette) settings.russianRoulette = true;
-  if (args.noRussianRoulette) settings.russianRoulette = false;
-  if (args.nee) settings.nextEventEstimation = true;
-  if (args.noNee) settings.nextEventEstimation = false;
-  settings.mis = args.mis.value_or(settings.mis);
-  settings.lightSelection = args.lightSelection.value_or(settings.lightSelection);
-  settings.directions = args.directions.value_or(settings.directions);
-  settings.triangleSampling = args.triangleSampling.value_or(settings.triangleSampling);
+  const std::pair<std::string_view, bool> given[] = {{"mis", args.mis.has_value()},
+                                                     {"light_select", args.lightSelect.has_value()},
+                                                     {"triangle_sampling",
+                                                      args.triangleSampling.has_value()}};
+  for (std::string_view name : ineffectiveSettings(s))
+    for (const auto& [flag, wasGiven] : given)
+      if (flag == name && wasGiven) {
+        std::string option(flag);
+        std::replace(option.begin(), option.end(), '_', '-');
+        fmt::print(stderr,
+                   "strata: warning: --{} has no effect without next event estimation "
+                   "(integrator {}{})\n",
+                   option, s.integrator, args.noNee ? ", --no-nee" : "");
+      }
+  return s;
+}
 
-  if (!args.debugPixel.empty()) return debugSampleCommand(scene, settings, args);
+// Replays one sample single-threaded and prints each vertex of its path: the same random numbers
+// (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
+int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
+  const Settings& s = scene.settings();
+  const int x = args.debugPixel[0], y = args.debugPixel[1];
+  if (x < 0 || y < 0 || x >= s.width || y >= s.height)
+    throw InputError("--debug-pixel", "",
+                     fmt::format("pixel {} {} is outside the {}x{} film", x, y, s.width, s.height));
+  const uint64_t index = args.debugSample.value_or(0);
+  std::vector<TraceVertex> trace;
+  const Color L = PathIntegrator(scene).replaySample(
+      makeSampler(s.sampler, {uint64_t(s.seed), s.spp}), {x, y}, index, trace);
+  auto rgb = [](const Color& c) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", c.x, c.y, c.z); };
+  fmt::print("pixel {} {}, sample {}, seed {}, integrator {}, sampler {}\n", x, y, index, s.seed,
+             s.integrator, s.sampler);
+  for (const TraceVertex& v : trace)
+    fmt::print(
+        "  vertex {}: p {} material {} {}  emission {} (weight {:.4g})  nee {}  pdf {:.6g}{}  "
+        "survival {:.4g}  throughput {}\n",
+        v.depth, rgb(v.position), v.material, v.frontFace ? "front" : "back", rgb(v.emissionAdded),
+        v.emissionWeight, rgb(v.directLight), v.directionPdf, v.specular ? " (specular)" : "",
+        v.survival, rgb(v.throughput));
+  fmt::print("radiance {}{}\n", rgb(L),
+             isFinite(L) && minComponent(L) >= 0 ? "" : "  <- dropped in renders");
+  return kExitOk;
+}
 
-  if (args.outputs.empty()) {
-    const std::string base =
-        std::filesystem::path(scene.name).stem().string() == "scene"
-            ? std::filesystem::path(scene.name).parent_path().filename().string()
-            : std::filesystem::path(scene.name).stem().string();
-    std::filesystem::create_directories("out");
-    args.outputs = {"out/" + base + ".exr", "out/" + base + ".png"};
+// out/NAME.exr and out/NAME.png, NAME from the scene file (its folder for scene.json).
+std::vector<std::string> defaultOutputs(const Scene& scene) {
+  const std::filesystem::path path(scene.name);
+  const std::string base = path.stem().string() == "scene" ? path.parent_path().filename().string()
+                                                           : path.stem().string();
+  std::filesystem::create_directories("out");
+  return {"out/" + base + ".exr", "out/" + base + ".png"};
+}
+
+// Every setting, as typed EXR attributes: integers as int, switches as "true"/"false", names as
+// strings; then what the render reached.
+std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Settings& settings,
+                                                   const RenderStats& stats) {
+  std::map<std::string, MetadataValue> m;
+  for (const SettingValue& setting : describeSettings(settings)) {
+    const std::string name(setting.name);
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, bool>)
+            m[name] = std::string(v ? "true" : "false");
+          else if constexpr (std::is_same_v<T, int64_t>)
+            m[name] = int(v);  // every integer setting is int-sized (seeds: kMaxSeed)
+          else
+            m[name] = v;
+        },
+        setting.value);
   }
+  m["spp_requested"] = settings.spp;
+  m["spp"] = stats.spp;
+  m["spp_max"] = stats.sppMax;
+  m["interrupted"] = std::string(stats.interrupted ? "true" : "false");
+  m["seconds"] = float(stats.seconds);
+  m["scene"] = scene.name;
+  m["version"] = std::string(STRATA_VERSION);
+  return m;
+}
+
+void writeStats(const std::string& path, const Scene& scene, const Settings& settings,
+                const RenderStats& stats, double totalSeconds) {
+  nlohmann::ordered_json j = {{"scene", scene.name}};
+  for (const SettingValue& setting : describeSettings(settings))
+    std::visit([&](const auto& v) { j[std::string(setting.name)] = v; }, setting.value);
+  j["spp"] = stats.spp;
+  j["spp_requested"] = settings.spp;
+  j["interrupted"] = stats.interrupted;
+  j["time_budget_exhausted"] = stats.budgetExhausted;
+  j["threads"] = stats.threads;
+  j["samples"] = stats.samples;
+  j["rays"] = stats.rays;
+  j["render_seconds"] = stats.seconds;
+  j["last_pass_start_seconds"] = stats.lastPassStartSeconds;
+  j["total_seconds"] = totalSeconds;
+  j["samples_per_second"] = stats.samples / stats.seconds;
+  j["rays_per_second"] = stats.rays / stats.seconds;
+  j["skipped_degenerate_triangles"] = scene.skippedDegenerateTriangles;
+  j["dropped_samples"] = stats.droppedSamples;
+  writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+void printWarnings(const Scene& scene, const RenderStats& stats, const RenderArgs& args) {
+  const int width = scene.settings.width;
+  if (stats.interrupted)
+    fmt::print(stderr, "strata: interrupted: writing the image of {} spp{}\n", stats.spp,
+               stats.sppMax > stats.spp ? fmt::format(" ({} in some pixels)", stats.sppMax) : "");
+  if (stats.droppedSamples > 0)
+    fmt::print(stderr,
+               "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, "
+               "sample {})\n",
+               stats.droppedSamples, stats.firstDroppedPixel % width,
+               stats.firstDroppedPixel / width, stats.firstDroppedSample);
+  if (scene.skippedDegenerateTriangles > 0 && !args.quiet)
+    fmt::print(stderr,
+               "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
+               scene.skippedDegenerateTriangles);
+}
+
+int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {
+  Scene loaded = loadSceneByPathOrName(args.scene);
+  const Settings settings = resolveSettings(loaded, args);
+  loaded.settings = settings;
+  if (args.outputs.empty() && args.debugPixel.empty()) args.outputs = defaultOutputs(loaded);
   for (const std::string& out : args.outputs) checkOutputPath(out, true);
   if (!args.statsPath.empty()) checkOutputPath(args.statsPath, false);
-
-  const Accel accel(scene);
-  const Camera camera(scene.camera, s.width, s.height);
-  const PathIntegrator integrator(scene, accel, settings);
-  Film film(s.width, s.height);
-  const uint64_t fingerprint = renderFingerprint(scene, settings);
-  if (!args.resumePath.empty()) loadCheckpoint(args.resumePath, film, fingerprint);
   const std::string checkpointPath =
       !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
+  if (!checkpointPath.empty()) checkOutputPath(checkpointPath, false);
 
-  RenderOptions options;
-  options.spp = s.spp;
-  options.seed = s.seed;
-  options.threads = args.threads.value_or(0);
-  options.timeBudgetSeconds = args.timeBudget;
-  options.stop = &gStopRequested;
+  const RenderScene scene(std::move(loaded), settings);
+  if (!args.debugPixel.empty()) return debugSampleCommand(scene, args);
+  const Settings& s = scene.settings();
+
+  Film film(s.width, s.height);
+  const uint64_t fingerprint = renderFingerprint(scene.scene(), s);
+  if (!args.resumePath.empty()) loadCheckpoint(args.resumePath, film, fingerprint);
+
+  RenderControl control;
+  control.threads = args.threads.value_or(0);
+  control.timeBudgetSeconds = args.timeBudget;
+  control.stop = &gStopRequested;
   auto lastCheckpoint = std::chrono::steady_clock::now();
   if (!checkpointPath.empty())
-    options.afterPass = [&](const Film& f) {
+    control.afterPass = [&](const Film& f) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - lastCheckpoint).count() < args.checkpointEvery)
         return;
@@ -188,92 +274,69 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   RenderProgress progress;
   progress.samplesTotal = uint64_t(s.width) * s.height * s.spp;
   progress.samplesDone = film.minSamples() * uint64_t(s.width) * s.height;
+  progress.sppDone = int(film.minSamples());
+  progress.timeBudgetSeconds = args.timeBudget;
 
   RenderStats stats;
   {
     const SignalGuard signals;
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
-    stats = render(camera, integrator, film, options, &progress);
+    stats = render(scene, film, control, &progress);
   }
   if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, fingerprint);
-  if (stats.interrupted)
-    fmt::print(stderr, "strata: interrupted: writing the image of {} spp{}\n", stats.spp,
-               stats.sppMax > stats.spp ? fmt::format(" ({} in some pixels)", stats.sppMax) : "");
-
-  if (stats.droppedSamples > 0)
-    fmt::print(stderr,
-               "strata: warning: dropped {} non-finite or negative samples (first: pixel {} {}, "
-               "sample {})\n",
-               stats.droppedSamples, stats.firstDroppedPixel % s.width,
-               stats.firstDroppedPixel / s.width, stats.firstDroppedSample);
-  if (scene.skippedDegenerateTriangles > 0 && !args.quiet)
-    fmt::print(stderr,
-               "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
-               scene.skippedDegenerateTriangles);
+  printWarnings(scene.scene(), stats, args);
 
   Image image;
   image.width = s.width;
   image.height = s.height;
   image.rgb = film.meanRgb();
   image.variance = film.varianceOfMeanRgb();
-  image.metadata = {{"spp", std::to_string(stats.spp)},
-                    {"spp_max", std::to_string(stats.sppMax)},
-                    {"interrupted", stats.interrupted ? "true" : "false"},
-                    {"integrator", args.integrator},
-                    {"seed", std::to_string(s.seed)},
-                    {"seconds", fmt::format("{:.3f}", stats.seconds)},
-                    {"scene", scene.name},
-                    {"max_depth", std::to_string(s.maxDepth)},
-                    {"version", STRATA_VERSION}};
+  image.metadata = imageMetadata(scene.scene(), s, stats);
   for (const std::string& out : args.outputs) writeImage(image, out);
 
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.statsPath.empty()) {
-    const nlohmann::ordered_json j = {
-        {"scene", scene.name},
-        {"integrator", args.integrator},
-        {"width", s.width},
-        {"height", s.height},
-        {"spp", stats.spp},
-        {"spp_requested", s.spp},
-        {"interrupted", stats.interrupted},
-        {"time_budget_exhausted", stats.budgetExhausted},
-        {"max_depth", s.maxDepth},
-        {"seed", s.seed},
-        {"threads", stats.threads},
-        {"samples", stats.samples},
-        {"rays", stats.rays},
-        {"render_seconds", stats.seconds},
-        {"last_pass_start_seconds", stats.lastPassStartSeconds},
-        {"total_seconds", total},
-        {"samples_per_second", stats.samples / stats.seconds},
-        {"rays_per_second", stats.rays / stats.seconds},
-        {"skipped_degenerate_triangles", scene.skippedDegenerateTriangles},
-        {"dropped_samples", stats.droppedSamples},
-    };
-    writeFileAtomically(args.statsPath, j.dump(2) + "\n");
-  }
+  if (!args.statsPath.empty()) writeStats(args.statsPath, scene.scene(), s, stats, total);
   if (!args.quiet) {
     std::string outs;
     for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
     fmt::print(
-        "{}: {}x{}, {} spp, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> {}\n",
-        scene.name, s.width, s.height, stats.spp, stats.threads, stats.seconds,
-        stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6, outs);
+        "{}: {}x{}, {} spp, {}, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> "
+        "{}\n",
+        scene.scene().name, s.width, s.height, stats.spp, s.integrator, stats.threads,
+        stats.seconds, stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6,
+        outs);
   }
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
 
-// A CLI11 transformer from names to enum values whose help shows just the names: {a,b,c}.
-template <typename Enum>
-CLI::CheckedTransformer choices(std::vector<std::pair<std::string, Enum>> names) {
-  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(names.begin(), names.end()),
-                            CLI::ignore_case);
+// A CLI11 transformer from the names of a settings.h table to its enum values; the help shows
+// just the names: {a,b,c}.
+template <typename Enum, size_t N>
+CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)[N]) {
+  std::vector<std::pair<std::string, Enum>> pairs;
   std::string list;
-  for (const auto& [name, value] : names) list += (list.empty() ? "" : ",") + name;
+  for (const auto& [name, value] : names) {
+    pairs.emplace_back(name, value);
+    list += (list.empty() ? "" : ",") + std::string(name);
+  }
+  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(pairs.begin(), pairs.end()),
+                            CLI::ignore_case);
   t.description("{" + list + "}");
   return t;
+}
+
+// A number of seconds > 0, refused with a message that says so (CLI11's PositiveNumber prints
+// its range as "0.000000 to 1.797…e308").
+CLI::Validator positiveSeconds() {
+  return CLI::Validator(
+      [](std::string& value) {
+        double seconds = 0;
+        if (!CLI::detail::lexical_cast(value, seconds) || !(seconds > 0) || !std::isfinite(seconds))
+          return "must be a number of seconds > 0, got " + value;
+        return std::string();
+      },
+      "SECONDS > 0");
 }
 
 int compareCommand(const std::string& testPath, const std::string& referencePath,
@@ -324,14 +387,20 @@ int runCli(int argc, char** argv) {
                    "maximum number of bounces: 0 = emission only, 1 = direct light only")
       ->check(CLI::Range(0, kMaxDepth));
   std::vector<std::string> presetNames;
-  std::string presetHelp = "estimator preset:";
+  std::string presetHelp = "estimator preset (default mis):";
   for (const Preset& p : integratorPresets()) {
     presetNames.push_back(p.name);
     presetHelp += fmt::format("\n  {} — {}", p.name, p.description);
   }
   render->add_option("--integrator", args.integrator, presetHelp)
-      ->check(CLI::IsMember(presetNames))
-      ->default_str("reference");
+      ->check(CLI::IsMember(presetNames));
+  std::vector<std::string> samplerNames;
+  std::string samplerHelp = "sample generator (overrides render.sampler; default independent):";
+  for (const SamplerInfo& info : samplerInfos()) {
+    samplerNames.emplace_back(info.name);
+    samplerHelp += fmt::format("\n  {} — {}", info.name, info.description);
+  }
+  render->add_option("--sampler", args.sampler, samplerHelp)->check(CLI::IsMember(samplerNames));
   render->add_flag("--nee", args.nee, "next event estimation on (default: the preset's)");
   render->add_flag("--no-nee", args.noNee, "next event estimation off")->excludes("--nee");
   render
@@ -339,32 +408,32 @@ int runCli(int argc, char** argv) {
                    "how NEE and BSDF-sampled light hits combine: none (NEE rule of slide 29), "
                    "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
                    "preset's")
-      ->transform(choices<MisMode>(
-          {{"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}}));
-  render
-      ->add_option("--light-select", args.lightSelection,
-                   "light selection for NEE: uniform (1/N) or power (light array proportional to "
-                   "area x luminance); default power")
-      ->transform(choices<LightSelection>(
-          {{"uniform", LightSelection::Uniform}, {"power", LightSelection::Power}}));
+      ->transform(choices(kMisModeNames));
+  std::vector<std::string> selectorNames;
+  std::string selectorHelp = "light selection for NEE (default power):";
+  for (const LightSamplerInfo& info : lightSamplerInfos()) {
+    selectorNames.emplace_back(info.name);
+    selectorHelp += fmt::format("\n  {} — {}", info.name, info.description);
+  }
+  render->add_option("--light-select", args.lightSelect, selectorHelp)
+      ->check(CLI::IsMember(selectorNames));
   render
       ->add_option("--directions", args.directions,
                    "continuation directions at non-specular vertices: uniform (hemisphere) or "
                    "bsdf (importance sampled); default: the preset's")
-      ->transform(choices<DirectionSampling>(
-          {{"uniform", DirectionSampling::UniformHemisphere}, {"bsdf", DirectionSampling::Bsdf}}));
+      ->transform(choices(kDirectionSamplingNames));
   render
       ->add_option("--triangle-sampling", args.triangleSampling,
                    "points on triangle lights: area (uniform area, converted to solid angle) or "
                    "spherical (uniform solid angle, Arvo 1995); default area")
-      ->transform(choices<TriangleSampling>(
-          {{"area", TriangleSampling::Area}, {"spherical", TriangleSampling::SphericalTriangle}}));
+      ->transform(choices(kTriangleSamplingNames));
   CLI::Option* rr = render->add_flag(
       "--rr", args.russianRoulette,
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
       "preset's: off for reference, on for the others)");
   render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
-  render->add_option("--seed", args.seed, "random seed (overrides render.seed; default 0)");
+  render->add_option("--seed", args.seed, "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
+      ->check(CLI::Range(int64_t(0), kMaxSeed));
   render
       ->add_option("--threads", args.threads,
                    "worker threads (default: all cores); the image "
@@ -377,7 +446,7 @@ int runCli(int argc, char** argv) {
       ->add_option("--time-budget", args.timeBudget,
                    "render passes until SECONDS have passed (no pass starts after it), up to --spp "
                    "if given, else without an spp limit; stats report the spp reached")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveSeconds());
   render->add_option("--checkpoint", args.checkpointPath,
                      "save the accumulation state to FILE (atomically) every --checkpoint-every "
                      "seconds and at the end, for --resume");
@@ -410,6 +479,27 @@ int runCli(int argc, char** argv) {
   compare->add_option("reference", compareReference, "the reference image (.exr)")->required();
   compare->add_option("--heatmap", heatmapPath,
                       "write the per-pixel relMSE as a false-colour PNG (log scale 1e-4..10)");
+
+  // CLI11 would answer a mistyped command with "A subcommand is required".
+  std::string commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands += (commands.empty() ? "" : ", ") + sub->get_name();
+  if (argc < 2) {
+    fmt::print(stderr, "strata: error: command line: no command given (commands: {}; see --help)\n",
+               commands);
+    return kExitBadInput;
+  }
+  const std::string first = argv[1];
+  if (first.empty() || first[0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      known = known || sub->get_name() == first;
+    if (!known) {
+      fmt::print(stderr, "strata: error: command line: unknown command '{}' (commands: {})\n",
+                 printable(first), commands);
+      return kExitBadInput;
+    }
+  }
 
   try {
     app.parse(argc, argv);

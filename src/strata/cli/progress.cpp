@@ -41,19 +41,28 @@ void ProgressReporter::print(bool final) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double done = static_cast<double>(progress_.samplesDone.load());
   const double total = static_cast<double>(std::max<uint64_t>(progress_.samplesTotal, 1));
-  const double fraction = std::min(1.0, done / total);
   const double rate = elapsed > 0 ? done / elapsed : 0;
-  const double eta = rate > 0 ? (total - done) / rate : 0;
+  // A budgeted render ends at the budget or at its spp, whichever comes first: progress is the
+  // larger of the two fractions, and the ETA the sooner end.
+  const double budget = progress_.timeBudgetSeconds;
+  const double sampleFraction = std::min(1.0, done / total);
+  const double fraction = budget > 0 ? std::max(sampleFraction, std::min(1.0, elapsed / budget))
+                                     : sampleFraction;
+  double eta = rate > 0 ? (total - done) / rate : 0;
+  if (budget > 0) eta = std::min(eta, std::max(0.0, budget - elapsed));
+  const std::string time = budget > 0 ? fmt::format("{:.1f}s of {:.1f}s budget  {} spp", elapsed,
+                                                    budget, progress_.sppDone.load())
+                                      : fmt::format("{:.1f}s elapsed", elapsed);
   if (mode_ == Mode::Bar) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
     const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
-    fmt::print(stderr, "\r[{}] {:5.1f}%  {:.1f}s elapsed  ETA {:.1f}s  {:.2f} M samples/s ", bar,
-               100 * fraction, elapsed, eta, rate * 1e-6);
+    fmt::print(stderr, "\r[{}] {:5.1f}%  {}  ETA {:.1f}s  {:.2f} M samples/s ", bar,
+               100 * fraction, time, eta, rate * 1e-6);
     if (final) fmt::print(stderr, "\n");
   } else if (!final) {
-    fmt::print(stderr, "progress: {:.1f}%  {:.1f}s elapsed  ETA {:.1f}s  {:.2f} M samples/s\n",
-               100 * fraction, elapsed, eta, rate * 1e-6);
+    fmt::print(stderr, "progress: {:.1f}%  {}  ETA {:.1f}s  {:.2f} M samples/s\n", 100 * fraction,
+               time, eta, rate * 1e-6);
   }
   std::fflush(stderr);
 }

@@ -1,5 +1,6 @@
 // Progress on stderr while rendering: a live bar (percent, elapsed, ETA, M samples/s) when stderr
-// is a terminal, a plain line every few seconds otherwise (logs, CI), nothing when quiet.
+// is a terminal, a plain line every few seconds otherwise (logs, CI), nothing when quiet. A render
+// with a time budget shows its progress through the budget and the spp reached so far.
 #pragma once
 
 #include <atomic>

@@ -37,6 +37,14 @@ struct Vec3 {
   constexpr bool operator==(const Vec3&) const = default;
 };
 
+// A point of the unit square (random numbers, uv) and an integer pixel position.
+struct Point2 {
+  float x = 0, y = 0;
+};
+struct Point2i {
+  int x = 0, y = 0;
+};
+
 // RGB radiance, throughput and albedo share the vector type; the alias says which is meant.
 using Color = Vec3;
 

@@ -34,6 +34,7 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
   rh.ray.tfar = ray.tMax;
   rh.ray.mask = 0xffffffffu;
   rh.ray.flags = 0;
+  rh.ray.time = ray.time;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -43,7 +44,7 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
 }  // namespace
 
 Accel::Accel(const Scene& scene)
-    : impl_(std::make_unique<Impl>()), triangleCount_(static_cast<uint32_t>(scene.mesh.size())) {
+    : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("cannot create the Embree device");
   impl_->scene = rtcNewScene(impl_->device);
@@ -101,9 +102,8 @@ bool Accel::intersect(const Ray& ray, Hit& hit) const {
   RTCRayHit rh = toRtcRayHit(ray);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  const uint32_t primitive =
-      rh.hit.geomID == kSphereGeometry ? triangleCount_ + rh.hit.primID : rh.hit.primID;
-  hit = Hit{rh.ray.tfar, primitive, rh.hit.u, rh.hit.v};
+  const Shape shape = rh.hit.geomID == kSphereGeometry ? Shape::Sphere : Shape::Triangle;
+  hit = Hit{rh.ray.tfar, shape, rh.hit.primID, rh.hit.u, rh.hit.v};
   return true;
 }
 

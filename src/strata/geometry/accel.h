@@ -9,10 +9,13 @@
 
 namespace strata {
 
+// Which primitive a ray hit: the shape and its index in Scene::mesh.triangles or Scene::spheres.
+enum class Shape : uint8_t { Triangle, Sphere };
 struct Hit {
   float t;
-  uint32_t primitive;  // triangles first, then spheres: see Scene::isSphere
-  float u, v;          // barycentrics of vertices 1 and 2 (triangles)
+  Shape shape;
+  uint32_t index;
+  float u, v;  // barycentrics of vertices 1 and 2 (triangles)
 };
 
 class Accel {
@@ -30,7 +33,6 @@ class Accel {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  uint32_t triangleCount_;
 };
 
 }  // namespace strata

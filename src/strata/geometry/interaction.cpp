@@ -1,5 +1,6 @@
 #include "strata/geometry/interaction.h"
 
+#include <cmath>
 #include <limits>
 
 namespace strata {
@@ -15,31 +16,68 @@ constexpr float gamma(int n) {
 // accel_test.cpp at scene scales from 1e-3 to 1e5).
 constexpr float kTriangleErrorScale = 4.0f * gamma(7);
 constexpr float kSphereErrorScale = 4.0f * gamma(5);
+
+// Any unit vector perpendicular to n (where the parameterisation gives no tangent).
+Vec3 someTangent(const Vec3& n) { return Frame(n).s; }
+
+void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInteraction& s) {
+  // Re-project o + t·d onto the sphere: removes the error of t along the radius (pbrt-v4 §6.8.5).
+  const Vec3 radial = normalize(ray.origin + ray.direction * t - sphere.center);
+  s.p = sphere.center + radial * sphere.radius;
+  s.pError = (abs(s.p) + abs(sphere.center)) * kSphereErrorScale;
+  s.ng = s.ns = radial;
+  // u = φ / 2π around +z, v = θ / π from +z; ∂p/∂u = 2π r (−sin φ sin θ, cos φ sin θ, 0).
+  const float phi = std::atan2(radial.y, radial.x);
+  s.uv = {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi),
+          std::acos(std::clamp(radial.z, -1.0f, 1.0f)) / kPi};
+  s.dpdu = Vec3(-radial.y, radial.x, 0) * (2 * kPi * sphere.radius);
+  if (!(length(s.dpdu) > 0)) s.dpdu = someTangent(radial);
+}
+
+void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
+                         SurfaceInteraction& s) {
+  const Vec3 p0 = mesh.vertex(tri, 0), p1 = mesh.vertex(tri, 1), p2 = mesh.vertex(tri, 2);
+  const float b0 = 1.0f - hit.u - hit.v, b1 = hit.u, b2 = hit.v;
+  s.p = p0 * b0 + p1 * b1 + p2 * b2;
+  s.pError = (abs(p0 * b0) + abs(p1 * b1) + abs(p2 * b2)) * kTriangleErrorScale;
+  s.ng = normalize(cross(p1 - p0, p2 - p0));
+
+  s.ns = s.ng;
+  if (mesh.hasNormals(tri)) {
+    const auto& ni = mesh.normalIndices[tri];
+    const Vec3 n = mesh.normals[ni[0]] * b0 + mesh.normals[ni[1]] * b1 + mesh.normals[ni[2]] * b2;
+    const float len = length(n);
+    if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
+  }
+
+  // Texture coordinates of the corners; without them pbrt's default (0,0), (1,0), (1,1).
+  Point2 uv[3] = {{0, 0}, {1, 0}, {1, 1}};
+  if (mesh.hasUvs(tri))
+    for (int k = 0; k < 3; ++k) uv[k] = mesh.uvs[mesh.uvIndices[tri][k]];
+  s.uv = {uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
+  // ∂p/∂u from the two edges and their uv differences (pbrt-v4 §6.5.3).
+  const float du02 = uv[0].x - uv[2].x, du12 = uv[1].x - uv[2].x;
+  const float dv02 = uv[0].y - uv[2].y, dv12 = uv[1].y - uv[2].y;
+  const float determinant = du02 * dv12 - dv02 * du12;
+  const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;
+  s.dpdu = determinant != 0 ? (dp02 * dv12 - dp12 * dv02) / determinant : Vec3(0.0f);
+  if (!(length(s.dpdu) > 0) || !isFinite(s.dpdu)) s.dpdu = someTangent(s.ng);
+}
+
 }  // namespace
 
-SurfaceHit makeSurfaceHit(const Scene& scene, const Ray& ray, const Hit& hit) {
-  SurfaceHit s;
-  s.primitive = hit.primitive;
-  s.materialId = scene.materialOf(hit.primitive);
-  if (scene.isSphere(hit.primitive)) {
-    // Re-project o + t·d onto the sphere: removes the error of t along the radius (pbrt-v4 §6.8.5).
-    const Sphere& sphere = scene.sphere(hit.primitive);
-    const Vec3 radial = normalize(ray.origin + ray.direction * hit.t - sphere.center);
-    s.p = sphere.center + radial * sphere.radius;
-    s.pError = (abs(s.p) + abs(sphere.center)) * kSphereErrorScale;
-    s.ng = radial;
+SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit) {
+  SurfaceInteraction s;
+  if (hit.shape == Shape::Sphere) {
+    const Sphere& sphere = scene.spheres[hit.index];
+    sphereInteraction(sphere, ray, hit.t, s);
+    s.material = &scene.materials[sphere.materialId];
   } else {
-    const TriangleMesh& mesh = scene.mesh;
-    const Vec3 p0 = mesh.vertex(hit.primitive, 0);
-    const Vec3 p1 = mesh.vertex(hit.primitive, 1);
-    const Vec3 p2 = mesh.vertex(hit.primitive, 2);
-    const float b0 = 1.0f - hit.u - hit.v;
-    s.p = p0 * b0 + p1 * hit.u + p2 * hit.v;
-    s.pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * kTriangleErrorScale;
-    s.ng = normalize(cross(p1 - p0, p2 - p0));
+    triangleInteraction(scene.mesh, hit.index, hit, s);
+    s.material = &scene.materials[scene.mesh.materialIds[hit.index]];
   }
+  s.time = ray.time;
   s.frontFace = dot(s.ng, ray.direction) < 0;
-  s.n = s.frontFace ? s.ng : -s.ng;
   return s;
 }
 

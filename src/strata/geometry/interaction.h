@@ -1,27 +1,41 @@
-// What the integrator needs to know about a ray's hit: where, which way the surface faces, what it
-// is made of.
+// What the integrator knows about a ray's hit: where (with the point's error bound), which way
+// the surface faces geometrically and for shading, its surface parameterisation, what it is made
+// of, and the area light it belongs to.
+//
+// Shading normals and light leaks. Where a mesh gives vertex normals, `ns` interpolates them
+// (turned to ng's side), and BSDFs are evaluated in the frame of ns. A direction can then be
+// above the shading hemisphere but below the geometric surface (or the reverse) and would leak
+// light through it. The rule, in one place (PathIntegrator, `crossesAsSampled`): a scattered
+// direction counts only when the geometric normal agrees with the BSDF about the side it leaves
+// on — reflection stays on the arriving side of ng, transmission crosses it; otherwise it
+// contributes nothing (pbrt-v3's rule for BSDF::f).
 #pragma once
 
-#include <cstdint>
-
 #include "strata/geometry/accel.h"
+#include "strata/materials/material.h"
 #include "strata/scene/scene.h"
 
 namespace strata {
 
-struct SurfaceHit {
-  Vec3 p;          // hit point, interpolated from the vertices (not o + t·d: far more accurate)
-  Vec3 pError;     // absolute floating-point error bound of p, per axis
-  Vec3 ng;         // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
-  Vec3 n;          // unit shading normal: ng turned to face the incoming ray (two-sided shading)
+class Light;
+
+struct SurfaceInteraction {
+  Vec3 p;       // hit point, interpolated from the vertices (not o + t·d: far more accurate)
+  Vec3 pError;  // absolute floating-point error bound of p, per axis
+  Vec3 ng;      // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
+  Vec3 ns;      // unit shading normal: interpolated vertex normals, on ng's side; ng without them
+  Point2 uv;    // surface parameters: the mesh's texture coordinates, else (b1 + b2, b2)
+  Vec3 dpdu;    // ∂p/∂u (not normalised; tangent to the surface)
+  float time = 0;
   bool frontFace;  // the ray arrived on the ng side, where emitters emit
-  uint32_t materialId;
-  uint32_t primitive;  // triangles first, then spheres (Scene::isSphere)
+  const Material* material = nullptr;
+  const Light* areaLight = nullptr;  // the light this primitive is, or null when not emissive
 
   // Origin for a ray leaving this point in direction w.
   Vec3 spawnOrigin(const Vec3& w) const { return offsetRayOrigin(p, pError, ng, w); }
 };
 
-SurfaceHit makeSurfaceHit(const Scene& scene, const Ray& ray, const Hit& hit);
+// The geometric part of the interaction (material and light are the render scene's to add).
+SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace strata

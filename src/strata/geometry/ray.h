@@ -11,6 +11,7 @@ struct Ray {
   Vec3 origin;
   Vec3 direction;  // unit length
   float tMax = std::numeric_limits<float>::infinity();
+  float time = 0;  // within the shutter interval [0, 1) (no motion yet: carried for motion blur)
 };
 
 // Moves a surface point off the surface, to the side `w` points to, far enough that a ray leaving

@@ -1,11 +1,14 @@
 // OpenEXR behind one file. Layout: channels R, G, B (float32, linear) and, when present, the layer
 // "variance" (variance.R/G/B: the variance of each pixel's mean, i.e. its squared standard error).
-// strata's metadata (spp, integrator, seed, seconds, …) goes into string attributes "strata:KEY".
+// strata's metadata (every setting, spp reached, seconds, …) goes into typed attributes
+// "strata:KEY": int, float or string.
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <exception>
@@ -38,8 +41,14 @@ void writeExr(const Image& image, const std::string& path) {
       if (withVariance)
         for (const char* name : kVarianceChannels)
           header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-      for (const auto& [key, value] : image.metadata)
-        header.insert(kMetadataPrefix + key, Imf::StringAttribute(value));
+      for (const auto& [key, value] : image.metadata) {
+        const std::string name = kMetadataPrefix + key;
+        if (const int* i = std::get_if<int>(&value)) header.insert(name, Imf::IntAttribute(*i));
+        if (const float* f = std::get_if<float>(&value))
+          header.insert(name, Imf::FloatAttribute(*f));
+        if (const auto* s = std::get_if<std::string>(&value))
+          header.insert(name, Imf::StringAttribute(*s));
+      }
 
       Imf::FrameBuffer fb;
       insertSlices(fb, kChannels, image.rgb.data(), image.width);
@@ -76,8 +85,11 @@ Image readExr(const std::string& path) {
     for (auto it = file.header().begin(); it != file.header().end(); ++it) {
       const std::string name = it.name();
       if (name.rfind(kMetadataPrefix, 0) != 0) continue;
-      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
-        image.metadata[name.substr(std::string(kMetadataPrefix).size())] = s->value();
+      const std::string key = name.substr(std::string(kMetadataPrefix).size());
+      const Imf::Attribute& a = it.attribute();
+      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a)) image.metadata[key] = s->value();
+      if (const auto* i = dynamic_cast<const Imf::IntAttribute*>(&a)) image.metadata[key] = i->value();
+      if (const auto* f = dynamic_cast<const Imf::FloatAttribute*>(&a)) image.metadata[key] = f->value();
     }
     return image;
   } catch (const InputError&) {

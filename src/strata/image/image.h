@@ -5,15 +5,19 @@
 
 #include <map>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace strata {
+
+// A metadata value: written as a typed EXR attribute (int, float or string).
+using MetadataValue = std::variant<int, float, std::string>;
 
 struct Image {
   int width = 0, height = 0;
   std::vector<float> rgb;       // linear, row 0 at the top, 3 floats a pixel
   std::vector<float> variance;  // variance of each pixel's mean, same layout; may be empty
-  std::map<std::string, std::string> metadata;  // written as EXR header attributes
+  std::map<std::string, MetadataValue> metadata;  // EXR header attributes "strata:KEY"
 };
 
 // Chooses the format by the file's extension: .exr, .png, .pfm. Throws InputError otherwise.

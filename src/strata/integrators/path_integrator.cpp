@@ -1,9 +1,10 @@
 #include "strata/integrators/path_integrator.h"
 
 #include <algorithm>
+#include <optional>
 
-#include "strata/geometry/interaction.h"
 #include "strata/materials/bsdf.h"
+#include "strata/sampling/mis.h"
 #include "strata/sampling/warps.h"
 
 namespace strata {
@@ -17,145 +18,148 @@ constexpr float kShadowEpsilon = 1e-4f;
 // What the integrator remembers of a path vertex: where, which BSDF, and how the ray that leaves
 // it was sampled (needed to weight the emission that ray finds).
 struct PathIntegrator::Vertex {
-  SurfaceHit surface;
-  Frame frame;
+  Vertex(const SurfaceInteraction& hit, const Vec3& woWorld)
+      : hit(hit),
+        frame(hit.frontFace ? hit.ns : -hit.ns),
+        bsdf(*hit.material, hit.frontFace),
+        wo(frame.toLocal(woWorld)),
+        ctx{hit.p, frame.n} {}
+
+  // The light-leak rule of geometry/interaction.h: local direction wi (world wiWorld) counts only
+  // if the geometric surface agrees with the shading frame about the side it leaves on.
+  bool leavesAsSampled(const Vec3& wi, const Vec3& wiWorld) const {
+    const bool arrivingSide = (dot(wiWorld, hit.ng) > 0) == hit.frontFace;
+    return (wi.z > 0) == arrivingSide;
+  }
+
+  SurfaceInteraction hit;
+  Frame frame;  // shading frame, its normal on the side the path arrived from
   Bsdf bsdf;
-  Vec3 wo;                     // local, towards the previous vertex
+  Vec3 wo;  // local, towards the previous vertex
+  LightSampleContext ctx;
   bool specularBounce = true;  // the camera counts as specular: nothing could sample x1's light
   float directionPdf = 0;      // solid-angle pdf of the continuation direction
 };
 
-PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel,
-                               const IntegratorSettings& settings)
-    : scene_(scene),
-      accel_(accel),
-      settings_(settings),
-      lights_(collectLights(scene)),
-      lightOfPrimitive_(scene.primitiveCount(), -1),
-      lightSampler_(lights_, settings.lightSelection) {
-  for (size_t i = 0; i < lights_.size(); ++i) {
-    const Light& l = lights_[i];
-    const size_t primitive =
-        l.shape == Light::Shape::Sphere ? scene.mesh.size() + l.primitive : l.primitive;
-    lightOfPrimitive_[primitive] = static_cast<int32_t>(i);
-  }
-}
-
 float PathIntegrator::misWeight(float pdfThis, float pdfOther) const {
-  float w;
-  if (settings_.mis == MisMode::Power) {
-    const float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
-    w = a / (a + b);
-  } else {
-    w = pdfThis / (pdfThis + pdfOther);
-  }
-  return w * settings_.misWeightScaleForTests;
+  return settings_.mis == MisMode::Power ? powerHeuristic(pdfThis, pdfOther)
+                                         : balanceHeuristic(pdfThis, pdfOther);
 }
 
 // The density with which the path itself would have chosen local direction wi at v.
 float PathIntegrator::continuationPdf(const Vertex& v, const Vec3& wi) const {
-  if (settings_.directions == DirectionSampling::UniformHemisphere)
+  if (settings_.directions == DirectionSampling::Uniform)
     return wi.z > 0 ? pdfUniformHemisphere(wi) : 0.0f;
   return v.bsdf.pdf(v.wo, wi);
 }
 
 // THE NEE RULE (lecture slides 28–29), in one place: how much of the emission that a path finds
-// by itself, at point p of `primitive` reached from `previous`, is counted.
-float PathIntegrator::emissionWeight(const Vertex& previous, uint32_t primitive, const Vec3& p,
-                                     const Vec3& n) const {
+// by itself — on `light`, along direction wi from `previous`, at pLight — is counted.
+float PathIntegrator::emissionWeight(const Vertex& previous, const Light& light, const Vec3& wi,
+                                     const Vec3& pLight) const {
   // Without NEE the path is the only way to find light: count it all.
-  if (!settings_.nextEventEstimation) return 1.0f;
+  if (!settings_.nee) return 1.0f;
   // At the first vertex after the camera, and after a specular bounce, NEE could not have
   // sampled this light, so the path's own hit is the only estimate: count it.
   if (previous.specularBounce) return 1.0f;
   // Otherwise NEE at `previous` already counted this light…
   if (settings_.mis == MisMode::None) return 0.0f;
   // …unless MIS shares it between both strategies by their pdfs for this same direction.
-  const uint32_t light = static_cast<uint32_t>(lightOfPrimitive_[primitive]);
-  const float pdfLight = lightSampler_.pmf(light) *
-                         lights_[light].pdf(previous.surface.p, p, n, settings_.triangleSampling);
+  const float pdfLight = scene_.lightSampler().pmf(previous.ctx, light) *
+                         light.pdfLi(previous.ctx, wi, pLight);
   return misWeight(previous.directionPdf, pdfLight);
 }
 
-// Next event estimation: one shadow ray to a point on one light chosen by the light selector.
-Color PathIntegrator::sampleDirectLight(const Vertex& v, Sampler& sampler,
+// Next event estimation: one shadow ray to a point on one light chosen by the light sampler.
+Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 uLight,
                                         PathCounters& counters) const {
-  const float uPick = sampler.get1D();
-  const Point2 uLight = sampler.get2D();
-  if (lightSampler_.empty()) return Color(0.0f);
-  const uint32_t index = lightSampler_.pick(uPick);
-  const float pmf = lightSampler_.pmf(index);
-  const std::optional<LightSample> ls =
-      lights_[index].sample(v.surface.p, uLight, settings_.triangleSampling);
-  if (!ls || !(ls->pdf > 0) || isBlack(ls->radiance)) return Color(0.0f);
+  const std::optional<SampledLight> picked = scene_.lightSampler().sample(v.ctx, uPick);
+  if (!picked) return Color(0.0f);
+  const std::optional<LightLiSample> ls = picked->light->sampleLi(v.ctx, uLight);
+  if (!ls || isBlack(ls->L)) return Color(0.0f);
 
   const Vec3 wi = v.frame.toLocal(ls->wi);
+  if (!v.leavesAsSampled(wi, ls->wi)) return Color(0.0f);
   const Color f = v.bsdf.eval(v.wo, wi);
   if (isBlack(f)) return Color(0.0f);
-  const Vec3 origin = v.surface.spawnOrigin(ls->wi);
+  const Vec3 origin = v.hit.spawnOrigin(ls->wi);
+  Ray shadow{origin, ls->wi};
+  if (!ls->infinite) shadow.tMax = length(ls->pLight - origin) * (1 - kShadowEpsilon);
+  shadow.time = v.hit.time;
   ++counters.rays;
-  if (accel_.occluded(Ray{origin, ls->wi, length(ls->p - origin) * (1 - kShadowEpsilon)}))
-    return Color(0.0f);
+  if (scene_.occluded(shadow)) return Color(0.0f);
 
-  const float pdfLight = pmf * ls->pdf;
+  const float pdfLight = picked->pmf * ls->pdf;
   const float weight =
       settings_.mis == MisMode::None ? 1.0f : misWeight(pdfLight, continuationPdf(v, wi));
-  return f * ls->radiance * (std::fabs(wi.z) * weight / pdfLight);
+  return f * ls->L * (std::fabs(wi.z) * weight / pdfLight);
 }
 
 // The lecture's iterative form: throughput T and estimate E, one vertex per iteration.
-Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters,
+template <PixelSampler S>
+Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& counters,
                                std::vector<TraceVertex>* trace) const {
+  Ray ray = scene_.camera().generateRay(pixel, cameraSample(sampler));
   Color throughput(1.0f), estimate(0.0f);
+  // Π η² over the refractions so far: throughput · etaScale is the throughput without the 1/η²
+  // radiance compression, which Russian roulette must not mistake for lost energy (pbrt-v4).
+  float etaScale = 1.0f;
   // Two vertex slots used in turn (no copy per bounce); `previous` is null at the camera.
   std::optional<Vertex> slots[2];
   const Vertex* previous = nullptr;
+  auto addEmission = [&](const Light& light, const Color& Le, const Vec3& pLight,
+                         TraceVertex* record) {
+    const float w = previous ? emissionWeight(*previous, light, ray.direction, pLight) : 1.0f;
+    estimate += throughput * Le * w;
+    if (record) {
+      record->emissionAdded = throughput * Le * w;
+      record->emissionWeight = w;
+    }
+  };
   for (int depth = 0;; ++depth) {
-    Hit hit;
+    SurfaceInteraction hit;
     ++counters.rays;
-    if (!accel_.intersect(ray, hit)) break;
-    const SurfaceHit surface = makeSurfaceHit(scene_, ray, hit);
-    const Material& material = scene_.materials[surface.materialId];
+    const bool found = scene_.intersect(ray, hit);
 
     TraceVertex* record = nullptr;
     if (trace) {
-      trace->push_back(TraceVertex{depth, surface.p, material.name, surface.frontFace, Color(0.0f),
-                                   1.0f, Color(0.0f), 0.0f, false, throughput});
+      trace->push_back(TraceVertex{depth, found ? hit.p : ray.direction,
+                                   found ? hit.material->name : "(environment)",
+                                   found ? hit.frontFace : true, Color(0.0f), 1.0f, Color(0.0f),
+                                   0.0f, false, 1.0f, throughput});
       record = &trace->back();
     }
 
-    // Emission found by the path itself (front faces only: emitters are one-sided).
-    if (material.isEmissive() && surface.frontFace) {
-      const float w =
-          previous ? emissionWeight(*previous, surface.primitive, surface.p, surface.ng) : 1.0f;
-      estimate += throughput * material.emission * w;
-      if (record) {
-        record->emissionAdded = throughput * material.emission * w;
-        record->emissionWeight = w;
-      }
+    // Emission found by the path itself: the sky it escaped to, or the emitter it hit.
+    if (!found) {
+      for (const Light* light : scene_.infiniteLights()) addEmission(*light, light->Le(ray), {}, record);
+      break;
     }
+    if (hit.areaLight) addEmission(*hit.areaLight, hit.areaLight->L(hit, -ray.direction), hit.p, record);
     if (depth == settings_.maxDepth) break;
 
-    Vertex& v = slots[depth & 1].emplace(
-        Vertex{surface, Frame(surface.n), Bsdf(material, surface.frontFace), {}, false, 0.0f});
-    v.wo = v.frame.toLocal(-ray.direction);
+    const dims::Bounce dim = dims::bounce(depth);
+    Vertex& v = slots[depth & 1].emplace(hit, -ray.direction);
 
-    // Next event estimation at every non-specular vertex.
-    if (settings_.nextEventEstimation && !v.bsdf.isSpecular()) {
-      const Color direct = throughput * sampleDirectLight(v, sampler, counters);
+    // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
+    if (settings_.nee && !v.bsdf.isSpecular()) {
+      const Color direct =
+          throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
+                                         sampler.get2D(dim.lightPoint), counters);
       estimate += direct;
       if (record) record->directLight = direct;
     }
 
     // Continue the path.
-    const Point2 uDirection = sampler.get2D();
-    const float uLobe = sampler.get1D();
+    const Point2 uDirection = sampler.get2D(dim.bsdfDirection);
     Vec3 wi;
     if (v.bsdf.isSpecular() || settings_.directions == DirectionSampling::Bsdf) {
-      const std::optional<BsdfSample> bs = v.bsdf.sample(v.wo, uDirection, uLobe);
+      const std::optional<BsdfSample> bs =
+          v.bsdf.sample(v.wo, uDirection, sampler.get1D(dim.bsdfLobe));
       if (!bs) break;
       wi = bs->wi;
       throughput *= bs->weight;
+      etaScale *= bs->eta * bs->eta;
       v.specularBounce = bs->specular;
       v.directionPdf = bs->pdf;
     } else {
@@ -163,6 +167,8 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
       v.directionPdf = pdfUniformHemisphere(wi);
       throughput *= v.bsdf.eval(v.wo, wi) * (wi.z / v.directionPdf);
     }
+    const Vec3 wiWorld = v.frame.toWorld(wi);
+    if (!v.leavesAsSampled(wi, wiWorld)) break;
 
     if (record) {
       record->directionPdf = v.directionPdf;
@@ -170,19 +176,45 @@ Color PathIntegrator::radiance(Ray ray, Sampler& sampler, PathCounters& counters
     }
 
     // Russian roulette: survive with probability q, divide by q, so E[T] is unchanged.
-    const float uRoulette = sampler.get1D();
     if (settings_.russianRoulette && depth + 1 >= kRouletteDepth) {
-      const float q = std::min(1.0f, maxComponent(throughput));
-      if (uRoulette >= q) break;
+      const float q = std::min(1.0f, maxComponent(throughput * etaScale));
+      if (record) record->survival = q;
+      if (sampler.get1D(dim.roulette) >= q) break;
       throughput = throughput / q;
     }
     if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
-    const Vec3 wiWorld = v.frame.toWorld(wi);
-    ray = Ray{surface.spawnOrigin(wiWorld), wiWorld};
+    ray = Ray{hit.spawnOrigin(wiWorld), wiWorld};
+    ray.time = hit.time;
     previous = &v;
   }
   return estimate;
+}
+
+void PathIntegrator::samplePixel(const AnySampler& sampler, Point2i pixel, uint64_t first,
+                                 uint64_t last, PathCounters& counters,
+                                 const std::function<void(uint64_t, const Color&)>& sink) const {
+  std::visit(
+      [&](const auto& prototype) {
+        auto s = prototype;
+        for (uint64_t i = first; i < last; ++i) {
+          s.startPixelSample(pixel, i);
+          sink(i, radiance(s, pixel, counters, nullptr));
+        }
+      },
+      sampler);
+}
+
+Color PathIntegrator::replaySample(const AnySampler& sampler, Point2i pixel, uint64_t index,
+                                   std::vector<TraceVertex>& trace) const {
+  PathCounters counters;
+  return std::visit(
+      [&](const auto& prototype) {
+        auto s = prototype;
+        s.startPixelSample(pixel, index);
+        return radiance(s, pixel, counters, &trace);
+      },
+      sampler);
 }
 
 }  // namespace strata

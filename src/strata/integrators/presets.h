@@ -1,21 +1,29 @@
 // Named integrator presets: each only sets switches of the one PathIntegrator.
 #pragma once
 
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "strata/integrators/path_integrator.h"
+#include "strata/render/settings.h"
 
 namespace strata {
 
 struct Preset {
   const char* name;
   const char* description;
-  IntegratorSettings settings;
+  DirectionSampling directions;
+  bool nee;
+  MisMode mis;
+  bool russianRoulette;
 };
 
+// The first is the default (`mis`).
 const std::vector<Preset>& integratorPresets();
 const Preset* findPreset(const std::string& name);
+
+// `settings` with the preset's switches (and its name) set; everything else unchanged.
+Settings withPreset(Settings settings, const Preset& preset);
+// The same, by name; throws std::invalid_argument for an unknown name.
+Settings withPreset(Settings settings, const std::string& name);
 
 }  // namespace strata

@@ -1,59 +1,87 @@
-// Area lights: every emissive triangle and every emissive sphere of the scene is one Light.
-// Each offers sample() (a point on the light seen from a shading point, pdf in solid angle at the
-// shading point), pdf() for a direction that reaches the light (what MIS needs for a
-// BSDF-sampled hit), and power() (the flux the light array weighs lights by).
-// χ²-tested against each other in light_test.cpp from several shading points.
+// The light interface (after pbrt-v4's): a light is sampled from a shading context, gives the
+// density of any direction from a context, tells the radiance it emits, and its power.
 //
-// Triangles: `Area` sampling is uniform on the triangle, converted to solid angle by
-// pdf_ω = pdf_A · d² / |cos θ_light|; `SphericalTriangle` (Arvo 1995, "Stratified sampling of
-// spherical triangles") samples the solid angle the triangle subtends uniformly, removing the 1/d²
-// variance near large lights. Emitters are one-sided: seen from behind they give nothing and their
-// pdf is 0.
-// Spheres: uniform sampling of the cone of directions the sphere subtends (pbrt-v4 §6.2.4);
-// from inside the sphere, uniform area sampling.
+// - sampleLi(ctx, u): a direction towards the light, the radiance arriving along it, its
+//   solid-angle density at ctx.p, and where the shadow ray ends. nullopt exactly when the density
+//   would be 0; a returned sample has 0 < pdf < ∞.
+// - pdfLi(ctx, wi, pLight): the density sampleLi gives wi. Area lights take the point pLight the
+//   ray found on them (the integrator knows it from Embree: no second intersection, so the pdf
+//   is evaluated at exactly the point the radiance came from); infinite lights ignore it.
+// - L(hit, w): radiance an area light's surface point sends towards w. Le(ray): radiance an
+//   infinite light sends along a ray that escapes the scene. Both read the emission from its one
+//   source (the emissive material, or the environment), for path hits and NEE alike.
+// - power(): emitted flux Φ, what the light array weighs lights by.
+//
+// Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite). Each is
+// χ²-tested in light_test.cpp. Adding one: its file, a line in RenderScene where the scene's
+// lights are made, its test.
 #pragma once
 
 #include <cstdint>
 #include <optional>
-#include <vector>
 
 #include "strata/core/vec.h"
-#include "strata/samplers/sampler.h"
-#include "strata/scene/scene.h"
+#include "strata/geometry/interaction.h"
+#include "strata/geometry/ray.h"
 
 namespace strata {
 
-enum class TriangleSampling { Area, SphericalTriangle };
-
-struct LightSample {
-  Vec3 p;          // the point on the light
-  Vec3 n;          // the light's unit geometric normal at p (its emitting side)
-  Vec3 wi;         // unit direction from the shading point to p
-  float distance;  // from the shading point to p
-  Color radiance;  // emitted radiance towards the shading point (0 when seen from behind)
-  float pdf;       // solid-angle density of wi at the shading point
+// Where light is gathered: the shading point and its shading normal, turned to the side the path
+// arrived from (the hemisphere a reflecting BSDF scatters into).
+struct LightSampleContext {
+  Vec3 p;
+  Vec3 n;
 };
 
-struct Light {
-  enum class Shape { Triangle, Sphere } shape;
-  uint32_t primitive;  // index into Scene::mesh.triangles or Scene::spheres
-  Vec3 p0, p1, p2;     // triangle corners (counter-clockwise: the emitting side)
-  Vec3 center;         // sphere
-  float radius = 0;
-  Color emission;
-  float area = 0;
-
-  // Total emitted flux of a one-sided Lambertian emitter: Φ = π · A · Le (per channel).
-  Color power() const { return emission * (kPi * area); }
-
-  std::optional<LightSample> sample(const Vec3& ref, Point2 u, TriangleSampling mode) const;
-  // Density sample() would give to the direction from `ref` that reaches the light at point
-  // `pOnLight` (with light normal `nOnLight`); 0 if that side does not emit.
-  float pdf(const Vec3& ref, const Vec3& pOnLight, const Vec3& nOnLight,
-            TriangleSampling mode) const;
+struct LightLiSample {
+  Color L;         // radiance arriving at ctx.p from the light along wi
+  Vec3 wi;         // unit direction from ctx.p towards the light
+  float pdf;       // solid-angle density of wi
+  Vec3 pLight;     // the point on the light (area lights); the shadow ray ends there
+  bool infinite;   // an infinite light: the shadow ray is unbounded
 };
 
-// Every emissive triangle and sphere of the scene, in primitive order.
-std::vector<Light> collectLights(const Scene& scene);
+class Light {
+ public:
+  enum class Type { Area, Infinite };
+
+  Light(Type type, uint32_t index) : type_(type), index_(index) {}
+  virtual ~Light() = default;
+
+  Type type() const { return type_; }
+  // Position in the render scene's list of lights (what light samplers index by).
+  uint32_t index() const { return index_; }
+
+  virtual std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const = 0;
+  virtual float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const = 0;
+  virtual Color L(const SurfaceInteraction&, const Vec3&) const { return Color(0.0f); }
+  virtual Color Le(const Ray&) const { return Color(0.0f); }
+  virtual Color power() const = 0;
+
+ private:
+  Type type_;
+  uint32_t index_;
+};
+
+// An emissive surface: a one-sided Lambertian emitter whose radiance is its material's emission
+// (the side the geometric normal faces; nothing behind).
+class AreaLight : public Light {
+ public:
+  AreaLight(const Material& material, uint32_t index) : Light(Type::Area, index), material_(&material) {}
+  const Color& emission() const { return material_->emission; }
+  Color L(const SurfaceInteraction& hit, const Vec3& w) const override {
+    return dot(hit.ng, w) > 0 ? emission() : Color(0.0f);
+  }
+
+ protected:
+  // Solid-angle density at `ref` of uniform area sampling, for point p with unit normal n:
+  // pdf_ω = d² / (A · cos θ_light), cos θ_light = dot(n, −wi). One-sided: 0 unless cos θ_light > 0;
+  // two-sided (the inside of a sphere) takes |cos θ_light|. 0 when the density is not finite.
+  static float areaToSolidAngle(const Vec3& ref, const Vec3& p, const Vec3& n, float area,
+                                bool oneSided);
+
+ private:
+  const Material* material_;
+};
 
 }  // namespace strata

@@ -1,37 +1,34 @@
-// Light selection: which light the next shadow ray goes to. pick() is O(1); pmf() is the exact
-// probability pick() returns that light, as MIS must use it.
+// The light-sampler interface: which light the next shadow ray goes to, chosen for a shading
+// context, and the probability of any given light for that context. Context-aware, so that a
+// light BVH (whose probabilities depend on the shading point) fits behind it.
 //
-// `uniform` — every light with probability 1/N.
-// `power`   — the lecture's light array: M = kSlotsPerLight · N slots, each light owning a run of
-//             slots proportional to its coarse importance (area × emitted luminance), at least one
-//             slot each; a uniform slot is drawn, so pmf = slots / M.
+// `sample(ctx, u)` draws from 64 random bits (sampleUniformIndex in sampling/warps.h), so that
+// pmf() is the probability of the pick to well below float resolution for any number of lights.
+// Kinds are chosen by name (lights/light_samplers.h): `uniform`, `power` (the light array).
 #pragma once
 
 #include <cstdint>
-#include <string>
-#include <vector>
+#include <memory>
+#include <optional>
+#include <span>
 
 #include "strata/lights/light.h"
 
 namespace strata {
 
-enum class LightSelection { Uniform, Power };
+struct SampledLight {
+  const Light* light;
+  float pmf;  // the probability that sample() returned this light, for this context
+};
+
+using LightList = std::span<const Light* const>;
 
 class LightSampler {
  public:
-  static constexpr int kSlotsPerLight = 16;
-
-  LightSampler(const std::vector<Light>& lights, LightSelection selection);
-
-  bool empty() const { return lightCount_ == 0; }
-  uint32_t pick(float u) const;
-  float pmf(uint32_t light) const;
-
- private:
-  uint32_t lightCount_ = 0;
-  LightSelection selection_;
-  std::vector<uint32_t> slots_;  // slot → light (power)
-  std::vector<float> pmf_;       // light → probability
+  virtual ~LightSampler() = default;
+  // nullopt only when there is no light.
+  virtual std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const = 0;
+  virtual float pmf(const LightSampleContext& ctx, const Light& light) const = 0;
 };
 
 }  // namespace strata

@@ -69,7 +69,8 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, Point2 u, float uLobe) co
         return BsdfSample{{-wo.x, -wo.y, wo.z}, Color(1.0f), 0.0f, true};
       const float sin2T = (1.0f - wo.z * wo.z) / (eta * eta);
       const float cosT = std::sqrt(std::max(0.0f, 1.0f - sin2T));
-      return BsdfSample{{-wo.x / eta, -wo.y / eta, -cosT}, Color(1.0f / (eta * eta)), 0.0f, true};
+      return BsdfSample{
+          {-wo.x / eta, -wo.y / eta, -cosT}, Color(1.0f / (eta * eta)), 0.0f, true, eta};
     }
     case MaterialType::Glossy:
       break;

@@ -17,7 +17,6 @@
 
 #include "strata/core/vec.h"
 #include "strata/materials/material.h"
-#include "strata/samplers/sampler.h"
 
 namespace strata {
 
@@ -26,6 +25,7 @@ struct BsdfSample {
   Color weight;  // f·|cos θi| / pdf
   float pdf;     // solid angle; 0 for a delta lobe
   bool specular;
+  float eta = 1;  // relative index of refraction of a transmission (1 for reflection)
 };
 
 class Bsdf {

@@ -1,6 +1,7 @@
 #include "strata/render/checkpoint.h"
 
-#include <bit>
+#include <type_traits>
+#include <variant>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -15,21 +16,6 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'T', 'R', 'A', 'T', 'A', 'C', '1'};
 
-struct Hasher {
-  uint64_t h = 0x5354524154414650ull;
-  void add(uint64_t v) { h = hashCombine(h, v); }
-  void add(float v) { add(uint64_t(std::bit_cast<uint32_t>(v))); }
-  void add(const Vec3& v) {
-    add(v.x);
-    add(v.y);
-    add(v.z);
-  }
-  void add(const std::string& s) {
-    add(uint64_t(s.size()));
-    for (char c : s) add(uint64_t(uint8_t(c)));
-  }
-};
-
 struct Header {
   char magic[8];
   uint64_t fingerprint;
@@ -38,42 +24,21 @@ struct Header {
 
 }  // namespace
 
-uint64_t renderFingerprint(const Scene& scene, const IntegratorSettings& settings) {
-  Hasher h;
-  h.add(scene.camera.position);
-  h.add(scene.camera.lookAt);
-  h.add(scene.camera.up);
-  h.add(scene.camera.fovYDegrees);
-  h.add(uint64_t(scene.settings.width));
-  h.add(uint64_t(scene.settings.height));
-  h.add(scene.settings.seed);
-  for (const Material& m : scene.materials) {
-    h.add(m.name);
-    h.add(uint64_t(m.type));
-    h.add(m.albedo);
-    h.add(m.reflectance);
-    h.add(m.ior);
-    h.add(m.roughness);
-    h.add(m.emission);
+uint64_t renderFingerprint(const Scene& scene, const Settings& settings) {
+  uint64_t h = hashCombine(0x5354524154414650ull, scene.contentHash);
+  for (const SettingValue& setting : describeSettings(settings)) {
+    if (setting.name == "spp") continue;
+    h = hashCombine(h, hashBytes(setting.name));
+    h = hashCombine(h, std::visit(
+                           [](const auto& v) {
+                             if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>)
+                               return hashBytes(v);
+                             else
+                               return uint64_t(v);
+                           },
+                           setting.value));
   }
-  for (const Vec3& p : scene.mesh.positions) h.add(p);
-  for (const auto& t : scene.mesh.triangles)
-    for (uint32_t i : t) h.add(uint64_t(i));
-  for (uint32_t m : scene.mesh.materialIds) h.add(uint64_t(m));
-  for (const Sphere& s : scene.spheres) {
-    h.add(s.center);
-    h.add(s.radius);
-    h.add(uint64_t(s.materialId));
-  }
-  h.add(uint64_t(settings.maxDepth));
-  h.add(uint64_t(settings.directions));
-  h.add(uint64_t(settings.nextEventEstimation));
-  h.add(uint64_t(settings.mis));
-  h.add(uint64_t(settings.lightSelection));
-  h.add(uint64_t(settings.triangleSampling));
-  h.add(uint64_t(settings.russianRoulette));
-  h.add(settings.misWeightScaleForTests);
-  return h.h;
+  return h;
 }
 
 void saveCheckpoint(const std::string& path, const Film& film, uint64_t fingerprint) {

@@ -3,21 +3,22 @@
 // render stopped. Because every pixel resumes from its own next sample index and Welford's state
 // is restored to the bit, the resumed image is bit-identical to an uninterrupted render.
 //
-// A fingerprint of everything that shapes the image — scene content, camera, film size, seed,
-// integrator settings (but not the target spp, which may grow) — is stored alongside; resuming
-// with anything else is refused.
+// A fingerprint of everything that shapes the image is stored alongside: the bytes of every file
+// the scene was loaded from, and every setting as describeSettings() writes it out — except the
+// target spp, which may grow. Resuming with anything else is refused; a setting added later is
+// covered without touching this file.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "strata/image/film.h"
-#include "strata/integrators/path_integrator.h"
+#include "strata/render/settings.h"
 #include "strata/scene/scene.h"
 
 namespace strata {
 
-uint64_t renderFingerprint(const Scene& scene, const IntegratorSettings& settings);
+uint64_t renderFingerprint(const Scene& scene, const Settings& settings);
 
 void saveCheckpoint(const std::string& path, const Film& film, uint64_t fingerprint);
 

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "strata/integrators/path_integrator.h"
+
 namespace strata {
 
 int samplesInPass(int passIndex, int done, int target, int maxPerPass) {
@@ -37,39 +39,41 @@ struct PassCounters {
 
 // Brings every pixel of the tile up to `target` samples, each from its own next sample index.
 void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t target,
-                const Camera& camera, const PathIntegrator& integrator, Film& film,
-                const RenderOptions& options, PassCounters& pass, RenderProgress* progress) {
+                const PathIntegrator& integrator, const AnySampler& sampler, Film& film,
+                PassCounters& pass, RenderProgress* progress) {
   PathCounters counters;
-  uint64_t samples = 0;
+  uint64_t samples = 0, dropped = 0;
   for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
     for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
       const uint64_t pixelIndex = uint64_t(y) * width + x;
       PixelStats& pixel = film.at(x, y);
-      for (uint64_t i = pixel.nextSample(); i < target; ++i) {
-        Sampler sampler(options.seed, pixelIndex, i);
-        const Ray ray = camera.generateRay(x, y, sampler.get2D());
-        const Color L = integrator.radiance(ray, sampler, counters);
-        ++samples;
-        // A NaN or negative sample would poison the pixel for good: drop and count it.
-        if (!isFinite(L) || minComponent(L) < 0) {
-          ++pixel.dropped;
-          ++counters.droppedSamples;
-          pass.firstDropped.record(pixelIndex, i);
-          continue;
-        }
-        pixel.add(L);
-      }
+      integrator.samplePixel(sampler, {x, y}, pixel.nextSample(), target, counters,
+                             [&](uint64_t index, const Color& L) {
+                               ++samples;
+                               // A NaN or negative sample would poison the pixel for good: drop
+                               // and count it.
+                               if (!isFinite(L) || minComponent(L) < 0) {
+                                 ++pixel.dropped;
+                                 ++dropped;
+                                 pass.firstDropped.record(pixelIndex, index);
+                                 return;
+                               }
+                               pixel.add(L);
+                             });
     }
   pass.rays += counters.rays;
   pass.samples += samples;
-  pass.dropped += counters.droppedSamples;
+  pass.dropped += dropped;
   if (progress) progress->samplesDone += samples;
 }
 
 }  // namespace
 
-RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film& film,
-                   const RenderOptions& options, RenderProgress* progress) {
+RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
+                   RenderProgress* progress) {
+  const Settings& settings = scene.settings();
+  const PathIntegrator integrator(scene);
+  const AnySampler sampler = makeSampler(settings.sampler, {uint64_t(settings.seed), settings.spp});
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -87,7 +91,7 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
   RenderStats stats;
   stats.threads = threads;
   int done = static_cast<int>(film.minSamples());
-  for (int pass = 0; done < options.spp && !stopRequested(); ++pass) {
+  for (int pass = 0; done < settings.spp && !stopRequested(); ++pass) {
     const double now = elapsed();
     if (options.timeBudgetSeconds > 0 && pass > 0 && now >= options.timeBudgetSeconds) {
       stats.budgetExhausted = true;
@@ -95,21 +99,21 @@ RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film&
     }
     stats.lastPassStartSeconds = now;
     const uint64_t target =
-        done + samplesInPass(pass, done, options.spp, options.maxSamplesPerPass);
+        done + samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
             if (!stopRequested())
-              renderTile(tile, width, target, camera, integrator, film, options, counters,
-                         progress);
+              renderTile(tile, width, target, integrator, sampler, film, counters, progress);
           },
           tbb::simple_partitioner());
     });
     done = static_cast<int>(film.minSamples());
+    if (progress) progress->sppDone = done;
     if (options.afterPass) options.afterPass(film);
   }
-  stats.interrupted = stopRequested() && done < options.spp;
+  stats.interrupted = stopRequested() && done < settings.spp;
   stats.spp = done;
   stats.sppMax = static_cast<int>(film.maxSamples());
   stats.samples = counters.samples;

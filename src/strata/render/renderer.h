@@ -1,6 +1,6 @@
 // Drives the integrator over the film: progressive sample passes (1, 2, 4, … spp, capped), each
-// pass over the whole image in parallel 16×16 tiles (oneTBB). Pixel p's sample i always uses the
-// random numbers of (seed, p, i) and a pixel's samples are added in index order, so the result is
+// pass over the whole image in parallel 16×16 tiles (oneTBB), up to the settings' spp with their
+// seed and sampler. Pixel p's sample i always uses the random numbers of (seed, p, i) and a pixel's samples are added in index order, so the result is
 // bit-identical for any thread count, any tile schedule, and across stop and resume: every pixel
 // simply continues from its own next sample index (PixelStats::nextSample).
 //
@@ -13,14 +13,12 @@
 #include <functional>
 
 #include "strata/image/film.h"
-#include "strata/integrators/path_integrator.h"
-#include "strata/scene/camera.h"
+#include "strata/render/render_scene.h"
 
 namespace strata {
 
-struct RenderOptions {
-  int spp = 16;  // target samples per pixel (counting those the film already holds)
-  uint64_t seed = 0;
+// How a render runs (nothing here changes the image; the settings say what is rendered).
+struct RenderControl {
   int threads = 0;  // 0: all cores
   int maxSamplesPerPass = 64;
   double timeBudgetSeconds = 0;                // 0: none; else no new pass starts after it
@@ -31,7 +29,9 @@ struct RenderOptions {
 // Live counters another thread may read while rendering (progress display).
 struct RenderProgress {
   std::atomic<uint64_t> samplesDone{0};
+  std::atomic<int> sppDone{0};  // samples every pixel has, after the last finished pass
   uint64_t samplesTotal = 0;
+  double timeBudgetSeconds = 0;  // a budgeted render's progress is time, not samples
 };
 
 struct RenderStats {
@@ -51,7 +51,8 @@ struct RenderStats {
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.
 int samplesInPass(int passIndex, int done, int target, int maxPerPass);
 
-RenderStats render(const Camera& camera, const PathIntegrator& integrator, Film& film,
-                   const RenderOptions& options, RenderProgress* progress = nullptr);
+// Brings `film` (which may hold a resumed render's samples) up to scene.settings().spp.
+RenderStats render(const RenderScene& scene, Film& film, const RenderControl& control,
+                   RenderProgress* progress = nullptr);
 
 }  // namespace strata

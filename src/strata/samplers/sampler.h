@@ -1,42 +1,80 @@
-// Sample generators. A Sampler yields the random numbers of ONE sample (one camera path) of one
-// pixel: number k it returns is a pure function of (seed, pixel, sample index, k).
+// The sampler seam. A sampler yields the random numbers of one pixel sample (one camera path):
+// after startPixelSample(pixel, index), dimension d is a pure function of (seed, pixel, index, d),
+// so an image is bit-identical for any thread count and any single sample can be replayed.
 //
-// `independent` — every dimension an independent uniform number (the reference: no tricks).
-// Dimensions are consumed in a fixed order by the integrator, so replaying sample i of pixel p
-// reproduces the same path exactly.
+// Dimensions are addressed explicitly, never consumed in call order: every quantity of a path has
+// a fixed dimension (the table below), whichever branch the path takes. Stratified and
+// quasi-Monte Carlo samplers need this: dimension d must mean the same thing on every path, or
+// their strata would be spread over unrelated quantities.
+//
+// | dimensions        | quantity                                   | used by              |
+// |-------------------|--------------------------------------------|----------------------|
+// | 0, 1              | position on the film within the pixel (2-D)| camera               |
+// | 2, 3              | position on the lens (2-D)                 | camera (thin lens)   |
+// | 4                 | time within the shutter interval           | camera (motion blur) |
+// | 5 + 7b + 0        | light pick (1-D, used as 64 bits)          | NEE at vertex b      |
+// | 5 + 7b + 1, 2     | point on the light (2-D)                   | NEE at vertex b      |
+// | 5 + 7b + 3        | BSDF lobe (1-D)                            | continuation at b    |
+// | 5 + 7b + 4, 5     | BSDF direction (2-D)                       | continuation at b    |
+// | 5 + 7b + 6        | Russian roulette (1-D)                     | continuation at b    |
+//
+// Vertex b = 0 is the first hit after the camera. Each vertex owns its 7 dimensions whether or not
+// it uses them (NEE's are reserved at a specular vertex too), so the budget per bounce is fixed.
+//
+// A sampler type S satisfies `PixelSampler`; samplers/registry.h lists every type and chooses
+// one by name at run time. The integrator is instantiated for each type and dispatched once per
+// pixel, so the hot path makes no virtual call per random number.
 #pragma once
 
+#include <concepts>
 #include <cstdint>
 
-#include "strata/core/hash.h"
+#include "strata/core/vec.h"
 
 namespace strata {
 
-struct Point2 {
-  float x, y;
+namespace dims {
+inline constexpr uint32_t kFilm = 0;  // 2-D
+inline constexpr uint32_t kLens = 2;  // 2-D
+inline constexpr uint32_t kTime = 4;  // 1-D
+inline constexpr uint32_t kCamera = 5;  // dimensions the camera owns
+
+// The dimensions of path vertex b (b = 0: the first hit).
+struct Bounce {
+  uint32_t lightPick, lightPoint, bsdfLobe, bsdfDirection, roulette;
+};
+inline constexpr uint32_t kPerBounce = 7;
+constexpr Bounce bounce(int vertex) {
+  const uint32_t base = kCamera + kPerBounce * uint32_t(vertex);
+  return {base + 0, base + 1, base + 3, base + 4, base + 6};
+}
+}  // namespace dims
+
+// What a render asks of a sampler type when it makes one: samplers with strata need the spp.
+struct SamplerConfig {
+  uint64_t seed = 0;
+  int spp = 1;
 };
 
-class IndependentSampler {
- public:
-  IndependentSampler(uint64_t seed, uint64_t pixelIndex, uint64_t sampleIndex)
-      : key_(mix64(hashCombine(hashCombine(mix64(seed), pixelIndex), sampleIndex))) {}
-
-  // Dimension k is output k of a SplitMix64 stream keyed by the hashed (seed, pixel, index):
-  // mix64(key + (k + 1)·γ) — a generator that passes BigCrush (Steele et al. 2014), so the
-  // dimensions of one sample are as independent as those of different samples.
-  float get1D() { return toUnitFloat(mix64(key_ + (uint64_t(++dimension_)) * kGoldenGamma)); }
-  Point2 get2D() {
-    const float a = get1D();
-    return {a, get1D()};
-  }
-  uint32_t dimension() const { return dimension_; }
-
- private:
-  static constexpr uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ull;
-  uint64_t key_;
-  uint32_t dimension_ = 0;
+template <class S>
+concept PixelSampler = std::copyable<S> && requires(S s, const S c, Point2i p, uint64_t i,
+                                                    uint32_t d, const SamplerConfig& config) {
+  S(config);
+  s.startPixelSample(p, i);
+  { c.get1D(d) } -> std::same_as<float>;        // in [0, 1)
+  { c.get2D(d) } -> std::same_as<Point2>;       // dimensions d and d + 1, as one 2-D point
+  { c.getBits(d) } -> std::same_as<uint64_t>;   // dimension d as a 64-bit fixed-point number
 };
 
-using Sampler = IndependentSampler;
+// The camera's share of a sample: film position within the pixel, lens position, time.
+struct CameraSample {
+  Point2 film, lens;
+  float time;
+};
+
+template <PixelSampler S>
+CameraSample cameraSample(const S& sampler) {
+  return {sampler.get2D(dims::kFilm), sampler.get2D(dims::kLens), sampler.get1D(dims::kTime)};
+}
 
 }  // namespace strata

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "strata/core/vec.h"
-#include "strata/samplers/sampler.h"
+#include <cstdint>
 
 namespace strata {
 
@@ -28,6 +28,16 @@ Point2 sampleConcentricDisk(Point2 u);
 // Uniform over the cone of directions within θ_max of +z: pdf = 1 / (2π (1 − cos θ_max)).
 Vec3 sampleUniformCone(Point2 u, float cosThetaMax);
 float pdfUniformCone(float cosThetaMax);
+
+// A uniform index in [0, n) from 64 random bits (a 64-bit fixed-point number in [0, 1)):
+// ⌊bits · n / 2⁶⁴⌋, Lemire's multiply-shift. Each index is drawn by ⌊2⁶⁴/n⌋ or ⌈2⁶⁴/n⌉ of the
+// 2⁶⁴ bit patterns, so its probability differs from 1/n by less than 2⁻⁶⁴ — for n ≤ 2³² a
+// relative error below 2⁻³², under a float's resolution: the pmf a light sampler reports is the
+// probability of its pick (a float u · n, with 24 bits, would be off by up to n · 2⁻²⁴).
+// Monotone in bits, so a stratified input stays stratified.
+constexpr uint64_t sampleUniformIndex(uint64_t bits, uint64_t n) {
+  return uint64_t((static_cast<unsigned __int128>(bits) * n) >> 64);
+}
 
 // Uniform barycentrics (b0, b1) over a triangle (square-root parameterisation; pdf = 1 / area).
 Point2 sampleUniformTriangle(Point2 u);

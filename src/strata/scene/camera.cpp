@@ -24,12 +24,17 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
       width_(width),
       height_(height) {}
 
-Ray Camera::generateRay(int x, int y, Point2 u) const {
-  const float sx = (2.0f * (static_cast<float>(x) + u.x) / static_cast<float>(width_) - 1.0f) *
-                   tanHalfFovY_ * aspect_;
+Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
+  const Point2 u = sample.film;
+  const float sx =
+      (2.0f * (static_cast<float>(pixel.x) + u.x) / static_cast<float>(width_) - 1.0f) *
+      tanHalfFovY_ * aspect_;
   const float sy =
-      (1.0f - 2.0f * (static_cast<float>(y) + u.y) / static_cast<float>(height_)) * tanHalfFovY_;
-  return Ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
+      (1.0f - 2.0f * (static_cast<float>(pixel.y) + u.y) / static_cast<float>(height_)) *
+      tanHalfFovY_;
+  Ray ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
+  ray.time = sample.time;
+  return ray;
 }
 
 }  // namespace strata

@@ -4,7 +4,7 @@
 
 #include "strata/core/vec.h"
 #include "strata/geometry/ray.h"
-#include "strata/samplers/sampler.h"
+#include "strata/samplers/sampler.h"  // CameraSample
 #include "strata/scene/scene.h"
 
 namespace strata {
@@ -17,9 +17,9 @@ class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);
 
-  // The ray through film position (x + u.x, y + u.y) in pixels: a box-filtered sample of pixel (x,
-  // y).
-  Ray generateRay(int x, int y, Point2 u) const;
+  // The ray through film position (x + film.x, y + film.y) in pixels — a box-filtered sample of
+  // the pixel — at the sample's time. A pinhole: the lens position is not used (yet).
+  Ray generateRay(Point2i pixel, const CameraSample& sample) const;
 
  private:
   Vec3 position_, forward_, right_, up_;

@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <limits>
 
+#include "strata/core/hash.h"
+
 #include "strata/core/error.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/json_reader.h"
 #include "strata/scene/obj_mesh.h"
+#include "strata/samplers/registry.h"
 #include "strata/scene/printable.h"
 
 namespace strata {
@@ -38,7 +41,7 @@ CameraDesc parseCamera(const JsonNode& node) {
   return camera;
 }
 
-void parseFilm(const JsonNode& node, RenderSettings& settings) {
+void parseFilm(const JsonNode& node, Settings& settings) {
   node.allowOnly({"width", "height"});
   settings.width = static_cast<int>(node.at("width").integer(1, kMaxFilmSide));
   settings.height = static_cast<int>(node.at("height").integer(1, kMaxFilmSide));
@@ -47,12 +50,25 @@ void parseFilm(const JsonNode& node, RenderSettings& settings) {
               " pixels exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
 }
 
-void parseRender(const JsonNode& node, RenderSettings& settings) {
-  node.allowOnly({"spp", "max_depth", "seed"});
+void parseRender(const JsonNode& node, Settings& settings) {
+  node.allowOnly({"spp", "max_depth", "seed", "sampler"});
   settings.spp = static_cast<int>(node.at("spp").integer(1, kMaxSpp));
   settings.maxDepth = static_cast<int>(node.at("max_depth").integer(0, kMaxDepth));
-  if (auto seed = node.find("seed"))
-    settings.seed = static_cast<uint64_t>(seed->integer(0, std::numeric_limits<int64_t>::max()));
+  if (auto seed = node.find("seed")) settings.seed = seed->integer(0, kMaxSeed);
+  if (auto sampler = node.find("sampler")) {
+    settings.sampler = sampler->string();
+    if (!isSamplerName(settings.sampler)) {
+      std::string names;
+      for (const SamplerInfo& info : samplerInfos())
+        names += (names.empty() ? "" : ", ") + std::string(info.name);
+      sampler->fail("unknown sampler \"" + settings.sampler + "\" (expected " + names + ")");
+    }
+  }
+}
+
+EnvironmentDesc parseEnvironment(const JsonNode& node) {
+  node.allowOnly({"radiance"});
+  return {node.at("radiance").vec3(0.0f, kHuge)};
 }
 
 Material parseMaterial(const std::string& name, const JsonNode& node) {
@@ -143,13 +159,14 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
 Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   const JsonNode root = JsonNode::parse(files.read(path), path);
   if (!root.isObject()) root.fail("a scene file must be a JSON object");
-  root.allowOnly({"camera", "film", "render", "materials", "shapes"});
+  root.allowOnly({"camera", "film", "render", "materials", "shapes", "environment"});
 
   Scene scene;
   scene.name = path;
   scene.camera = parseCamera(root.at("camera"));
   parseFilm(root.at("film"), scene.settings);
   parseRender(root.at("render"), scene.settings);
+  if (auto environment = root.find("environment")) scene.environment = parseEnvironment(*environment);
   if (auto materials = root.find("materials"))
     for (const auto& [name, node] : materials->members())
       scene.materials.push_back(parseMaterial(name, node));
@@ -171,11 +188,29 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   throw InputError(printable(what.substr(0, colon)), "", printable(what.substr(colon + 2)));
 }
 
+// Reads through another FileSource and hashes everything read, in order (Scene::contentHash).
+class HashingFileSource : public FileSource {
+ public:
+  explicit HashingFileSource(const FileSource& files) : files_(files) {}
+  std::string read(const std::string& path) const override {
+    std::string content = files_.read(path);
+    hash = hashCombine(hash, hashBytes(content));
+    return content;
+  }
+  mutable uint64_t hash = 0;
+
+ private:
+  const FileSource& files_;
+};
+
 }  // namespace
 
 Scene loadScene(const FileSource& files, const std::string& path) {
   try {
-    return loadSceneUnchecked(files, path);
+    const HashingFileSource hashing(files);
+    Scene scene = loadSceneUnchecked(hashing, path);
+    scene.contentHash = hashing.hash;
+    return scene;
   } catch (const InputError& e) {
     rethrowPrintable(e);
   }

@@ -69,8 +69,8 @@ void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
 // int (undefined behaviour) on a ten-digit exponent such as "0.e-2147483648" (found by
 // fuzz/fuzz_scene), and it reads face indices with atoi, which wraps beyond the range of int
 // ("f 1 2 4294967298" became the valid index 2). So each line is looked at before it gets there:
-// only the statements strata uses are passed on (normals, texture coordinates, groups, texture
-// maps… are ignored anyway), and their numbers are checked first.
+// only the statements strata uses are passed on (groups, texture maps… are ignored anyway), and
+// their numbers are checked first.
 
 // Lines as tinyobjloader splits them: at '\n', '\r' and "\r\n".
 std::vector<std::string_view> statementLines(std::string_view text) {
@@ -187,6 +187,19 @@ class MtlReader : public tinyobj::MaterialReader {
   const int& line_;
 };
 
+// Records the corner indices of fan triangle (0, k, k + 1), mesh triangle `triangle`, in `list`
+// (normalIndices or uvIndices): empty while no triangle has any, then one entry per triangle.
+void addCorners(std::vector<TriangleMesh::Corners>& list,
+                const std::optional<std::vector<uint32_t>>& corners, uint32_t first, int k,
+                size_t triangle) {
+  if (!corners && list.empty()) return;
+  constexpr uint32_t kNone = TriangleMesh::kNone;
+  list.resize(triangle, {kNone, kNone, kNone});  // the triangles before the first that had them
+  TriangleMesh::Corners entry{kNone, kNone, kNone};
+  if (corners) entry = {first + (*corners)[0], first + (*corners)[k], first + (*corners)[k + 1]};
+  list.push_back(entry);
+}
+
 struct ObjState {
   ObjState(const std::string& path_, std::optional<uint32_t> overrideMaterial_,
            const ObjMaterialResolver& resolver_, Scene& scene_)
@@ -198,7 +211,9 @@ struct ObjState {
   Scene& scene;
   int line = 0;
   uint32_t firstVertex = 0;  // index of this file's vertex 1 in scene.mesh.positions
+  uint32_t firstNormal = 0, firstUv = 0;  // likewise in scene.mesh.normals and scene.mesh.uvs
   std::vector<bool> finiteVertex;
+  uint32_t normalCount = 0, uvCount = 0;
   std::map<std::string, tinyobj::material_t> mtlMaterials;
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
   const std::map<std::string, std::string>* mtlPathOf = nullptr;
@@ -210,15 +225,30 @@ struct ObjState {
 
   uint32_t vertexCount() const { return static_cast<uint32_t>(finiteVertex.size()); }
 
-  // OBJ indices count from 1; negative ones count back from the last vertex defined so far.
-  uint32_t resolveIndex(int raw) const {
-    const long long n = vertexCount();
+  // OBJ indices count from 1; negative ones count back from the last one defined so far.
+  // `what` names the list: "vertex", "normal" (vn) or "texture coordinate" (vt).
+  uint32_t resolveIndex(int raw, long long n, const char* what) const {
     const long long i = raw > 0 ? raw - 1LL : n + raw;
-    if (raw == 0) fail("vertex index 0 is not allowed (OBJ indices start at 1)");
+    if (raw == 0) fail(std::string(what) + " index 0 is not allowed (OBJ indices start at 1)");
     if (i < 0 || i >= n)
-      fail("vertex index " + std::to_string(raw) + " is out of range (" + std::to_string(n) +
-           " vertices defined so far)");
+      fail(std::string(what) + " index " + std::to_string(raw) + " is out of range (" +
+           std::to_string(n) + " defined so far)");
     return static_cast<uint32_t>(i);
+  }
+  uint32_t resolveIndex(int raw) const { return resolveIndex(raw, vertexCount(), "vertex"); }
+
+  // Per-corner normal or uv indices of a face: all of its corners, or none (tinyobjloader reports
+  // an absent index as 0). A face giving them for only some corners is refused.
+  std::optional<std::vector<uint32_t>> cornerIndices(const tinyobj::index_t* indices, int count,
+                                                     int tinyobj::index_t::*member, long long n,
+                                                     const char* what) const {
+    int given = 0;
+    for (int k = 0; k < count; ++k) given += indices[k].*member != 0;
+    if (given == 0) return std::nullopt;
+    if (given != count) fail(std::string("a face gives ") + what + "s for only some of its corners");
+    std::vector<uint32_t> out(count);
+    for (int k = 0; k < count; ++k) out[k] = resolveIndex(indices[k].*member, n, what);
+    return out;
   }
 
   uint32_t useMaterial(const std::string& name) {
@@ -242,6 +272,10 @@ struct ObjState {
       fail("face without a material (no usemtl before it, no \"material\" in the scene)");
     std::vector<uint32_t> v(count);
     for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
+    const auto vn =
+        cornerIndices(indices, count, &tinyobj::index_t::normal_index, normalCount, "normal");
+    const auto vt = cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount,
+                                  "texture coordinate");
     TriangleMesh& mesh = scene.mesh;
     for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
       const uint32_t a = v[0], b = v[k], c = v[k + 1];
@@ -258,21 +292,29 @@ struct ObjState {
       }
       mesh.triangles.push_back({firstVertex + a, firstVertex + b, firstVertex + c});
       mesh.materialIds.push_back(*material);
+      addCorners(mesh.normalIndices, vn, firstNormal, k, mesh.triangles.size() - 1);
+      addCorners(mesh.uvIndices, vt, firstUv, k, mesh.triangles.size() - 1);
     }
   }
 };
 
-// Face indices (the v of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
+// Face indices (each part of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
 void checkFaceIndices(const std::vector<std::string_view>& words, const ObjState& state) {
+  static constexpr const char* kPart[3] = {"vertex", "texture coordinate", "normal"};
   for (size_t w = 1; w < words.size(); ++w) {
-    const std::string_view vertex = words[w].substr(0, words[w].find('/'));
-    size_t k = vertex.empty() || (vertex[0] != '+' && vertex[0] != '-') ? 0 : 1;  // as atoi
-    long long value = 0;
-    for (; k < vertex.size() && vertex[k] >= '0' && vertex[k] <= '9'; ++k) {
-      value = value * 10 + (vertex[k] - '0');
-      if (value > std::numeric_limits<int>::max())
-        state.fail("vertex index " + shown(vertex) + " is out of range (" +
-                   std::to_string(state.vertexCount()) + " vertices defined so far)");
+    std::string_view rest = words[w];
+    for (int part = 0; part < 3; ++part) {
+      const size_t slash = rest.find('/');
+      const std::string_view index = rest.substr(0, slash);
+      size_t k = index.empty() || (index[0] != '+' && index[0] != '-') ? 0 : 1;  // as atoi
+      long long value = 0;
+      for (; k < index.size() && index[k] >= '0' && index[k] <= '9'; ++k) {
+        value = value * 10 + (index[k] - '0');
+        if (value > std::numeric_limits<int>::max())
+          state.fail(std::string(kPart[part]) + " index " + shown(index) + " is out of range");
+      }
+      if (slash == std::string_view::npos) break;
+      rest = rest.substr(slash + 1);
     }
   }
 }
@@ -287,6 +329,8 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
 
   ObjState state(path, overrideMaterial, resolver, scene);
   state.firstVertex = static_cast<uint32_t>(scene.mesh.positions.size());
+  state.firstNormal = static_cast<uint32_t>(scene.mesh.normals.size());
+  state.firstUv = static_cast<uint32_t>(scene.mesh.uvs.size());
 
   tinyobj::callback_t cb;
   cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
@@ -297,6 +341,21 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
     // a non-finite one (its faces are skipped and counted).
     s.finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
+  };
+  cb.normal_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
+    auto& s = *static_cast<ObjState*>(user);
+    const Vec3 n{x, y, z};
+    if (!isFinite(n)) s.fail("normal (vn) must be finite");
+    const float len = length(n);
+    // A zero normal is kept as it is: the faces using it shade flat where it dominates.
+    s.scene.mesh.normals.push_back(len > 0 && std::isfinite(len) ? n / len : n);
+    ++s.normalCount;
+  };
+  cb.texcoord_cb = [](void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
+    auto& s = *static_cast<ObjState*>(user);
+    if (!std::isfinite(u) || !std::isfinite(v)) s.fail("texture coordinate (vt) must be finite");
+    s.scene.mesh.uvs.push_back({u, v});
+    ++s.uvCount;
   };
   cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
     static_cast<ObjState*>(user)->addFace(indices, count);
@@ -320,7 +379,7 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
       const std::vector<std::string_view> words = wordsOf(statement);
       if (words.empty()) continue;
       const std::string_view keyword = words[0];
-      if (keyword == "v") {
+      if (keyword == "v" || keyword == "vn" || keyword == "vt") {
         for (size_t k = 1; k < words.size(); ++k)
           if (exponentTooLong(words[k]))
             state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");

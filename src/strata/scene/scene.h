@@ -1,14 +1,17 @@
-// The scene as loaded: camera, film and render settings, materials and geometry in world space.
-// Plain data with no library types in it; geometry/accel.h builds the ray-query structure from it.
+// The scene as loaded: camera, default render settings, materials and geometry in world space.
+// Plain data with no library types in it; render/render_scene.h builds what rendering needs
+// from it (the ray-query structure, the lights).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "strata/core/vec.h"
 #include "strata/materials/material.h"
+#include "strata/render/settings.h"
 
 namespace strata {
 
@@ -25,22 +28,27 @@ struct CameraDesc {
   float fovYDegrees = 40.0f;  // vertical field of view
 };
 
-struct RenderSettings {
-  int width = 256;
-  int height = 256;
-  int spp = 16;
-  int maxDepth = 16;  // maximum number of bounces: 0 = emission only, 1 = direct light only
-  uint64_t seed = 0;
-};
-
-// All triangles of all meshes in one indexed list; one material per triangle.
+// All triangles of all meshes in one indexed list; one material per triangle. Per-corner normals
+// and texture coordinates are optional and indexed separately (as in OBJ): a triangle's entry in
+// normalIndices / uvIndices is kNone when its face gave none.
 struct TriangleMesh {
+  static constexpr uint32_t kNone = UINT32_MAX;
+  using Corners = std::array<uint32_t, 3>;
+
   std::vector<Vec3> positions;
-  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<Corners> triangles;
   std::vector<uint32_t> materialIds;
+  std::vector<Vec3> normals;           // unit length
+  std::vector<Point2> uvs;
+  std::vector<Corners> normalIndices;  // empty, or one per triangle
+  std::vector<Corners> uvIndices;      // empty, or one per triangle
 
   size_t size() const { return triangles.size(); }
   Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
+  bool hasNormals(size_t tri) const {
+    return !normalIndices.empty() && normalIndices[tri][0] != kNone;
+  }
+  bool hasUvs(size_t tri) const { return !uvIndices.empty() && uvIndices[tri][0] != kNone; }
 };
 
 // An analytic sphere; its outside is its front face (where an emissive sphere emits).
@@ -50,22 +58,21 @@ struct Sphere {
   uint32_t materialId;
 };
 
+// A constant sky: radiance arriving from every direction no geometry blocks.
+struct EnvironmentDesc {
+  Color radiance;
+};
+
 struct Scene {
   std::string name;  // file path or built-in name, for messages and metadata
+  uint64_t contentHash = 0;  // of every file the loader read: checkpoints refuse another scene
   CameraDesc camera;
-  RenderSettings settings;
+  Settings settings;  // the scene's film and render defaults; the command line overrides them
   std::vector<Material> materials;
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
+  std::optional<EnvironmentDesc> environment;
   size_t skippedDegenerateTriangles = 0;  // zero-area or non-finite faces left out at load time
-
-  // Primitives are numbered triangles first, then spheres.
-  size_t primitiveCount() const { return mesh.size() + spheres.size(); }
-  bool isSphere(uint32_t primitive) const { return primitive >= mesh.size(); }
-  const Sphere& sphere(uint32_t primitive) const { return spheres[primitive - mesh.size()]; }
-  uint32_t materialOf(uint32_t primitive) const {
-    return isSphere(primitive) ? sphere(primitive).materialId : mesh.materialIds[primitive];
-  }
 };
 
 }  // namespace strata

@@ -1,20 +1,9 @@
-// Light selection (see light_sampler.h). The power light array is built once per scene:
-//
-//   importance_i = area_i · luminance(emission_i)            (0 if negative or not finite)
-//   quota_i      = M · importance_i / Σ importance,  M = kSlotsPerLight · N
-//
-// Every light gets at least one slot, so a light whose quota is below 1 is given exactly one and
-// the remaining slots are shared out again among the others (repeated until every remaining quota
-// is ≥ 1 — this terminates, and is feasible since M ≥ N). The rest receive ⌊quota⌋ slots and the
-// slots still left over go one each to the largest fractional parts (largest-remainder rounding;
-// ties to the lower index), so the counts sum to exactly M and each differs from its quota by
-// less than one. Slots are laid out in light order, each light a contiguous run.
-// If no light has positive importance the array degenerates to kSlotsPerLight slots per light,
-// i.e. uniform selection.
-#include "strata/lights/light_sampler.h"
+#include "strata/lights/light_array.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "strata/sampling/warps.h"
 
 namespace strata {
 
@@ -75,39 +64,32 @@ std::vector<uint32_t> allocateSlots(const std::vector<double>& importance, uint3
 
 }  // namespace
 
-LightSampler::LightSampler(const std::vector<Light>& lights, LightSelection selection)
-    : lightCount_(uint32_t(lights.size())), selection_(selection) {
-  const uint32_t n = lightCount_;
+LightArray::LightArray(LightList lights) : lights_(lights.begin(), lights.end()) {
+  const size_t n = lights_.size();
   if (n == 0) return;
-  pmf_.assign(n, 1.0f / float(n));
-  if (selection_ == LightSelection::Uniform) return;
-
   std::vector<double> importance(n);
   double total = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const double w = double(lights[i].area) * double(luminance(lights[i].emission));
+  for (size_t i = 0; i < n; ++i) {
+    const double w = double(luminance(lights_[i]->power()));
     importance[i] = (std::isfinite(w) && w > 0) ? w : 0.0;
     total += importance[i];
   }
   if (!(total > 0) || !std::isfinite(total)) std::fill(importance.begin(), importance.end(), 1.0);
 
-  const uint32_t m = uint32_t(kSlotsPerLight) * n;
-  const std::vector<uint32_t> count = allocateSlots(importance, m);
-  slots_.reserve(m);
-  for (uint32_t i = 0; i < n; ++i) {
-    slots_.insert(slots_.end(), count[i], i);
-    pmf_[i] = float(count[i]) / float(m);
-  }
+  count_ = allocateSlots(importance, uint32_t(kSlotsPerLight * n));
+  slots_.reserve(kSlotsPerLight * n);
+  for (size_t i = 0; i < n; ++i) slots_.insert(slots_.end(), count_[i], uint32_t(i));
 }
 
-uint32_t LightSampler::pick(float u) const {
-  if (lightCount_ == 0) return 0;
-  const uint32_t n = selection_ == LightSelection::Power ? uint32_t(slots_.size()) : lightCount_;
-  const double x = double(u) * double(n);
-  const uint32_t k = x > 0 ? uint32_t(std::min(double(n - 1), std::floor(x))) : 0;
-  return selection_ == LightSelection::Power ? slots_[k] : k;
+std::optional<SampledLight> LightArray::sample(const LightSampleContext&, uint64_t u) const {
+  if (slots_.empty()) return std::nullopt;
+  const uint32_t light = slots_[sampleUniformIndex(u, slots_.size())];
+  return SampledLight{lights_[light], float(count_[light]) / float(slots_.size())};
 }
 
-float LightSampler::pmf(uint32_t light) const { return light < lightCount_ ? pmf_[light] : 0.0f; }
+float LightArray::pmf(const LightSampleContext&, const Light& light) const {
+  if (light.index() >= count_.size()) return 0.0f;
+  return float(count_[light.index()]) / float(slots_.size());
+}
 
 }  // namespace strata

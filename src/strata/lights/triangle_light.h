@@ -1,0 +1,44 @@
+// A triangle of an emissive mesh as a light. Emits from its counter-clockwise side only.
+//
+// `Area` sampling is uniform on the triangle, converted to solid angle by
+// pdf_ω = pdf_A · d² / |cos θ_light|; `Spherical` (Arvo 1995, "Stratified sampling of spherical
+// triangles") samples the solid angle the triangle subtends uniformly, removing the 1/d² variance
+// near large lights. Seen from behind or edge-on, sampleLi gives nullopt and pdfLi 0.
+//
+// pdfLi does not trust a normal from outside: the triangle's normal is
+// normalize(cross(p1 − p0, p2 − p0)), bit for bit what SurfaceInteraction::ng is, so pdfLi
+// evaluates exactly the expression sampleLi evaluated for the same point.
+#pragma once
+
+#include "strata/lights/light.h"
+#include "strata/render/settings.h"
+
+namespace strata {
+
+class TriangleLight : public AreaLight {
+ public:
+  TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Material& material,
+                TriangleSampling mode, uint32_t index = 0);
+
+  std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
+  float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
+  // Φ = π · A · Le (per channel): a one-sided Lambertian emitter.
+  Color power() const override { return emission() * (kPi * area_); }
+
+  float area() const { return area_; }
+  // The solid angle the triangle subtends at `ref` (Van Oosterom & Strackee 1983), in double.
+  double solidAngle(const Vec3& ref) const;
+
+ private:
+  bool inFront(const Vec3& ref) const;
+  double sphericalSolidAngle(const Vec3& ref) const;
+  std::optional<LightLiSample> finish(const Vec3& ref, const Vec3& p, float pdf) const;
+  std::optional<LightLiSample> sampleArea(const Vec3& ref, Point2 u) const;
+  std::optional<LightLiSample> sampleSpherical(const Vec3& ref, Point2 u, double omega) const;
+
+  Vec3 p0_, p1_, p2_, n_;
+  float area_;
+  TriangleSampling mode_;
+};
+
+}  // namespace strata

@@ -1,0 +1,73 @@
+#include "strata/render/render_scene.h"
+
+#include <stdexcept>
+
+#include "strata/lights/environment_light.h"
+#include "strata/lights/light_samplers.h"
+#include "strata/lights/sphere_light.h"
+#include "strata/lights/triangle_light.h"
+
+namespace strata {
+
+namespace {
+// Radius of a sphere around everything in the scene (for an infinite light's power).
+float boundingRadius(const Scene& scene) {
+  Vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  for (const auto& tri : scene.mesh.triangles)
+    for (uint32_t v : tri) {
+      lo = min(lo, scene.mesh.positions[v]);
+      hi = max(hi, scene.mesh.positions[v]);
+    }
+  for (const Sphere& s : scene.spheres) {
+    lo = min(lo, s.center - Vec3(s.radius));
+    hi = max(hi, s.center + Vec3(s.radius));
+  }
+  const float r = 0.5f * length(hi - lo);
+  return std::isfinite(r) && r > 0 ? r : 1.0f;
+}
+}  // namespace
+
+RenderScene::RenderScene(Scene scene, const Settings& settings)
+    : scene_(std::move(scene)),
+      settings_(settings),
+      camera_(scene_.camera, settings.width, settings.height),
+      accel_(scene_),
+      triangleLights_(scene_.mesh.size(), nullptr),
+      sphereLights_(scene_.spheres.size(), nullptr) {
+  auto add = [&](std::unique_ptr<Light> light) -> const Light* {
+    lights_.push_back(std::move(light));
+    lightList_.push_back(lights_.back().get());
+    return lights_.back().get();
+  };
+  const TriangleMesh& mesh = scene_.mesh;
+  for (size_t i = 0; i < mesh.size(); ++i) {
+    const Material& m = scene_.materials[mesh.materialIds[i]];
+    if (!m.isEmissive()) continue;
+    triangleLights_[i] =
+        add(std::make_unique<TriangleLight>(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2),
+                                            m, settings_.triangleSampling, lights_.size()));
+  }
+  for (size_t i = 0; i < scene_.spheres.size(); ++i) {
+    const Sphere& s = scene_.spheres[i];
+    const Material& m = scene_.materials[s.materialId];
+    if (!m.isEmissive()) continue;
+    sphereLights_[i] = add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()));
+  }
+  if (scene_.environment && !isBlack(scene_.environment->radiance))
+    infiniteLights_.push_back(add(std::make_unique<EnvironmentLight>(
+        scene_.environment->radiance, boundingRadius(scene_), lights_.size())));
+
+  const LightSamplerInfo* selector = findLightSampler(settings_.lightSelect);
+  if (!selector) throw std::invalid_argument("unknown light sampler " + settings_.lightSelect);
+  lightSampler_ = selector->make(lightList_);
+}
+
+bool RenderScene::intersect(const Ray& ray, SurfaceInteraction& hit) const {
+  Hit h;
+  if (!accel_.intersect(ray, h)) return false;
+  hit = makeSurfaceInteraction(scene_, ray, h);
+  hit.areaLight = h.shape == Shape::Sphere ? sphereLights_[h.index] : triangleLights_[h.index];
+  return true;
+}
+
+}  // namespace strata

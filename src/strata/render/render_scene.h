@@ -1,0 +1,59 @@
+// The render-time scene: everything rendering needs, built once from a loaded scene and the
+// settings of one render — the camera, the ray-query structure (Embree), the lights (one per
+// emissive triangle and sphere, plus the environment), the light sampler, the materials. It
+// answers the integrator's ray queries with complete surface interactions (material and area
+// light included), so no one else maps primitives to lights.
+//
+// The CLI, the tests and the benchmarks all go from a scene to an image the same way:
+//   RenderScene scene(loadSceneByPathOrName(path), settings);
+//   render(scene, film, control);                           (render/renderer.h)
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "strata/geometry/accel.h"
+#include "strata/geometry/interaction.h"
+#include "strata/lights/light.h"
+#include "strata/lights/light_sampler.h"
+#include "strata/render/settings.h"
+#include "strata/scene/camera.h"
+#include "strata/scene/scene.h"
+
+namespace strata {
+
+class RenderScene {
+ public:
+  // `settings` are the render's own (the scene's defaults with any overrides applied); their
+  // light_select and sampler must name registered kinds.
+  RenderScene(Scene scene, const Settings& settings);
+  RenderScene(const RenderScene&) = delete;
+  RenderScene& operator=(const RenderScene&) = delete;
+
+  const Scene& scene() const { return scene_; }
+  const Settings& settings() const { return settings_; }
+  const Camera& camera() const { return camera_; }
+
+  // Closest hit in (0, ray.tMax), as a full interaction; false on a miss.
+  bool intersect(const Ray& ray, SurfaceInteraction& hit) const;
+  // Whether anything lies in (0, ray.tMax): the shadow-ray query.
+  bool occluded(const Ray& ray) const { return accel_.occluded(ray); }
+  const Accel& accel() const { return accel_; }
+
+  LightList lights() const { return lightList_; }
+  LightList infiniteLights() const { return infiniteLights_; }
+  const LightSampler& lightSampler() const { return *lightSampler_; }
+
+ private:
+  Scene scene_;
+  Settings settings_;
+  Camera camera_;
+  Accel accel_;
+  std::vector<std::unique_ptr<Light>> lights_;
+  std::vector<const Light*> lightList_, infiniteLights_;
+  std::vector<const Light*> triangleLights_, sphereLights_;  // per primitive; null: not emissive
+  std::unique_ptr<LightSampler> lightSampler_;
+};
+
+}  // namespace strata

@@ -1,0 +1,85 @@
+// Every switch of a render in one struct: film, sampling, and the estimator's techniques. The
+// struct's defaults are the `mis` preset (the CLI's default); presets (integrators/presets.h) only
+// set switches. describeSettings() is the one serialisation of all of them: EXR metadata, the
+// stats JSON and the checkpoint fingerprint are all made from it, so a new switch added there
+// reaches all three.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace strata {
+
+// How a path picks its next direction at a non-specular vertex (specular lobes are always
+// sampled by their BSDF: no other strategy can hit a delta distribution).
+enum class DirectionSampling {
+  Uniform,  // uniform hemisphere, pdf 1/(2π): the reference, no importance sampling (slide 11)
+  Bsdf,     // the BSDF's own sample(): cosine-weighted for diffuse, GGX VNDF for glossy
+};
+
+// How next event estimation and BSDF-sampled light hits are combined (slides 28–29, MIS).
+enum class MisMode {
+  None,     // NEE alone counts direct light; emission found by the path counts only at the first
+            // vertex and after a specular bounce (the lecture's rule)
+  Balance,  // both count, weighted w_a = p_a / (p_a + p_b) (Veach 1997, balance heuristic)
+  Power,    // w_a = p_a² / (p_a² + p_b²) (the power heuristic with β = 2, as in PBR)
+};
+
+// Points on triangle lights for NEE.
+enum class TriangleSampling {
+  Area,       // uniform on the area, converted to solid angle
+  Spherical,  // uniform in the subtended solid angle (Arvo 1995)
+};
+
+inline constexpr std::pair<std::string_view, DirectionSampling> kDirectionSamplingNames[] = {
+    {"uniform", DirectionSampling::Uniform}, {"bsdf", DirectionSampling::Bsdf}};
+inline constexpr std::pair<std::string_view, MisMode> kMisModeNames[] = {
+    {"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}};
+inline constexpr std::pair<std::string_view, TriangleSampling> kTriangleSamplingNames[] = {
+    {"area", TriangleSampling::Area}, {"spherical", TriangleSampling::Spherical}};
+
+template <class Enum, size_t N>
+constexpr std::string_view nameOf(const std::pair<std::string_view, Enum> (&names)[N], Enum e) {
+  for (const auto& [name, value] : names)
+    if (value == e) return name;
+  return "?";
+}
+
+// Seeds are int32-sized so that they are typed integer attributes in EXR files.
+inline constexpr int64_t kMaxSeed = 2147483647;
+
+struct Settings {
+  // Film.
+  int width = 256;
+  int height = 256;
+  // Sampling.
+  int spp = 16;
+  int64_t seed = 0;
+  std::string sampler = "independent";  // samplers/registry.h
+  // Estimator: the name of the preset the switches started from, then the switches.
+  std::string integrator = "mis";
+  int maxDepth = 16;  // bounces: 0 = emission only, 1 = direct light only
+  DirectionSampling directions = DirectionSampling::Bsdf;
+  bool nee = true;  // one shadow ray per non-specular vertex
+  MisMode mis = MisMode::Balance;
+  std::string lightSelect = "power";  // lights/light_samplers.h
+  TriangleSampling triangleSampling = TriangleSampling::Area;
+  bool russianRoulette = true;  // unbiased throughput-based termination after 3 bounces
+};
+
+// One setting as it is written out: name (as on the command line, with '_' for '-') and value.
+struct SettingValue {
+  std::string_view name;
+  std::variant<bool, int64_t, std::string> value;
+};
+std::vector<SettingValue> describeSettings(const Settings& settings);
+
+// The switches that change nothing for these settings (e.g. a MIS heuristic without NEE),
+// by their describeSettings() names, so a CLI can warn about those the user gave.
+std::vector<std::string_view> ineffectiveSettings(const Settings& settings);
+
+}  // namespace strata

@@ -1,0 +1,27 @@
+// Every sampler type, and the choice of one by name at run time (`--sampler`, render.sampler).
+// Adding a sampler: its header, one entry in AnySampler below, its test.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "strata/samplers/independent_sampler.h"
+
+namespace strata {
+
+using AnySampler = std::variant<IndependentSampler>;
+
+struct SamplerInfo {
+  std::string_view name, description;
+};
+
+// In the order of AnySampler; the first is the default.
+const std::vector<SamplerInfo>& samplerInfos();
+bool isSamplerName(std::string_view name);
+
+// The sampler called `name` (which must be one of samplerInfos()), configured for a render.
+AnySampler makeSampler(std::string_view name, const SamplerConfig& config);
+
+}  // namespace strata
