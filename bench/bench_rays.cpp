@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "strata/core/random.h"
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
 #include "strata/image/film.h"
@@ -29,7 +30,7 @@ struct RaySets {
     const Camera camera(scene.camera, kSize, kSize);
     // A point on the light quad (x ∈ [213, 343], z ∈ [227, 332], y = 548.7) for shadow rays.
     for (int k = 0; k < kSize * kSize; ++k) {
-      Sampler sampler(1, k, 0);
+      RandomStream sampler(1, k, 0);
       const Ray ray = camera.generateRay(k % kSize, k / kSize, sampler.get2D());
       primary.push_back(ray);
       Hit hit;

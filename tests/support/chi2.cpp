@@ -32,7 +32,7 @@ Chi2Result chi2TestDirections(const std::function<std::optional<Vec3>(Point2)>& 
   // Observed counts; the last slot counts failed samples.
   std::vector<double> observed(bins + 1, 0.0);
   for (int k = 0; k < o.sampleCount; ++k) {
-    Sampler sampler(o.seed, 0, uint64_t(k));
+    RandomStream sampler(o.seed, 0, uint64_t(k));
     const std::optional<Vec3> w = sample(sampler.get2D());
     if (!w) {
       observed[bins] += 1;

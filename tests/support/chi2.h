@@ -10,7 +10,7 @@
 #include <string>
 
 #include "strata/core/vec.h"
-#include "strata/samplers/sampler.h"
+#include "strata/core/random.h"
 
 namespace strata::test {
 

@@ -8,22 +8,23 @@
 #include <stdexcept>
 
 #include "strata/cli/cli.h"
-#include "strata/geometry/accel.h"
-#include "strata/scene/camera.h"
+#include "strata/integrators/presets.h"
 
 namespace strata::test {
 
-Rendered renderScene(const Scene& scene, const IntegratorSettings& settings, int spp, int threads,
-                     uint64_t seed) {
-  const Accel accel(scene);
-  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
-  const PathIntegrator integrator(scene, accel, settings);
-  Rendered r{Film(scene.settings.width, scene.settings.height), {}};
-  RenderOptions options;
-  options.spp = spp;
-  options.seed = seed;
-  options.threads = threads;
-  r.stats = render(camera, integrator, r.film, options);
+Settings presetSettings(const Scene& scene, const std::string& preset) {
+  return withPreset(scene.settings, preset);
+}
+
+Rendered renderScene(const Scene& scene, Settings settings, int spp, int threads, int64_t seed,
+                     const RenderScene::LightSamplerFactory& lightSampler) {
+  settings.spp = spp;
+  settings.seed = seed;
+  const RenderScene renderScene(scene, settings, lightSampler);
+  Rendered r{Film(settings.width, settings.height), {}};
+  RenderControl control;
+  control.threads = threads;
+  r.stats = render(renderScene, r.film, control);
   return r;
 }
 

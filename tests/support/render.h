@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "strata/image/film.h"
-#include "strata/integrators/path_integrator.h"
+#include "strata/render/render_scene.h"
 #include "strata/render/renderer.h"
+#include "strata/render/settings.h"
 #include "strata/scene/scene.h"
 
 namespace strata::test {
@@ -16,8 +17,12 @@ struct Rendered {
   RenderStats stats;
 };
 
-Rendered renderScene(const Scene& scene, const IntegratorSettings& settings, int spp,
-                     int threads = 0, uint64_t seed = 0);
+// The scene's own settings (film, max depth, …) with the switches of `preset`.
+Settings presetSettings(const Scene& scene, const std::string& preset);
+
+// Renders `scene` as the CLI does (RenderScene + render), with `settings` at spp and seed.
+Rendered renderScene(const Scene& scene, Settings settings, int spp, int threads = 0,
+                     int64_t seed = 0, const RenderScene::LightSamplerFactory& lightSampler = {});
 
 // Mean over all pixels and channel `c`, with the variance of that mean from the per-pixel
 // variances (pixels are independent: Var(mean) = Σ Var(pixel) / N²).

@@ -5,8 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
+#include "strata/cli/progress.h"
 #include "strata/image/image.h"
+#include "strata/integrators/presets.h"
+#include "strata/scene/loader.h"
 #include "tests/support/render.h"
 
 namespace strata {
@@ -246,10 +251,113 @@ TEST(Cli, ThreadCountDoesNotChangeTheExrPixels) {
   ASSERT_EQ(a.rgb.size(), 40u * 32u * 3u);
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.variance, b.variance);
-  EXPECT_EQ(a.metadata.at("spp"), "4");
-  EXPECT_EQ(a.metadata.at("integrator"), "reference");
-  EXPECT_EQ(a.metadata.at("seed"), "0");
-  EXPECT_TRUE(a.metadata.count("seconds"));
+  EXPECT_EQ(std::get<int>(a.metadata.at("spp")), 4);
+  EXPECT_EQ(std::get<std::string>(a.metadata.at("integrator")), "mis");  // the default
+  EXPECT_EQ(std::get<int>(a.metadata.at("seed")), 0);
+  EXPECT_GE(std::get<float>(a.metadata.at("seconds")), 0.0f);
+}
+
+// Every switch the render used reaches the EXR as a typed attribute and the stats JSON as a typed
+// value — the effective ones, not only the preset's name.
+TEST(Cli, MetadataRoundTripsEverySetting) {
+  const std::string dir = test::makeTempDir();
+  const CliResult r = run({"render", "cornell-box", "--spp", "3", "--width", "8", "--height", "6",
+                           "--quiet", "--integrator", "nee", "--mis", "power", "--light-select",
+                           "uniform", "--triangle-sampling", "spherical", "--no-rr",
+                           "--directions", "uniform", "--max-depth", "5", "--seed", "7",
+                           "--sampler", "independent", "-o", dir + "/m.exr", "--stats",
+                           dir + "/m.json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  Settings expected = withPreset(loadSceneByPathOrName("cornell-box").settings, "nee");
+  expected.width = 8;
+  expected.height = 6;
+  expected.spp = 3;
+  expected.mis = MisMode::Power;
+  expected.lightSelect = "uniform";
+  expected.triangleSampling = TriangleSampling::Spherical;
+  expected.russianRoulette = false;
+  expected.directions = DirectionSampling::Uniform;
+  expected.maxDepth = 5;
+  expected.seed = 7;
+  const Image image = readExr(dir + "/m.exr");
+  std::ifstream in(dir + "/m.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  for (const SettingValue& v : describeSettings(expected)) {
+    const std::string name(v.name);
+    ASSERT_TRUE(image.metadata.count(name)) << name;
+    const MetadataValue& m = image.metadata.at(name);
+    if (const bool* b = std::get_if<bool>(&v.value)) {
+      EXPECT_EQ(std::get<std::string>(m), *b ? "true" : "false") << name;
+      EXPECT_EQ(stats.at(name).get<bool>(), *b) << name;
+    } else if (const int64_t* i = std::get_if<int64_t>(&v.value)) {
+      EXPECT_EQ(std::get<int>(m), *i) << name;  // int-typed, not a string
+      if (name != "spp") EXPECT_EQ(stats.at(name).get<int64_t>(), *i) << name;
+    } else {
+      const std::string& text = std::get<std::string>(v.value);
+      EXPECT_EQ(std::get<std::string>(m), text) << name;
+      EXPECT_EQ(stats.at(name).get<std::string>(), text) << name;
+    }
+  }
+  EXPECT_EQ(stats.at("spp_requested").get<int>(), 3);
+}
+
+// The messages a new user meets, as the review tried them.
+TEST(Cli, MessagesANewUserMeets) {
+  const std::string dir = test::makeTempDir();
+  const CliResult negativeSeed = run({"render", "furnace", "--seed", "-1"});
+  EXPECT_EQ(negativeSeed.code, kExitBadInput);
+  EXPECT_NE(negativeSeed.err.find("--seed"), std::string::npos) << negativeSeed.err;
+
+  const CliResult zeroBudget = run({"render", "furnace", "--time-budget", "0"});
+  EXPECT_EQ(zeroBudget.code, kExitBadInput);
+  EXPECT_NE(zeroBudget.err.find("must be a number of seconds > 0, got 0"), std::string::npos)
+      << zeroBudget.err;
+  EXPECT_EQ(zeroBudget.err.find("1797693"), std::string::npos) << zeroBudget.err;
+
+  const CliResult dirCheckpoint =
+      run({"render", "furnace", "--spp", "1", "--quiet", "--checkpoint", dir, "-o", dir + "/f.exr"});
+  EXPECT_EQ(dirCheckpoint.code, kExitBadInput);
+  EXPECT_NE(dirCheckpoint.err.find("is a directory"), std::string::npos) << dirCheckpoint.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/f.exr")) << "checked before rendering";
+
+  const CliResult unknown = run({"nosuch"});
+  EXPECT_EQ(unknown.code, kExitBadInput);
+  EXPECT_NE(unknown.err.find("unknown command 'nosuch' (commands: render, scenes, compare)"),
+            std::string::npos)
+      << unknown.err;
+}
+
+// A switch that changes nothing for the chosen estimator says so; an effective one does not.
+TEST(Cli, IneffectiveSwitchesWarn) {
+  const std::string dir = test::makeTempDir();
+  const CliResult noNee = run({"render", "furnace", "--spp", "1", "--quiet", "--integrator",
+                               "bsdf", "--mis", "power", "-o", dir + "/a.exr"});
+  EXPECT_EQ(noNee.code, kExitOk);
+  EXPECT_NE(noNee.err.find("warning: --mis has no effect without next event estimation"),
+            std::string::npos)
+      << noNee.err;
+  const CliResult withNee = run({"render", "furnace", "--spp", "1", "--quiet", "--integrator",
+                                 "nee", "--mis", "power", "-o", dir + "/b.exr"});
+  EXPECT_EQ(withNee.code, kExitOk);
+  EXPECT_EQ(withNee.err.find("warning"), std::string::npos) << withNee.err;
+}
+
+// With a time budget and no --spp, progress is the budget's: half of a 4 s budget is 50 %, with
+// the spp reached so far, not 0.0 % and an ETA of a day.
+TEST(Cli, ProgressOfATimeBudgetIsTime) {
+  RenderProgress progress;
+  progress.samplesTotal = uint64_t(256) * 256 * kMaxSpp;
+  progress.samplesDone = uint64_t(256) * 256 * 40;
+  progress.sppDone = 40;
+  progress.timeBudgetSeconds = 4;
+  double fraction = 0;
+  const std::string text = progressText(progress, 2.0, &fraction);
+  EXPECT_DOUBLE_EQ(fraction, 0.5);
+  EXPECT_NE(text.find(" 50.0%  2.0s of 4.0s budget  40 spp  ETA 2.0s"), std::string::npos) << text;
+  progress.timeBudgetSeconds = 0;  // without a budget: samples
+  progress.samplesTotal = uint64_t(256) * 256 * 80;
+  progressText(progress, 2.0, &fraction);
+  EXPECT_DOUBLE_EQ(fraction, 0.5);
 }
 
 TEST(Cli, WritesAllImageFormatsAndStats) {

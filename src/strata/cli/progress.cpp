@@ -36,33 +36,38 @@ void ProgressReporter::run() {
   while (!wake_.wait_for(lock, interval, [this] { return stop_; })) print(false);
 }
 
-void ProgressReporter::print(bool final) {
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double done = static_cast<double>(progress_.samplesDone.load());
-  const double total = static_cast<double>(std::max<uint64_t>(progress_.samplesTotal, 1));
+std::string progressText(const RenderProgress& progress, double elapsed, double* fraction) {
+  const double done = static_cast<double>(progress.samplesDone.load());
+  const double total = static_cast<double>(std::max<uint64_t>(progress.samplesTotal, 1));
   const double rate = elapsed > 0 ? done / elapsed : 0;
   // A budgeted render ends at the budget or at its spp, whichever comes first: progress is the
   // larger of the two fractions, and the ETA the sooner end.
-  const double budget = progress_.timeBudgetSeconds;
+  const double budget = progress.timeBudgetSeconds;
   const double sampleFraction = std::min(1.0, done / total);
-  const double fraction = budget > 0 ? std::max(sampleFraction, std::min(1.0, elapsed / budget))
-                                     : sampleFraction;
+  *fraction = budget > 0 ? std::max(sampleFraction, std::min(1.0, elapsed / budget))
+                         : sampleFraction;
   double eta = rate > 0 ? (total - done) / rate : 0;
   if (budget > 0) eta = std::min(eta, std::max(0.0, budget - elapsed));
   const std::string time = budget > 0 ? fmt::format("{:.1f}s of {:.1f}s budget  {} spp", elapsed,
-                                                    budget, progress_.sppDone.load())
+                                                    budget, progress.sppDone.load())
                                       : fmt::format("{:.1f}s elapsed", elapsed);
+  return fmt::format("{:5.1f}%  {}  ETA {:.1f}s  {:.2f} M samples/s", 100 * *fraction, time, eta,
+                     rate * 1e-6);
+}
+
+void ProgressReporter::print(bool final) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double fraction = 0;
+  const std::string text = progressText(progress_, elapsed, &fraction);
   if (mode_ == Mode::Bar) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
     const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
-    fmt::print(stderr, "\r[{}] {:5.1f}%  {}  ETA {:.1f}s  {:.2f} M samples/s ", bar,
-               100 * fraction, time, eta, rate * 1e-6);
+    fmt::print(stderr, "\r[{}] {} ", bar, text);
     if (final) fmt::print(stderr, "\n");
   } else if (!final) {
-    fmt::print(stderr, "progress: {:.1f}%  {}  ETA {:.1f}s  {:.2f} M samples/s\n", 100 * fraction,
-               time, eta, rate * 1e-6);
+    fmt::print(stderr, "progress: {}\n", text);
   }
   std::fflush(stderr);
 }

@@ -6,11 +6,15 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "strata/render/renderer.h"
 
 namespace strata {
+
+// The progress line after `elapsed` seconds (percent, time, ETA, rate), and the fraction done.
+std::string progressText(const RenderProgress& progress, double elapsed, double* fraction);
 
 class ProgressReporter {
  public:

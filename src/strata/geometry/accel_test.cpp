@@ -2,6 +2,7 @@
 // triangle, or a sphere left on its outer side, that is impossible geometrically, so any such hit
 // is floating-point self-intersection). Checked on the Cornell box with two spheres at scene
 // scales from micrometres to hundreds of kilometres.
+#include "strata/core/random.h"
 #include "strata/geometry/accel.h"
 
 #include <gtest/gtest.h>
@@ -31,17 +32,20 @@ TEST_P(SelfIntersection, SpawnedRaysNeverHitTheirOwnTriangle) {
 
   int hits = 0, sphereHits = 0, selfHits = 0, shadowSelfHits = 0;
   for (int k = 0; k < 64 * 64 * 8; ++k) {
-    Sampler sampler(11, k, 0);
-    const Ray primary = camera.generateRay(k % 64, (k / 64) % 64, sampler.get2D());
+    RandomStream sampler(11, k, 0);
+    const Ray primary =
+        camera.generateRay({k % 64, (k / 64) % 64}, CameraSample{sampler.get2D(), {}, 0});
     Hit hit;
     if (!accel.intersect(primary, hit)) continue;
-    const SurfaceHit s = makeSurfaceHit(scene, primary, hit);
+    const SurfaceInteraction s = makeSurfaceInteraction(scene, primary, hit);
     // Grazing directions are the hard case: sample the whole hemisphere uniformly.
-    const Vec3 w = Frame(s.n).toWorld(sampleUniformHemisphere(sampler.get2D()));
+    const Vec3 w =
+        Frame(s.frontFace ? s.ng : -s.ng).toWorld(sampleUniformHemisphere(sampler.get2D()));
     Hit next;
     ++hits;
-    sphereHits += scene.isSphere(hit.primitive);
-    if (accel.intersect(Ray{s.spawnOrigin(w), w}, next) && next.primitive == hit.primitive)
+    sphereHits += hit.shape == Shape::Sphere;
+    if (accel.intersect(Ray{s.spawnOrigin(w), w}, next) && next.shape == hit.shape &&
+        next.index == hit.index)
       ++selfHits;
     // A shadow ray from the surface point to the camera must not be blocked by the surface.
     const Vec3 origin = s.spawnOrigin(-primary.direction);

@@ -2,14 +2,17 @@
 // converges to the reference. On four small scenes each configuration's image is compared with a
 // reference render (independent seed) block by block: z = (mean_t − mean_r) / √(Var_t + Var_r)
 // with both variances measured from the samples, against a Šidák-corrected threshold over every
-// comparison in this file. A deliberately biased variant (MIS weights scaled by 1.02) must fail
-// the same test, so the test is shown to catch a 2 % bias.
+// comparison in this file. Deliberately wrong light samplers must fail the same test: one whose
+// probabilities claim 2 % more than it picks (under NEE: every NEE estimate 2 % low), and one
+// that tells MIS the light-pdf without the selection probability (a classic MIS bug).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "strata/integrators/presets.h"
+#include "strata/lights/light_array.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
@@ -54,43 +57,66 @@ std::vector<TestScene> testScenes() {
   return scenes;
 }
 
+// A configuration: the switches applied to a scene's own settings.
 struct Config {
   std::string name;
-  IntegratorSettings settings;
+  std::function<void(Settings&)> apply;
 };
 
 std::vector<Config> configs() {
   std::vector<Config> out;
-  for (const char* preset : {"bsdf", "nee", "mis"})
-    for (LightSelection selection : {LightSelection::Uniform, LightSelection::Power})
-      for (MisMode mis : {MisMode::Balance, MisMode::Power}) {
-        IntegratorSettings s = findPreset(preset)->settings;
-        if (std::string(preset) == "bsdf" &&
-            (selection != LightSelection::Power || mis != MisMode::Balance))
-          continue;  // light selection and heuristic do not matter without NEE
-        if (std::string(preset) == "nee" && mis != MisMode::Balance) continue;
-        if (std::string(preset) == "mis") s.mis = mis;
-        s.lightSelection = selection;
-        out.push_back(
-            {std::string(preset) +
-                 (s.nextEventEstimation ? selection == LightSelection::Power ? "-power" : "-uniform"
-                                        : "") +
-                 (std::string(preset) == "mis"
-                      ? mis == MisMode::Power ? "-powerheuristic" : "-balance"
-                      : ""),
-             s});
-      }
-  IntegratorSettings spherical = findPreset("mis")->settings;
-  spherical.triangleSampling = TriangleSampling::SphericalTriangle;
-  out.push_back({"mis-spherical-triangles", spherical});
-  IntegratorSettings uniformWithMis = findPreset("mis")->settings;
-  uniformWithMis.directions = DirectionSampling::UniformHemisphere;
-  out.push_back({"uniform-directions-mis", uniformWithMis});
-  IntegratorSettings referenceWithRoulette = findPreset("reference")->settings;
-  referenceWithRoulette.russianRoulette = true;
-  out.push_back({"reference-rr", referenceWithRoulette});
+  out.push_back({"bsdf", [](Settings& s) { s = withPreset(s, "bsdf"); }});
+  for (const char* selection : {"uniform", "power"}) {
+    // Light selection and the heuristic only matter with NEE.
+    const std::string select = selection;
+    out.push_back({"nee-" + select, [=](Settings& s) {
+                     s = withPreset(s, "nee");
+                     s.lightSelect = select;
+                   }});
+    for (MisMode mis : {MisMode::Balance, MisMode::Power})
+      out.push_back({"mis-" + select + (mis == MisMode::Power ? "-powerheuristic" : "-balance"),
+                     [=](Settings& s) {
+                       s = withPreset(s, "mis");
+                       s.lightSelect = select;
+                       s.mis = mis;
+                     }});
+  }
+  out.push_back({"mis-spherical-triangles", [](Settings& s) {
+                   s = withPreset(s, "mis");
+                   s.triangleSampling = TriangleSampling::Spherical;
+                 }});
+  out.push_back({"uniform-directions-mis", [](Settings& s) {
+                   s = withPreset(s, "mis");
+                   s.directions = DirectionSampling::Uniform;
+                 }});
+  out.push_back({"reference-rr", [](Settings& s) {
+                   s = withPreset(s, "reference");
+                   s.russianRoulette = true;
+                 }});
   return out;
 }
+
+// Deliberately wrong twins of the light array. Overstated: its picks, with every probability it
+// reports 2 % higher than the probability it really picks with. ForgottenPmf: truthful to NEE,
+// but the probability MIS weighs light hits by is 1, as if the light had not been selected.
+class OverstatedLightArray : public LightArray {
+ public:
+  using LightArray::LightArray;
+  std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const override {
+    std::optional<SampledLight> s = LightArray::sample(ctx, u);
+    if (s) s->pmf *= 1.02f;
+    return s;
+  }
+  float pmf(const LightSampleContext& ctx, const Light& light) const override {
+    return 1.02f * LightArray::pmf(ctx, light);
+  }
+};
+
+class ForgottenPmfLightArray : public LightArray {
+ public:
+  using LightArray::LightArray;
+  float pmf(const LightSampleContext&, const Light&) const override { return 1.0f; }
+};
 
 // The largest |z| over blocks and channels.
 double maxBlockZ(const Film& test, const Film& reference, std::string* where) {
@@ -127,12 +153,11 @@ TEST(Consistency, EveryConfigurationConvergesToTheReference) {
   const double z =
       test::zThreshold(kAlpha, int(scenes.size() * cfgs.size()) * kComparisonsPerImage);
   for (const TestScene& ts : scenes) {
-    IntegratorSettings reference = findPreset("reference")->settings;
-    reference.maxDepth = ts.scene.settings.maxDepth;
-    const auto ref = test::renderScene(ts.scene, reference, ts.referenceSpp, 0, 1000);
+    const auto ref = test::renderScene(ts.scene, test::presetSettings(ts.scene, "reference"),
+                                       ts.referenceSpp, 0, 1000);
     for (const Config& cfg : cfgs) {
-      IntegratorSettings s = cfg.settings;
-      s.maxDepth = ts.scene.settings.maxDepth;
+      Settings s = ts.scene.settings;
+      cfg.apply(s);
       const auto img = test::renderScene(ts.scene, s, ts.testSpp, 0, 1);
       std::string where;
       const double worst = maxBlockZ(img.film, ref.film, &where);
@@ -141,23 +166,38 @@ TEST(Consistency, EveryConfigurationConvergesToTheReference) {
   }
 }
 
-// The same test, on the scenes where the reference is precise enough, must reject MIS weights
-// that sum to 1.02 instead of 1.
-TEST(Consistency, BiasedMisWeightsAreCaught) {
+// The same test, on the scene where the reference is precise enough, must reject both twins.
+struct Twin {
+  const char* name;
+  const char* preset;
+  RenderScene::LightSamplerFactory make;
+};
+
+class WrongLightProbabilities : public testing::TestWithParam<Twin> {};
+
+TEST_P(WrongLightProbabilities, AreCaught) {
   const std::vector<TestScene> scenes = testScenes();
   const double z =
       test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
   const TestScene& furnace = scenes[0];
-  IntegratorSettings reference = findPreset("reference")->settings;
-  reference.maxDepth = furnace.scene.settings.maxDepth;
-  const auto ref = test::renderScene(furnace.scene, reference, furnace.referenceSpp, 0, 1000);
-  IntegratorSettings biased = findPreset("mis")->settings;
-  biased.maxDepth = furnace.scene.settings.maxDepth;
-  biased.misWeightScaleForTests = 1.02f;
-  const auto img = test::renderScene(furnace.scene, biased, furnace.testSpp, 0, 1);
+  const auto ref = test::renderScene(furnace.scene, test::presetSettings(furnace.scene, "reference"),
+                                     furnace.referenceSpp, 0, 1000);
+  const auto img =
+      test::renderScene(furnace.scene, test::presetSettings(furnace.scene, GetParam().preset),
+                        furnace.testSpp, 0, 1, GetParam().make);
   std::string where;
-  EXPECT_GT(maxBlockZ(img.film, ref.film, &where), z) << "a 2 % bias went unnoticed";
+  const double worst = maxBlockZ(img.film, ref.film, &where);
+  EXPECT_GT(worst, z) << "the wrong twin went unnoticed: |z| = " << worst << " at " << where;
+  RecordProperty("max_abs_z", std::to_string(worst));
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Twins, WrongLightProbabilities,
+    testing::Values(Twin{"nee_overstated_by_2_percent", "nee",
+                         [](LightList l) { return std::make_unique<OverstatedLightArray>(l); }},
+                    Twin{"mis_forgets_the_pmf", "mis",
+                         [](LightList l) { return std::make_unique<ForgottenPmfLightArray>(l); }}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace strata

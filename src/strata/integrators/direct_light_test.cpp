@@ -10,9 +10,8 @@
 #include <array>
 #include <cmath>
 
-#include "strata/geometry/accel.h"
-#include "strata/integrators/presets.h"
 #include "strata/scene/loader.h"
+#include "tests/support/render.h"
 #include "tests/support/stats.h"
 
 namespace strata {
@@ -48,7 +47,6 @@ struct Point {
 
 TEST(DirectLight, EveryPresetMatchesLambertsPolygonFormula) {
   const Scene scene = loadSceneByPathOrName("cornell-box");
-  const Accel accel(scene);
   // The Cornell light's corners (cornell-box.obj), and two points it sees unshadowed.
   const std::vector<D3> light = {
       {343, 548.7, 227}, {343, 548.7, 332}, {213, 548.7, 332}, {213, 548.7, 227}};
@@ -61,32 +59,25 @@ TEST(DirectLight, EveryPresetMatchesLambertsPolygonFormula) {
 
   for (const Point& point : points) {
     const double e = lambertPolygon(light, point.x, point.n);
+    // A 1×1-pixel camera 1 mm in front of the point, looking straight at it through a field of
+    // view so narrow (1e-4°) that every ray lands within 1e-9 mm of it.
+    Scene atPoint = scene;
+    const Vec3 x(float(point.x.x), float(point.x.y), float(point.x.z));
+    const Vec3 n(float(point.n.x), float(point.n.y), float(point.n.z));
+    atPoint.camera = {x + n, x, Frame(n).s, 1e-4f};
+    atPoint.settings.width = atPoint.settings.height = 1;
     for (const char* preset : presets) {
-      IntegratorSettings settings = findPreset(preset)->settings;
+      Settings settings = test::presetSettings(atPoint, preset);
       settings.maxDepth = 1;
-      const PathIntegrator integrator(scene, accel, settings);
-      // A ray straight down onto the point from 1 mm in front of it.
-      const Vec3 x(float(point.x.x), float(point.x.y), float(point.x.z));
-      const Vec3 n(float(point.n.x), float(point.n.y), float(point.n.z));
-      const Ray ray{x + n, -n};
-      double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
-      PathCounters counters;
-      for (int i = 0; i < kSamples; ++i) {
-        Sampler sampler(17, 0, uint64_t(i));
-        const Color L = integrator.radiance(ray, sampler, counters);
-        for (int c = 0; c < 3; ++c) {
-          sum[c] += L[c];
-          sumSq[c] += double(L[c]) * L[c];
-        }
-      }
+      const auto r = test::renderScene(atPoint, settings, kSamples, 0, 17);
       for (int c = 0; c < 3; ++c) {
-        const double mean = sum[c] / kSamples;
-        const double sigma = std::sqrt((sumSq[c] / kSamples - mean * mean) / (kSamples - 1));
+        const double mean = r.film.at(0, 0).mean[c];
+        const double sigma = std::sqrt(r.film.at(0, 0).varianceOfMean(c));
         const double expected = white[c] / M_PI * emission[c] * e;
         EXPECT_NEAR(mean, expected, z * sigma + 1e-6 * expected)
             << point.name << ", " << preset << ", channel " << c;
         // With light sampling the test resolves a 1 % error in the light (as Cycles 3.4 has).
-        if (settings.nextEventEstimation) {
+        if (settings.nee) {
           EXPECT_GT(std::fabs(mean - 1.01 * expected), z * sigma) << point.name << ", " << preset;
         }
       }

@@ -37,8 +37,8 @@ struct PathIntegrator::Vertex {
   Bsdf bsdf;
   Vec3 wo;  // local, towards the previous vertex
   LightSampleContext ctx;
-  bool specularBounce = true;  // the camera counts as specular: nothing could sample x1's light
-  float directionPdf = 0;      // solid-angle pdf of the continuation direction
+  bool specularBounce = false;  // the continuation was a delta lobe: NEE could not compete
+  float directionPdf = 0;       // solid-angle pdf of the continuation direction
 };
 
 float PathIntegrator::misWeight(float pdfThis, float pdfOther) const {

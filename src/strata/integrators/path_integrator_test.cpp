@@ -45,7 +45,7 @@ class Furnace : public testing::TestWithParam<FurnaceCase> {};
 
 TEST_P(Furnace, MatchesTheGeometricSeries) {
   const Scene scene = furnaceScene();
-  IntegratorSettings settings;
+  Settings settings = test::presetSettings(scene, "reference");
   settings.maxDepth = GetParam().maxDepth;
   settings.russianRoulette = GetParam().russianRoulette;
   const auto r = test::renderScene(scene, settings, 64);

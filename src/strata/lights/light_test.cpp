@@ -1,3 +1,4 @@
+#include "strata/core/random.h"
 #include "strata/lights/light.h"
 
 #include <gtest/gtest.h>
@@ -417,7 +418,7 @@ TEST(LightChi2, TriangleFromBehindGivesNothing) {
     EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
     EXPECT_EQ(r.pdfIntegral, 0.0) << r.describe();
     for (int k = 0; k < 1000; ++k) {
-      Sampler s(7, 0, k);
+      RandomStream s(7, 0, k);
       EXPECT_FALSE(bigTriangle().sample(kBehind, s.get2D(), mode).has_value());
     }
   }
@@ -488,7 +489,7 @@ void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
   const double e22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
   const double e12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
   for (int k = 0; k < kN; ++k) {
-    Sampler sampler(51, 0, k);
+    RandomStream sampler(51, 0, k);
     const auto s = l.sample(ref, sampler.get2D(), TriangleSampling::SphericalTriangle);
     ASSERT_TRUE(s.has_value());
     // Barycentrics of the sample (normal equations of p − p0 = b1 e1 + b2 e2).
@@ -563,7 +564,7 @@ TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
   constexpr int kRings = 10, kN = 1'000'000;
   std::vector<double> count(kRings, 0);
   for (int k = 0; k < kN; ++k) {
-    Sampler sampler(11, 0, k);
+    RandomStream sampler(11, 0, k);
     const std::optional<LightSample> s = l.sample(ref, sampler.get2D(), TriangleSampling::Area);
     ASSERT_TRUE(s.has_value());
     // Angle to the axis, accurately: atan2(|w × a|, w · a).
@@ -626,7 +627,7 @@ TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
   const Light l = bigTriangle();
   int front = 0, behind = 0;
   for (int i = 0; i < 2000; ++i) {
-    Sampler rs(21, 0, i);
+    RandomStream rs(21, 0, i);
     // Shading points in [−3, 3]³ (canonical frame, y < 0 in front), a quarter of them within 0.05
     // of the plane (grazing and close); none within 1e-4, where float rounding of the rotated
     // point could put it on either side.
@@ -661,7 +662,7 @@ TEST(LightConsistency, SphereSamplesMatchPdfAndLieOnTheLight) {
   const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
   int inside = 0;
   for (int i = 0; i < 2000; ++i) {
-    Sampler rs(22, 0, i);
+    RandomStream rs(22, 0, i);
     // Distances from 0 to ~60 r, in every direction.
     const Vec3 dir = sampleUniformSphere(rs.get2D());
     const float d = l.radius * (i % 3 == 0 ? 1.2f * rs.get1D() : std::exp(4.1f * rs.get1D()));
@@ -684,7 +685,7 @@ TEST(LightConsistency, SphericalModeFallsBackToAreaForTinySolidAngles) {
   const Vec3 ref{0.3f, -0.2f, 1.0f};
   ASSERT_LT(triangleSolidAngle(tiny, ref), 1e-5);
   for (int k = 0; k < 1000; ++k) {
-    Sampler rs(23, 0, k);
+    RandomStream rs(23, 0, k);
     const Point2 u = rs.get2D();
     const auto a = tiny.sample(ref, u, TriangleSampling::Area);
     const auto s = tiny.sample(ref, u, TriangleSampling::SphericalTriangle);
@@ -699,7 +700,7 @@ TEST(LightConsistency, SphericalModeFallsBackToAreaForTinySolidAngles) {
   const double omega = triangleSolidAngle(small, ref);
   ASSERT_GT(omega, 2e-4);
   for (int k = 0; k < 1000; ++k) {
-    Sampler rs(24, 0, k);
+    RandomStream rs(24, 0, k);
     const auto s = small.sample(ref, rs.get2D(), TriangleSampling::SphericalTriangle);
     ASSERT_TRUE(s);
     EXPECT_NEAR(s->pdf, 1.0 / omega, 1e-5 / omega);
@@ -714,7 +715,7 @@ TEST(LightConsistency, DistantSpherePdfIsPrecise) {
     const Light l = sphereLight({-3.75f, 0, 0}, 0.03333f);
     const Vec3 ref = l.center + Vec3(0.6f, 0.8f, 0) * float(ratio * l.radius);
     const double expected = 1.0 / (2 * M_PI * sphereOneMinusCos(l, ref));
-    Sampler rs(25, 0, 0);
+    RandomStream rs(25, 0, 0);
     const auto s = l.sample(ref, rs.get2D(), TriangleSampling::Area);
     ASSERT_TRUE(s) << ratio;
     EXPECT_NEAR(s->pdf, expected, 1e-5 * expected) << "d = " << ratio << " r";
@@ -754,7 +755,7 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
   for (const Case& c : cases) {
     double sum = 0, sum2 = 0;
     for (int k = 0; k < kN; ++k) {
-      Sampler rs(31, 0, k);
+      RandomStream rs(31, 0, k);
       const auto s = c.light.sample(c.ref, rs.get2D(), c.mode);
       const double x = s ? 1.0 / s->pdf : 0.0;
       sum += x;
@@ -828,7 +829,7 @@ double pickChi2PValue(const LightSampler& ls, uint32_t n, const char* name) {
   constexpr int kN = 1'000'000;
   std::vector<double> count(n, 0);
   for (int k = 0; k < kN; ++k) {
-    Sampler rs(41, 0, k);
+    RandomStream rs(41, 0, k);
     const uint32_t i = ls.pick(rs.get1D());
     if (i >= n) {
       ADD_FAILURE() << "pick out of range: " << i;

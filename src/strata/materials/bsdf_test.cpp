@@ -2,6 +2,7 @@
 // rounding, so a wrong BSDF fails: χ² of sample() against pdf() (and of the visible-normal sampler
 // against D_wo), sample weights against eval·cos/pdf, dielectric lobe frequencies against Fresnel,
 // the laws of reflection and refraction, and white-furnace energy balances.
+#include "strata/core/random.h"
 #include "strata/materials/bsdf.h"
 
 #include <gtest/gtest.h>
@@ -242,7 +243,7 @@ TEST(Bsdf, SampleWeightIsEvalCosOverPdf) {
       int accepted = 0, mismatches = 0;
       std::string first;
       for (int k = 0; k < n; ++k) {
-        Sampler sampler(7, 0, k);
+        RandomStream sampler(7, 0, k);
         const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
         if (!s) continue;
         ++accepted;
@@ -277,7 +278,7 @@ TEST(Bsdf, GlossyStaysFiniteAtGrazingAnglesAndZeroRoughness) {
       const Vec3 wo(sinTheta * 0.6f, sinTheta * 0.8f, cosTheta);
       int bad = 0;
       for (int k = 0; k < 10'000; ++k) {
-        Sampler sampler(11, 0, k);
+        RandomStream sampler(11, 0, k);
         const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), 0.5f);
         if (!s) continue;
         const Color f = bsdf.eval(wo, s->wi);
@@ -336,7 +337,7 @@ TEST(Ggx, EvalAndPdfMatchTheTextbookFormulas) {
     const Material material = glossy(alpha, tint);
     const Bsdf bsdf(material, true);
     for (int k = 0; k < 2000; ++k) {
-      Sampler sampler(13, 0, k);
+      RandomStream sampler(13, 0, k);
       const Point2 u = sampler.get2D(), v = sampler.get2D();
       const Vec3 wo = direction(89.5 * u.x, 2 * M_PI * u.y),
                  wi = direction(89.5 * v.x, 2 * M_PI * v.y);
@@ -410,7 +411,7 @@ TEST(Bsdf, DielectricChoosesReflectionWithFresnelProbability) {
       const double f = fresnelDielectric(wo.z, entering ? 1.5f : 1 / 1.5f);
       int reflected = 0;
       for (int k = 0; k < n; ++k) {
-        Sampler sampler(17, 0, k);
+        RandomStream sampler(17, 0, k);
         const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
         ASSERT_TRUE(s);
         reflected += s->wi.z > 0;
@@ -429,7 +430,7 @@ TEST(Bsdf, DielectricDirectionsObeyReflectionAndSnell) {
     const float eta = entering ? ior : 1 / ior;
     int refracted = 0;
     for (int k = 0; k < 20'000; ++k) {
-      Sampler sampler(19, entering, k);
+      RandomStream sampler(19, entering, k);
       const Point2 u = sampler.get2D();
       const Vec3 wo = direction(89.9 * u.x, 2 * M_PI * u.y);
       const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
@@ -501,7 +502,7 @@ struct Albedo {
 Albedo estimateAlbedo(const Bsdf& bsdf, const Vec3& wo, int n) {
   Albedo a;
   for (int k = 0; k < n; ++k) {
-    Sampler sampler(23, 0, k);
+    RandomStream sampler(23, 0, k);
     const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), 0.5f);
     a.bySampling.add(s ? s->weight.x : 0.0);
     const Point2 u = sampler.get2D();
@@ -576,7 +577,7 @@ TEST(Bsdf, DielectricFurnaceConservesEnergy) {
       const Vec3 wo = direction(thetaDeg);
       MeanEstimate flux, radiance;
       for (int k = 0; k < 200'000; ++k) {
-        Sampler sampler(29, 0, k);
+        RandomStream sampler(29, 0, k);
         const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
         ASSERT_TRUE(s);
         radiance.add(s->weight.x);

@@ -1,5 +1,6 @@
 #include "strata/render/render_scene.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include "strata/lights/environment_light.h"
@@ -27,7 +28,8 @@ float boundingRadius(const Scene& scene) {
 }
 }  // namespace
 
-RenderScene::RenderScene(Scene scene, const Settings& settings)
+RenderScene::RenderScene(Scene scene, const Settings& settings,
+                         const LightSamplerFactory& lightSampler)
     : scene_(std::move(scene)),
       settings_(settings),
       camera_(scene_.camera, settings.width, settings.height),
@@ -57,6 +59,10 @@ RenderScene::RenderScene(Scene scene, const Settings& settings)
     infiniteLights_.push_back(add(std::make_unique<EnvironmentLight>(
         scene_.environment->radiance, boundingRadius(scene_), lights_.size())));
 
+  if (lightSampler) {
+    lightSampler_ = lightSampler(lightList_);
+    return;
+  }
   const LightSamplerInfo* selector = findLightSampler(settings_.lightSelect);
   if (!selector) throw std::invalid_argument("unknown light sampler " + settings_.lightSelect);
   lightSampler_ = selector->make(lightList_);

@@ -9,6 +9,7 @@
 //   render(scene, film, control);                           (render/renderer.h)
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -26,8 +27,11 @@ namespace strata {
 class RenderScene {
  public:
   // `settings` are the render's own (the scene's defaults with any overrides applied); their
-  // light_select and sampler must name registered kinds.
-  RenderScene(Scene scene, const Settings& settings);
+  // light_select and sampler must name registered kinds. `lightSampler`, when given, makes the
+  // light sampler instead of the registered one named by light_select (an experiment's own, or a
+  // test's deliberately wrong one).
+  using LightSamplerFactory = std::function<std::unique_ptr<LightSampler>(LightList)>;
+  RenderScene(Scene scene, const Settings& settings, const LightSamplerFactory& lightSampler = {});
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
 

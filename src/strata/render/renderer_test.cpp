@@ -4,8 +4,7 @@
 
 #include <cstring>
 
-#include "strata/geometry/accel.h"
-#include "strata/integrators/presets.h"
+#include "strata/integrators/path_integrator.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 
@@ -26,7 +25,7 @@ TEST(Renderer, ImageIsBitIdenticalForAnyThreadCount) {
   Scene scene = loadSceneByPathOrName("cornell-box");
   scene.settings.width = 48;
   scene.settings.height = 40;
-  IntegratorSettings settings;
+  Settings settings = test::presetSettings(scene, "reference");
   settings.maxDepth = 8;
   const auto one = test::renderScene(scene, settings, 6, 1, 7);
   const auto two = test::renderScene(scene, settings, 6, 2, 7);
@@ -48,7 +47,7 @@ TEST(Renderer, ImageIsBitIdenticalForAnyThreadCount) {
 
 TEST(Renderer, CountsSamplesAndRays) {
   Scene scene = loadSceneByPathOrName("furnace");
-  IntegratorSettings settings;
+  Settings settings = test::presetSettings(scene, "reference");
   settings.maxDepth = 3;
   const auto r = test::renderScene(scene, settings, 5);
   EXPECT_EQ(r.stats.spp, 5);
@@ -70,20 +69,18 @@ TEST(Renderer, AnySampleCanBeReplayed) {
   Scene scene = loadSceneByPathOrName("cornell-spheres");
   scene.settings.width = 24;
   scene.settings.height = 20;
-  IntegratorSettings settings = findPreset("mis")->settings;
+  Settings settings = test::presetSettings(scene, "mis");
   settings.maxDepth = 10;
   const auto rendered = test::renderScene(scene, settings, 1, 2, 3);
-  const Accel accel(scene);
-  const Camera camera(scene.camera, 24, 20);
-  const PathIntegrator integrator(scene, accel, settings);
+  settings.seed = 3;
+  const RenderScene renderScene(scene, settings);
+  const PathIntegrator integrator(renderScene);
+  const AnySampler sampler = makeSampler(settings.sampler, {3, 1});
   int nonBlack = 0;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 24; ++x) {
-      Sampler sampler(3, uint64_t(y) * 24 + x, 0);
-      const Ray ray = camera.generateRay(x, y, sampler.get2D());
-      PathCounters counters;
       std::vector<TraceVertex> trace;
-      const Color L = integrator.radiance(ray, sampler, counters, &trace);
+      const Color L = integrator.replaySample(sampler, {x, y}, 0, trace);
       ASSERT_EQ(double(L.x), rendered.film.at(x, y).mean[0]) << x << " " << y;
       ASSERT_EQ(double(L.z), rendered.film.at(x, y).mean[2]) << x << " " << y;
       if (!isBlack(L)) {

@@ -8,13 +8,13 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "strata/cli/cli.h"
 #include "strata/core/error.h"
-#include "strata/geometry/accel.h"
 #include "strata/image/image.h"
 #include "strata/integrators/presets.h"
 #include "strata/render/checkpoint.h"
@@ -37,15 +37,11 @@ TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
   Scene scene = loadSceneByPathOrName("cornell-spheres");
   scene.settings.width = 20;
   scene.settings.height = 18;
-  const IntegratorSettings settings = findPreset("mis")->settings;
-  const Accel accel(scene);
-  const Camera camera(scene.camera, 20, 18);
-  const PathIntegrator integrator(scene, accel, settings);
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.seed = 5;
   auto renderTo = [&](Film& film, int spp) {
-    RenderOptions options;
-    options.spp = spp;
-    options.seed = 5;
-    return render(camera, integrator, film, options);
+    settings.spp = spp;
+    return render(RenderScene(scene, settings), film, RenderControl());
   };
   Film straight(20, 18);
   renderTo(straight, 11);
@@ -73,17 +69,56 @@ TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
 
 TEST(Resume, ADifferentRenderIsRefused) {
   Scene scene = loadSceneByPathOrName("furnace");
-  IntegratorSettings settings = findPreset("nee")->settings;
+  Settings settings = test::presetSettings(scene, "nee");
   const std::string dir = test::makeTempDir();
   Film film(32, 32);
   saveCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings));
-  scene.settings.seed = 1;
+  EXPECT_NO_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)));
+  settings.seed = 1;
   EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
-  scene.settings.seed = 0;
+  settings.seed = 0;
   settings.mis = MisMode::Power;
+  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  settings.mis = MisMode::None;
+  scene.contentHash ^= 1;  // another scene file
   EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
   test::writeFile(dir + "/garbage", "not a checkpoint at all");
   EXPECT_THROW(loadCheckpoint(dir + "/garbage", film, 0), InputError);
+}
+
+// The fingerprint covers every setting describeSettings() writes out, except the target spp. The
+// list of changes below must name every setting: a setting added later fails this test until it
+// is listed (and then it is covered by the fingerprint without further work).
+TEST(Resume, FingerprintCoversEverySettingButSpp) {
+  const Scene scene = loadSceneByPathOrName("furnace");
+  const Settings base = test::presetSettings(scene, "nee");
+  const std::vector<std::pair<std::string, std::function<void(Settings&)>>> changes = {
+      {"width", [](Settings& s) { s.width += 1; }},
+      {"height", [](Settings& s) { s.height += 1; }},
+      {"seed", [](Settings& s) { s.seed += 1; }},
+      {"sampler", [](Settings& s) { s.sampler += "x"; }},
+      {"integrator", [](Settings& s) { s.integrator = "mis"; }},
+      {"max_depth", [](Settings& s) { s.maxDepth += 1; }},
+      {"directions", [](Settings& s) { s.directions = DirectionSampling::Uniform; }},
+      {"nee", [](Settings& s) { s.nee = !s.nee; }},
+      {"mis", [](Settings& s) { s.mis = MisMode::Power; }},
+      {"light_select", [](Settings& s) { s.lightSelect = "uniform"; }},
+      {"triangle_sampling", [](Settings& s) { s.triangleSampling = TriangleSampling::Spherical; }},
+      {"rr", [](Settings& s) { s.russianRoulette = !s.russianRoulette; }},
+  };
+  std::vector<std::string> listed, described;
+  for (const auto& [name, change] : changes) {
+    listed.push_back(name);
+    Settings changed = base;
+    change(changed);
+    EXPECT_NE(renderFingerprint(scene, changed), renderFingerprint(scene, base)) << name;
+  }
+  for (const SettingValue& v : describeSettings(base))
+    if (v.name != "spp") described.emplace_back(v.name);
+  EXPECT_EQ(listed, described);
+  Settings moreSpp = base;
+  moreSpp.spp *= 2;
+  EXPECT_EQ(renderFingerprint(scene, moreSpp), renderFingerprint(scene, base));
 }
 
 // Through the command line: checkpoint a short render, resume it to more spp.
@@ -105,7 +140,7 @@ TEST(Resume, CommandLineCheckpointAndResume) {
   const Image a = readExr(dir + "/straight.exr"), b = readExr(dir + "/resumed.exr");
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.variance, b.variance);
-  EXPECT_EQ(b.metadata.at("spp"), "9");
+  EXPECT_EQ(std::get<int>(b.metadata.at("spp")), 9);
   // A different seed is refused with exit code 2.
   EXPECT_EQ(run(with({"--spp", "9", "--seed", "4", "--resume", dir + "/ck", "-o", dir + "/x.exr"})),
             kExitBadInput);
@@ -141,10 +176,10 @@ TEST(Signals, InterruptWritesAValidImageAndExits130) {
   kill(pid, SIGINT);
   EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
   const Image image = readExr(dir + "/i.exr");
-  const int spp = std::stoi(image.metadata.at("spp"));
+  const int spp = std::get<int>(image.metadata.at("spp"));
   EXPECT_GT(spp, 0);
   EXPECT_LT(spp, 1000000);
-  EXPECT_EQ(image.metadata.at("interrupted"), "true");
+  EXPECT_EQ(std::get<std::string>(image.metadata.at("interrupted")), "true");
   const auto stats = nlohmann::json::parse(std::ifstream(dir + "/i.json"));
   EXPECT_EQ(stats["spp"].get<int>(), spp);
   EXPECT_TRUE(stats["interrupted"].get<bool>());

@@ -1,3 +1,4 @@
+#include "strata/core/random.h"
 #include "strata/sampling/warps.h"
 
 #include <gtest/gtest.h>
@@ -65,7 +66,7 @@ TEST(Warps, UniformTriangleIsUniformAndInside) {
   constexpr int n = 200'000;
   int corner = 0;
   for (int k = 0; k < n; ++k) {
-    Sampler s(3, 0, k);
+    RandomStream s(3, 0, k);
     const Point2 b = sampleUniformTriangle(s.get2D());
     ASSERT_GE(b.x, 0.0f);
     ASSERT_GE(b.y, 0.0f);

@@ -226,26 +226,33 @@ struct ObjState {
   uint32_t vertexCount() const { return static_cast<uint32_t>(finiteVertex.size()); }
 
   // OBJ indices count from 1; negative ones count back from the last one defined so far.
-  // `what` names the list: "vertex", "normal" (vn) or "texture coordinate" (vt).
-  uint32_t resolveIndex(int raw, long long n, const char* what) const {
+  // `what` names the list: vertices (v), normals (vn) or texture coordinates (vt).
+  struct List {
+    const char* one;
+    const char* many;
+  };
+  static constexpr List kVertices{"vertex", "vertices"}, kNormals{"normal", "normals"},
+      kUvs{"texture coordinate", "texture coordinates"};
+  uint32_t resolveIndex(int raw, long long n, List what) const {
     const long long i = raw > 0 ? raw - 1LL : n + raw;
-    if (raw == 0) fail(std::string(what) + " index 0 is not allowed (OBJ indices start at 1)");
+    if (raw == 0) fail(std::string(what.one) + " index 0 is not allowed (OBJ indices start at 1)");
     if (i < 0 || i >= n)
-      fail(std::string(what) + " index " + std::to_string(raw) + " is out of range (" +
-           std::to_string(n) + " defined so far)");
+      fail(std::string(what.one) + " index " + std::to_string(raw) + " is out of range (" +
+           std::to_string(n) + " " + what.many + " defined so far)");
     return static_cast<uint32_t>(i);
   }
-  uint32_t resolveIndex(int raw) const { return resolveIndex(raw, vertexCount(), "vertex"); }
+  uint32_t resolveIndex(int raw) const { return resolveIndex(raw, vertexCount(), kVertices); }
 
   // Per-corner normal or uv indices of a face: all of its corners, or none (tinyobjloader reports
   // an absent index as 0). A face giving them for only some corners is refused.
   std::optional<std::vector<uint32_t>> cornerIndices(const tinyobj::index_t* indices, int count,
                                                      int tinyobj::index_t::*member, long long n,
-                                                     const char* what) const {
+                                                     List what) const {
     int given = 0;
     for (int k = 0; k < count; ++k) given += indices[k].*member != 0;
     if (given == 0) return std::nullopt;
-    if (given != count) fail(std::string("a face gives ") + what + "s for only some of its corners");
+    if (given != count)
+      fail(std::string("a face gives ") + what.many + " for only some of its corners");
     std::vector<uint32_t> out(count);
     for (int k = 0; k < count; ++k) out[k] = resolveIndex(indices[k].*member, n, what);
     return out;
@@ -273,9 +280,9 @@ struct ObjState {
     std::vector<uint32_t> v(count);
     for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
     const auto vn =
-        cornerIndices(indices, count, &tinyobj::index_t::normal_index, normalCount, "normal");
-    const auto vt = cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount,
-                                  "texture coordinate");
+        cornerIndices(indices, count, &tinyobj::index_t::normal_index, normalCount, kNormals);
+    const auto vt =
+        cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount, kUvs);
     TriangleMesh& mesh = scene.mesh;
     for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
       const uint32_t a = v[0], b = v[k], c = v[k + 1];
