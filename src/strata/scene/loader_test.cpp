@@ -72,10 +72,69 @@ TEST(Loader, MaterialResolutionAndTriangulation) {
     "shapes": [{"type": "obj", "file": "m.obj"}]})");
   const Scene scene = loadSceneByPathOrName(dir + "/s.json");
   EXPECT_EQ(scene.mesh.size(), 4u);  // a pentagon (3 triangles) and a triangle
-  EXPECT_EQ(scene.settings.seed, 3u);
+  EXPECT_EQ(scene.settings.seed, 3);
   EXPECT_EQ(scene.materials[scene.mesh.materialIds[0]].albedo, Color(0.9f, 0.8f, 0.7f));
   EXPECT_EQ(scene.materials[scene.mesh.materialIds[3]].emission, Color(1, 2, 3));
   EXPECT_EQ(scene.mesh.triangles[3], (std::array<uint32_t, 3>{0, 1, 2}));  // negative indices
+}
+
+// OBJ vn and vt: kept per corner (normalised normals), through fan triangulation and negative
+// indices; faces without them have none, even after ones that have them; a face with them on only
+// some corners, or an index beyond the list, is an error naming the line.
+std::string objScene(const std::string& dir, const std::string& obj) {
+  test::writeFile(dir + "/m.obj", obj);
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
+    "environment": {"radiance": [0.5, 0.25, 1]},
+    "materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+    "shapes": [{"type": "obj", "file": "m.obj", "material": "a"}]})");
+  return dir + "/s.json";
+}
+
+TEST(Loader, NormalsAndTextureCoordinates) {
+  const std::string dir = test::makeTempDir();
+  const Scene scene = loadSceneByPathOrName(objScene(dir,
+                                                     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                                     "vn 0 0 2\nvn 0 1 1\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                                                     "f 1 2 3\n"                // no vn, no vt
+                                                     "f 1/1/1 2/2/2 3/3/1 4/1/2\n"  // a quad
+                                                     "f -4//-1 -3//-2 -2//-1\n"));
+  ASSERT_EQ(scene.mesh.size(), 4u);
+  ASSERT_EQ(scene.mesh.normals.size(), 2u);
+  EXPECT_EQ(scene.mesh.normals[0], Vec3(0, 0, 1));  // normalised
+  EXPECT_FLOAT_EQ(scene.mesh.normals[1].y, float(M_SQRT1_2));
+  EXPECT_FALSE(scene.mesh.hasNormals(0));
+  EXPECT_FALSE(scene.mesh.hasUvs(0));
+  ASSERT_TRUE(scene.mesh.hasNormals(1) && scene.mesh.hasNormals(2) && scene.mesh.hasNormals(3));
+  EXPECT_EQ(scene.mesh.normalIndices[1], (TriangleMesh::Corners{0, 1, 0}));  // fan (1, 2, 3)
+  EXPECT_EQ(scene.mesh.normalIndices[2], (TriangleMesh::Corners{0, 0, 1}));  // fan (1, 3, 4)
+  EXPECT_EQ(scene.mesh.uvIndices[2], (TriangleMesh::Corners{0, 2, 0}));
+  EXPECT_FALSE(scene.mesh.hasUvs(3));
+  EXPECT_EQ(scene.mesh.normalIndices[3], (TriangleMesh::Corners{1, 0, 1}));  // negative indices
+  EXPECT_EQ(scene.environment->radiance, Color(0.5f, 0.25f, 1));
+
+  auto error = [&](const std::string& obj) {
+    try {
+      loadSceneByPathOrName(objScene(dir, obj));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";
+  EXPECT_NE(error(v + "f 1//1 2 3//1\n").find("m.obj: line 5: a face gives normals for only some"),
+            std::string::npos);
+  EXPECT_NE(error(v + "f 1//1 2//2 3//1\n")
+                .find("m.obj: line 5: normal index 2 is out of range (1 normals defined so far)"),
+            std::string::npos);
+  EXPECT_NE(error(v + "f 1/1 2/1 3/1\n").find("texture coordinate index 1 is out of range"),
+            std::string::npos);
+  // (tinyobjloader reads "nan" as 0; 1e40 overflows float to inf.)
+  EXPECT_NE(error(v + "vn 1e40 0 1\n").find("m.obj: line 5: normal (vn) must be finite"),
+            std::string::npos);
+  EXPECT_NE(error(v + "f 1//4294967298 2//1 3//1\n").find("normal index 4294967298 is out of range"),
+            std::string::npos);
 }
 
 TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {

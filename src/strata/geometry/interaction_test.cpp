@@ -1,0 +1,79 @@
+// Surface interactions: interpolated shading normals and texture coordinates, ∂p/∂u, and the
+// geometric normal's orientation (the emitting side) left alone by shading normals.
+#include "strata/geometry/interaction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace strata {
+namespace {
+
+Scene oneTriangle() {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  TriangleMesh& mesh = scene.mesh;
+  mesh.positions = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}};  // counter-clockwise seen from +z
+  mesh.triangles = {{0, 1, 2}};
+  mesh.materialIds = {0};
+  return scene;
+}
+
+TEST(Interaction, InterpolatesNormalsAndUvs) {
+  Scene scene = oneTriangle();
+  scene.mesh.normals = {normalize(Vec3(0, 0, 1)), normalize(Vec3(1, 0, 1)), normalize(Vec3(0, 1, 1))};
+  scene.mesh.normalIndices = {{0, 1, 2}};
+  scene.mesh.uvs = {{0, 0}, {4, 0}, {0, 1}};
+  scene.mesh.uvIndices = {{0, 1, 2}};
+  const Ray ray{{0.5f, 0.5f, 1}, {0, 0, -1}};
+  const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.25f});
+  EXPECT_EQ(s.p, Vec3(0.5f, 0.5f, 0));
+  EXPECT_EQ(s.ng, Vec3(0, 0, 1));
+  EXPECT_TRUE(s.frontFace);
+  const Vec3 n = normalize(scene.mesh.normals[0] * 0.5f + scene.mesh.normals[1] * 0.25f +
+                           scene.mesh.normals[2] * 0.25f);
+  EXPECT_NEAR(length(s.ns - n), 0, 1e-6);
+  EXPECT_FLOAT_EQ(s.uv.x, 1.0f);  // 4 · 0.25
+  EXPECT_FLOAT_EQ(s.uv.y, 0.25f);
+  // u runs along p0 → p1 at 4 uv units per 2 length units: ∂p/∂u = (0.5, 0, 0).
+  EXPECT_NEAR(length(s.dpdu - Vec3(0.5f, 0, 0)), 0, 1e-6);
+  EXPECT_EQ(s.material, &scene.materials[0]);
+}
+
+TEST(Interaction, ShadingNormalsAreTurnedToTheGeometricSide) {
+  Scene scene = oneTriangle();
+  scene.mesh.normals = {Vec3(0, 0, -1)};  // authored facing the other way
+  scene.mesh.normalIndices = {{0, 0, 0}};
+  const Ray fromBelow{{0.5f, 0.5f, -1}, {0, 0, 1}};
+  const SurfaceInteraction s =
+      makeSurfaceInteraction(scene, fromBelow, Hit{1, Shape::Triangle, 0, 0.25f, 0.25f});
+  EXPECT_EQ(s.ng, Vec3(0, 0, 1));  // the winding still decides the emitting side
+  EXPECT_EQ(s.ns, Vec3(0, 0, 1));
+  EXPECT_FALSE(s.frontFace);
+}
+
+TEST(Interaction, WithoutVertexDataShadingIsFlatAndUvIsBarycentric) {
+  const Scene scene = oneTriangle();
+  const Ray ray{{0.5f, 0.5f, 1}, {0, 0, -1}};
+  const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.5f});
+  EXPECT_EQ(s.ns, s.ng);
+  EXPECT_FLOAT_EQ(s.uv.x, 0.75f);  // b1 + b2 (pbrt's default parameterisation)
+  EXPECT_FLOAT_EQ(s.uv.y, 0.5f);
+  EXPECT_NEAR(dot(s.dpdu, s.ng), 0, 1e-6);
+}
+
+TEST(Interaction, SphereParameterisation) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  scene.spheres.push_back({{1, 2, 3}, 2, 0});
+  const Ray ray{{1, 6, 3 + 2 * std::sqrt(0.5f)}, normalize(Vec3(0, -1, 0))};  // hits near +y
+  const float t = 4 - std::sqrt(2.0f);
+  const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{t, Shape::Sphere, 0, 0, 0});
+  EXPECT_NEAR(length(s.p - Vec3(1, 2, 3)), 2, 1e-5);
+  EXPECT_NEAR(dot(s.dpdu, s.ng), 0, 1e-5);  // tangent
+  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);          // φ = 90°: the +y side
+  EXPECT_NEAR(s.uv.y, 0.25f, 1e-5);          // θ = 45° from +z
+}
+
+}  // namespace
+}  // namespace strata

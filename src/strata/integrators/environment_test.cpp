@@ -1,0 +1,136 @@
+// Closed forms for the constant environment light and for smooth shading normals.
+//
+// A convex diffuse object under a uniform sky Le, with nothing else in the scene, reflects
+// L = albedo · Le at every point and for every max_depth ≥ 1: its upper hemisphere sees only sky
+// (irradiance π Le), and no scattered ray meets the object again. A pixel that misses it sees Le.
+// With vertex normals tilted by β from a plane's geometric normal, only the part of the shading
+// hemisphere above the plane is lit (the light-leak rule, geometry/interaction.h), and the
+// cosine-weighted sky over that lune is the isotropic-sky formula of tilted surfaces:
+// ∫ cos θ_s dω = π (1 + cos β) / 2, so L = albedo · Le · (1 + cos β) / 2.
+// Every preset must agree (z-test on the measured variances); cosine-weighted sky sampling of a
+// diffuse surface has no variance at all, so nee and mis must hit the value to float rounding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "strata/integrators/path_integrator.h"
+#include "strata/integrators/presets.h"
+#include "tests/support/render.h"
+#include "tests/support/stats.h"
+
+namespace strata {
+namespace {
+
+constexpr double kAlpha = 0.01;
+const Color kSky(0.5f, 1.0f, 2.0f);
+constexpr float kAlbedo = 0.6f;
+
+Scene skyScene() {
+  Scene scene;
+  scene.name = "sky";
+  Material white;
+  white.name = "white";
+  white.albedo = Color(kAlbedo);
+  scene.materials.push_back(white);
+  scene.environment = EnvironmentDesc{kSky};
+  scene.settings.width = scene.settings.height = 8;
+  return scene;
+}
+
+// A 20 × 20 quad in the plane y = 0, facing +y, seen from straight above so it fills the film;
+// its vertex normals (when tilt is given) lean by `tilt` radians towards +x.
+Scene planeScene(std::optional<float> tilt) {
+  Scene scene = skyScene();
+  TriangleMesh& mesh = scene.mesh;
+  mesh.positions = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
+  mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  mesh.materialIds = {0, 0};
+  if (tilt) {
+    mesh.normals = {{std::sin(*tilt), std::cos(*tilt), 0}};
+    mesh.normalIndices = {{0, 0, 0}, {0, 0, 0}};
+  }
+  scene.camera = {{0, 5, 0}, {0, 0, 0}, {0, 0, 1}, 30};
+  return scene;
+}
+
+// A unit sphere seen from 3 units away through a field of view narrower than its silhouette.
+Scene sphereScene() {
+  Scene scene = skyScene();
+  scene.spheres.push_back({{0, 0, 0}, 1, 0});
+  scene.camera = {{0, 0, -3}, {0, 0, 0}, {0, 1, 0}, 20};
+  return scene;
+}
+
+struct Case {
+  const char* preset;
+  int maxDepth;
+};
+
+class ConstantSky : public testing::TestWithParam<Case> {};
+
+// Checks every pixel (and channel) of a render against `expected`, and that the test resolves a
+// 1 % error in the image mean.
+void expectEverywhere(const Scene& scene, double factor, const Case& c) {
+  Settings settings = test::presetSettings(scene, c.preset);
+  settings.maxDepth = c.maxDepth;
+  const auto r = test::renderScene(scene, settings, 4096, 0, 3);
+  const int pixels = scene.settings.width * scene.settings.height;
+  const double z = test::zThreshold(kAlpha, pixels * 3);
+  for (int y = 0; y < scene.settings.height; ++y)
+    for (int x = 0; x < scene.settings.width; ++x)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double expected = factor * kSky[ch];
+        const PixelStats& p = r.film.at(x, y);
+        ASSERT_NEAR(p.mean[ch], expected, z * std::sqrt(p.varianceOfMean(ch)) + 1e-5 * expected)
+            << c.preset << " pixel " << x << " " << y << " channel " << ch;
+      }
+  const double zMean = test::zThreshold(kAlpha, 3);
+  for (int ch = 0; ch < 3; ++ch) {
+    const test::Estimate e = test::imageMean(r.film, ch);
+    EXPECT_GT(std::fabs(e.mean - 1.01 * factor * kSky[ch]), zMean * std::sqrt(e.variance))
+        << "a 1 % error in the image mean would go unnoticed";
+  }
+}
+
+TEST_P(ConstantSky, DiffusePlaneReflectsAlbedoTimesSky) {
+  expectEverywhere(planeScene(std::nullopt), kAlbedo, GetParam());
+}
+
+TEST_P(ConstantSky, DiffuseSphereReflectsAlbedoTimesSky) {
+  expectEverywhere(sphereScene(), kAlbedo, GetParam());
+}
+
+TEST_P(ConstantSky, TiltedShadingNormalsSeeTheSkyAboveThePlaneOnly) {
+  const float tilt = float(M_PI / 3);  // (1 + cos 60°) / 2 = 3/4
+  expectEverywhere(planeScene(tilt), kAlbedo * (1 + std::cos(tilt)) / 2, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, ConstantSky,
+                         testing::Values(Case{"reference", 1}, Case{"reference", 4},
+                                         Case{"bsdf", 4}, Case{"nee", 1}, Case{"nee", 4},
+                                         Case{"mis", 1}, Case{"mis", 4}),
+                         [](const auto& info) {
+                           return std::string(info.param.preset) + "_depth" +
+                                  std::to_string(info.param.maxDepth);
+                         });
+
+// A camera ray that misses everything sees the sky itself.
+TEST(ConstantSky, EscapedCameraRaysSeeTheSky) {
+  Scene scene = skyScene();
+  scene.camera = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 40};
+  const auto r = test::renderScene(scene, test::presetSettings(scene, "mis"), 4);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(r.film.at(3, 3).mean[ch], kSky[ch]);
+}
+
+// Vertex normals equal to the geometric normal change nothing, to the bit.
+TEST(SmoothShading, NormalsEqualToTheFaceNormalChangeNothing) {
+  const Settings settings = test::presetSettings(planeScene(std::nullopt), "reference");
+  const auto flat = test::renderScene(planeScene(std::nullopt), settings, 16, 0, 5);
+  const auto smooth = test::renderScene(planeScene(0.0f), settings, 16, 0, 5);
+  EXPECT_EQ(flat.film.meanRgb(), smooth.film.meanRgb());
+  const auto tilted = test::renderScene(planeScene(0.3f), settings, 16, 0, 5);
+  EXPECT_NE(flat.film.meanRgb(), tilted.film.meanRgb());
+}
+
+}  // namespace
+}  // namespace strata
