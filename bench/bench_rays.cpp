@@ -1,7 +1,8 @@
 // Micro-benchmarks, single-threaded (Google Benchmark; built by `make`, run by `make bench`).
 // Raw Embree ray casting on the Cornell box — primary, diffuse-bounce and shadow rays, from
-// pre-generated ray lists so only the ray query is timed — and one reference-integrator pass, so
-// the integrator's rate can be read as a fraction of the raw diffuse-ray rate.
+// pre-generated ray lists so only the ray query is timed — and one pass of the reference and mis
+// presets, so the integrator's rate can be read as a fraction of the raw ray rates; and the cost
+// of a random number drawn directly and through a virtual call.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -10,8 +11,10 @@
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
 #include "strata/image/film.h"
-#include "strata/integrators/path_integrator.h"
+#include "strata/integrators/presets.h"
+#include "strata/render/render_scene.h"
 #include "strata/render/renderer.h"
+#include "strata/samplers/independent_sampler.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
@@ -31,12 +34,13 @@ struct RaySets {
     // A point on the light quad (x ∈ [213, 343], z ∈ [227, 332], y = 548.7) for shadow rays.
     for (int k = 0; k < kSize * kSize; ++k) {
       RandomStream sampler(1, k, 0);
-      const Ray ray = camera.generateRay(k % kSize, k / kSize, sampler.get2D());
+      const Ray ray = camera.generateRay({k % kSize, k / kSize}, {sampler.get2D(), {}, 0});
       primary.push_back(ray);
       Hit hit;
       if (!accel.intersect(ray, hit)) continue;
-      const SurfaceHit s = makeSurfaceHit(scene, ray, hit);
-      const Vec3 w = Frame(s.n).toWorld(sampleCosineHemisphere(sampler.get2D()));
+      const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
+      const Vec3 w =
+          Frame(s.frontFace ? s.ng : -s.ng).toWorld(sampleCosineHemisphere(sampler.get2D()));
       bounce.push_back(Ray{s.spawnOrigin(w), w});
       const Point2 u = sampler.get2D();
       const Vec3 onLight(213 + 130 * u.x, 548.7f, 227 + 105 * u.y);
@@ -77,32 +81,74 @@ void BM_EmbreeShadowRays(benchmark::State& state) {
                                                 benchmark::Counter::kIsRate);
 }
 
-// One 1-spp pass of the reference integrator over a 256² film, one thread.
-void BM_ReferencePass(benchmark::State& state) {
+// One 1-spp pass of a preset over a 256² film, one thread, through the same RenderScene and
+// render() as the CLI.
+void runPass(benchmark::State& state, const char* preset) {
   const RaySets& sets = raySets();
-  const Camera camera(sets.scene.camera, kSize, kSize);
-  IntegratorSettings settings;
-  settings.maxDepth = sets.scene.settings.maxDepth;
-  const PathIntegrator integrator(sets.scene, sets.accel, settings);
-  RenderOptions options;
-  options.spp = 1;
-  options.threads = 1;
+  Settings settings = withPreset(sets.scene.settings, preset);
+  settings.width = settings.height = kSize;
+  settings.spp = 1;
+  RenderControl control;
+  control.threads = 1;
   uint64_t rays = 0, samples = 0;
   for (auto _ : state) {
+    state.PauseTiming();
+    const RenderScene scene(sets.scene, settings);
     Film film(kSize, kSize);
-    const RenderStats stats = render(camera, integrator, film, options);
+    state.ResumeTiming();
+    const RenderStats stats = render(scene, film, control);
     rays += stats.rays;
     samples += stats.samples;
-    options.seed++;
+    settings.seed++;
   }
   state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
   state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
+}
+
+void BM_ReferencePass(benchmark::State& state) { runPass(state, "reference"); }
+void BM_MisPass(benchmark::State& state) { runPass(state, "mis"); }
+
+// What the sampler seam saves: a random number straight from the sampler type (as the integrator,
+// instantiated per sampler type, draws them) against one through a virtual call per number (what
+// a run-time-polymorphic sampler would cost on the hot path).
+struct VirtualSampler {
+  virtual ~VirtualSampler() = default;
+  virtual float get1D(uint32_t dimension) const = 0;
+};
+struct VirtualIndependent final : VirtualSampler {
+  IndependentSampler s{SamplerConfig{}};
+  float get1D(uint32_t dimension) const override { return s.get1D(dimension); }
+};
+
+template <class S>
+void drawNumbers(benchmark::State& state, const S& sampler) {
+  float sum = 0;
+  for (auto _ : state)
+    for (uint32_t d = 0; d < 1024; ++d) sum += sampler.get1D(d);
+  benchmark::DoNotOptimize(sum);
+  state.counters["numbers/s"] =
+      benchmark::Counter(1024.0 * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_SamplerDirect(benchmark::State& state) {
+  IndependentSampler s{SamplerConfig{}};
+  s.startPixelSample({3, 4}, 5);
+  drawNumbers(state, s);
+}
+
+void BM_SamplerVirtual(benchmark::State& state) {
+  const std::unique_ptr<VirtualSampler> v = std::make_unique<VirtualIndependent>();
+  benchmark::DoNotOptimize(v.get());
+  drawNumbers(state, *v);
 }
 
 BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmbreeDiffuseBounceRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmbreeShadowRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferencePass)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MisPass)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SamplerDirect);
+BENCHMARK(BM_SamplerVirtual);
 
 }  // namespace
 }  // namespace strata

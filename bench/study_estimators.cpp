@@ -11,13 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "strata/geometry/accel.h"
-#include "strata/geometry/interaction.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/integrators/presets.h"
+#include "strata/render/render_scene.h"
 #include "strata/render/renderer.h"
-#include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
 
 using namespace strata;
@@ -29,19 +27,18 @@ struct Result {
   RenderStats stats;
 };
 
-Result renderWith(const Scene& scene, const Accel& accel, IntegratorSettings settings, int spp,
-                  uint64_t seed, double timeBudget = 0) {
-  settings.maxDepth = scene.settings.maxDepth;
-  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
-  const PathIntegrator integrator(scene, accel, settings);
-  Film film(scene.settings.width, scene.settings.height);
-  RenderOptions options;
-  options.spp = spp;
-  options.seed = seed;
-  options.timeBudgetSeconds = timeBudget;
-  options.maxSamplesPerPass = timeBudget > 0 ? 1 : 64;  // fine-grained passes meet budgets closely
+Result renderWith(const Scene& scene, const char* preset, int spp, int64_t seed,
+                  double timeBudget = 0) {
+  Settings settings = withPreset(scene.settings, preset);
+  settings.spp = spp;
+  settings.seed = seed;
+  const RenderScene renderScene(scene, settings);
+  Film film(settings.width, settings.height);
+  RenderControl control;
+  control.timeBudgetSeconds = timeBudget;
+  control.maxSamplesPerPass = timeBudget > 0 ? 1 : 64;  // fine-grained passes meet budgets closely
   Result r;
-  r.stats = render(camera, integrator, film, options);
+  r.stats = render(renderScene, film, control);
   r.image.width = film.width();
   r.image.height = film.height();
   r.image.rgb = film.meanRgb();
@@ -50,15 +47,14 @@ Result renderWith(const Scene& scene, const Accel& accel, IntegratorSettings set
 }
 
 // Per-pixel label: the material name the primary ray through the pixel centre hits.
-std::vector<std::string> primaryMaterials(const Scene& scene, const Accel& accel) {
-  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
+std::vector<std::string> primaryMaterials(const Scene& scene) {
+  const RenderScene renderScene(scene, scene.settings);
   std::vector<std::string> labels;
   for (int y = 0; y < scene.settings.height; ++y)
     for (int x = 0; x < scene.settings.width; ++x) {
-      const Ray ray = camera.generateRay(x, y, {0.5f, 0.5f});
-      Hit hit;
-      labels.push_back(
-          accel.intersect(ray, hit) ? scene.materials[scene.materialOf(hit.primitive)].name : "");
+      const Ray ray = renderScene.camera().generateRay({x, y}, {{0.5f, 0.5f}, {}, 0});
+      SurfaceInteraction hit;
+      labels.push_back(renderScene.intersect(ray, hit) ? hit.material->name : "");
     }
   return labels;
 }
@@ -83,14 +79,13 @@ void study(const std::string& sceneName, int width, int height, int spp, int ref
   Scene scene = loadSceneByPathOrName(sceneName);
   scene.settings.width = width;
   scene.settings.height = height;
-  const Accel accel(scene);
   fmt::print(stderr, "{}: reference mis at {} spp…\n", sceneName, referenceSpp);
-  const Result reference = renderWith(scene, accel, findPreset("mis")->settings, referenceSpp, 999);
+  const Result reference = renderWith(scene, "mis", referenceSpp, 999);
   writeImage(reference.image,
              fmt::format("{}/{}-reference-mis-{}spp.png", outDir, sceneName, referenceSpp));
   writeExr(reference.image,
            fmt::format("{}/{}-reference-mis-{}spp.exr", outDir, sceneName, referenceSpp));
-  const std::vector<std::string> labels = primaryMaterials(scene, accel);
+  const std::vector<std::string> labels = primaryMaterials(scene);
 
   fmt::print("\n### {} ({}×{}), relMSE against `mis` at {} spp\n\n", sceneName, width, height,
              referenceSpp);
@@ -104,9 +99,8 @@ void study(const std::string& sceneName, int width, int height, int spp, int ref
   }
   fmt::print("{}\n{}\n", header, separator);
   for (const char* preset : {"reference", "bsdf", "nee", "mis"}) {
-    const Result eqSpp = renderWith(scene, accel, findPreset(preset)->settings, spp, 1);
-    const Result eqTime =
-        renderWith(scene, accel, findPreset(preset)->settings, kMaxSpp, 2, seconds);
+    const Result eqSpp = renderWith(scene, preset, spp, 1);
+    const Result eqTime = renderWith(scene, preset, kMaxSpp, 2, seconds);
     writeImage(eqSpp.image, fmt::format("{}/{}-{}-{}spp.png", outDir, sceneName, preset, spp));
     writeImage(relMseHeatmap(eqSpp.image, reference.image),
                fmt::format("{}/{}-{}-{}spp-error.png", outDir, sceneName, preset, spp));

@@ -97,7 +97,7 @@ bool inRange(const strata::Vec3& v) {
 
 // What the renderer relies on once loadScene has returned.
 void checkScene(const strata::Scene& scene) {
-  const strata::RenderSettings& s = scene.settings;
+  const strata::Settings& s = scene.settings;
   check(s.width >= 1 && s.width <= strata::kMaxFilmSide, "film width");
   check(s.height >= 1 && s.height <= strata::kMaxFilmSide, "film height");
   check(static_cast<long long>(s.width) * s.height <= strata::kMaxFilmPixels, "film pixels");
@@ -134,7 +134,7 @@ void checkScene(const strata::Scene& scene) {
   // Every camera ray must be one Embree accepts: finite, origin in range, unit direction.
   const strata::Camera camera(scene.camera, s.width, s.height);
   for (const auto& [x, y] : {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}}) {
-    const strata::Ray ray = camera.generateRay(x, y, {0.5f, 0.5f});
+    const strata::Ray ray = camera.generateRay({x, y}, {{0.5f, 0.5f}, {}, 0});
     check(inRange(ray.origin), "camera ray origin");
     check(finite(ray.direction) && std::abs(strata::length(ray.direction) - 1) < 1e-3f,
           "camera ray direction");

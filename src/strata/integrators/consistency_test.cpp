@@ -1,5 +1,5 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// converges to the reference. On four small scenes each configuration's image is compared with a
+// converges to the reference. On five small scenes (one under a constant sky) each configuration's image is compared with a
 // reference render (independent seed) block by block: z = (mean_t − mean_r) / √(Var_t + Var_r)
 // with both variances measured from the samples, against a Šidák-corrected threshold over every
 // comparison in this file. Deliberately wrong light samplers must fail the same test: one whose
@@ -52,6 +52,11 @@ std::vector<TestScene> testScenes() {
     }
   glossy.camera.lookAt = Vec3(1.5f, 0, 0);
   scenes.push_back({"glossy-two-lights", glossy, 8192, 1024});
+  // The same under a blue sky: the environment light competes with the two area lights in light
+  // selection and under MIS.
+  Scene sky = glossy;
+  sky.environment = EnvironmentDesc{Color(0.2f, 0.3f, 0.5f)};
+  scenes.push_back({"glossy-two-lights-sky", sky, 8192, 1024});
   scenes.push_back(
       {"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});
   return scenes;

@@ -78,3 +78,46 @@ INSTANTIATE_TEST_SUITE_P(Depths, Furnace,
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// Russian roulette must not mistake refraction's 1/η² radiance compression for lost energy
+// (pbrt-v4's etaScale): inside a clear glass sphere nothing is absorbed, so a path that refracted
+// in and reflected inside survives roulette with probability 1, though its throughput is 1/η².
+TEST(RussianRoulette, RefractionIsNotAnEnergyLoss) {
+  Scene scene;
+  scene.name = "glass";
+  Material glass;
+  glass.name = "glass";
+  glass.type = MaterialType::Dielectric;
+  glass.ior = 1.5f;
+  scene.materials.push_back(glass);
+  scene.spheres.push_back({{0, 0, 0}, 1, 0});
+  scene.environment = EnvironmentDesc{Color(1.0f)};
+  scene.camera = {{0, 0, -3}, {0, 0, 0}, {0, 1, 0}, 30};
+  scene.settings.width = scene.settings.height = 9;
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.maxDepth = 8;
+  const RenderScene rs(scene, settings);
+  const PathIntegrator integrator(rs);
+  const AnySampler sampler = makeSampler(settings.sampler, {0, 1});
+  int inside = 0;
+  for (uint64_t i = 0; i < 40000; ++i) {
+    std::vector<TraceVertex> trace;
+    integrator.replaySample(sampler, {4, 4}, i, trace);
+    // Vertices 0 (entering) and 1 (inside) are glass; roulette starts at vertex 2.
+    for (const TraceVertex& v : trace) {
+      if (v.depth < PathIntegrator::kRouletteDepth - 1 || v.material != "glass") continue;
+      if (v.frontFace || v.throughput.x > 0.5f) continue;  // outside, or not compressed
+      ++inside;
+      EXPECT_EQ(v.survival, 1.0f) << "sample " << i << " vertex " << v.depth;
+      // The throughput alone would have given q = 1/η² = 0.44: the test tells the rules apart.
+      EXPECT_NEAR(v.throughput.x, 1 / (1.5f * 1.5f), 1e-5f);
+    }
+  }
+  EXPECT_GT(inside, 20);  // internal reflections were reached often enough to matter
+}
+
+}  // namespace
+}  // namespace strata
