@@ -1,5 +1,9 @@
 #include "strata/lights/environment_light.h"
 
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
 #include "strata/sampling/warps.h"
 
 namespace strata {
@@ -9,10 +13,11 @@ EnvironmentLight::EnvironmentLight(const Color& radiance, float sceneRadius, uin
 
 std::optional<LightLiSample> EnvironmentLight::sampleLi(const LightSampleContext& ctx,
                                                         Point2 u) const {
-  const Vec3 local = sampleCosineHemisphere(u);
-  const float pdf = pdfCosineHemisphere(local);
+  const Vec3 wi = Frame(ctx.n).toWorld(sampleCosineHemisphere(u));
+  // The density from pdfLi itself, so that the two agree to the bit (also at the horizon).
+  const float pdf = pdfLi(ctx, wi, {});
   if (!(pdf > 0)) return std::nullopt;
-  return LightLiSample{radiance_, Frame(ctx.n).toWorld(local), pdf, {}, true};
+  return LightLiSample{radiance_, wi, pdf, {}, true};
 }
 
 float EnvironmentLight::pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3&) const {
@@ -21,7 +26,11 @@ float EnvironmentLight::pdfLi(const LightSampleContext& ctx, const Vec3& wi, con
 }
 
 Color EnvironmentLight::power() const {
-  return radiance_ * (4 * kPi * kPi * sceneRadius_ * sceneRadius_);
+  // In double, capped at the largest float: R may be up to kMaxCoordinate, and an infinite power
+  // would count as no importance at all in the light array.
+  const double area = 4 * M_PI * M_PI * double(sceneRadius_) * double(sceneRadius_);
+  auto channel = [&](float le) { return float(std::min<double>(FLT_MAX, le * area)); };
+  return {channel(radiance_.x), channel(radiance_.y), channel(radiance_.z)};
 }
 
 }  // namespace strata

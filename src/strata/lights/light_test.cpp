@@ -1,18 +1,29 @@
-#include "strata/core/random.h"
 #include "strata/lights/light.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "strata/core/random.h"
+#include "strata/lights/environment_light.h"
+#include "strata/lights/light_array.h"
 #include "strata/lights/light_sampler.h"
+#include "strata/lights/light_samplers.h"
+#include "strata/lights/sphere_light.h"
+#include "strata/lights/triangle_light.h"
+#include "strata/lights/uniform_light_sampler.h"
+#include "strata/render/render_scene.h"
 #include "strata/sampling/warps.h"
 #include "tests/support/chi2.h"
 #include "tests/support/stats.h"
@@ -24,13 +35,41 @@ using test::Chi2Options;
 using test::chi2TestDirections;
 
 constexpr double kAlpha = 0.01;
-// Šidák over every χ² case of this file: 8 triangle + 3 sphere direction tests, 3
-// spherical-triangle sub-triangle tests, the radial test of a tiny distant sphere, and 2
-// light-array frequency tests.
-constexpr int kChi2Cases = 17;
+// Šidák over every χ² case of this file: 8 triangle + 3 sphere + 1 environment direction tests,
+// 3 spherical-triangle sub-triangle tests, the radial test of a tiny distant sphere, and 4
+// light-selection frequency tests (power and uniform over a few lights, and over 10⁵ lights).
+constexpr int kChi2Cases = 20;
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 
 // ---- lights and an independent, analytic way to find them along a direction -----------------
+
+// What the test knows about a light, independently of the light classes: its shape, geometry and
+// emission, which the analytic helpers below read. makeLight() builds the light under test from
+// it; that light points at `material`, so the description must outlive it.
+struct LightDesc {
+  enum class Shape { Triangle, Sphere } shape;
+  Vec3 p0, p1, p2;  // triangle corners (counter-clockwise: the emitting side)
+  Vec3 center;      // sphere
+  float radius = 0;
+  float area = 0;
+  Material material;  // of which only the emission matters
+
+  const Color& emission() const { return material.emission; }
+};
+
+// A triangle light's sampling strategy is chosen when it is made; spheres have one, and ignore
+// `mode`.
+std::unique_ptr<Light> makeLight(const LightDesc& d, TriangleSampling mode) {
+  if (d.shape == LightDesc::Shape::Triangle)
+    return std::make_unique<TriangleLight>(d.p0, d.p1, d.p2, d.material, mode);
+  return std::make_unique<SphereLight>(d.center, d.radius, d.material);
+}
+
+constexpr TriangleSampling kTriangleModes[] = {TriangleSampling::Area, TriangleSampling::Spherical};
+
+// Area lights read only the position of a shading context (the shading normal matters to the
+// environment light alone), and these tests' shading points are points in space.
+LightSampleContext at(const Vec3& ref) { return {ref, Vec3(0, 0, 1)}; }
 
 // The test configuration is built in a canonical frame — a large triangle in the plane y = 0,
 // emitting towards −y, shading points at y < 0 — and then turned by one fixed rotation into world
@@ -38,9 +77,9 @@ const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 // a (cos θ, φ) grid, and its expected counts are only as good as the grid's view of the light's
 // silhouette. Two orientations are bad: a triangle edge running along a grid row or column (in the
 // axis-aligned set-up, a horizontal edge seen from the front gave p ≈ 1e-45 at 1e7 samples for
-// Area and SphericalTriangle sampling alike), and an edge passing close to a pole, where it becomes
-// a thin strip along the z = ±1 row that no integration point reaches (a first generic rotation put
-// one edge 0.011 rad from the pole: samples in a bin with zero expectation). The rotation used was
+// Area and Spherical sampling alike), and an edge passing close to a pole, where it becomes a thin
+// strip along the z = ±1 row that no integration point reaches (a first generic rotation put one
+// edge 0.011 rad from the pole: samples in a bin with zero expectation). The rotation used was
 // chosen (by a small search) to keep every edge's great circle, from every χ² shading point, at
 // least 26° from both poles; LightChi2.GeometryKeepsEdgesAwayFromThePoles checks that.
 Vec3 toWorld(double x, double y, double z) {
@@ -60,19 +99,19 @@ Vec3 toWorld(double x, double y, double z) {
 
 // Corners (−1, −1), (1, −1), (0, 1) in (x, z) of the canonical plane y = 0: area 2, size ~2,
 // counter-clockwise seen from −y.
-Light bigTriangle() {
-  Light l{};
-  l.shape = Light::Shape::Triangle;
+LightDesc bigTriangle() {
+  LightDesc l{};
+  l.shape = LightDesc::Shape::Triangle;
   l.p0 = toWorld(-1, 0, -1);
   l.p1 = toWorld(1, 0, -1);
   l.p2 = toWorld(0, 0, 1);
-  l.emission = {2, 3, 4};
+  l.material.emission = {2, 3, 4};
   l.area = 0.5f * length(cross(l.p1 - l.p0, l.p2 - l.p0));
   return l;
 }
 
-Light triangleLight(Vec3 p0, Vec3 p1, Vec3 p2) {
-  Light l = bigTriangle();
+LightDesc triangleLight(Vec3 p0, Vec3 p1, Vec3 p2) {
+  LightDesc l = bigTriangle();
   l.p0 = p0;
   l.p1 = p1;
   l.p2 = p2;
@@ -80,20 +119,20 @@ Light triangleLight(Vec3 p0, Vec3 p1, Vec3 p2) {
   return l;
 }
 
-Light sphereLight(Vec3 center, float radius) {
-  Light l{};
-  l.shape = Light::Shape::Sphere;
+LightDesc sphereLight(Vec3 center, float radius) {
+  LightDesc l{};
+  l.shape = LightDesc::Shape::Sphere;
   l.center = center;
   l.radius = radius;
-  l.emission = {5, 5, 5};
+  l.material.emission = {5, 5, 5};
   l.area = 4 * kPi * radius * radius;
   return l;
 }
 
-Vec3 triangleNormal(const Light& l) { return normalize(cross(l.p1 - l.p0, l.p2 - l.p0)); }
+Vec3 triangleNormal(const LightDesc& l) { return normalize(cross(l.p1 - l.p0, l.p2 - l.p0)); }
 
 // Ray/triangle (Möller–Trumbore) in double: distance along unit w, or nullopt on a miss.
-std::optional<double> hitTriangle(const Light& l, const Vec3& o, const Vec3& w) {
+std::optional<double> hitTriangle(const LightDesc& l, const Vec3& o, const Vec3& w) {
   const double e1[3] = {double(l.p1.x) - l.p0.x, double(l.p1.y) - l.p0.y, double(l.p1.z) - l.p0.z};
   const double e2[3] = {double(l.p2.x) - l.p0.x, double(l.p2.y) - l.p0.y, double(l.p2.z) - l.p0.z};
   const double d[3] = {w.x, w.y, w.z};
@@ -119,7 +158,7 @@ std::optional<double> hitTriangle(const Light& l, const Vec3& o, const Vec3& w) 
 }
 
 // Ray/sphere in double: the first intersection in front of o (the exit point from inside).
-std::optional<double> hitSphere(const Light& l, const Vec3& o, const Vec3& w) {
+std::optional<double> hitSphere(const LightDesc& l, const Vec3& o, const Vec3& w) {
   const double oc[3] = {double(o.x) - l.center.x, double(o.y) - l.center.y,
                         double(o.z) - l.center.z};
   const double b = oc[0] * w.x + oc[1] * w.y + oc[2] * w.z;
@@ -136,27 +175,23 @@ std::optional<double> hitSphere(const Light& l, const Vec3& o, const Vec3& w) {
   return std::nullopt;
 }
 
-struct LightHit {
-  Vec3 p, n;
-};
-
-std::optional<LightHit> findOnLight(const Light& l, const Vec3& o, const Vec3& w) {
+// Where the ray from o along unit w meets the light, or nullopt on a miss.
+std::optional<Vec3> pointOnLight(const LightDesc& l, const Vec3& o, const Vec3& w) {
   const std::optional<double> t =
-      l.shape == Light::Shape::Triangle ? hitTriangle(l, o, w) : hitSphere(l, o, w);
+      l.shape == LightDesc::Shape::Triangle ? hitTriangle(l, o, w) : hitSphere(l, o, w);
   if (!t) return std::nullopt;
-  const Vec3 p(float(o.x + *t * w.x), float(o.y + *t * w.y), float(o.z + *t * w.z));
-  const Vec3 n = l.shape == Light::Shape::Triangle ? triangleNormal(l) : normalize(p - l.center);
-  return LightHit{p, n};
+  return Vec3(float(o.x + *t * w.x), float(o.y + *t * w.y), float(o.z + *t * w.z));
 }
 
-// The density the light claims for direction w from ref: 0 where w misses the light.
-double pdfAlong(const Light& l, const Vec3& ref, const Vec3& w, TriangleSampling mode) {
-  const std::optional<LightHit> h = findOnLight(l, ref, w);
-  return h ? l.pdf(ref, h->p, h->n, mode) : 0.0;
+// The density the light claims for direction w from ref: 0 where w misses the light. pdfLi gets
+// the point the ray found, as the integrator passes it the point Embree found.
+double pdfAlong(const LightDesc& l, const Light& light, const Vec3& ref, const Vec3& w) {
+  const std::optional<Vec3> p = pointOnLight(l, ref, w);
+  return p ? light.pdfLi(at(ref), w, *p) : 0.0;
 }
 
 // Solid angle of the triangle (a, b, c) at ref, Van Oosterom & Strackee with unit vectors, in
-// double (written independently of light.cpp's version).
+// double (written independently of triangle_light.cpp's version).
 using D3 = std::array<double, 3>;
 D3 toD3(const Vec3& v) { return {v.x, v.y, v.z}; }
 double solidAngle(const D3& p0, const D3& p1, const D3& p2, const Vec3& ref) {
@@ -176,26 +211,26 @@ double solidAngle(const D3& p0, const D3& p1, const D3& p2, const Vec3& ref) {
   const double denom = 1 + dotD(a[0], a[1]) + dotD(a[1], a[2]) + dotD(a[2], a[0]);
   return 2 * std::atan2(std::fabs(triple), denom);
 }
-double triangleSolidAngle(const Light& l, const Vec3& ref) {
+double triangleSolidAngle(const LightDesc& l, const Vec3& ref) {
   return solidAngle(toD3(l.p0), toD3(l.p1), toD3(l.p2), ref);
 }
 
 // 1 − cos θ_max of the cone a sphere subtends from outside, in double without cancellation.
-double sphereOneMinusCos(const Light& l, const Vec3& ref) {
+double sphereOneMinusCos(const LightDesc& l, const Vec3& ref) {
   const double dx = double(l.center.x) - ref.x, dy = double(l.center.y) - ref.y,
                dz = double(l.center.z) - ref.z;
   const double s2 = double(l.radius) * l.radius / (dx * dx + dy * dy + dz * dz);
   return s2 / (1 + std::sqrt(1 - s2));
 }
 
-double sphereSolidAngle(const Light& l, const Vec3& ref) {
+double sphereSolidAngle(const LightDesc& l, const Vec3& ref) {
   const double dx = double(l.center.x) - ref.x, dy = double(l.center.y) - ref.y,
                dz = double(l.center.z) - ref.z;
   if (dx * dx + dy * dy + dz * dz <= double(l.radius) * l.radius) return 4 * M_PI;  // inside
   return 2 * M_PI * sphereOneMinusCos(l, ref);
 }
 
-// ---- χ²: sample() against pdf() -------------------------------------------------------------
+// ---- χ²: sampleLi() against pdfLi() ---------------------------------------------------------
 
 // Expected counts. chi2TestDirections integrates the pdf over each (cos θ, φ) bin by the midpoint
 // rule on integrationResolution² sub-cells, calling pdf once per sub-cell midpoint. A light's pdf
@@ -223,9 +258,9 @@ struct Silhouette {
   double cosMax = 0;
 };
 
-Silhouette silhouetteOf(const Light& l, const Vec3& ref) {
+Silhouette silhouetteOf(const LightDesc& l, const Vec3& ref) {
   Silhouette s;
-  if (l.shape == Light::Shape::Triangle) {
+  if (l.shape == LightDesc::Shape::Triangle) {
     const Vec3 c[3] = {normalize(l.p0 - ref), normalize(l.p1 - ref), normalize(l.p2 - ref)};
     for (int i = 0; i < 3; ++i)
       s.arcs.push_back({c[i], c[(i + 1) % 3], normalize(cross(c[i], c[(i + 1) % 3]))});
@@ -337,17 +372,25 @@ Chi2Options fineBins() {
   return o;
 }
 
-test::Chi2Result runChi2(const char* name, const Light& l, const Vec3& ref, TriangleSampling mode,
-                         const Chi2Options& o = {}, bool averageSubcells = true) {
+// The directions sampleLi draws from ctx, as the χ² helper takes a sampler.
+std::function<std::optional<Vec3>(Point2)> directionsOf(const Light& light,
+                                                        const LightSampleContext& ctx) {
+  return [&light, ctx](Point2 u) -> std::optional<Vec3> {
+    const std::optional<LightLiSample> s = light.sampleLi(ctx, u);
+    if (!s) return std::nullopt;
+    return s->wi;
+  };
+}
+
+test::Chi2Result runChi2(const char* name, const LightDesc& l, const Vec3& ref,
+                         TriangleSampling mode, const Chi2Options& o = {},
+                         bool averageSubcells = true) {
+  const std::unique_ptr<Light> light = makeLight(l, mode);
   const std::function<double(const Vec3&)> pdf = [&](const Vec3& w) {
-    return pdfAlong(l, ref, w, mode);
+    return pdfAlong(l, *light, ref, w);
   };
   const test::Chi2Result r = chi2TestDirections(
-      [&](Point2 u) -> std::optional<Vec3> {
-        const std::optional<LightSample> s = l.sample(ref, u, mode);
-        if (!s) return std::nullopt;
-        return s->wi;
-      },
+      directionsOf(*light, at(ref)),
       averageSubcells
           ? std::function<double(const Vec3&)>(SubcellAveragedPdf(pdf, o, silhouetteOf(l, ref)))
           : pdf,
@@ -356,12 +399,15 @@ test::Chi2Result runChi2(const char* name, const Light& l, const Vec3& ref, Tria
   return r;
 }
 
-void expectChi2Passes(const char* name, const Light& l, const Vec3& ref, TriangleSampling mode,
-                      const Chi2Options& o = {}, bool averageSubcells = true) {
-  const test::Chi2Result r = runChi2(name, l, ref, mode, o, averageSubcells);
+void expectChi2Passes(const char* name, const test::Chi2Result& r) {
   EXPECT_TRUE(r.passes(kCaseAlpha)) << name << ": " << r.describe();
   // Every sample from a front-facing point succeeds, so the pdf integrates to 1.
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-4) << name << ": " << r.describe();
+}
+
+void expectChi2Passes(const char* name, const LightDesc& l, const Vec3& ref, TriangleSampling mode,
+                      const Chi2Options& o = {}, bool averageSubcells = true) {
+  expectChi2Passes(name, runChi2(name, l, ref, mode, o, averageSubcells));
 }
 
 // Shading points around the big triangle (its size is ~2), given in canonical coordinates.
@@ -374,7 +420,7 @@ const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
 // circle through every edge stays well away from the bin grid's poles, i.e. the edge's plane
 // normal n (through ref) has |n_z| ≥ 0.4 (max |z| on the circle = sqrt(1 − n_z²) ≤ 0.92).
 TEST(LightChi2, GeometryKeepsEdgesAwayFromThePoles) {
-  const Light l = bigTriangle();
+  const LightDesc l = bigTriangle();
   const Vec3 corners[3] = {l.p0, l.p1, l.p2};
   for (const Vec3& ref : {kNear, kFar, kGrazing})
     for (int i = 0; i < 3; ++i) {
@@ -395,37 +441,39 @@ TEST(LightChi2, TriangleAreaGrazing) {
                    fineBins());
 }
 TEST(LightChi2, TriangleSphericalNear) {
-  expectChi2Passes("triangle spherical near", bigTriangle(), kNear,
-                   TriangleSampling::SphericalTriangle, coarseBins());
+  expectChi2Passes("triangle spherical near", bigTriangle(), kNear, TriangleSampling::Spherical,
+                   coarseBins());
 }
 TEST(LightChi2, TriangleSphericalFar) {
-  expectChi2Passes("triangle spherical far", bigTriangle(), kFar,
-                   TriangleSampling::SphericalTriangle, fineBins());
+  expectChi2Passes("triangle spherical far", bigTriangle(), kFar, TriangleSampling::Spherical,
+                   fineBins());
 }
 TEST(LightChi2, TriangleSphericalGrazing) {
   expectChi2Passes("triangle spherical grazing", bigTriangle(), kGrazing,
-                   TriangleSampling::SphericalTriangle, fineBins());
+                   TriangleSampling::Spherical, fineBins());
 }
 
 // From behind every sample fails and the pdf is 0 everywhere: the χ² test sees all the mass in
 // the "failed" cell, where 1 − ∫pdf = 1 expects it.
 TEST(LightChi2, TriangleFromBehindGivesNothing) {
-  for (TriangleSampling mode : {TriangleSampling::Area, TriangleSampling::SphericalTriangle}) {
+  const LightDesc l = bigTriangle();
+  for (TriangleSampling mode : kTriangleModes) {
     const char* name =
         mode == TriangleSampling::Area ? "triangle area behind" : "triangle spherical behind";
     const test::Chi2Result r =
-        runChi2(name, bigTriangle(), kBehind, mode, {}, /*averageSubcells=*/false);  // pdf ≡ 0
+        runChi2(name, l, kBehind, mode, {}, /*averageSubcells=*/false);  // pdf ≡ 0
     EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
     EXPECT_EQ(r.pdfIntegral, 0.0) << r.describe();
+    const std::unique_ptr<Light> light = makeLight(l, mode);
     for (int k = 0; k < 1000; ++k) {
       RandomStream s(7, 0, k);
-      EXPECT_FALSE(bigTriangle().sample(kBehind, s.get2D(), mode).has_value());
+      EXPECT_FALSE(light->sampleLi(at(kBehind), s.get2D()).has_value());
     }
   }
 }
 
 TEST(LightChi2, SphereNear) {
-  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const LightDesc l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
   const Vec3 ref = l.center - normalize(Vec3(1, 2, -0.5f)) * (1.5f * l.radius);  // d = 1.5 r
   expectChi2Passes("sphere near (d = 1.5 r)", l, ref, TriangleSampling::Area, coarseBins());
 }
@@ -437,7 +485,7 @@ TEST(LightChi2, SphereNear) {
 // wholly inside or outside the cap, so the plain midpoint rule is exact for the constant pdf (no
 // sub-cell averaging needed) and the cheap resolution costs nothing in accuracy.
 TEST(LightChi2, SphereFar) {
-  const Light l = sphereLight({0.25f, -0.5f, 11.0f}, 0.2f);
+  const LightDesc l = sphereLight({0.25f, -0.5f, 11.0f}, 0.2f);
   const Vec3 ref{0.25f, -0.5f, 1.0f};  // d = 10 = 50 r
   const double oneMinusCos = sphereOneMinusCos(l, ref);
   Chi2Options o;
@@ -449,9 +497,34 @@ TEST(LightChi2, SphereFar) {
 }
 
 TEST(LightChi2, SphereFromInside) {
-  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const LightDesc l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
   const Vec3 ref = l.center + Vec3(0.2f, -0.25f, 0.3f);
   expectChi2Passes("sphere from inside", l, ref, TriangleSampling::Area, coarseBins());
+}
+
+// The constant sky, sampled cosine-weighted about the shading normal (environment_light.h). Its
+// pdf goes to 0 continuously at the horizon of n but has a kink there, and a sliver of the
+// hemisphere between integration points would get no expected count: the horizon is given to
+// SubcellAveragedPdf as the rim of a cone of half-angle 90° about n, refined like a sphere's.
+// The normal is generic (not along a bin axis), so the horizon crosses the grid obliquely.
+const LightSampleContext kSkyContext{{0.2f, -0.4f, 1.3f}, normalize(Vec3(0.3f, -0.5f, 0.8f))};
+const Color kSky{0.5f, 1.0f, 2.0f};
+
+TEST(LightChi2, EnvironmentIsCosineWeightedAboutTheShadingNormal) {
+  const EnvironmentLight env(kSky, 3.0f);
+  const Chi2Options o = coarseBins();
+  Silhouette horizon;
+  horizon.cone = true;
+  horizon.axis = kSkyContext.n;
+  horizon.cosMax = 0;
+  const test::Chi2Result r = chi2TestDirections(
+      directionsOf(env, kSkyContext),
+      SubcellAveragedPdf(
+          [&](const Vec3& w) -> double { return env.pdfLi(kSkyContext, w, Vec3(0.0f)); }, o,
+          horizon),
+      o);
+  std::printf("[chi2] %-34s %s\n", "environment (cosine about n)", r.describe().c_str());
+  expectChi2Passes("environment (cosine about n)", r);
 }
 
 // Spherical-triangle sampling against exact expectations, with no quadrature at all: the triangle
@@ -459,7 +532,8 @@ TEST(LightChi2, SphereFromInside) {
 // must hit each with probability Ω(sub-triangle)/Ω, both by Van Oosterom–Strackee. Far more
 // sensitive to a wrong warp than the direction histogram, whose cells straddle the silhouette.
 void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
-  const Light l = bigTriangle();
+  const LightDesc l = bigTriangle();
+  const std::unique_ptr<Light> light = makeLight(l, TriangleSampling::Spherical);
   constexpr int kK = 8, kN = 1'000'000;
   const D3 p0 = toD3(l.p0),
            e1 = {double(l.p1.x) - p0[0], double(l.p1.y) - p0[1], double(l.p1.z) - p0[2]},
@@ -490,10 +564,10 @@ void expectSubTrianglesMatchSolidAngles(const char* name, const Vec3& ref) {
   const double e12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
   for (int k = 0; k < kN; ++k) {
     RandomStream sampler(51, 0, k);
-    const auto s = l.sample(ref, sampler.get2D(), TriangleSampling::SphericalTriangle);
+    const std::optional<LightLiSample> s = light->sampleLi(at(ref), sampler.get2D());
     ASSERT_TRUE(s.has_value());
     // Barycentrics of the sample (normal equations of p − p0 = b1 e1 + b2 e2).
-    const double d[3] = {s->p.x - p0[0], s->p.y - p0[1], s->p.z - p0[2]};
+    const double d[3] = {s->pLight.x - p0[0], s->pLight.y - p0[1], s->pLight.z - p0[2]};
     const double d1 = d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2];
     const double d2 = d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2];
     const double det = e11 * e22 - e12 * e12;
@@ -527,24 +601,21 @@ TEST(LightChi2, SphericalTriangleHitsSubTrianglesByTheirSolidAngle) {
 // The χ² test must be able to fail: Area samples near the triangle against the area pdf
 // converted without the cosine (d²/A instead of d²/(A cos θ_light)).
 TEST(LightChi2, RejectsAreaPdfWithoutCosine) {
-  const Light l = bigTriangle();
+  const LightDesc l = bigTriangle();
+  const std::unique_ptr<Light> light = makeLight(l, TriangleSampling::Area);
   Chi2Options o = coarseBins();
   o.sampleCount = 100'000;
-  const test::Chi2Result r = chi2TestDirections(
-      [&](Point2 u) -> std::optional<Vec3> {
-        const std::optional<LightSample> s = l.sample(kNear, u, TriangleSampling::Area);
-        if (!s) return std::nullopt;
-        return s->wi;
-      },
-      SubcellAveragedPdf(
-          [&](const Vec3& w) -> double {
-            const std::optional<LightHit> h = findOnLight(l, kNear, w);
-            if (!h) return 0.0;
-            const Vec3 d = h->p - kNear;
-            return dot(d, d) / l.area;
-          },
-          o, silhouetteOf(l, kNear)),
-      o);
+  const test::Chi2Result r = chi2TestDirections(directionsOf(*light, at(kNear)),
+                                                SubcellAveragedPdf(
+                                                    [&](const Vec3& w) -> double {
+                                                      const std::optional<Vec3> p =
+                                                          pointOnLight(l, kNear, w);
+                                                      if (!p) return 0.0;
+                                                      const Vec3 d = *p - kNear;
+                                                      return dot(d, d) / l.area;
+                                                    },
+                                                    o, silhouetteOf(l, kNear)),
+                                                o);
   std::printf("[chi2] %-34s %s\n", "wrong pdf (no cosine), must fail", r.describe().c_str());
   // Rejected by the statistic itself, not by a sample where the (wrong) pdf is zero.
   EXPECT_TRUE(r.failure.empty()) << r.describe();
@@ -555,7 +626,8 @@ TEST(LightChi2, RejectsAreaPdfWithoutCosine) {
 // ≈ 5.5e-6, below what a float cos θ near 1 can resolve): 1 − cos θ of the samples, as a fraction
 // of 1 − cos θ_max, must be uniform. Ten equal-probability rings, χ² with gammaQ.
 TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
-  const Light l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+  const LightDesc l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+  const std::unique_ptr<Light> light = makeLight(l, TriangleSampling::Area);
   const Vec3 ref{2.25f, 8.0f, 0.0f};  // d = 10
   const double omc = sphereOneMinusCos(l, ref);
   const double ax = double(l.center.x) - ref.x, ay = double(l.center.y) - ref.y,
@@ -565,7 +637,7 @@ TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
   std::vector<double> count(kRings, 0);
   for (int k = 0; k < kN; ++k) {
     RandomStream sampler(11, 0, k);
-    const std::optional<LightSample> s = l.sample(ref, sampler.get2D(), TriangleSampling::Area);
+    const std::optional<LightLiSample> s = light->sampleLi(at(ref), sampler.get2D());
     ASSERT_TRUE(s.has_value());
     // Angle to the axis, accurately: atan2(|w × a|, w · a).
     const double w[3] = {s->wi.x, s->wi.y, s->wi.z}, a[3] = {ax / alen, ay / alen, az / alen};
@@ -586,45 +658,53 @@ TEST(LightChi2, TinyDistantSphereIsUniformInItsCone) {
   EXPECT_GE(p, kCaseAlpha) << "chi2 = " << chi2;
 }
 
-// ---- consistency of each sample with pdf() and with the light's geometry ---------------------
+// ---- consistency of each sample with pdfLi() and with the light's geometry --------------------
 
-void expectSampleConsistent(const Light& l, const Vec3& ref, const LightSample& s,
-                            TriangleSampling mode) {
+void expectSampleConsistent(const LightDesc& l, const Light& light, const Vec3& ref,
+                            const LightLiSample& s) {
   ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0) << s.pdf;
-  const float pdf = l.pdf(ref, s.p, s.n, mode);
+  const float pdf = light.pdfLi(at(ref), s.wi, s.pLight);
   EXPECT_NEAR(pdf, s.pdf, 1e-3f * s.pdf);
-  EXPECT_NEAR(length(s.p - ref), s.distance, 1e-5f * s.distance);
+  EXPECT_FALSE(s.infinite) << "an area light's shadow ray ends at pLight";
   EXPECT_NEAR(length(s.wi), 1.0f, 1e-5f);
-  EXPECT_NEAR(length(s.n), 1.0f, 1e-5f);
-  const Vec3 back = ref + s.wi * s.distance;
-  EXPECT_NEAR(length(back - s.p), 0.0f, 1e-5f * (s.distance + length(ref)));
-  if (l.shape == Light::Shape::Triangle) {
+  const float distance = length(s.pLight - ref);
+  const Vec3 back = ref + s.wi * distance;
+  EXPECT_NEAR(length(back - s.pLight), 0.0f, 1e-5f * (distance + length(ref)))
+      << "wi does not point at pLight";
+  if (l.shape == LightDesc::Shape::Triangle) {
     const Vec3 n = triangleNormal(l);
-    EXPECT_NEAR(length(s.n - n), 0.0f, 1e-5f);
     const float scale = length(l.p0) + length(l.p1) + length(l.p2);
-    EXPECT_NEAR(dot(n, s.p - l.p0), 0.0f, 1e-5f * scale) << "p off the triangle's plane";
+    EXPECT_NEAR(dot(n, s.pLight - l.p0), 0.0f, 1e-5f * scale) << "p off the triangle's plane";
     // Inside: the three edge functions agree in sign with the normal.
     const Vec3 e[3] = {l.p1 - l.p0, l.p2 - l.p1, l.p0 - l.p2};
     const Vec3 v[3] = {l.p0, l.p1, l.p2};
     for (int i = 0; i < 3; ++i)
-      EXPECT_GE(dot(cross(e[i], s.p - v[i]), n), -1e-5f * scale * scale) << "p outside edge " << i;
-    EXPECT_EQ(s.radiance, l.emission);
+      EXPECT_GE(dot(cross(e[i], s.pLight - v[i]), n), -1e-5f * scale * scale)
+          << "p outside edge " << i;
+    EXPECT_EQ(s.L, l.emission());
     EXPECT_LT(dot(s.wi, n), 0.0f) << "a sample must see the emitting side";
+    // The radiance NEE gets is the one a path hitting that point gets.
+    SurfaceInteraction hit{};
+    hit.p = s.pLight;
+    hit.ng = hit.ns = n;
+    EXPECT_EQ(light.L(hit, -s.wi), s.L);
   } else {
-    EXPECT_NEAR(length(s.p - l.center), l.radius, 1e-5f * (length(l.center) + l.radius));
-    EXPECT_NEAR(length(s.n - normalize(s.p - l.center)), 0.0f, 1e-4f);
+    EXPECT_NEAR(length(s.pLight - l.center), l.radius, 1e-5f * (length(l.center) + l.radius));
     const bool inside = length(ref - l.center) <= l.radius;
     if (inside) {
-      EXPECT_EQ(s.radiance, Color(0.0f)) << "the inside does not emit";
+      EXPECT_EQ(s.L, Color(0.0f)) << "the inside does not emit";
     } else {
-      EXPECT_EQ(s.radiance, l.emission);
-      EXPECT_LE(dot(s.wi, s.n), 1e-3f) << "a sample from outside must be on the visible side";
+      EXPECT_EQ(s.L, l.emission());
+      EXPECT_LE(dot(s.wi, normalize(s.pLight - l.center)), 1e-3f)
+          << "a sample from outside must be on the visible side";
     }
   }
 }
 
 TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
-  const Light l = bigTriangle();
+  const LightDesc l = bigTriangle();
+  const std::unique_ptr<Light> lights[] = {makeLight(l, kTriangleModes[0]),
+                                           makeLight(l, kTriangleModes[1])};
   int front = 0, behind = 0;
   for (int i = 0; i < 2000; ++i) {
     RandomStream rs(21, 0, i);
@@ -637,20 +717,21 @@ TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
     const Vec3 ref = toWorld(x, y, z);
     const bool inFront = y < 0;
     (inFront ? front : behind) += 1;
-    for (TriangleSampling mode : {TriangleSampling::Area, TriangleSampling::SphericalTriangle}) {
+    for (const std::unique_ptr<Light>& light : lights) {
       for (int k = 0; k < 20; ++k) {
-        const std::optional<LightSample> s = l.sample(ref, rs.get2D(), mode);
+        const std::optional<LightLiSample> s = light->sampleLi(at(ref), rs.get2D());
         if (!inFront) {
           EXPECT_FALSE(s.has_value()) << "sampled from behind";
           continue;
         }
         ASSERT_TRUE(s.has_value())
             << "no sample from the front, ref = " << ref.x << " " << ref.y << " " << ref.z;
-        expectSampleConsistent(l, ref, *s, mode);
+        expectSampleConsistent(l, *light, ref, *s);
         if (HasFailure()) return;
       }
       if (!inFront) {
-        EXPECT_EQ(l.pdf(ref, Vec3(0, 0, 0), triangleNormal(l), mode), 0.0f);
+        // Towards the world origin, a point of the triangle (the canonical origin, inside it).
+        EXPECT_EQ(light->pdfLi(at(ref), normalize(-ref), Vec3(0, 0, 0)), 0.0f);
       }
     }
   }
@@ -659,7 +740,8 @@ TEST(LightConsistency, TriangleSamplesMatchPdfAndLieOnTheLight) {
 }
 
 TEST(LightConsistency, SphereSamplesMatchPdfAndLieOnTheLight) {
-  const Light l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const LightDesc l = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const std::unique_ptr<Light> light = makeLight(l, TriangleSampling::Area);
   int inside = 0;
   for (int i = 0; i < 2000; ++i) {
     RandomStream rs(22, 0, i);
@@ -669,58 +751,98 @@ TEST(LightConsistency, SphereSamplesMatchPdfAndLieOnTheLight) {
     const Vec3 ref = l.center + dir * d;
     inside += length(ref - l.center) <= l.radius;
     for (int k = 0; k < 20; ++k) {
-      const std::optional<LightSample> s = l.sample(ref, rs.get2D(), TriangleSampling::Area);
+      const std::optional<LightLiSample> s = light->sampleLi(at(ref), rs.get2D());
       ASSERT_TRUE(s.has_value());
-      expectSampleConsistent(l, ref, *s, TriangleSampling::Area);
+      expectSampleConsistent(l, *light, ref, *s);
       if (HasFailure()) return;
     }
   }
   EXPECT_GT(inside, 300);
 }
 
-// A triangle subtending less than the spherical-sampling threshold: SphericalTriangle mode falls
-// back to Area sampling, and sample() and pdf() must both make that choice.
+// A triangle subtending less than the spherical-sampling threshold: Spherical mode falls back to
+// Area sampling, and sampleLi() and pdfLi() must both make that choice.
 TEST(LightConsistency, SphericalModeFallsBackToAreaForTinySolidAngles) {
-  const Light tiny = triangleLight({0, 0, 0}, {1e-3f, 0, 0}, {0, 1e-3f, 0});  // faces +z
+  const LightDesc tiny = triangleLight({0, 0, 0}, {1e-3f, 0, 0}, {0, 1e-3f, 0});  // faces +z
+  const std::unique_ptr<Light> tinyArea = makeLight(tiny, TriangleSampling::Area);
+  const std::unique_ptr<Light> tinySpherical = makeLight(tiny, TriangleSampling::Spherical);
   const Vec3 ref{0.3f, -0.2f, 1.0f};
   ASSERT_LT(triangleSolidAngle(tiny, ref), 1e-5);
   for (int k = 0; k < 1000; ++k) {
     RandomStream rs(23, 0, k);
     const Point2 u = rs.get2D();
-    const auto a = tiny.sample(ref, u, TriangleSampling::Area);
-    const auto s = tiny.sample(ref, u, TriangleSampling::SphericalTriangle);
+    const std::optional<LightLiSample> a = tinyArea->sampleLi(at(ref), u);
+    const std::optional<LightLiSample> s = tinySpherical->sampleLi(at(ref), u);
     ASSERT_TRUE(a && s);
-    EXPECT_EQ(a->p, s->p);
+    EXPECT_EQ(a->pLight, s->pLight);
     EXPECT_EQ(a->pdf, s->pdf);
-    EXPECT_EQ(tiny.pdf(ref, s->p, s->n, TriangleSampling::SphericalTriangle), s->pdf);
-    expectSampleConsistent(tiny, ref, *s, TriangleSampling::SphericalTriangle);
+    EXPECT_EQ(tinySpherical->pdfLi(at(ref), s->wi, s->pLight), s->pdf);
+    expectSampleConsistent(tiny, *tinySpherical, ref, *s);
   }
   // A triangle a few times above the threshold is sampled spherically: pdf = 1/Ω exactly.
-  const Light small = triangleLight({0, 0, 0}, {0.03f, 0, 0}, {0, 0.03f, 0});
+  const LightDesc small = triangleLight({0, 0, 0}, {0.03f, 0, 0}, {0, 0.03f, 0});
+  const std::unique_ptr<Light> smallSpherical = makeLight(small, TriangleSampling::Spherical);
   const double omega = triangleSolidAngle(small, ref);
   ASSERT_GT(omega, 2e-4);
   for (int k = 0; k < 1000; ++k) {
     RandomStream rs(24, 0, k);
-    const auto s = small.sample(ref, rs.get2D(), TriangleSampling::SphericalTriangle);
+    const std::optional<LightLiSample> s = smallSpherical->sampleLi(at(ref), rs.get2D());
     ASSERT_TRUE(s);
     EXPECT_NEAR(s->pdf, 1.0 / omega, 1e-5 / omega);
-    expectSampleConsistent(small, ref, *s, TriangleSampling::SphericalTriangle);
+    expectSampleConsistent(small, *smallSpherical, ref, *s);
   }
 }
 
-// pdf() of a distant small sphere keeps its precision: 1/(2π(1 − cos θ_max)) to 1e-5 relative,
+// pdfLi() of a distant small sphere keeps its precision: 1/(2π(1 − cos θ_max)) to 1e-5 relative,
 // where computing 1 − cos θ_max in float would be off by up to ~1 %.
 TEST(LightConsistency, DistantSpherePdfIsPrecise) {
   for (double ratio : {50.0, 300.0, 3000.0, 30000.0}) {
-    const Light l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+    const LightDesc l = sphereLight({-3.75f, 0, 0}, 0.03333f);
+    const std::unique_ptr<Light> light = makeLight(l, TriangleSampling::Area);
     const Vec3 ref = l.center + Vec3(0.6f, 0.8f, 0) * float(ratio * l.radius);
     const double expected = 1.0 / (2 * M_PI * sphereOneMinusCos(l, ref));
     RandomStream rs(25, 0, 0);
-    const auto s = l.sample(ref, rs.get2D(), TriangleSampling::Area);
+    const std::optional<LightLiSample> s = light->sampleLi(at(ref), rs.get2D());
     ASSERT_TRUE(s) << ratio;
     EXPECT_NEAR(s->pdf, expected, 1e-5 * expected) << "d = " << ratio << " r";
-    EXPECT_EQ(l.pdf(ref, s->p, s->n, TriangleSampling::Area), s->pdf);
-    expectSampleConsistent(l, ref, *s, TriangleSampling::Area);
+    EXPECT_EQ(light->pdfLi(at(ref), s->wi, s->pLight), s->pdf);
+    expectSampleConsistent(l, *light, ref, *s);
+  }
+}
+
+// A sphere too small for its cone density to be a float: 1/(2π(1 − cos θ_max)) ≈ d²/(π r²) ≈
+// 3e39 > FLT_MAX for r = 1e-20 at d = 1. sampleLi gives nothing and pdfLi 0 (finite), so the two
+// agree and no MIS weight sees an infinity. A tiny but representable one (r = 1e-6, pdf ≈ 3e11)
+// still gives one finite density both ways, the cone's.
+TEST(LightConsistency, SphereTooSmallForAFloatDensityIsNeverSampled) {
+  const Vec3 ref{0.1f, 0.2f, 0.3f};
+  const Vec3 axis = normalize(Vec3(1, 2, 2));
+  const LightDesc vanishing = sphereLight(ref + axis, 1e-20f);
+  const std::unique_ptr<Light> vanishingLight = makeLight(vanishing, TriangleSampling::Area);
+  ASSERT_GT(1.0 / (2 * M_PI * sphereOneMinusCos(vanishing, ref)),
+            double(std::numeric_limits<float>::max()));
+  for (int k = 0; k < 1000; ++k) {
+    RandomStream rs(26, 0, k);
+    EXPECT_FALSE(vanishingLight->sampleLi(at(ref), rs.get2D()).has_value());
+    // Any direction into the cone, with the point a ray along it finds (≈ the near pole).
+    const Vec3 w = normalize(axis + 1e-21f * sampleUniformSphere(rs.get2D()));
+    const float pdf = vanishingLight->pdfLi(at(ref), w, vanishing.center - vanishing.radius * w);
+    EXPECT_TRUE(std::isfinite(pdf));
+    EXPECT_EQ(pdf, 0.0f);
+    if (HasFailure()) return;
+  }
+
+  const LightDesc tiny = sphereLight(ref + axis, 1e-6f);
+  const std::unique_ptr<Light> tinyLight = makeLight(tiny, TriangleSampling::Area);
+  const double expected = 1.0 / (2 * M_PI * sphereOneMinusCos(tiny, ref));
+  ASSERT_LT(expected, double(std::numeric_limits<float>::max()));
+  for (int k = 0; k < 1000; ++k) {
+    RandomStream rs(27, 0, k);
+    const std::optional<LightLiSample> s = tinyLight->sampleLi(at(ref), rs.get2D());
+    ASSERT_TRUE(s.has_value());
+    ASSERT_TRUE(std::isfinite(s->pdf));
+    EXPECT_EQ(tinyLight->pdfLi(at(ref), s->wi, s->pLight), s->pdf);
+    EXPECT_NEAR(s->pdf, expected, 1e-5 * expected);
   }
 }
 
@@ -729,19 +851,19 @@ TEST(LightConsistency, DistantSpherePdfIsPrecise) {
 TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
   struct Case {
     const char* name;
-    Light light;
+    LightDesc light;
     Vec3 ref;
     TriangleSampling mode;
   };
-  const Light sphere = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
-  const Light xs = sphereLight({-3.75f, 0, 0}, 0.03333f);
+  const LightDesc sphere = sphereLight({0.3f, -0.2f, 0.5f}, 0.7f);
+  const LightDesc xs = sphereLight({-3.75f, 0, 0}, 0.03333f);
   const std::vector<Case> cases = {
       {"triangle area near", bigTriangle(), kNear, TriangleSampling::Area},
       {"triangle area far", bigTriangle(), kFar, TriangleSampling::Area},
       {"triangle area grazing", bigTriangle(), kGrazing, TriangleSampling::Area},
-      {"triangle spherical near", bigTriangle(), kNear, TriangleSampling::SphericalTriangle},
-      {"triangle spherical far", bigTriangle(), kFar, TriangleSampling::SphericalTriangle},
-      {"triangle spherical grazing", bigTriangle(), kGrazing, TriangleSampling::SphericalTriangle},
+      {"triangle spherical near", bigTriangle(), kNear, TriangleSampling::Spherical},
+      {"triangle spherical far", bigTriangle(), kFar, TriangleSampling::Spherical},
+      {"triangle spherical grazing", bigTriangle(), kGrazing, TriangleSampling::Spherical},
       {"sphere near", sphere, sphere.center + Vec3(0, 0, 1.5f * sphere.radius),
        TriangleSampling::Area},
       {"sphere far", sphere, sphere.center + Vec3(0, 50 * sphere.radius, 0),
@@ -753,17 +875,18 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
   const double z = test::zThreshold(kAlpha, int(cases.size()));
   constexpr int kN = 200'000;
   for (const Case& c : cases) {
+    const std::unique_ptr<Light> light = makeLight(c.light, c.mode);
     double sum = 0, sum2 = 0;
     for (int k = 0; k < kN; ++k) {
       RandomStream rs(31, 0, k);
-      const auto s = c.light.sample(c.ref, rs.get2D(), c.mode);
+      const std::optional<LightLiSample> s = light->sampleLi(at(c.ref), rs.get2D());
       const double x = s ? 1.0 / s->pdf : 0.0;
       sum += x;
       sum2 += x * x;
     }
     const double mean = sum / kN;
     const double sigma = std::sqrt(std::max(0.0, sum2 / kN - mean * mean) / (kN - 1));
-    const double omega = c.light.shape == Light::Shape::Triangle
+    const double omega = c.light.shape == LightDesc::Shape::Triangle
                              ? triangleSolidAngle(c.light, c.ref)
                              : sphereSolidAngle(c.light, c.ref);
     // z·σ of the Monte Carlo estimate, plus 1e-5 relative for the float pdf: where 1/pdf is a
@@ -774,9 +897,59 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
   }
 }
 
-// ---- collectLights -----------------------------------------------------------------------------
+// ---- the environment ---------------------------------------------------------------------------
 
-TEST(LightCollect, OneLightPerEmissivePrimitiveTrianglesFirst) {
+// E[1/pdf] is no test here: for cosine sampling 1/pdf = π/cos θ has infinite variance. The
+// distribution itself is LightChi2.EnvironmentIsCosineWeightedAboutTheShadingNormal.
+TEST(EnvironmentLight, SampledPdfIsPdfLiAndNothingComesFromBelow) {
+  const EnvironmentLight env(kSky, 3.0f);
+  const LightSampleContext& ctx = kSkyContext;
+  // pdfLi recomputes cos θ from the world direction sampleLi rotated out of its local frame: the
+  // two cosines differ by the rounding of a rotation and a dot product of unit vectors, a few ulp
+  // of 1 (16 · 2⁻²⁴ bounds it), which is visible next to the 1e-5 relative only near the horizon.
+  const float absTolerance = 16 * 0x1p-24f * kInvPi;
+  int below = 0;
+  for (int k = 0; k < 100'000; ++k) {
+    RandomStream rs(61, 0, k);
+    // nullopt only where the density is 0: u on the disk's rim, the horizon.
+    if (const std::optional<LightLiSample> s = env.sampleLi(ctx, rs.get2D())) {
+      EXPECT_TRUE(s->infinite);
+      EXPECT_EQ(s->L, kSky);
+      EXPECT_NEAR(length(s->wi), 1.0f, 1e-5f);
+      EXPECT_GT(s->pdf, 0.0f);
+      EXPECT_NEAR(env.pdfLi(ctx, s->wi, Vec3(0.0f)), s->pdf, 1e-5f * s->pdf + absTolerance);
+    }
+    const Vec3 w = sampleUniformSphere(rs.get2D());
+    if (dot(ctx.n, w) < 0) {
+      ++below;
+      EXPECT_EQ(env.pdfLi(ctx, w, Vec3(0.0f)), 0.0f) << "density below the shading hemisphere";
+    }
+    if (HasFailure()) return;
+  }
+  EXPECT_GT(below, 45'000);
+  EXPECT_EQ(env.pdfLi(ctx, -ctx.n, Vec3(0.0f)), 0.0f);
+  EXPECT_FLOAT_EQ(env.pdfLi(ctx, ctx.n, Vec3(0.0f)), kInvPi);
+}
+
+TEST(EnvironmentLight, RadianceAndPower) {
+  constexpr float kRadius = 3.0f;
+  const EnvironmentLight env(kSky, kRadius, 7);
+  EXPECT_EQ(env.type(), Light::Type::Infinite);
+  EXPECT_EQ(env.index(), 7u);
+  EXPECT_EQ(env.Le(Ray{Vec3(0.0f), Vec3(0, 0, 1)}), kSky);
+  SurfaceInteraction hit{};
+  hit.ng = hit.ns = Vec3(0, 0, 1);
+  EXPECT_EQ(env.L(hit, Vec3(0, 0, 1)), Color(0.0f)) << "no surface emits the sky";
+  // Φ = π · 4πR² · Le: a sphere of the scene's bounding radius bathed in Le.
+  const double scale = 4 * M_PI * M_PI * kRadius * kRadius;
+  EXPECT_FLOAT_EQ(env.power().x, float(scale * kSky.x));
+  EXPECT_FLOAT_EQ(env.power().y, float(scale * kSky.y));
+  EXPECT_FLOAT_EQ(env.power().z, float(scale * kSky.z));
+}
+
+// ---- the render scene's lights -----------------------------------------------------------------
+
+TEST(RenderSceneLights, OneLightPerEmissivePrimitiveTrianglesFirstThenTheEnvironment) {
   Scene scene;
   scene.materials.resize(3);
   scene.materials[1].emission = {1, 2, 3};
@@ -785,79 +958,233 @@ TEST(LightCollect, OneLightPerEmissivePrimitiveTrianglesFirst) {
   scene.mesh.triangles = {{0, 1, 2}, {0, 1, 2}, {0, 2, 3}, {1, 2, 3}};
   scene.mesh.materialIds = {0, 1, 0, 2};
   scene.spheres = {{{5, 5, 5}, 0.5f, 2}, {{1, 1, 1}, 1.0f, 0}, {{-1, 0, 0}, 2.0f, 1}};
-  const std::vector<Light> lights = collectLights(scene);
-  ASSERT_EQ(lights.size(), 4u);
-  EXPECT_EQ(lights[0].shape, Light::Shape::Triangle);
-  EXPECT_EQ(lights[0].primitive, 1u);
-  EXPECT_EQ(lights[0].emission, Color(1, 2, 3));
-  EXPECT_FLOAT_EQ(lights[0].area, 3.0f);
-  EXPECT_EQ(lights[0].p0, Vec3(0, 0, 0));
-  EXPECT_EQ(lights[0].p1, Vec3(2, 0, 0));
-  EXPECT_EQ(lights[0].p2, Vec3(0, 3, 0));
-  EXPECT_EQ(lights[1].shape, Light::Shape::Triangle);
-  EXPECT_EQ(lights[1].primitive, 3u);
-  EXPECT_FLOAT_EQ(lights[1].area, 0.5f * length(cross(Vec3(-2, 3, 0), Vec3(-2, 0, 1))));
-  EXPECT_EQ(lights[2].shape, Light::Shape::Sphere);
-  EXPECT_EQ(lights[2].primitive, 0u);
-  EXPECT_EQ(lights[2].center, Vec3(5, 5, 5));
-  EXPECT_FLOAT_EQ(lights[2].area, 4 * kPi * 0.25f);
-  EXPECT_EQ(lights[3].primitive, 2u);
-  EXPECT_FLOAT_EQ(lights[3].radius, 2.0f);
-  EXPECT_FLOAT_EQ(lights[3].area, 16 * kPi);
-  EXPECT_EQ(lights[3].emission, Color(1, 2, 3));
-  EXPECT_FLOAT_EQ(lights[3].power().y, 2 * kPi * 16 * kPi);
+  scene.environment = EnvironmentDesc{{0.1f, 0.2f, 0.3f}};
+  Settings settings;
+  settings.width = settings.height = 8;
+  const RenderScene rs(scene, settings);
+  const LightList lights = rs.lights();
+  ASSERT_EQ(lights.size(), 5u);
+  for (uint32_t i = 0; i < lights.size(); ++i) EXPECT_EQ(lights[i]->index(), i);
+
+  // Triangles 1 and 3, the emissive ones, in mesh order. The light has no accessor for its
+  // corners: the solid angle it subtends (computed here independently, from the expected corners)
+  // pins them down, and sampling from either side of it their order, i.e. the emitting side.
+  struct Triangle {
+    Vec3 p0, p1, p2;
+    Color emission;
+  };
+  const Triangle triangles[] = {{{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {1, 2, 3}},
+                                {{2, 0, 0}, {0, 3, 0}, {0, 0, 1}, {0, 0, 0.5f}}};
+  for (int i = 0; i < 2; ++i) {
+    const auto* light = dynamic_cast<const TriangleLight*>(lights[i]);
+    ASSERT_NE(light, nullptr) << i;
+    const Triangle& t = triangles[i];
+    EXPECT_EQ(light->emission(), t.emission) << i;
+    EXPECT_FLOAT_EQ(light->area(), 0.5f * length(cross(t.p1 - t.p0, t.p2 - t.p0))) << i;
+    const Vec3 n = normalize(cross(t.p1 - t.p0, t.p2 - t.p0)), c = (t.p0 + t.p1 + t.p2) / 3.0f;
+    for (const Vec3& ref : {c + n, c - 2.0f * n, Vec3(3, -1, 0.7f)}) {
+      // Both in double from the same float corners: they differ by double rounding only.
+      const double omega = solidAngle(toD3(t.p0), toD3(t.p1), toD3(t.p2), ref);
+      EXPECT_NEAR(light->solidAngle(ref), omega, 1e-12 * omega) << i;
+    }
+    EXPECT_TRUE(light->sampleLi(at(c + n), {0.3f, 0.6f}).has_value()) << i;
+    EXPECT_FALSE(light->sampleLi(at(c - n), {0.3f, 0.6f}).has_value()) << i;
+  }
+
+  // Spheres 0 and 2 (sphere 1 is not emissive): centre and radius through the samples, which lie
+  // on the sphere, and their density, the cone's of that centre and radius.
+  LightDesc spheres[] = {sphereLight({5, 5, 5}, 0.5f), sphereLight({-1, 0, 0}, 2.0f)};
+  spheres[0].material.emission = {0, 0, 0.5f};
+  spheres[1].material.emission = {1, 2, 3};
+  for (int i = 0; i < 2; ++i) {
+    const auto* light = dynamic_cast<const SphereLight*>(lights[2 + i]);
+    ASSERT_NE(light, nullptr) << i;
+    const LightDesc& s = spheres[i];
+    EXPECT_EQ(light->emission(), s.emission()) << i;
+    const Vec3 ref = s.center + Vec3(0, 0, 3 * s.radius);
+    const double pdf = 1.0 / (2 * M_PI * sphereOneMinusCos(s, ref));
+    for (int k = 0; k < 100; ++k) {
+      RandomStream rng(28, i, k);
+      const std::optional<LightLiSample> sample = light->sampleLi(at(ref), rng.get2D());
+      ASSERT_TRUE(sample.has_value());
+      EXPECT_NEAR(length(sample->pLight - s.center), s.radius,
+                  1e-5f * (length(s.center) + s.radius));
+      EXPECT_NEAR(sample->pdf, pdf, 1e-5 * pdf);
+    }
+  }
+  // Φ = π · A · Le with A = 4πr²: π for sphere 0, 16π for sphere 2.
+  EXPECT_FLOAT_EQ(lights[2]->power().z, 0.5f * kPi * kPi);
+  EXPECT_FLOAT_EQ(lights[3]->power().y, 2 * kPi * 16 * kPi);
+
+  // The hits know their light: a ray straight down onto the top of each sphere.
+  const struct {
+    Vec3 top;
+    const Light* light;
+  } rays[] = {{{5, 5, 5.5f}, lights[2]}, {{1, 1, 2}, nullptr}, {{-1, 0, 2}, lights[3]}};
+  for (const auto& r : rays) {
+    SurfaceInteraction hit;
+    ASSERT_TRUE(rs.intersect(Ray{r.top + Vec3(0, 0, 5), Vec3(0, 0, -1)}, hit));
+    EXPECT_NEAR(hit.p.z, r.top.z, 1e-5f * length(r.top)) << "not the top of the sphere";
+    EXPECT_EQ(hit.areaLight, r.light);
+  }
+
+  // Last, the environment, the one infinite light. Its power is that of the scene's bounding
+  // sphere bathed in Le, R being half the diagonal of the scene's box (render_scene.cpp):
+  // [−3, 5.5] × [−2, 5.5] × [−2, 5.5], spheres included.
+  const auto* env = dynamic_cast<const EnvironmentLight*>(lights[4]);
+  ASSERT_NE(env, nullptr);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(lights[i]->type(), Light::Type::Area) << i;
+  EXPECT_EQ(env->type(), Light::Type::Infinite);
+  ASSERT_EQ(rs.infiniteLights().size(), 1u);
+  EXPECT_EQ(rs.infiniteLights()[0], lights[4]);
+  const float bound = 0.5f * length(Vec3(8.5f, 7.5f, 7.5f));
+  EXPECT_FLOAT_EQ(env->power().z, 4 * kPi * kPi * bound * bound * 0.3f);
 }
 
-// ---- the light array ---------------------------------------------------------------------------
+// ---- light selection ---------------------------------------------------------------------------
 
-Light lightWithImportance(float area, Color emission) {
-  Light l = sphereLight({0, 0, 0}, std::sqrt(area / (4 * kPi)));
-  l.area = area;
-  l.emission = emission;
-  return l;
+// A light as a light sampler sees it: only its power and its index matter.
+class PowerOnlyLight : public Light {
+ public:
+  PowerOnlyLight(const Color& power, uint32_t index) : Light(Type::Area, index), power_(power) {}
+  std::optional<LightLiSample> sampleLi(const LightSampleContext&, Point2) const override {
+    return std::nullopt;
+  }
+  float pdfLi(const LightSampleContext&, const Vec3&, const Vec3&) const override { return 0; }
+  Color power() const override { return power_; }
+
+ private:
+  Color power_;
+};
+
+// Grey lights of the given powers (luminance = power), indexed 0, 1, … as a render scene's.
+class LightSet {
+ public:
+  explicit LightSet(const std::vector<float>& powers) {
+    lights_.reserve(powers.size());
+    for (size_t i = 0; i < powers.size(); ++i) lights_.emplace_back(Color(powers[i]), uint32_t(i));
+    for (const PowerOnlyLight& l : lights_) list_.push_back(&l);
+  }
+  LightSet(const LightSet&) = delete;
+  LightSet& operator=(const LightSet&) = delete;
+
+  LightList list() const { return list_; }
+  uint32_t size() const { return uint32_t(lights_.size()); }
+  const Light& operator[](uint32_t i) const { return lights_[i]; }
+
+ private:
+  std::vector<PowerOnlyLight> lights_;
+  std::vector<const Light*> list_;
+};
+
+// Neither `uniform` nor `power` looks at the shading point.
+const LightSampleContext kAnywhere{Vec3(0.0f), Vec3(0, 0, 1)};
+
+// The light sample() draws from the 64-bit u, or UINT32_MAX if it draws none.
+uint32_t pick(const LightSampler& ls, uint64_t u) {
+  const std::optional<SampledLight> s = ls.sample(kAnywhere, u);
+  return s ? s->light->index() : UINT32_MAX;
 }
 
-// The slot table as pick() exposes it: pick at every slot's midpoint.
+// The smallest u that sampleUniformIndex(u, m) maps to slot k: ⌈k · 2⁶⁴ / m⌉.
+uint64_t firstBitsOfSlot(uint64_t k, uint64_t m) {
+  return uint64_t(((static_cast<unsigned __int128>(k) << 64) + (m - 1)) / m);
+}
+
+// The slot table as sample() exposes it: the light drawn at each slot's first u. The u just
+// below it must still draw the previous slot's light: the pick is exact at every boundary.
 std::vector<uint32_t> slotTable(const LightSampler& ls, uint32_t slots) {
   std::vector<uint32_t> t(slots);
-  for (uint32_t k = 0; k < slots; ++k) t[k] = ls.pick(float((k + 0.5) / slots));
+  for (uint32_t k = 0; k < slots; ++k) {
+    const uint64_t first = firstBitsOfSlot(k, slots);
+    t[k] = pick(ls, first);
+    if (k > 0 && pick(ls, first - 1) != t[k - 1]) {
+      ADD_FAILURE() << "slot " << k - 1 << " does not end at u = " << first - 1;
+      break;
+    }
+  }
   return t;
 }
 
-// χ² of 1e6 picks against pmf(), p-value from gammaQ.
-double pickChi2PValue(const LightSampler& ls, uint32_t n, const char* name) {
-  constexpr int kN = 1'000'000;
+std::vector<double> pmfsOf(const LightSampler& ls, const LightSet& lights) {
+  std::vector<double> pmf(lights.size());
+  for (uint32_t i = 0; i < lights.size(); ++i) pmf[i] = ls.pmf(kAnywhere, lights[i]);
+  return pmf;
+}
+
+// How often each of n lights is drawn by `draws` picks from full 64-bit u (RandomStream(seed,
+// stream, k), as the renderer's light-pick dimension), checking that every pick reports pmf()'s
+// probability.
+std::vector<double> countPicks(const LightSampler& ls, uint32_t n, int draws, uint64_t seed,
+                               uint64_t stream) {
   std::vector<double> count(n, 0);
-  for (int k = 0; k < kN; ++k) {
-    RandomStream rs(41, 0, k);
-    const uint32_t i = ls.pick(rs.get1D());
-    if (i >= n) {
-      ADD_FAILURE() << "pick out of range: " << i;
-      return 0;
+  for (int k = 0; k < draws; ++k) {
+    RandomStream rs(seed, stream, k);
+    const std::optional<SampledLight> s = ls.sample(kAnywhere, rs.getBits());
+    if (!s || s->light->index() >= n) {
+      ADD_FAILURE() << "no pick, or one out of range";
+      return count;
     }
-    count[i] += 1;
+    if (s->pmf != ls.pmf(kAnywhere, *s->light)) {
+      ADD_FAILURE() << "sample() reports pmf " << s->pmf << " for light " << s->light->index()
+                    << ", pmf() " << ls.pmf(kAnywhere, *s->light);
+      return count;
+    }
+    count[s->light->index()] += 1;
   }
-  double chi2 = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const double e = kN * double(ls.pmf(i));
-    chi2 += (count[i] - e) * (count[i] - e) / e;
+  return count;
+}
+
+// Pearson's χ² of pick counts against a pmf, pooled as the shared direction helper pools
+// (smallest expectations first, until every cell expects at least 5); p-value from gammaQ.
+double frequencyChi2PValue(const std::vector<double>& count, const std::vector<double>& pmf,
+                           const char* name) {
+  const double draws = std::accumulate(count.begin(), count.end(), 0.0);
+  std::vector<uint32_t> order(pmf.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return pmf[a] < pmf[b]; });
+  double chi2 = 0, pooledExpected = 0, pooledObserved = 0;
+  int cells = 0;
+  auto addCell = [&] {
+    const double d = pooledObserved - pooledExpected;
+    chi2 += d * d / pooledExpected;
+    ++cells;
+    pooledExpected = pooledObserved = 0;
+  };
+  for (uint32_t i : order) {
+    if (pmf[i] == 0) {
+      if (count[i] > 0) ADD_FAILURE() << count[i] << " picks of light " << i << " with pmf 0";
+      continue;
+    }
+    pooledExpected += draws * pmf[i];
+    pooledObserved += count[i];
+    if (pooledExpected >= 5) addCell();
   }
-  const double p = test::gammaQ(0.5 * (n - 1), 0.5 * chi2);
-  std::printf("[chi2] %-34s chi2 = %.2f, dof = %u, p = %.4g\n", name, chi2, n - 1, p);
+  if (pooledExpected > 0) addCell();
+  const int dof = std::max(1, cells - 1);
+  const double p = test::gammaQ(0.5 * dof, 0.5 * chi2);
+  std::printf("[chi2] %-34s chi2 = %.2f, dof = %d, p = %.4g\n", name, chi2, dof, p);
   return p;
+}
+
+// χ² of 1e6 picks against pmf().
+double pickChi2PValue(const LightSampler& ls, const LightSet& lights, const char* name) {
+  return frequencyChi2PValue(countPicks(ls, lights.size(), 1'000'000, 41, 0), pmfsOf(ls, lights),
+                             name);
 }
 
 TEST(LightSampler, PowerArrayHasExactSlotsAndMatchingFrequencies) {
   // Importances: one light of 10, 99 of 1, one of 1e-9 and one black light (both get 1 slot).
-  std::vector<Light> lights;
-  lights.push_back(lightWithImportance(2.0f, Color(5.0f)));
-  for (int i = 0; i < 99; ++i) lights.push_back(lightWithImportance(0.5f, Color(2.0f)));
-  lights.push_back(lightWithImportance(1e-9f, Color(1.0f)));
-  lights.push_back(lightWithImportance(1.0f, Color(0.0f)));
-  const uint32_t n = uint32_t(lights.size());
-  const uint32_t m = uint32_t(LightSampler::kSlotsPerLight) * n;
-  const LightSampler ls(lights, LightSelection::Power);
-  ASSERT_FALSE(ls.empty());
+  std::vector<float> powers = {10.0f};
+  powers.insert(powers.end(), 99, 1.0f);
+  powers.push_back(1e-9f);
+  powers.push_back(0.0f);
+  const LightSet lights(powers);
+  const uint32_t n = lights.size();
+  const uint32_t m = LightArray::kSlotsPerLight * n;
+  const LightArray ls(lights.list());
+  ASSERT_TRUE(ls.sample(kAnywhere, 0).has_value());
 
   const std::vector<uint32_t> table = slotTable(ls, m);
   std::vector<uint32_t> slots(n, 0);
@@ -870,10 +1197,12 @@ TEST(LightSampler, PowerArrayHasExactSlotsAndMatchingFrequencies) {
   }
   double pmfSum = 0;
   for (uint32_t i = 0; i < n; ++i) {
+    const float pmf = ls.pmf(kAnywhere, lights[i]);
     EXPECT_GE(slots[i], 1u);
-    EXPECT_EQ(ls.pmf(i), float(slots[i]) / float(m)) << i;
-    EXPECT_GE(ls.pmf(i), 1.0f / float(m)) << i;
-    pmfSum += ls.pmf(i);
+    EXPECT_EQ(ls.slotCount(i), slots[i]) << i;
+    EXPECT_EQ(pmf, float(slots[i]) / float(m)) << i;
+    EXPECT_GE(pmf, 1.0f / float(m)) << i;
+    pmfSum += pmf;
   }
   EXPECT_NEAR(pmfSum, 1.0, 1e-6);
   EXPECT_EQ(std::accumulate(slots.begin(), slots.end(), 0u), m);
@@ -891,43 +1220,170 @@ TEST(LightSampler, PowerArrayHasExactSlotsAndMatchingFrequencies) {
   std::printf("[light array] M = %u, bright light %u slots, dim lights %u/%u slots\n", m, slots[0],
               slots[1], slots[99]);
 
-  EXPECT_GE(pickChi2PValue(ls, n, "light array power picks"), kCaseAlpha);
-  EXPECT_EQ(ls.pmf(n), 0.0f);
+  EXPECT_GE(pickChi2PValue(ls, lights, "light array power picks"), kCaseAlpha);
+  EXPECT_EQ(ls.pmf(kAnywhere, PowerOnlyLight(Color(1.0f), n)), 0.0f) << "not one of its lights";
 }
 
 TEST(LightSampler, TenTimesTheImportanceGetsAboutTenTimesTheSlots) {
-  const std::vector<Light> lights = {lightWithImportance(1.0f, Color(10.0f)),
-                                     lightWithImportance(1.0f, Color(1.0f))};
-  const LightSampler ls(lights, LightSelection::Power);
-  const float m = float(2 * LightSampler::kSlotsPerLight);
+  const LightSet lights({10.0f, 1.0f});
+  const LightArray ls(lights.list());
+  const float m = float(2 * LightArray::kSlotsPerLight);
   // Quotas 29.09 and 2.91 of 32 slots: 29 and 3.
-  EXPECT_EQ(ls.pmf(0) * m, 29.0f);
-  EXPECT_EQ(ls.pmf(1) * m, 3.0f);
+  EXPECT_EQ(ls.pmf(kAnywhere, lights[0]) * m, 29.0f);
+  EXPECT_EQ(ls.pmf(kAnywhere, lights[1]) * m, 3.0f);
 }
 
 TEST(LightSampler, UniformIsOneOverN) {
-  std::vector<Light> lights;
-  for (int i = 0; i < 7; ++i) lights.push_back(lightWithImportance(float(i + 1), Color(float(i))));
-  const LightSampler ls(lights, LightSelection::Uniform);
-  for (uint32_t i = 0; i < 7; ++i) EXPECT_EQ(ls.pmf(i), 1.0f / 7.0f);
-  EXPECT_GE(pickChi2PValue(ls, 7, "light array uniform picks"), kCaseAlpha);
-  EXPECT_EQ(ls.pick(0.0f), 0u);
-  EXPECT_EQ(ls.pick(std::nextafter(1.0f, 0.0f)), 6u);
+  std::vector<float> powers;
+  for (int i = 0; i < 7; ++i) powers.push_back(float((i + 1) * i));
+  const LightSet lights(powers);
+  const UniformLightSampler ls(lights.list());
+  for (uint32_t i = 0; i < 7; ++i) EXPECT_EQ(ls.pmf(kAnywhere, lights[i]), 1.0f / 7.0f);
+  EXPECT_GE(pickChi2PValue(ls, lights, "light array uniform picks"), kCaseAlpha);
+  EXPECT_EQ(pick(ls, 0), 0u);
+  EXPECT_EQ(pick(ls, UINT64_MAX), 6u);
 }
 
 TEST(LightSampler, AllImportancesZeroFallsBackToUniform) {
-  const std::vector<Light> lights(5, lightWithImportance(1.0f, Color(0.0f)));
-  const LightSampler ls(lights, LightSelection::Power);
-  for (uint32_t i = 0; i < 5; ++i) EXPECT_EQ(ls.pmf(i), 1.0f / 5.0f);
-  for (uint32_t k = 0; k < 80; ++k) EXPECT_EQ(ls.pick(float((k + 0.5) / 80)), k / 16);
+  const LightSet lights(std::vector<float>(5, 0.0f));
+  const LightArray ls(lights.list());
+  for (uint32_t i = 0; i < 5; ++i) EXPECT_EQ(ls.pmf(kAnywhere, lights[i]), 1.0f / 5.0f);
+  const std::vector<uint32_t> table = slotTable(ls, 80);
+  for (uint32_t k = 0; k < 80; ++k) EXPECT_EQ(table[k], k / 16);
 }
 
 TEST(LightSampler, EmptyLightList) {
-  for (LightSelection sel : {LightSelection::Uniform, LightSelection::Power}) {
-    const LightSampler ls({}, sel);
-    EXPECT_TRUE(ls.empty());
-    EXPECT_EQ(ls.pmf(0), 0.0f);
+  for (const LightSamplerInfo& info : lightSamplerInfos()) {
+    const std::unique_ptr<LightSampler> ls = info.make({});
+    EXPECT_FALSE(ls->sample(kAnywhere, 0).has_value()) << info.name;
+    EXPECT_FALSE(ls->sample(kAnywhere, UINT64_MAX).has_value()) << info.name;
+    EXPECT_EQ(ls->pmf(kAnywhere, PowerOnlyLight(Color(1.0f), 0)), 0.0f) << info.name;
   }
+}
+
+TEST(LightSampler, RegistryMakesEachKindByName) {
+  const LightSet lights({1.0f, 2.0f});
+  ASSERT_NE(findLightSampler("power"), nullptr);
+  ASSERT_NE(findLightSampler("uniform"), nullptr);
+  EXPECT_EQ(findLightSampler("no-such-sampler"), nullptr);
+  const std::unique_ptr<LightSampler> power = findLightSampler("power")->make(lights.list());
+  const std::unique_ptr<LightSampler> uniform = findLightSampler("uniform")->make(lights.list());
+  EXPECT_NE(dynamic_cast<const LightArray*>(power.get()), nullptr);
+  EXPECT_NE(dynamic_cast<const UniformLightSampler*>(uniform.get()), nullptr);
+  EXPECT_EQ(lightSamplerInfos().front().name, Settings{}.lightSelect) << "the default comes first";
+}
+
+// 10⁵ lights with powers spread evenly in log over six decades, 10^(6k/N). Σ Φ ≈ N · 10⁶ /
+// (6 ln 10), so every light below ~4.7e3 (61 % of them) is worth less than one of the M = 16 N
+// slots and gets the minimum, one; the brightest gets ≈ 214.
+constexpr uint32_t kManyLights = 100'000;
+// 4e6 picks: ≈ 2.5 per one-slot light (pooled in pairs), 40 per light under `uniform`.
+constexpr int kManyDraws = 4'000'000;
+
+const LightSet& manyLights() {
+  static const LightSet lights([] {
+    std::vector<float> powers(kManyLights);
+    for (uint32_t k = 0; k < kManyLights; ++k)
+      powers[k] = float(std::pow(10.0, 6.0 * k / kManyLights));
+    return powers;
+  }());
+  return lights;
+}
+
+TEST(LightSampler, ManyLightsOverSixDecadesArePickedAsTheirPmf) {
+  const LightSet& lights = manyLights();
+  const uint32_t n = lights.size();
+  // Each float pmf is within 2⁻²⁴ (relative) of its exact value, and those sum to 1; summing in
+  // double adds at most (n − 1) · 2⁻⁵³.
+  const double sumTolerance = 0x1p-24 + (n - 1) * 0x1p-53;
+  const char* names[] = {"uniform", "power"};
+  for (uint64_t stream = 0; stream < 2; ++stream) {
+    const std::unique_ptr<LightSampler> ls = findLightSampler(names[stream])->make(lights.list());
+    const std::vector<double> pmf = pmfsOf(*ls, lights);
+    EXPECT_NEAR(std::accumulate(pmf.begin(), pmf.end(), 0.0), 1.0, sumTolerance) << names[stream];
+    const std::string label = std::string("1e5 lights, ") + names[stream] + " picks";
+    EXPECT_GE(frequencyChi2PValue(countPicks(*ls, n, kManyDraws, 42, stream), pmf, label.c_str()),
+              kCaseAlpha)
+        << names[stream];
+  }
+}
+
+TEST(LightSampler, ManyLightsPowerPmfIsSlotsOverM) {
+  const LightSet& lights = manyLights();
+  const uint32_t n = lights.size();
+  const uint32_t m = LightArray::kSlotsPerLight * n;
+  const LightArray ls(lights.list());
+  uint64_t total = 0;
+  uint32_t oneSlot = 0, mismatches = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    total += ls.slotCount(i);
+    oneSlot += ls.slotCount(i) == 1;
+    EXPECT_GE(ls.slotCount(i), 1u) << i;
+    mismatches += ls.pmf(kAnywhere, lights[i]) != float(ls.slotCount(i)) / float(m);
+  }
+  EXPECT_EQ(total, m);
+  EXPECT_EQ(mismatches, 0u) << "pmf ≠ slotCount / M";
+  // The dimmest light, 10⁻⁶ of the brightest, owns exactly one slot: probability 1/M, exactly.
+  ASSERT_EQ(ls.slotCount(0), 1u);
+  EXPECT_EQ(ls.pmf(kAnywhere, lights[0]), 1.0f / float(m));
+  std::printf("[light array] 1e5 lights: M = %u, %u with one slot, the brightest %u slots\n", m,
+              oneSlot, ls.slotCount(n - 1));
+}
+
+// The pick is exact: with u at the exact slot boundaries, ⌈k · 2⁶⁴ / M⌉, every slot is drawn by
+// its own first u (and its last, the next boundary − 1), so the slot table read off the
+// boundaries holds each light exactly slotCount times; u = 2⁶⁴ − 1 draws the last slot.
+TEST(LightSampler, BoundaryBitsDrawExactlyTheirSlots) {
+  const LightSet& lights = manyLights();
+  const uint32_t n = lights.size();
+  const uint32_t m = LightArray::kSlotsPerLight * n;
+  const LightArray ls(lights.list());
+  const std::vector<uint32_t> table = slotTable(ls, m);
+  std::vector<uint32_t> slots(n, 0);
+  for (uint32_t k = 0; k < m; ++k) {
+    ASSERT_LT(table[k], n);
+    if (k > 0) {
+      ASSERT_GE(table[k], table[k - 1]) << "each light owns one contiguous run";
+    }
+    ++slots[table[k]];
+  }
+  uint32_t mismatches = 0;
+  for (uint32_t i = 0; i < n; ++i) mismatches += slots[i] != ls.slotCount(i);
+  EXPECT_EQ(mismatches, 0u) << "slots drawn by boundary u ≠ slotCount";
+  EXPECT_EQ(pick(ls, 0), 0u);
+  EXPECT_EQ(pick(ls, UINT64_MAX), table[m - 1]);
+  EXPECT_EQ(pick(ls, UINT64_MAX), n - 1);
+
+  // Uniform selection is the same map with one slot per light.
+  const UniformLightSampler uniform(lights.list());
+  const std::vector<uint32_t> uniformTable = slotTable(uniform, n);
+  mismatches = 0;
+  for (uint32_t i = 0; i < n; ++i) mismatches += uniformTable[i] != i;
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_EQ(pick(uniform, UINT64_MAX), n - 1);
+}
+
+// The frequency test must be able to fail: the power picks of ManyLightsOverSixDecades… against
+// their pmf off by ±3 % on alternate lights (renormalised). The wrong pmf raises the statistic by
+// λ ≈ draws · δ² ≈ 3600 (a little less where pooling pairs a +δ with a −δ light) over ~6·10⁴
+// degrees of freedom, σ ≈ 350: the critical value at kCaseAlpha lies ≈ 3.3 σ ≈ 1150 above the
+// mean, more than 6 σ short of where the wrong pmf puts it. An error on one light alone is far
+// below the test's resolution — 1 % of the brightest light's ≈ 535 expected picks is 5, against
+// a standard deviation of 23 — which is what the exact checks above are for.
+TEST(LightSampler, FrequencyTestRejectsAPmfOffByThreePercent) {
+  const LightSet& lights = manyLights();
+  const LightArray ls(lights.list());
+  std::vector<double> pmf = pmfsOf(ls, lights);
+  constexpr double kDelta = 0.03;
+  double sum = 0;
+  for (uint32_t i = 0; i < pmf.size(); ++i) {
+    pmf[i] *= i % 2 ? 1 + kDelta : 1 - kDelta;
+    sum += pmf[i];
+  }
+  for (double& p : pmf) p /= sum;
+  const double p = frequencyChi2PValue(countPicks(ls, lights.size(), kManyDraws, 42, 1), pmf,
+                                       "wrong pmf (±3 %), must fail");
+  EXPECT_LT(p, kCaseAlpha);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 //
 // The cone is computed in double, with 1 − cos θ_max as sin²θ_max / (1 + cos θ_max): equal to it
 // but free of cancellation, so a small distant light (veach-mis: r = 0.0333 at d ≈ 10,
-// 1 − cos θ_max ≈ 5.5e-6) keeps full precision. Where the density overflows float (r/d ≲ 6e-20),
+// 1 − cos θ_max ≈ 5.5e-6) keeps full precision. Where the density overflows float (r/d ≲ 3e-20),
 // sampleLi gives nullopt and pdfLi 0: the two always agree.
 #pragma once
 
