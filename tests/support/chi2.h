@@ -9,8 +9,8 @@
 #include <optional>
 #include <string>
 
-#include "strata/core/vec.h"
 #include "strata/core/random.h"
+#include "strata/core/vec.h"
 
 namespace strata::test {
 

@@ -118,10 +118,10 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   s.directions = args.directions.value_or(s.directions);
   s.triangleSampling = args.triangleSampling.value_or(s.triangleSampling);
 
-  const std::pair<std::string_view, bool> given[] = {{"mis", args.mis.has_value()},
-                                                     {"light_select", args.lightSelect.has_value()},
-                                                     {"triangle_sampling",
-                                                      args.triangleSampling.has_value()}};
+  const std::pair<std::string_view, bool> given[] = {
+      {"mis", args.mis.has_value()},
+      {"light_select", args.lightSelect.has_value()},
+      {"triangle_sampling", args.triangleSampling.has_value()}};
   for (std::string_view name : ineffectiveSettings(s))
     for (const auto& [flag, wasGiven] : given)
       if (flag == name && wasGiven) {
@@ -432,7 +432,9 @@ int runCli(int argc, char** argv) {
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
       "preset's: off for reference, on for the others)");
   render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
-  render->add_option("--seed", args.seed, "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
+  render
+      ->add_option("--seed", args.seed,
+                   "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
       ->check(CLI::Range(int64_t(0), kMaxSeed));
   render
       ->add_option("--threads", args.threads,

@@ -261,12 +261,21 @@ TEST(Cli, ThreadCountDoesNotChangeTheExrPixels) {
 // value — the effective ones, not only the preset's name.
 TEST(Cli, MetadataRoundTripsEverySetting) {
   const std::string dir = test::makeTempDir();
-  const CliResult r = run({"render", "cornell-box", "--spp", "3", "--width", "8", "--height", "6",
-                           "--quiet", "--integrator", "nee", "--mis", "power", "--light-select",
-                           "uniform", "--triangle-sampling", "spherical", "--no-rr",
-                           "--directions", "uniform", "--max-depth", "5", "--seed", "7",
-                           "--sampler", "independent", "-o", dir + "/m.exr", "--stats",
-                           dir + "/m.json"});
+  const CliResult r = run({"render",       "cornell-box",
+                           "--spp",        "3",
+                           "--width",      "8",
+                           "--height",     "6",
+                           "--quiet",      "--integrator",
+                           "nee",          "--mis",
+                           "power",        "--light-select",
+                           "uniform",      "--triangle-sampling",
+                           "spherical",    "--no-rr",
+                           "--directions", "uniform",
+                           "--max-depth",  "5",
+                           "--seed",       "7",
+                           "--sampler",    "independent",
+                           "-o",           dir + "/m.exr",
+                           "--stats",      dir + "/m.json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   Settings expected = withPreset(loadSceneByPathOrName("cornell-box").settings, "nee");
   expected.width = 8;
@@ -314,8 +323,8 @@ TEST(Cli, MessagesANewUserMeets) {
       << zeroBudget.err;
   EXPECT_EQ(zeroBudget.err.find("1797693"), std::string::npos) << zeroBudget.err;
 
-  const CliResult dirCheckpoint =
-      run({"render", "furnace", "--spp", "1", "--quiet", "--checkpoint", dir, "-o", dir + "/f.exr"});
+  const CliResult dirCheckpoint = run(
+      {"render", "furnace", "--spp", "1", "--quiet", "--checkpoint", dir, "-o", dir + "/f.exr"});
   EXPECT_EQ(dirCheckpoint.code, kExitBadInput);
   EXPECT_NE(dirCheckpoint.err.find("is a directory"), std::string::npos) << dirCheckpoint.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/f.exr")) << "checked before rendering";
@@ -330,8 +339,8 @@ TEST(Cli, MessagesANewUserMeets) {
 // A switch that changes nothing for the chosen estimator says so; an effective one does not.
 TEST(Cli, IneffectiveSwitchesWarn) {
   const std::string dir = test::makeTempDir();
-  const CliResult noNee = run({"render", "furnace", "--spp", "1", "--quiet", "--integrator",
-                               "bsdf", "--mis", "power", "-o", dir + "/a.exr"});
+  const CliResult noNee = run({"render", "furnace", "--spp", "1", "--quiet", "--integrator", "bsdf",
+                               "--mis", "power", "-o", dir + "/a.exr"});
   EXPECT_EQ(noNee.code, kExitOk);
   EXPECT_NE(noNee.err.find("warning: --mis has no effect without next event estimation"),
             std::string::npos)

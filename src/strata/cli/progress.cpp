@@ -44,8 +44,8 @@ std::string progressText(const RenderProgress& progress, double elapsed, double*
   // larger of the two fractions, and the ETA the sooner end.
   const double budget = progress.timeBudgetSeconds;
   const double sampleFraction = std::min(1.0, done / total);
-  *fraction = budget > 0 ? std::max(sampleFraction, std::min(1.0, elapsed / budget))
-                         : sampleFraction;
+  *fraction =
+      budget > 0 ? std::max(sampleFraction, std::min(1.0, elapsed / budget)) : sampleFraction;
   double eta = rate > 0 ? (total - done) / rate : 0;
   if (budget > 0) eta = std::min(eta, std::max(0.0, budget - elapsed));
   const std::string time = budget > 0 ? fmt::format("{:.1f}s of {:.1f}s budget  {} spp", elapsed,

@@ -43,8 +43,7 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
 
 }  // namespace
 
-Accel::Accel(const Scene& scene)
-    : impl_(std::make_unique<Impl>()) {
+Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("cannot create the Embree device");
   impl_->scene = rtcNewScene(impl_->device);

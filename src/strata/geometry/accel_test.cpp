@@ -2,11 +2,11 @@
 // triangle, or a sphere left on its outer side, that is impossible geometrically, so any such hit
 // is floating-point self-intersection). Checked on the Cornell box with two spheres at scene
 // scales from micrometres to hundreds of kilometres.
-#include "strata/core/random.h"
 #include "strata/geometry/accel.h"
 
 #include <gtest/gtest.h>
 
+#include "strata/core/random.h"
 #include "strata/geometry/interaction.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/camera.h"

@@ -21,12 +21,14 @@ Scene oneTriangle() {
 
 TEST(Interaction, InterpolatesNormalsAndUvs) {
   Scene scene = oneTriangle();
-  scene.mesh.normals = {normalize(Vec3(0, 0, 1)), normalize(Vec3(1, 0, 1)), normalize(Vec3(0, 1, 1))};
+  scene.mesh.normals = {normalize(Vec3(0, 0, 1)), normalize(Vec3(1, 0, 1)),
+                        normalize(Vec3(0, 1, 1))};
   scene.mesh.normalIndices = {{0, 1, 2}};
   scene.mesh.uvs = {{0, 0}, {4, 0}, {0, 1}};
   scene.mesh.uvIndices = {{0, 1, 2}};
   const Ray ray{{0.5f, 0.5f, 1}, {0, 0, -1}};
-  const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.25f});
+  const SurfaceInteraction s =
+      makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.25f});
   EXPECT_EQ(s.p, Vec3(0.5f, 0.5f, 0));
   EXPECT_EQ(s.ng, Vec3(0, 0, 1));
   EXPECT_TRUE(s.frontFace);
@@ -55,7 +57,8 @@ TEST(Interaction, ShadingNormalsAreTurnedToTheGeometricSide) {
 TEST(Interaction, WithoutVertexDataShadingIsFlatAndUvIsBarycentric) {
   const Scene scene = oneTriangle();
   const Ray ray{{0.5f, 0.5f, 1}, {0, 0, -1}};
-  const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.5f});
+  const SurfaceInteraction s =
+      makeSurfaceInteraction(scene, ray, Hit{1, Shape::Triangle, 0, 0.25f, 0.5f});
   EXPECT_EQ(s.ns, s.ng);
   EXPECT_FLOAT_EQ(s.uv.x, 0.75f);  // b1 + b2 (pbrt's default parameterisation)
   EXPECT_FLOAT_EQ(s.uv.y, 0.5f);
@@ -71,8 +74,8 @@ TEST(Interaction, SphereParameterisation) {
   const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{t, Shape::Sphere, 0, 0, 0});
   EXPECT_NEAR(length(s.p - Vec3(1, 2, 3)), 2, 1e-5);
   EXPECT_NEAR(dot(s.dpdu, s.ng), 0, 1e-5);  // tangent
-  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);          // φ = 90°: the +y side
-  EXPECT_NEAR(s.uv.y, 0.25f, 1e-5);          // θ = 45° from +z
+  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);         // φ = 90°: the +y side
+  EXPECT_NEAR(s.uv.y, 0.25f, 1e-5);         // θ = 45° from +z
 }
 
 }  // namespace

@@ -3,12 +3,12 @@
 // strata's metadata (every setting, spp reached, seconds, …) goes into typed attributes
 // "strata:KEY": int, float or string.
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
-#include <OpenEXR/ImfOutputFile.h>
-#include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <exception>
@@ -87,9 +87,12 @@ Image readExr(const std::string& path) {
       if (name.rfind(kMetadataPrefix, 0) != 0) continue;
       const std::string key = name.substr(std::string(kMetadataPrefix).size());
       const Imf::Attribute& a = it.attribute();
-      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a)) image.metadata[key] = s->value();
-      if (const auto* i = dynamic_cast<const Imf::IntAttribute*>(&a)) image.metadata[key] = i->value();
-      if (const auto* f = dynamic_cast<const Imf::FloatAttribute*>(&a)) image.metadata[key] = f->value();
+      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a))
+        image.metadata[key] = s->value();
+      if (const auto* i = dynamic_cast<const Imf::IntAttribute*>(&a))
+        image.metadata[key] = i->value();
+      if (const auto* f = dynamic_cast<const Imf::FloatAttribute*>(&a))
+        image.metadata[key] = f->value();
     }
     return image;
   } catch (const InputError&) {

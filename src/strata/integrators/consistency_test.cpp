@@ -1,10 +1,11 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// converges to the reference. On five small scenes (one under a constant sky) each configuration's image is compared with a
-// reference render (independent seed) block by block: z = (mean_t − mean_r) / √(Var_t + Var_r)
-// with both variances measured from the samples, against a Šidák-corrected threshold over every
-// comparison in this file. Deliberately wrong light samplers must fail the same test: one whose
-// probabilities claim 2 % more than it picks (under NEE: every NEE estimate 2 % low), and one
-// that tells MIS the light-pdf without the selection probability (a classic MIS bug).
+// converges to the reference. On five small scenes (one under a constant sky) each configuration's
+// image is compared with a reference render (independent seed) block by block: z = (mean_t −
+// mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
+// Šidák-corrected threshold over every comparison in this file. Deliberately wrong light samplers
+// must fail the same test: one whose probabilities claim 2 % more than it picks (under NEE: every
+// NEE estimate 2 % low), and one that tells MIS the light-pdf without the selection probability (a
+// classic MIS bug).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -185,8 +186,9 @@ TEST_P(WrongLightProbabilities, AreCaught) {
   const double z =
       test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
   const TestScene& furnace = scenes[0];
-  const auto ref = test::renderScene(furnace.scene, test::presetSettings(furnace.scene, "reference"),
-                                     furnace.referenceSpp, 0, 1000);
+  const auto ref =
+      test::renderScene(furnace.scene, test::presetSettings(furnace.scene, "reference"),
+                        furnace.referenceSpp, 0, 1000);
   const auto img =
       test::renderScene(furnace.scene, test::presetSettings(furnace.scene, GetParam().preset),
                         furnace.testSpp, 0, 1, GetParam().make);

@@ -65,8 +65,8 @@ float PathIntegrator::emissionWeight(const Vertex& previous, const Light& light,
   // Otherwise NEE at `previous` already counted this light…
   if (settings_.mis == MisMode::None) return 0.0f;
   // …unless MIS shares it between both strategies by their pdfs for this same direction.
-  const float pdfLight = scene_.lightSampler().pmf(previous.ctx, light) *
-                         light.pdfLi(previous.ctx, wi, pLight);
+  const float pdfLight =
+      scene_.lightSampler().pmf(previous.ctx, light) * light.pdfLi(previous.ctx, wi, pLight);
   return misWeight(previous.directionPdf, pdfLight);
 }
 
@@ -132,10 +132,12 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
 
     // Emission found by the path itself: the sky it escaped to, or the emitter it hit.
     if (!found) {
-      for (const Light* light : scene_.infiniteLights()) addEmission(*light, light->Le(ray), {}, record);
+      for (const Light* light : scene_.infiniteLights())
+        addEmission(*light, light->Le(ray), {}, record);
       break;
     }
-    if (hit.areaLight) addEmission(*hit.areaLight, hit.areaLight->L(hit, -ray.direction), hit.p, record);
+    if (hit.areaLight)
+      addEmission(*hit.areaLight, hit.areaLight->L(hit, -ray.direction), hit.p, record);
     if (depth == settings_.maxDepth) break;
 
     const dims::Bounce dim = dims::bounce(depth);
@@ -143,9 +145,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {
-      const Color direct =
-          throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
-                                         sampler.get2D(dim.lightPoint), counters);
+      const Color direct = throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
+                                                          sampler.get2D(dim.lightPoint), counters);
       estimate += direct;
       if (record) record->directLight = direct;
     }

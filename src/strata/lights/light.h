@@ -34,11 +34,11 @@ struct LightSampleContext {
 };
 
 struct LightLiSample {
-  Color L;         // radiance arriving at ctx.p from the light along wi
-  Vec3 wi;         // unit direction from ctx.p towards the light
-  float pdf;       // solid-angle density of wi
-  Vec3 pLight;     // the point on the light (area lights); the shadow ray ends there
-  bool infinite;   // an infinite light: the shadow ray is unbounded
+  Color L;        // radiance arriving at ctx.p from the light along wi
+  Vec3 wi;        // unit direction from ctx.p towards the light
+  float pdf;      // solid-angle density of wi
+  Vec3 pLight;    // the point on the light (area lights); the shadow ray ends there
+  bool infinite;  // an infinite light: the shadow ray is unbounded
 };
 
 class Light {
@@ -67,7 +67,8 @@ class Light {
 // (the side the geometric normal faces; nothing behind).
 class AreaLight : public Light {
  public:
-  AreaLight(const Material& material, uint32_t index) : Light(Type::Area, index), material_(&material) {}
+  AreaLight(const Material& material, uint32_t index)
+      : Light(Type::Area, index), material_(&material) {}
   const Color& emission() const { return material_->emission; }
   Color L(const SurfaceInteraction& hit, const Vec3& w) const override {
     return dot(hit.ng, w) > 0 ? emission() : Color(0.0f);

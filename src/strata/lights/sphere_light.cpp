@@ -36,8 +36,7 @@ float conePdf(const SphereCone& c) {
 
 }  // namespace
 
-SphereLight::SphereLight(const Vec3& center, float radius, const Material& material,
-                         uint32_t index)
+SphereLight::SphereLight(const Vec3& center, float radius, const Material& material, uint32_t index)
     : AreaLight(material, index),
       center_(center),
       radius_(radius),

@@ -2,7 +2,6 @@
 // rounding, so a wrong BSDF fails: χ² of sample() against pdf() (and of the visible-normal sampler
 // against D_wo), sample weights against eval·cos/pdf, dielectric lobe frequencies against Fresnel,
 // the laws of reflection and refraction, and white-furnace energy balances.
-#include "strata/core/random.h"
 #include "strata/materials/bsdf.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "strata/core/random.h"
 #include "tests/support/chi2.h"
 #include "tests/support/stats.h"
 

@@ -1,10 +1,10 @@
 #include "strata/render/checkpoint.h"
 
-#include <type_traits>
-#include <variant>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"

@@ -1,8 +1,9 @@
 // Drives the integrator over the film: progressive sample passes (1, 2, 4, … spp, capped), each
 // pass over the whole image in parallel 16×16 tiles (oneTBB), up to the settings' spp with their
-// seed and sampler. Pixel p's sample i always uses the random numbers of (seed, p, i) and a pixel's samples are added in index order, so the result is
-// bit-identical for any thread count, any tile schedule, and across stop and resume: every pixel
-// simply continues from its own next sample index (PixelStats::nextSample).
+// seed and sampler. Pixel p's sample i always uses the random numbers of (seed, p, i) and a pixel's
+// samples are added in index order, so the result is bit-identical for any thread count, any tile
+// schedule, and across stop and resume: every pixel simply continues from its own next sample index
+// (PixelStats::nextSample).
 //
 // A render stops early, between tiles, when `stop` is set (SIGINT), or between passes when the
 // time budget is spent. Every pixel is then still an unbiased estimate of its own samples.

@@ -20,9 +20,9 @@ class IndependentSampler {
   explicit IndependentSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
 
   void startPixelSample(Point2i pixel, uint64_t index) {
-    key_ = hashCombine(hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))),
-                                   uint64_t(uint32_t(pixel.y))),
-                       index);
+    key_ = hashCombine(
+        hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))), uint64_t(uint32_t(pixel.y))),
+        index);
   }
   uint64_t getBits(uint32_t dimension) const { return counterBits(key_, uint64_t(dimension) + 1); }
   float get1D(uint32_t dimension) const { return toUnitFloat(getBits(dimension)); }

@@ -34,9 +34,9 @@
 namespace strata {
 
 namespace dims {
-inline constexpr uint32_t kFilm = 0;  // 2-D
-inline constexpr uint32_t kLens = 2;  // 2-D
-inline constexpr uint32_t kTime = 4;  // 1-D
+inline constexpr uint32_t kFilm = 0;    // 2-D
+inline constexpr uint32_t kLens = 2;    // 2-D
+inline constexpr uint32_t kTime = 4;    // 1-D
 inline constexpr uint32_t kCamera = 5;  // dimensions the camera owns
 
 // The dimensions of path vertex b (b = 0: the first hit).
@@ -57,13 +57,13 @@ struct SamplerConfig {
 };
 
 template <class S>
-concept PixelSampler = std::copyable<S> && requires(S s, const S c, Point2i p, uint64_t i,
-                                                    uint32_t d, const SamplerConfig& config) {
+concept PixelSampler = std::copyable<S> &&
+    requires(S s, const S c, Point2i p, uint64_t i, uint32_t d, const SamplerConfig& config) {
   S(config);
   s.startPixelSample(p, i);
-  { c.get1D(d) } -> std::same_as<float>;        // in [0, 1)
-  { c.get2D(d) } -> std::same_as<Point2>;       // dimensions d and d + 1, as one 2-D point
-  { c.getBits(d) } -> std::same_as<uint64_t>;   // dimension d as a 64-bit fixed-point number
+  { c.get1D(d) } -> std::same_as<float>;       // in [0, 1)
+  { c.get2D(d) } -> std::same_as<Point2>;      // dimensions d and d + 1, as one 2-D point
+  { c.getBits(d) } -> std::same_as<uint64_t>;  // dimension d as a 64-bit fixed-point number
 };
 
 // The camera's share of a sample: film position within the pixel, lens position, time.

@@ -3,8 +3,9 @@
 // Every pair here is checked against its pdf by a χ² test in warps_test.cpp.
 #pragma once
 
-#include "strata/core/vec.h"
 #include <cstdint>
+
+#include "strata/core/vec.h"
 
 namespace strata {
 

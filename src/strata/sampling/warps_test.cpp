@@ -1,10 +1,10 @@
-#include "strata/core/random.h"
 #include "strata/sampling/warps.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "strata/core/random.h"
 #include "tests/support/chi2.h"
 #include "tests/support/stats.h"
 

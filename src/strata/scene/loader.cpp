@@ -4,14 +4,13 @@
 #include <filesystem>
 #include <limits>
 
-#include "strata/core/hash.h"
-
 #include "strata/core/error.h"
+#include "strata/core/hash.h"
+#include "strata/samplers/registry.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/json_reader.h"
 #include "strata/scene/obj_mesh.h"
-#include "strata/samplers/registry.h"
 #include "strata/scene/printable.h"
 
 namespace strata {
@@ -166,7 +165,8 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   scene.camera = parseCamera(root.at("camera"));
   parseFilm(root.at("film"), scene.settings);
   parseRender(root.at("render"), scene.settings);
-  if (auto environment = root.find("environment")) scene.environment = parseEnvironment(*environment);
+  if (auto environment = root.find("environment"))
+    scene.environment = parseEnvironment(*environment);
   if (auto materials = root.find("materials"))
     for (const auto& [name, node] : materials->members())
       scene.materials.push_back(parseMaterial(name, node));

@@ -97,7 +97,7 @@ TEST(Loader, NormalsAndTextureCoordinates) {
   const Scene scene = loadSceneByPathOrName(objScene(dir,
                                                      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
                                                      "vn 0 0 2\nvn 0 1 1\nvt 0 0\nvt 1 0\nvt 1 1\n"
-                                                     "f 1 2 3\n"                // no vn, no vt
+                                                     "f 1 2 3\n"                    // no vn, no vt
                                                      "f 1/1/1 2/2/2 3/3/1 4/1/2\n"  // a quad
                                                      "f -4//-1 -3//-2 -2//-1\n"));
   ASSERT_EQ(scene.mesh.size(), 4u);
@@ -133,8 +133,9 @@ TEST(Loader, NormalsAndTextureCoordinates) {
   // (tinyobjloader reads "nan" as 0; 1e40 overflows float to inf.)
   EXPECT_NE(error(v + "vn 1e40 0 1\n").find("m.obj: line 5: normal (vn) must be finite"),
             std::string::npos);
-  EXPECT_NE(error(v + "f 1//4294967298 2//1 3//1\n").find("normal index 4294967298 is out of range"),
-            std::string::npos);
+  EXPECT_NE(
+      error(v + "f 1//4294967298 2//1 3//1\n").find("normal index 4294967298 is out of range"),
+      std::string::npos);
 }
 
 TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {

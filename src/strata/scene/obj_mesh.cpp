@@ -210,7 +210,7 @@ struct ObjState {
   const ObjMaterialResolver& resolver;
   Scene& scene;
   int line = 0;
-  uint32_t firstVertex = 0;  // index of this file's vertex 1 in scene.mesh.positions
+  uint32_t firstVertex = 0;               // index of this file's vertex 1 in scene.mesh.positions
   uint32_t firstNormal = 0, firstUv = 0;  // likewise in scene.mesh.normals and scene.mesh.uvs
   std::vector<bool> finiteVertex;
   uint32_t normalCount = 0, uvCount = 0;
@@ -281,8 +281,7 @@ struct ObjState {
     for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
     const auto vn =
         cornerIndices(indices, count, &tinyobj::index_t::normal_index, normalCount, kNormals);
-    const auto vt =
-        cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount, kUvs);
+    const auto vt = cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount, kUvs);
     TriangleMesh& mesh = scene.mesh;
     for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
       const uint32_t a = v[0], b = v[k], c = v[k + 1];

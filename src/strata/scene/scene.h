@@ -38,7 +38,7 @@ struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Corners> triangles;
   std::vector<uint32_t> materialIds;
-  std::vector<Vec3> normals;           // unit length
+  std::vector<Vec3> normals;  // unit length
   std::vector<Point2> uvs;
   std::vector<Corners> normalIndices;  // empty, or one per triangle
   std::vector<Corners> uvIndices;      // empty, or one per triangle
@@ -64,7 +64,7 @@ struct EnvironmentDesc {
 };
 
 struct Scene {
-  std::string name;  // file path or built-in name, for messages and metadata
+  std::string name;          // file path or built-in name, for messages and metadata
   uint64_t contentHash = 0;  // of every file the loader read: checkpoints refuse another scene
   CameraDesc camera;
   Settings settings;  // the scene's film and render defaults; the command line overrides them
