@@ -326,6 +326,19 @@ CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)
   return t;
 }
 
+// An option taking one of the names of `items` (each with a name and a description), all listed
+// in its help.
+template <class Items>
+void addNamedOption(CLI::App* app, const std::string& flag, std::optional<std::string>& target,
+                    std::string help, const Items& items) {
+  std::vector<std::string> names;
+  for (const auto& item : items) {
+    names.emplace_back(item.name);
+    help += fmt::format("\n  {} — {}", item.name, item.description);
+  }
+  app->add_option(flag, target, help)->check(CLI::IsMember(names));
+}
+
 // A number of seconds > 0, refused with a message that says so (CLI11's PositiveNumber prints
 // its range as "0.000000 to 1.797…e308").
 CLI::Validator positiveSeconds() {
@@ -386,21 +399,11 @@ int runCli(int argc, char** argv) {
       ->add_option("--max-depth", args.maxDepth,
                    "maximum number of bounces: 0 = emission only, 1 = direct light only")
       ->check(CLI::Range(0, kMaxDepth));
-  std::vector<std::string> presetNames;
-  std::string presetHelp = "estimator preset (default mis):";
-  for (const Preset& p : integratorPresets()) {
-    presetNames.push_back(p.name);
-    presetHelp += fmt::format("\n  {} — {}", p.name, p.description);
-  }
-  render->add_option("--integrator", args.integrator, presetHelp)
-      ->check(CLI::IsMember(presetNames));
-  std::vector<std::string> samplerNames;
-  std::string samplerHelp = "sample generator (overrides render.sampler; default independent):";
-  for (const SamplerInfo& info : samplerInfos()) {
-    samplerNames.emplace_back(info.name);
-    samplerHelp += fmt::format("\n  {} — {}", info.name, info.description);
-  }
-  render->add_option("--sampler", args.sampler, samplerHelp)->check(CLI::IsMember(samplerNames));
+  addNamedOption(render, "--integrator", args.integrator,
+                 "estimator preset (default mis):", integratorPresets());
+  addNamedOption(
+      render, "--sampler", args.sampler,
+      "sample generator (overrides render.sampler; default independent):", samplerInfos());
   render->add_flag("--nee", args.nee, "next event estimation on (default: the preset's)");
   render->add_flag("--no-nee", args.noNee, "next event estimation off")->excludes("--nee");
   render
@@ -409,14 +412,8 @@ int runCli(int argc, char** argv) {
                    "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
                    "preset's")
       ->transform(choices(kMisModeNames));
-  std::vector<std::string> selectorNames;
-  std::string selectorHelp = "light selection for NEE (default power):";
-  for (const LightSamplerInfo& info : lightSamplerInfos()) {
-    selectorNames.emplace_back(info.name);
-    selectorHelp += fmt::format("\n  {} — {}", info.name, info.description);
-  }
-  render->add_option("--light-select", args.lightSelect, selectorHelp)
-      ->check(CLI::IsMember(selectorNames));
+  addNamedOption(render, "--light-select", args.lightSelect,
+                 "light selection for NEE (default power):", lightSamplerInfos());
   render
       ->add_option("--directions", args.directions,
                    "continuation directions at non-specular vertices: uniform (hemisphere) or "

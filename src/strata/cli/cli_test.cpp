@@ -299,7 +299,7 @@ TEST(Cli, MetadataRoundTripsEverySetting) {
       EXPECT_EQ(std::get<std::string>(m), *b ? "true" : "false") << name;
       EXPECT_EQ(stats.at(name).get<bool>(), *b) << name;
     } else if (const int64_t* i = std::get_if<int64_t>(&v.value)) {
-      EXPECT_EQ(std::get<int>(m), *i) << name;  // int-typed, not a string
+      EXPECT_EQ(std::get<int>(m), *i) << name;               // int-typed, not a string
       EXPECT_EQ(stats.at(name).get<int64_t>(), *i) << name;  // spp: requested = reached here
     } else {
       const std::string& text = std::get<std::string>(v.value);

@@ -1106,6 +1106,20 @@ std::vector<uint32_t> slotTable(const LightSampler& ls, uint32_t slots) {
   return t;
 }
 
+// How many slots of the table each of the n lights owns; each must own one contiguous run.
+std::vector<uint32_t> slotsPerLight(const std::vector<uint32_t>& table, uint32_t n) {
+  std::vector<uint32_t> slots(n, 0);
+  for (size_t k = 0; k < table.size(); ++k) {
+    EXPECT_LT(table[k], n);
+    if (table[k] >= n) break;
+    if (k > 0) {
+      EXPECT_GE(table[k], table[k - 1]) << "each light owns one contiguous run";
+    }
+    ++slots[table[k]];
+  }
+  return slots;
+}
+
 std::vector<double> pmfsOf(const LightSampler& ls, const LightSet& lights) {
   std::vector<double> pmf(lights.size());
   for (uint32_t i = 0; i < lights.size(); ++i) pmf[i] = ls.pmf(kAnywhere, lights[i]);
@@ -1187,14 +1201,7 @@ TEST(LightSampler, PowerArrayHasExactSlotsAndMatchingFrequencies) {
   ASSERT_TRUE(ls.sample(kAnywhere, 0).has_value());
 
   const std::vector<uint32_t> table = slotTable(ls, m);
-  std::vector<uint32_t> slots(n, 0);
-  for (uint32_t k = 0; k < m; ++k) {
-    ASSERT_LT(table[k], n);
-    if (k > 0) {
-      ASSERT_GE(table[k], table[k - 1]) << "each light owns one contiguous run";
-    }
-    ++slots[table[k]];
-  }
+  const std::vector<uint32_t> slots = slotsPerLight(table, n);
   double pmfSum = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const float pmf = ls.pmf(kAnywhere, lights[i]);
@@ -1339,14 +1346,7 @@ TEST(LightSampler, BoundaryBitsDrawExactlyTheirSlots) {
   const uint32_t m = LightArray::kSlotsPerLight * n;
   const LightArray ls(lights.list());
   const std::vector<uint32_t> table = slotTable(ls, m);
-  std::vector<uint32_t> slots(n, 0);
-  for (uint32_t k = 0; k < m; ++k) {
-    ASSERT_LT(table[k], n);
-    if (k > 0) {
-      ASSERT_GE(table[k], table[k - 1]) << "each light owns one contiguous run";
-    }
-    ++slots[table[k]];
-  }
+  const std::vector<uint32_t> slots = slotsPerLight(table, n);
   uint32_t mismatches = 0;
   for (uint32_t i = 0; i < n; ++i) mismatches += slots[i] != ls.slotCount(i);
   EXPECT_EQ(mismatches, 0u) << "slots drawn by boundary u ≠ slotCount";
