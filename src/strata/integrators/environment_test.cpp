@@ -15,6 +15,7 @@
 
 #include "strata/integrators/path_integrator.h"
 #include "strata/integrators/presets.h"
+#include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
 
@@ -103,6 +104,23 @@ TEST_P(ConstantSky, DiffuseSphereReflectsAlbedoTimesSky) {
 TEST_P(ConstantSky, TiltedShadingNormalsSeeTheSkyAboveThePlaneOnly) {
   const float tilt = float(M_PI / 3);  // (1 + cos 60°) / 2 = 3/4
   expectEverywhere(planeScene(tilt), kAlbedo * (1 + std::cos(tilt)) / 2, GetParam());
+}
+
+// The same through the files a user writes: an OBJ with tilted `vn`, a scene with a sky.
+TEST_P(ConstantSky, SmoothNormalsFromAnObjFile) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/plane.obj",
+                  "v -10 0 -10\nv 10 0 -10\nv 10 0 10\nv -10 0 10\n"
+                  "vn 0.8660254 0.5 0\nf 1//1 3//1 2//1\nf 1//1 4//1 3//1\n");
+  test::writeFile(dir + "/scene.json", R"({
+    "camera": {"type": "perspective", "position": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov_y": 30},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
+    "environment": {"radiance": [0.5, 1, 2]},
+    "materials": {"white": {"type": "diffuse", "albedo": [0.6, 0.6, 0.6]}},
+    "shapes": [{"type": "obj", "file": "plane.obj", "material": "white"}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/scene.json");
+  ASSERT_TRUE(scene.mesh.hasNormals(0) && scene.mesh.hasNormals(1));
+  expectEverywhere(scene, kAlbedo * 0.75, GetParam());  // (1 + cos 60°) / 2
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ConstantSky,
