@@ -103,16 +103,19 @@ void checkScene(const strata::Scene& scene) {
   check(static_cast<long long>(s.width) * s.height <= strata::kMaxFilmPixels, "film pixels");
   check(s.spp >= 1 && s.spp <= strata::kMaxSpp, "spp");
   check(s.maxDepth >= 0 && s.maxDepth <= strata::kMaxDepth, "max_depth");
+  auto unit = [](const strata::Color& c) {
+    return finite(c) && strata::minComponent(c) >= 0 && strata::maxComponent(c) <= 1;
+  };
   for (const strata::Material& m : scene.materials) {
-    check(finite(m.albedo) && strata::minComponent(m.albedo) >= 0 &&
-              strata::maxComponent(m.albedo) <= 1,
-          "albedo");
-    check(finite(m.reflectance) && strata::minComponent(m.reflectance) >= 0 &&
-              strata::maxComponent(m.reflectance) <= 1,
-          "reflectance");
+    if (const auto* d = m.as<strata::DiffuseMaterial>()) check(unit(d->albedo), "albedo");
+    if (const auto* r = m.as<strata::MirrorMaterial>()) check(unit(r->reflectance), "reflectance");
+    if (const auto* g = m.as<strata::GlossyMaterial>()) {
+      check(unit(g->reflectance), "reflectance");
+      check(g->roughness > 0 && g->roughness <= 1, "roughness");
+    }
+    if (const auto* d = m.as<strata::DielectricMaterial>())
+      check(d->ior >= 1 && d->ior <= 4, "ior");
     check(finite(m.emission) && strata::minComponent(m.emission) >= 0, "emission");
-    check(m.ior >= 1 && m.ior <= 4, "ior");
-    check(m.roughness > 0 && m.roughness <= 1, "roughness");
   }
   const strata::TriangleMesh& mesh = scene.mesh;
   check(mesh.materialIds.size() == mesh.triangles.size(), "one material per triangle");

@@ -439,7 +439,8 @@ int runCli(int argc, char** argv) {
                    "does not depend on it")
       ->check(CLI::Range(1, 1024));
   render->add_option("--stats", args.statsPath,
-                     "write every setting of the render, timings and counts as JSON (render_seconds, samples, rays, …)");
+                     "write every setting of the render, timings and counts as JSON "
+                     "(render_seconds, samples, rays, …)");
   render->add_flag("-q,--quiet", args.quiet, "no progress and no summary line");
   render
       ->add_option("--time-budget", args.timeBudget,

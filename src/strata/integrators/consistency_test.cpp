@@ -47,9 +47,7 @@ std::vector<TestScene> testScenes() {
   Scene glossy = shrink(loadSceneByPathOrName("two-lights"), 4);
   for (Material& m : glossy.materials)
     if (m.name == "floor") {
-      m.type = MaterialType::Glossy;
-      m.reflectance = Color(0.8f);
-      m.roughness = 0.25f;
+      m.kind = GlossyMaterial{Color(0.8f), 0.25f};
     }
   glossy.camera.lookAt = Vec3(1.5f, 0, 0);
   scenes.push_back({"glossy-two-lights", glossy, 8192, 1024});

@@ -31,7 +31,7 @@ Scene skyScene() {
   scene.name = "sky";
   Material white;
   white.name = "white";
-  white.albedo = Color(kAlbedo);
+  white.kind = DiffuseMaterial{Color(kAlbedo)};
   scene.materials.push_back(white);
   scene.environment = EnvironmentDesc{kSky};
   scene.settings.width = scene.settings.height = 8;

@@ -27,7 +27,7 @@ double furnaceRadiance(double albedo, double emission, int maxDepth) {
 Scene furnaceScene() {
   Scene scene = loadSceneByPathOrName("furnace");
   EXPECT_EQ(scene.materials.size(), 1u);
-  EXPECT_FLOAT_EQ(scene.materials[0].albedo.x, 0.5f);
+  EXPECT_FLOAT_EQ(scene.materials[0].as<DiffuseMaterial>()->albedo.x, 0.5f);
   EXPECT_FLOAT_EQ(scene.materials[0].emission.x, 1.0f);
   return scene;
 }
@@ -90,8 +90,7 @@ TEST(RussianRoulette, RefractionIsNotAnEnergyLoss) {
   scene.name = "glass";
   Material glass;
   glass.name = "glass";
-  glass.type = MaterialType::Dielectric;
-  glass.ior = 1.5f;
+  glass.kind = DielectricMaterial{1.5f};
   scene.materials.push_back(glass);
   scene.spheres.push_back({{0, 0, 0}, 1, 0});
   scene.environment = EnvironmentDesc{Color(1.0f)};

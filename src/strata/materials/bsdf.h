@@ -1,16 +1,6 @@
-// Scattering at a surface point: eval, sample and pdf that agree with each other (χ²-tested in
-// bsdf_test.cpp). All directions are unit vectors in the LOCAL shading frame, z = shading normal,
-// which faces the side the path arrives from (two-sided shading); wo points away from the surface.
-//
-// Conventions
-// - eval(wo, wi) is f(wo, wi) WITHOUT the cosine; 0 for delta (specular) lobes.
-// - pdf(wo, wi) is the solid-angle density sample() draws wi with; 0 for delta lobes.
-// - sample() returns weight = f·|cos θi| / pdf (the throughput factor); for delta lobes the
-//   weight is the lobe's reflectance/transmittance over its selection probability, pdf = 0 and
-//   `specular` = true.
-// - Dielectric: `entering` tells whether wo is on the outside (eta = ior) or the inside
-//   (eta = 1/ior); a transmitted wi has wi.z < 0. Radiance (not importance) transport: refracted
-//   radiance is scaled by 1/eta² (Veach 1997, §5.2).
+// Scattering at a surface point: the material kind's eval, sample and pdf (which agree with each
+// other: χ²-tested in bsdf_test.cpp), for a path arriving on the outside (`entering`) or the
+// inside. Conventions: materials/scattering.h.
 #pragma once
 
 #include <optional>
@@ -20,38 +10,28 @@
 
 namespace strata {
 
-struct BsdfSample {
-  Vec3 wi;
-  Color weight;  // f·|cos θi| / pdf
-  float pdf;     // solid angle; 0 for a delta lobe
-  bool specular;
-  float eta = 1;  // relative index of refraction of a transmission (1 for reflection)
-};
-
 class Bsdf {
  public:
-  Bsdf(const Material& material, bool entering);
+  Bsdf(const Material& material, bool entering) : material_(&material), entering_(entering) {}
 
-  Color eval(const Vec3& wo, const Vec3& wi) const;
-  float pdf(const Vec3& wo, const Vec3& wi) const;
+  Color eval(const Vec3& wo, const Vec3& wi) const {
+    return std::visit([&](const auto& k) { return k.eval(wo, wi, entering_); }, material_->kind);
+  }
+  float pdf(const Vec3& wo, const Vec3& wi) const {
+    return std::visit([&](const auto& k) { return k.pdf(wo, wi, entering_); }, material_->kind);
+  }
   // u picks the direction, uLobe the lobe (reflection or refraction of a dielectric).
-  std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe) const;
-
+  std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe) const {
+    // The frame faces wo, so wo.z ≤ 0 only at (or rounding past) the horizon: nothing to scatter.
+    if (wo.z <= 0) return std::nullopt;
+    return std::visit([&](const auto& k) { return k.sample(wo, u, uLobe, entering_); },
+                      material_->kind);
+  }
   bool isSpecular() const { return material_->isSpecular(); }
 
  private:
   const Material* material_;  // a pointer, so a Bsdf (and a path vertex) can be reassigned
   bool entering_;
 };
-
-// GGX (Trowbridge–Reitz) microfacet distribution with isotropic α, in the local frame.
-float ggxD(const Vec3& m, float alpha);
-float ggxSmithG1(const Vec3& w, float alpha);
-// Heitz 2018, "Sampling the GGX Distribution of Visible Normals": a microfacet normal m drawn with
-// density D_wo(m) = G1(wo) max(0, wo·m) D(m) / wo.z.
-Vec3 sampleGgxVisibleNormal(const Vec3& wo, float alpha, Point2 u);
-// Unpolarised Fresnel reflectance of a smooth dielectric; cosThetaI > 0 on the side of eta's
-// numerator (eta = n_transmitted / n_incident).
-float fresnelDielectric(float cosThetaI, float eta);
 
 }  // namespace strata

@@ -47,30 +47,25 @@ Vec3 direction(double thetaDeg, double phi = 1.0) {
 
 Material diffuse(Color albedo) {
   Material m;
-  m.type = MaterialType::Diffuse;
-  m.albedo = albedo;
+  m.kind = DiffuseMaterial{albedo};
   return m;
 }
 
 Material glossy(float roughness, Color reflectance = Color(1.0f)) {
   Material m;
-  m.type = MaterialType::Glossy;
-  m.roughness = roughness;
-  m.reflectance = reflectance;
+  m.kind = GlossyMaterial{reflectance, roughness};
   return m;
 }
 
 Material mirror(Color reflectance) {
   Material m;
-  m.type = MaterialType::Mirror;
-  m.reflectance = reflectance;
+  m.kind = MirrorMaterial{reflectance};
   return m;
 }
 
 Material dielectric(float ior) {
   Material m;
-  m.type = MaterialType::Dielectric;
-  m.ior = ior;
+  m.kind = DielectricMaterial{ior};
   return m;
 }
 
@@ -237,8 +232,9 @@ TEST(Bsdf, SampleWeightIsEvalCosOverPdf) {
   for (const Material& material : materials) {
     const Bsdf bsdf(material, true);
     for (float thetaDeg : angles) {
-      SCOPED_TRACE("roughness " + std::to_string(material.roughness) + ", type " +
-                   std::to_string(int(material.type)) + ", theta " + std::to_string(thetaDeg));
+      const GlossyMaterial* g = material.as<GlossyMaterial>();
+      SCOPED_TRACE(std::string(material.kindName()) + ", roughness " +
+                   std::to_string(g ? g->roughness : 0.0f) + ", theta " + std::to_string(thetaDeg));
       const Vec3 wo = direction(thetaDeg);
       int accepted = 0, mismatches = 0;
       std::string first;

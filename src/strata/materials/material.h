@@ -1,33 +1,43 @@
-// Surface materials as plain data; the scattering functions that use them live in bsdf.h.
-// Any material may emit: emission is the radiance leaving the front face (the side its
-// counter-clockwise winding faces; a sphere's outside). Reflection is two-sided.
+// Surface materials as plain data: a name, a kind with its parameters, and the emission. Any
+// material may emit: emission is the radiance leaving the front face (the side its
+// counter-clockwise winding faces; a sphere's outside), read by the area light it makes
+// (lights/light.h). Reflection is two-sided. The scattering functions are each kind's own
+// (diffuse.h, mirror.h, dielectric.h, glossy.h); bsdf.h dispatches to them.
+//
+// Adding a material kind: its header (parameters, read(), eval/pdf/sample — see scattering.h),
+// one entry in MaterialKind below, its test. The scene loader and the BSDF find it from here.
 #pragma once
 
 #include <string>
+#include <variant>
 
 #include "strata/core/vec.h"
+#include "strata/materials/dielectric.h"
+#include "strata/materials/diffuse.h"
+#include "strata/materials/glossy.h"
+#include "strata/materials/mirror.h"
 
 namespace strata {
 
-enum class MaterialType {
-  Diffuse,     // Lambertian: f = albedo / π
-  Mirror,      // perfect specular reflection, scaled by reflectance
-  Dielectric,  // smooth glass: Fresnel-weighted specular reflection and refraction
-  Glossy,      // GGX microfacet reflection, α = roughness, constant Fresnel = reflectance
-};
+using MaterialKind =
+    std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial, GlossyMaterial>;
 
 struct Material {
   std::string name;
-  MaterialType type = MaterialType::Diffuse;
-  Color albedo{0.0f};       // Diffuse: reflectance in [0, 1]
-  Color reflectance{1.0f};  // Mirror, Glossy: reflectance in [0, 1]
-  float ior = 1.5f;         // Dielectric: index of refraction inside (outside is 1)
-  float roughness = 0.1f;   // Glossy: GGX α in (0, 1]
-  Color emission{0.0f};     // emitted radiance, W·sr⁻¹·m⁻² per channel
+  MaterialKind kind = DiffuseMaterial{};
+  Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
 
   bool isEmissive() const { return !isBlack(emission); }
   bool isSpecular() const {
-    return type == MaterialType::Mirror || type == MaterialType::Dielectric;
+    return std::visit([](const auto& k) { return k.kSpecular; }, kind);
+  }
+  std::string_view kindName() const {
+    return std::visit([](const auto& k) { return k.kName; }, kind);
+  }
+  // The parameters, when the material is of kind K (else null).
+  template <class K>
+  const K* as() const {
+    return std::get_if<K>(&kind);
   }
 };
 

@@ -162,6 +162,10 @@ std::vector<std::pair<std::string, JsonNode>> JsonNode::members() const {
 }
 
 void JsonNode::allowOnly(std::initializer_list<const char*> allowed) const {
+  allowOnly(std::vector<const char*>(allowed));
+}
+
+void JsonNode::allowOnly(const std::vector<const char*>& allowed) const {
   for (const auto& [key, node] : members()) {
     bool known = false;
     for (const char* a : allowed) known = known || key == a;

@@ -30,6 +30,7 @@ class JsonNode {
   std::vector<std::pair<std::string, JsonNode>> members() const;  // of an object, in file order
   // Fails on any member not in `allowed` (catches typos such as "fov" for "fov_y").
   void allowOnly(std::initializer_list<const char*> allowed) const;
+  void allowOnly(const std::vector<const char*>& allowed) const;
 
   std::string string() const;
   double number(double min, double max) const;  // finite and within [min, max]

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "strata/core/error.h"
 #include "strata/core/hash.h"
@@ -70,32 +73,56 @@ EnvironmentDesc parseEnvironment(const JsonNode& node) {
   return {node.at("radiance").vec3(0.0f, kHuge)};
 }
 
+// A material kind's parameters, read from its JSON object.
+class JsonMaterialReader : public MaterialReader {
+ public:
+  explicit JsonMaterialReader(const JsonNode& node) : node_(node) {}
+  Color color(std::string_view field, float min, float max) const override {
+    return node_.at(std::string(field)).vec3(min, max);
+  }
+  float number(std::string_view field, double min, double max) const override {
+    return static_cast<float>(node_.at(std::string(field)).number(min, max));
+  }
+
+ private:
+  const JsonNode& node_;
+};
+
+// The kind named `type`, read by its own read(): the first alternative of MaterialKind whose
+// kName matches.
+template <size_t I = 0>
+std::optional<MaterialKind> readKind(const std::string& type, const JsonNode& node) {
+  if constexpr (I == std::variant_size_v<MaterialKind>) {
+    return std::nullopt;
+  } else {
+    using K = std::variant_alternative_t<I, MaterialKind>;
+    if (type != K::kName) return readKind<I + 1>(type, node);
+    std::vector<const char*> allowed = {"type", "emission"};
+    allowed.insert(allowed.end(), K::kFields.begin(), K::kFields.end());
+    node.allowOnly(allowed);
+    return MaterialKind(K::read(JsonMaterialReader(node)));
+  }
+}
+
+template <size_t... I>
+std::string kindNames(std::index_sequence<I...>) {
+  const std::string_view names[] = {std::variant_alternative_t<I, MaterialKind>::kName...};
+  std::string list;
+  for (size_t i = 0; i < std::size(names); ++i)
+    list += (i == 0 ? "" : i + 1 == std::size(names) ? " or " : ", ") + std::string(names[i]);
+  return list;
+}
+
 Material parseMaterial(const std::string& name, const JsonNode& node) {
   Material m;
   m.name = name;
   const JsonNode type = node.at("type");
   const std::string t = type.string();
-  if (t == "diffuse") {
-    node.allowOnly({"type", "albedo", "emission"});
-    m.type = MaterialType::Diffuse;
-    m.albedo = node.at("albedo").vec3(0.0f, 1.0f);
-  } else if (t == "mirror") {
-    node.allowOnly({"type", "reflectance", "emission"});
-    m.type = MaterialType::Mirror;
-    m.reflectance = node.at("reflectance").vec3(0.0f, 1.0f);
-  } else if (t == "dielectric") {
-    node.allowOnly({"type", "ior", "emission"});
-    m.type = MaterialType::Dielectric;
-    m.ior = static_cast<float>(node.at("ior").number(1.0, 4.0));
-  } else if (t == "glossy") {
-    node.allowOnly({"type", "reflectance", "roughness", "emission"});
-    m.type = MaterialType::Glossy;
-    m.reflectance = node.at("reflectance").vec3(0.0f, 1.0f);
-    m.roughness = static_cast<float>(node.at("roughness").number(1e-4, 1.0));
-  } else {
-    type.fail("unknown material type \"" + t +
-              "\" (expected diffuse, mirror, dielectric or glossy)");
-  }
+  const std::optional<MaterialKind> kind = readKind(t, node);
+  if (!kind)
+    type.fail("unknown material type \"" + t + "\" (expected " +
+              kindNames(std::make_index_sequence<std::variant_size_v<MaterialKind>>()) + ")");
+  m.kind = *kind;
   if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kHuge);
   return m;
 }

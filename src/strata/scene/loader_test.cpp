@@ -8,10 +8,23 @@
 namespace strata {
 namespace {
 
+// The parameters of material `name`, which must be of kind K (a default K, after a failure, if
+// not).
+template <class K>
+K kindOf(const Scene& scene, const std::string& name);
+
 const Material& byName(const Scene& scene, const std::string& name) {
   for (const Material& m : scene.materials)
     if (m.name == name) return m;
   throw std::runtime_error("no material " + name);
+}
+
+template <class K>
+K kindOf(const Scene& scene, const std::string& name) {
+  const K* k = byName(scene, name).as<K>();
+  EXPECT_NE(k, nullptr) << name << " is a " << byName(scene, name).kindName() << ", not a "
+                        << K::kName;
+  return k ? *k : K{};
 }
 
 // The reference example of the format, from the repository's copy of the measured Cornell box.
@@ -22,10 +35,10 @@ TEST(Loader, CornellBoxFromDisk) {
   EXPECT_EQ(scene.mesh.positions.size(), 64u);
   EXPECT_EQ(scene.skippedDegenerateTriangles, 0u);
   ASSERT_EQ(scene.materials.size(), 4u);
-  EXPECT_EQ(byName(scene, "white").albedo, Color(0.725f, 0.71f, 0.68f));
-  EXPECT_EQ(byName(scene, "red").albedo, Color(0.63f, 0.065f, 0.05f));
-  EXPECT_EQ(byName(scene, "green").albedo, Color(0.14f, 0.45f, 0.091f));
-  EXPECT_EQ(byName(scene, "light").albedo, Color(0.78f, 0.78f, 0.78f));
+  EXPECT_EQ(kindOf<DiffuseMaterial>(scene, "white").albedo, Color(0.725f, 0.71f, 0.68f));
+  EXPECT_EQ(kindOf<DiffuseMaterial>(scene, "red").albedo, Color(0.63f, 0.065f, 0.05f));
+  EXPECT_EQ(kindOf<DiffuseMaterial>(scene, "green").albedo, Color(0.14f, 0.45f, 0.091f));
+  EXPECT_EQ(kindOf<DiffuseMaterial>(scene, "light").albedo, Color(0.78f, 0.78f, 0.78f));
   EXPECT_EQ(byName(scene, "light").emission, Color(17, 12, 4));
   EXPECT_FALSE(byName(scene, "white").isEmissive());
   EXPECT_EQ(scene.camera.position, Vec3(278, 273, -800));
@@ -73,7 +86,8 @@ TEST(Loader, MaterialResolutionAndTriangulation) {
   const Scene scene = loadSceneByPathOrName(dir + "/s.json");
   EXPECT_EQ(scene.mesh.size(), 4u);  // a pentagon (3 triangles) and a triangle
   EXPECT_EQ(scene.settings.seed, 3);
-  EXPECT_EQ(scene.materials[scene.mesh.materialIds[0]].albedo, Color(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(scene.materials[scene.mesh.materialIds[0]].as<DiffuseMaterial>()->albedo,
+            Color(0.9f, 0.8f, 0.7f));
   EXPECT_EQ(scene.materials[scene.mesh.materialIds[3]].emission, Color(1, 2, 3));
   EXPECT_EQ(scene.mesh.triangles[3], (std::array<uint32_t, 3>{0, 1, 2}));  // negative indices
 }
@@ -158,9 +172,8 @@ TEST(Loader, VeachMisAsItIs) {
   ASSERT_EQ(scene.spheres.size(), 5u);
   EXPECT_FLOAT_EQ(scene.spheres[1].radius, 0.03333f);
   EXPECT_EQ(scene.materials[scene.spheres[1].materialId].emission, Color(901.803f));
-  EXPECT_EQ(byName(scene, "plate1").type, MaterialType::Glossy);
-  EXPECT_FLOAT_EQ(byName(scene, "plate1").roughness, 0.005f);
-  EXPECT_FLOAT_EQ(byName(scene, "plate4").roughness, 0.1f);
+  EXPECT_FLOAT_EQ(kindOf<GlossyMaterial>(scene, "plate1").roughness, 0.005f);
+  EXPECT_FLOAT_EQ(kindOf<GlossyMaterial>(scene, "plate4").roughness, 0.1f);
   for (uint32_t id : scene.mesh.materialIds) EXPECT_LT(id, scene.materials.size());
   EXPECT_EQ(scene.settings.width, 768);
 }
@@ -183,15 +196,12 @@ TEST(Loader, MtlMapping) {
     "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
     "shapes": [{"type": "obj", "file": "m.obj"}]})");
   const Scene scene = loadSceneByPathOrName(dir + "/s.json");
-  EXPECT_EQ(byName(scene, "glass").type, MaterialType::Dielectric);
-  EXPECT_FLOAT_EQ(byName(scene, "glass").ior, 1.33f);
-  EXPECT_EQ(byName(scene, "chrome").type, MaterialType::Mirror);
-  EXPECT_EQ(byName(scene, "chrome").reflectance, Color(0.9f, 0.8f, 0.7f));
-  EXPECT_EQ(byName(scene, "mirror").reflectance, Color(1.0f));
-  EXPECT_EQ(byName(scene, "shiny").type, MaterialType::Glossy);
-  EXPECT_FLOAT_EQ(byName(scene, "shiny").roughness,
+  EXPECT_FLOAT_EQ(kindOf<DielectricMaterial>(scene, "glass").ior, 1.33f);
+  EXPECT_EQ(kindOf<MirrorMaterial>(scene, "chrome").reflectance, Color(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(kindOf<MirrorMaterial>(scene, "mirror").reflectance, Color(1.0f));
+  EXPECT_FLOAT_EQ(kindOf<GlossyMaterial>(scene, "shiny").roughness,
                   0.1f);  // sqrt(2 / (198 + 2)), as veach-mis's plate4
-  EXPECT_EQ(byName(scene, "matte").type, MaterialType::Diffuse);
+  EXPECT_NE(byName(scene, "matte").as<DiffuseMaterial>(), nullptr);
   EXPECT_EQ(byName(scene, "matte").emission, Color(1, 2, 3));
 }
 

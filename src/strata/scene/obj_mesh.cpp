@@ -29,39 +29,42 @@ Material materialFromMtl(const tinyobj::material_t& m) {
   material.name = m.name;
   const Color ks{m.specular[0], m.specular[1], m.specular[2]};
   if (m.illum == 7) {
-    material.type = MaterialType::Dielectric;
-    material.ior = m.ior > 1.0f ? m.ior : 1.5f;
+    material.kind = DielectricMaterial{m.ior > 1.0f ? m.ior : 1.5f};
   } else if (m.illum == 3 || m.illum == 5) {
-    material.type = MaterialType::Mirror;
-    material.reflectance = isBlack(ks) ? Color(1.0f) : ks;
+    material.kind = MirrorMaterial{isBlack(ks) ? Color(1.0f) : ks};
   } else if (!isBlack(ks)) {
-    material.type = MaterialType::Glossy;
-    material.reflectance = ks;
-    material.roughness = m.shininess <= 1e8f
-                             ? std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f))
-                             : 0.0f;  // refused by checkMtlMaterial: Ns beyond 1e8, inf or NaN
+    material.kind = GlossyMaterial{
+        ks, m.shininess <= 1e8f ? std::sqrt(2.0f / (std::max(m.shininess, 0.0f) + 2.0f))
+                                : 0.0f};  // refused by checkMtlMaterial: Ns beyond 1e8, inf or NaN
   } else {
-    material.type = MaterialType::Diffuse;
-    material.albedo = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+    material.kind = DiffuseMaterial{{m.diffuse[0], m.diffuse[1], m.diffuse[2]}};
   }
   material.emission = {m.emission[0], m.emission[1], m.emission[2]};
   return material;
 }
 
+// The MTL values a material uses, checked like scene.json's (the same ranges), naming the MTL
+// file and material.
 void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
   const std::string place = "newmtl " + m.name;
   auto inUnitRange = [](const Color& c) {
     return isFinite(c) && minComponent(c) >= 0 && maxComponent(c) <= 1;
   };
-  if (!inUnitRange(m.albedo)) throw InputError(mtlPath, place, "Kd must lie in [0, 1]");
-  if (!inUnitRange(m.reflectance)) throw InputError(mtlPath, place, "Ks must lie in [0, 1]");
+  if (const auto* d = m.as<DiffuseMaterial>(); d && !inUnitRange(d->albedo))
+    throw InputError(mtlPath, place, "Kd must lie in [0, 1]");
+  const auto* mirror = m.as<MirrorMaterial>();
+  const auto* glossy = m.as<GlossyMaterial>();
+  if ((mirror && !inUnitRange(mirror->reflectance)) ||
+      (glossy && !inUnitRange(glossy->reflectance)))
+    throw InputError(mtlPath, place, "Ks must lie in [0, 1]");
   if (!isFinite(m.emission) || minComponent(m.emission) < 0)
     throw InputError(mtlPath, place, "Ke must be finite and non-negative");
-  if (!(m.ior >= 1.0f && m.ior <= 4.0f)) throw InputError(mtlPath, place, "Ni must lie in [1, 4]");
+  if (const auto* d = m.as<DielectricMaterial>(); d && !(d->ior >= 1.0f && d->ior <= 4.0f))
+    throw InputError(mtlPath, place, "Ni must lie in [1, 4]");
   // α = sqrt(2 / (Ns + 2)): Ns = inf gave α = 0 and Ns = NaN (tinyobjloader reads "0e999" as
   // 0 · inf) gave α = NaN, both of which break GGX. Ns <= 1e8 keeps α >= 1.4e-4, within the
   // [1e-4, 1] that scene.json's "roughness" allows.
-  if (m.type == MaterialType::Glossy && !(m.roughness >= 1e-4f && m.roughness <= 1.0f))
+  if (glossy && !(glossy->roughness >= 1e-4f && glossy->roughness <= 1.0f))
     throw InputError(mtlPath, place, "Ns must be a finite number of at most 1e8");
 }
 

@@ -1,9 +1,7 @@
-#include "strata/materials/bsdf.h"
+#include "strata/materials/glossy.h"
 
 #include <algorithm>
 #include <cmath>
-
-#include "strata/sampling/warps.h"
 
 namespace strata {
 namespace {
@@ -13,8 +11,6 @@ namespace {
 // stay far above the float underflow limit, so D, pdf and weight remain finite.
 constexpr float kMinAlpha = 1e-4f;
 
-float glossyAlpha(const Material& material) { return std::max(material.roughness, kMinAlpha); }
-
 // |cos θ| (1 + 2Λ(w)) for GGX, where Λ(w) = (√(1 + α² tan²θ) − 1) / 2 (Heitz 2014,
 // "Understanding the Masking-Shadowing Function", eq. 72). Expressed without tan θ, so it stays
 // finite at the horizon; every Smith term below is a ratio of these roots and the cosines, which
@@ -23,66 +19,35 @@ float smithRoot(const Vec3& w, float alpha) {
   return std::sqrt(alpha * alpha * (w.x * w.x + w.y * w.y) + w.z * w.z);
 }
 
-Vec3 reflect(const Vec3& w, const Vec3& m) { return 2.0f * dot(w, m) * m - w; }
-
 }  // namespace
 
-Bsdf::Bsdf(const Material& material, bool entering) : material_(&material), entering_(entering) {}
-
-Color Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
-  if (isSpecular() || wo.z <= 0 || wi.z <= 0) return Color(0.0f);
-  if (material_->type == MaterialType::Diffuse) return material_->albedo * kInvPi;
+Color GlossyMaterial::eval(const Vec3& wo, const Vec3& wi, bool) const {
+  if (wo.z <= 0 || wi.z <= 0) return Color(0.0f);
   // f = R D G2 / (4 cos θo cos θi) with the height-correlated Smith G2 = 1 / (1 + Λo + Λi)
   // (Heitz 2014, eq. 99) = 2 cos θo cos θi / (root_o cos θi + root_i cos θo): the cosines cancel.
-  const float alpha = glossyAlpha(*material_);
+  const float alpha = std::max(roughness, kMinAlpha);
   const Vec3 m = normalize(wo + wi);
   const float denominator = 2.0f * (smithRoot(wo, alpha) * wi.z + smithRoot(wi, alpha) * wo.z);
-  return material_->reflectance * (ggxD(m, alpha) / denominator);
+  return reflectance * (ggxD(m, alpha) / denominator);
 }
 
-float Bsdf::pdf(const Vec3& wo, const Vec3& wi) const {
-  if (isSpecular() || wo.z <= 0 || wi.z <= 0) return 0.0f;
-  if (material_->type == MaterialType::Diffuse) return pdfCosineHemisphere(wi);
+float GlossyMaterial::pdf(const Vec3& wo, const Vec3& wi, bool) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
   // Visible normals mapped through the reflection Jacobian dω_m/dω_i = 1 / (4 wo·m):
   // D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cos θo) = D(m) / (2 (cos θo + root_o)).
-  const float alpha = glossyAlpha(*material_);
+  const float alpha = std::max(roughness, kMinAlpha);
   return ggxD(normalize(wo + wi), alpha) / (2.0f * (wo.z + smithRoot(wo, alpha)));
 }
 
-std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, Point2 u, float uLobe) const {
-  // The frame faces wo, so wo.z ≤ 0 only at (or rounding past) the horizon: nothing to scatter.
-  if (wo.z <= 0) return std::nullopt;
-  switch (material_->type) {
-    case MaterialType::Diffuse: {
-      const Vec3 wi = sampleCosineHemisphere(u);
-      if (wi.z <= 0) return std::nullopt;
-      return BsdfSample{wi, material_->albedo, pdfCosineHemisphere(wi), false};
-    }
-    case MaterialType::Mirror:
-      return BsdfSample{{-wo.x, -wo.y, wo.z}, material_->reflectance, 0.0f, true};
-    case MaterialType::Dielectric: {
-      const float eta = entering_ ? material_->ior : 1.0f / material_->ior;
-      // Choosing each lobe with its own Fresnel weight makes both weights F/F and (1−F)/(1−F);
-      // refraction keeps only the 1/eta² radiance compression. Total internal reflection returns
-      // F = 1, and uLobe < 1 then always reflects.
-      if (uLobe < fresnelDielectric(wo.z, eta))
-        return BsdfSample{{-wo.x, -wo.y, wo.z}, Color(1.0f), 0.0f, true};
-      const float sin2T = (1.0f - wo.z * wo.z) / (eta * eta);
-      const float cosT = std::sqrt(std::max(0.0f, 1.0f - sin2T));
-      return BsdfSample{
-          {-wo.x / eta, -wo.y / eta, -cosT}, Color(1.0f / (eta * eta)), 0.0f, true, eta};
-    }
-    case MaterialType::Glossy:
-      break;
-  }
-  const float alpha = glossyAlpha(*material_);
+std::optional<BsdfSample> GlossyMaterial::sample(const Vec3& wo, Point2 u, float, bool) const {
+  const float alpha = std::max(roughness, kMinAlpha);
   const Vec3 wi = reflect(wo, sampleGgxVisibleNormal(wo, alpha, u));
   if (wi.z <= 0) return std::nullopt;
   // f cos θi / pdf = R G2 / G1(wo) = R cos θi (cos θo + root_o) / (root_o cos θi + root_i cos θo).
   // root_i ≥ cos θi bounds this by R, so it cannot blow up at grazing angles.
   const float rootO = smithRoot(wo, alpha), rootI = smithRoot(wi, alpha);
   const float g2OverG1 = wi.z * (wo.z + rootO) / (rootO * wi.z + rootI * wo.z);
-  return BsdfSample{wi, material_->reflectance * g2OverG1, pdf(wo, wi), false};
+  return BsdfSample{wi, reflectance * g2OverG1, pdf(wo, wi, false), false};
 }
 
 // Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces", eq. 33:
@@ -115,17 +80,6 @@ Vec3 sampleGgxVisibleNormal(const Vec3& wo, float alpha, Point2 u) {
   const float p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * r * std::sin(phi);
   const Vec3 nh = t1 * p1 + t2 * p2 + vh * std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2));
   return normalize(Vec3(alpha * nh.x, alpha * nh.y, std::max(0.0f, nh.z)));
-}
-
-// The Fresnel equations for the s- and p-polarised amplitudes, averaged in power (Born & Wolf,
-// §1.5). Snell's law gives cos θt; no real θt means total internal reflection.
-float fresnelDielectric(float cosThetaI, float eta) {
-  const float sin2T = (1.0f - cosThetaI * cosThetaI) / (eta * eta);
-  if (sin2T >= 1.0f) return 1.0f;
-  const float cosT = std::sqrt(1.0f - sin2T);
-  const float rs = (cosThetaI - eta * cosT) / (cosThetaI + eta * cosT);
-  const float rp = (eta * cosThetaI - cosT) / (eta * cosThetaI + cosT);
-  return 0.5f * (rs * rs + rp * rp);
 }
 
 }  // namespace strata

@@ -1,0 +1,36 @@
+// `glossy` — GGX (Trowbridge–Reitz) microfacet reflection with the height-correlated Smith
+// masking-shadowing term, constant Fresnel = reflectance, sampled by visible normals (Heitz 2018).
+//   reflectance [r, g, b] in [0, 1]
+//   roughness in [1e-4, 1]: GGX α (not perceptual roughness)
+#pragma once
+
+#include <array>
+
+#include "strata/materials/scattering.h"
+
+namespace strata {
+
+// GGX distribution with isotropic α, in the local frame.
+float ggxD(const Vec3& m, float alpha);
+float ggxSmithG1(const Vec3& w, float alpha);
+// Heitz 2018, "Sampling the GGX Distribution of Visible Normals": a microfacet normal m drawn with
+// density D_wo(m) = G1(wo) max(0, wo·m) D(m) / wo.z.
+Vec3 sampleGgxVisibleNormal(const Vec3& wo, float alpha, Point2 u);
+
+struct GlossyMaterial {
+  static constexpr std::string_view kName = "glossy";
+  static constexpr std::array<const char*, 2> kFields = {"reflectance", "roughness"};
+  static constexpr bool kSpecular = false;
+  static GlossyMaterial read(const MaterialReader& r) {
+    return {r.color("reflectance", 0, 1), r.number("roughness", 1e-4, 1.0)};
+  }
+
+  Color reflectance{1.0f};
+  float roughness = 0.1f;
+
+  Color eval(const Vec3& wo, const Vec3& wi, bool) const;
+  float pdf(const Vec3& wo, const Vec3& wi, bool) const;
+  std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe, bool) const;
+};
+
+}  // namespace strata

@@ -1,0 +1,44 @@
+// What every material kind's scattering functions share: the sample they return, and the reader
+// they take their scene-file parameters from.
+//
+// Conventions (χ²-tested in bsdf_test.cpp). All directions are unit vectors in the LOCAL shading
+// frame, z = shading normal, which faces the side the path arrives from (two-sided shading); wo
+// points away from the surface. A kind K provides
+// - `K::kName`, `K::kFields` (its scene-file fields besides "type" and "emission"),
+//   `static K read(const MaterialReader&)`, `K::kSpecular` (only delta lobes);
+// - eval(wo, wi, entering): f(wo, wi) WITHOUT the cosine; 0 for delta lobes;
+// - pdf(wo, wi, entering): the solid-angle density sample() draws wi with; 0 for delta lobes;
+// - sample(wo, u, uLobe, entering): weight = f·|cos θi| / pdf (the throughput factor); for delta
+//   lobes the lobe's reflectance/transmittance over its selection probability, pdf = 0,
+//   `specular` = true. u picks the direction, uLobe the lobe.
+// `entering`: wo is on the outside of the surface (its front face), as a dielectric needs.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "strata/core/vec.h"
+
+namespace strata {
+
+struct BsdfSample {
+  Vec3 wi;
+  Color weight;  // f·|cos θi| / pdf
+  float pdf;     // solid angle; 0 for a delta lobe
+  bool specular;
+  float eta = 1;  // relative index of refraction of a transmission (1 for reflection)
+};
+
+// A material kind's parameters from the scene file; each call names its field, and a value out of
+// range is an input error naming the file and the field.
+class MaterialReader {
+ public:
+  virtual ~MaterialReader() = default;
+  virtual Color color(std::string_view field, float min, float max) const = 0;
+  virtual float number(std::string_view field, double min, double max) const = 0;
+};
+
+// Mirror reflection of w about the normal m (both pointing away from the surface).
+inline Vec3 reflect(const Vec3& w, const Vec3& m) { return 2.0f * dot(w, m) * m - w; }
+
+}  // namespace strata
