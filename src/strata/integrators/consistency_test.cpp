@@ -177,6 +177,8 @@ struct Twin {
   RenderScene::LightSamplerFactory make;
 };
 
+void PrintTo(const Twin& twin, std::ostream* os) { *os << twin.name; }
+
 class WrongLightProbabilities : public testing::TestWithParam<Twin> {};
 
 TEST_P(WrongLightProbabilities, AreCaught) {

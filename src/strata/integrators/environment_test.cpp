@@ -67,6 +67,8 @@ struct Case {
   int maxDepth;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.preset << " at max depth " << c.maxDepth; }
+
 class ConstantSky : public testing::TestWithParam<Case> {};
 
 // Checks every pixel (and channel) of a render against `expected`, and that the test resolves a

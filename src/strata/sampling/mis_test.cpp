@@ -32,7 +32,9 @@ TEST(Mis, WeightsStayFiniteAndSumToOneAtExtremePdfs) {
         EXPECT_LE(wa, 1.0f);
         EXPECT_NEAR(wa + wb, 1.0f, 1e-6f) << a << " " << b;
       }
-      if (a == b) EXPECT_EQ(powerHeuristic(a, b), 0.5f) << a;
+      if (a == b) {
+        EXPECT_EQ(powerHeuristic(a, b), 0.5f) << a;
+      }
     }
   // The naive form fails exactly where the guarded one is needed: the test can tell them apart.
   const float naive = (1e20f * 1e20f) / (1e20f * 1e20f + 1e20f * 1e20f);
