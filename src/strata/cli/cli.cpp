@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -52,7 +53,7 @@ struct RenderArgs {
   std::string checkpointPath, resumePath;
   double checkpointEvery = 60;
   std::vector<int> debugPixel;
-  std::optional<uint64_t> debugSample;
+  std::optional<int64_t> debugSample;
 };
 
 // SIGINT / SIGTERM: the first asks the render to stop after the tiles in flight (the images of
@@ -121,16 +122,15 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   const std::pair<std::string_view, bool> given[] = {
       {"mis", args.mis.has_value()},
       {"light_select", args.lightSelect.has_value()},
-      {"triangle_sampling", args.triangleSampling.has_value()}};
-  for (std::string_view name : ineffectiveSettings(s))
+      {"triangle_sampling", args.triangleSampling.has_value()},
+      {"rr", args.russianRoulette}};
+  for (const IneffectiveSetting& setting : ineffectiveSettings(s))
     for (const auto& [flag, wasGiven] : given)
-      if (flag == name && wasGiven) {
+      if (flag == setting.name && wasGiven) {
         std::string option(flag);
         std::replace(option.begin(), option.end(), '_', '-');
-        fmt::print(stderr,
-                   "strata: warning: --{} has no effect without next event estimation "
-                   "(integrator {}{})\n",
-                   option, s.integrator, args.noNee ? ", --no-nee" : "");
+        fmt::print(stderr, "strata: warning: --{} has no effect {} (integrator {}{})\n", option,
+                   setting.reason, s.integrator, args.noNee ? ", --no-nee" : "");
       }
   return s;
 }
@@ -143,7 +143,7 @@ int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
   if (x < 0 || y < 0 || x >= s.width || y >= s.height)
     throw InputError("--debug-pixel", "",
                      fmt::format("pixel {} {} is outside the {}x{} film", x, y, s.width, s.height));
-  const uint64_t index = args.debugSample.value_or(0);
+  const uint64_t index = uint64_t(args.debugSample.value_or(0));
   std::vector<TraceVertex> trace;
   const Color L = PathIntegrator(scene).replaySample(
       makeSampler(s.sampler, {uint64_t(s.seed), s.spp}), {x, y}, index, trace);
@@ -246,6 +246,8 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   if (args.outputs.empty() && args.debugPixel.empty()) args.outputs = defaultOutputs(loaded);
   for (const std::string& out : args.outputs) checkOutputPath(out, true);
   if (!args.statsPath.empty()) checkOutputPath(args.statsPath, false);
+  if (!args.resumePath.empty() && !std::filesystem::is_regular_file(args.resumePath))
+    throw InputError(args.resumePath, "", "no such checkpoint file (--resume)");
   const std::string checkpointPath =
       !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
   if (!checkpointPath.empty()) checkOutputPath(checkpointPath, false);
@@ -339,17 +341,18 @@ void addNamedOption(CLI::App* app, const std::string& flag, std::optional<std::s
   app->add_option(flag, target, help)->check(CLI::IsMember(names));
 }
 
-// A number of seconds > 0, refused with a message that says so (CLI11's PositiveNumber prints
-// its range as "0.000000 to 1.797…e308").
-CLI::Validator positiveSeconds() {
+// A finite number of seconds, > 0 (`strictlyPositive`) or ≥ 0, refused with a message that says
+// so (CLI11's PositiveNumber prints its range as "0.000000 to 1.797…e308").
+CLI::Validator seconds(bool strictlyPositive) {
+  const std::string bound = strictlyPositive ? "> 0" : ">= 0";
   return CLI::Validator(
-      [](std::string& value) {
-        double seconds = 0;
-        if (!CLI::detail::lexical_cast(value, seconds) || !(seconds > 0) || !std::isfinite(seconds))
-          return "must be a number of seconds > 0, got " + value;
-        return std::string();
+      [=](std::string& value) {
+        double s = 0;
+        const bool ok = CLI::detail::lexical_cast(value, s) && std::isfinite(s) &&
+                        (strictlyPositive ? s > 0 : s >= 0);
+        return ok ? std::string() : "must be a number of seconds " + bound + ", got " + value;
       },
-      "SECONDS > 0");
+      "SECONDS " + bound);
 }
 
 int compareCommand(const std::string& testPath, const std::string& referencePath,
@@ -446,14 +449,14 @@ int runCli(int argc, char** argv) {
       ->add_option("--time-budget", args.timeBudget,
                    "render passes until SECONDS have passed (no pass starts after it), up to --spp "
                    "if given, else without an spp limit; stats report the spp reached")
-      ->check(positiveSeconds());
+      ->check(seconds(true));
   render->add_option("--checkpoint", args.checkpointPath,
                      "save the accumulation state to FILE (atomically) every --checkpoint-every "
                      "seconds and at the end, for --resume");
   render
       ->add_option("--checkpoint-every", args.checkpointEvery,
-                   "seconds between checkpoints (default 60)")
-      ->check(CLI::NonNegativeNumber);
+                   "seconds between checkpoints (default 60; 0: after every pass)")
+      ->check(seconds(false));
   CLI::Option* debugPixel =
       render
           ->add_option("--debug-pixel", args.debugPixel,
@@ -463,6 +466,7 @@ int runCli(int argc, char** argv) {
   render
       ->add_option("--debug-sample", args.debugSample,
                    "the sample index for --debug-pixel (default 0)")
+      ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()))
       ->needs(debugPixel);
   render->add_option("--resume", args.resumePath,
                      "continue the render saved in FILE (same scene and settings; --spp may be "

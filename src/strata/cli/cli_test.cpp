@@ -329,6 +329,19 @@ TEST(Cli, MessagesANewUserMeets) {
   EXPECT_NE(dirCheckpoint.err.find("is a directory"), std::string::npos) << dirCheckpoint.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/f.exr")) << "checked before rendering";
 
+  const CliResult every = run({"render", "furnace", "--checkpoint-every", "-1"});
+  EXPECT_EQ(every.code, kExitBadInput);
+  EXPECT_NE(every.err.find("must be a number of seconds >= 0, got -1"), std::string::npos)
+      << every.err;
+  EXPECT_EQ(run({"render", "furnace", "--checkpoint-every", "nan"}).code, kExitBadInput);
+  const CliResult sample =
+      run({"render", "furnace", "--debug-pixel", "1", "1", "--debug-sample", "-1"});
+  EXPECT_EQ(sample.code, kExitBadInput);
+  EXPECT_NE(sample.err.find("--debug-sample"), std::string::npos) << sample.err;
+  const CliResult resume = run({"render", "furnace", "--quiet", "--resume", dir + "/none.ckpt"});
+  EXPECT_EQ(resume.code, kExitBadInput);
+  EXPECT_NE(resume.err.find("none.ckpt: no such checkpoint file"), std::string::npos) << resume.err;
+
   const CliResult unknown = run({"nosuch"});
   EXPECT_EQ(unknown.code, kExitBadInput);
   EXPECT_NE(unknown.err.find("unknown command 'nosuch' (commands: render, scenes, compare)"),
@@ -345,8 +358,13 @@ TEST(Cli, IneffectiveSwitchesWarn) {
   EXPECT_NE(noNee.err.find("warning: --mis has no effect without next event estimation"),
             std::string::npos)
       << noNee.err;
+  const CliResult shortPaths = run({"render", "furnace", "--spp", "1", "--quiet", "--rr",
+                                    "--max-depth", "2", "-o", dir + "/c.exr"});
+  EXPECT_NE(shortPaths.err.find("warning: --rr has no effect at max_depth 2 or less"),
+            std::string::npos)
+      << shortPaths.err;
   const CliResult withNee = run({"render", "furnace", "--spp", "1", "--quiet", "--integrator",
-                                 "nee", "--mis", "power", "-o", dir + "/b.exr"});
+                                 "nee", "--mis", "power", "--rr", "-o", dir + "/b.exr"});
   EXPECT_EQ(withNee.code, kExitOk);
   EXPECT_EQ(withNee.err.find("warning"), std::string::npos) << withNee.err;
 }

@@ -5,10 +5,13 @@
 // Shading normals and light leaks. Where a mesh gives vertex normals, `ns` interpolates them
 // (turned to ng's side), and BSDFs are evaluated in the frame of ns. A direction can then be
 // above the shading hemisphere but below the geometric surface (or the reverse) and would leak
-// light through it. The rule, in one place (PathIntegrator, `crossesAsSampled`): a scattered
-// direction counts only when the geometric normal agrees with the BSDF about the side it leaves
-// on — reflection stays on the arriving side of ng, transmission crosses it; otherwise it
-// contributes nothing (pbrt-v3's rule for BSDF::f).
+// light through it. The rule, in one place (PathIntegrator's Vertex::leavesAsSampled): a
+// scattered direction counts only when the geometric normal agrees with the BSDF about the side
+// it leaves on — reflection stays on the arriving side of ng, transmission crosses it; otherwise
+// it contributes nothing. This is stricter than pbrt-v3, which uses ng only to choose between the
+// reflection and transmission lobes (and would still let a reflection below the surface count);
+// applied to NEE and to the continuation alike, it keeps both strategies integrating the same
+// function.
 #pragma once
 
 #include "strata/geometry/accel.h"
@@ -35,7 +38,7 @@ struct SurfaceInteraction {
   Vec3 spawnOrigin(const Vec3& w) const { return offsetRayOrigin(p, pError, ng, w); }
 };
 
-// The geometric part of the interaction (material and light are the render scene's to add).
+// The interaction at `hit`, with its material; the area light is the render scene's to add.
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace strata

@@ -13,10 +13,10 @@
 #include <string>
 
 #include "strata/integrators/presets.h"
-#include "strata/lights/light_array.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
+#include "tests/support/wrong_light_samplers.h"
 
 namespace strata {
 namespace {
@@ -100,28 +100,6 @@ std::vector<Config> configs() {
   return out;
 }
 
-// Deliberately wrong twins of the light array. Overstated: its picks, with every probability it
-// reports 2 % higher than the probability it really picks with. ForgottenPmf: truthful to NEE,
-// but the probability MIS weighs light hits by is 1, as if the light had not been selected.
-class OverstatedLightArray : public LightArray {
- public:
-  using LightArray::LightArray;
-  std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const override {
-    std::optional<SampledLight> s = LightArray::sample(ctx, u);
-    if (s) s->pmf *= 1.02f;
-    return s;
-  }
-  float pmf(const LightSampleContext& ctx, const Light& light) const override {
-    return 1.02f * LightArray::pmf(ctx, light);
-  }
-};
-
-class ForgottenPmfLightArray : public LightArray {
- public:
-  using LightArray::LightArray;
-  float pmf(const LightSampleContext&, const Light&) const override { return 1.0f; }
-};
-
 // The largest |z| over blocks and channels.
 double maxBlockZ(const Film& test, const Film& reference, std::string* where) {
   double worst = 0;
@@ -170,7 +148,7 @@ TEST(Consistency, EveryConfigurationConvergesToTheReference) {
   }
 }
 
-// The same test, on the scene where the reference is precise enough, must reject both twins.
+// The same test, on the scene where the reference is precise enough, must reject the twin.
 struct Twin {
   const char* name;
   const char* preset;
@@ -198,13 +176,10 @@ TEST_P(WrongLightProbabilities, AreCaught) {
   RecordProperty("max_abs_z", std::to_string(worst));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Twins, WrongLightProbabilities,
-    testing::Values(Twin{"nee_overstated_by_2_percent", "nee",
-                         [](LightList l) { return std::make_unique<OverstatedLightArray>(l); }},
-                    Twin{"mis_forgets_the_pmf", "mis",
-                         [](LightList l) { return std::make_unique<ForgottenPmfLightArray>(l); }}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Twins, WrongLightProbabilities,
+                         testing::Values(Twin{"mis_forgets_the_pmf", "mis",
+                                              test::make<test::ForgottenPmfLightArray>()}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace strata

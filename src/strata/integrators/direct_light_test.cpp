@@ -3,16 +3,19 @@
 // of irradiance tensors", eq. 10): E = (L_e / 2) Σᵢ θᵢ (n · Γᵢ), with θᵢ the angle edge i subtends
 // at the point and Γᵢ the unit normal of the plane through the point and edge i. An unshadowed
 // Lambertian point then reflects L = ρ/π · E. Every preset with max_depth 1 must agree (z-test on
-// the measured variance). This is the check that exposed Cycles 3.4's mesh-light bias
+// the measured variance), and a light sampler that overstates its probabilities by 2 % must be
+// rejected. This is the check that exposed Cycles 3.4's mesh-light bias
 // (tools/cycles/README.md).
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
+#include "tests/support/wrong_light_samplers.h"
 
 namespace strata {
 namespace {
@@ -45,42 +48,62 @@ struct Point {
   D3 x, n;
 };
 
-TEST(DirectLight, EveryPresetMatchesLambertsPolygonFormula) {
-  const Scene scene = loadSceneByPathOrName("cornell-box");
-  // The Cornell light's corners (cornell-box.obj), and two points it sees unshadowed.
-  const std::vector<D3> light = {
-      {343, 548.7, 227}, {343, 548.7, 332}, {213, 548.7, 332}, {213, 548.7, 227}};
-  const std::array<Point, 2> points = {
-      {{"back wall", {278, 400, 559.2}, {0, 0, -1}}, {"floor", {450, 0, 60}, {0, 1, 0}}}};
-  const Color emission(17, 12, 4), white(0.725f, 0.71f, 0.68f);
-  const std::array<const char*, 4> presets = {"reference", "bsdf", "nee", "mis"};
-  const double z = test::zThreshold(0.01, int(points.size() * presets.size() * 3));
-  constexpr int kSamples = 400'000;
+// The Cornell light's corners (cornell-box.obj), and two points it sees unshadowed.
+const std::vector<D3> kLight = {
+    {343, 548.7, 227}, {343, 548.7, 332}, {213, 548.7, 332}, {213, 548.7, 227}};
+const std::array<Point, 2> kPoints = {
+    {{"back wall", {278, 400, 559.2}, {0, 0, -1}}, {"floor", {450, 0, 60}, {0, 1, 0}}}};
+const Color kEmission(17, 12, 4), kWhite(0.725f, 0.71f, 0.68f);
+constexpr int kSamples = 400'000;
 
-  for (const Point& point : points) {
-    const double e = lambertPolygon(light, point.x, point.n);
-    // A 1×1-pixel camera 1 mm in front of the point, looking straight at it through a field of
-    // view so narrow (1e-4°) that every ray lands within 1e-9 mm of it.
-    Scene atPoint = scene;
-    const Vec3 x(float(point.x.x), float(point.x.y), float(point.x.z));
-    const Vec3 n(float(point.n.x), float(point.n.y), float(point.n.z));
-    atPoint.camera = {x + n, x, Frame(n).s, 1e-4f};
-    atPoint.settings.width = atPoint.settings.height = 1;
+// Direct light (max_depth 1) at `point` with `preset`: a 1×1-pixel camera 1 mm in front of the
+// point, looking straight at it through a field of view so narrow (1e-4°) that every ray lands
+// within 1e-9 mm of it.
+PixelStats directLight(const Point& point, const char* preset,
+                       const RenderScene::LightSamplerFactory& lightSampler = {}) {
+  Scene scene = loadSceneByPathOrName("cornell-box");
+  const Vec3 x(float(point.x.x), float(point.x.y), float(point.x.z));
+  const Vec3 n(float(point.n.x), float(point.n.y), float(point.n.z));
+  scene.camera = {x + n, x, Frame(n).s, 1e-4f};
+  scene.settings.width = scene.settings.height = 1;
+  Settings settings = test::presetSettings(scene, preset);
+  settings.maxDepth = 1;
+  return test::renderScene(scene, settings, kSamples, 0, 17, lightSampler).film.at(0, 0);
+}
+
+double expected(const Point& point, int channel) {
+  return kWhite[channel] / M_PI * kEmission[channel] * lambertPolygon(kLight, point.x, point.n);
+}
+
+TEST(DirectLight, EveryPresetMatchesLambertsPolygonFormula) {
+  const std::array<const char*, 4> presets = {"reference", "bsdf", "nee", "mis"};
+  const double z = test::zThreshold(0.01, int(kPoints.size() * presets.size() * 3));
+  for (const Point& point : kPoints)
     for (const char* preset : presets) {
-      Settings settings = test::presetSettings(atPoint, preset);
-      settings.maxDepth = 1;
-      const auto r = test::renderScene(atPoint, settings, kSamples, 0, 17);
+      const PixelStats p = directLight(point, preset);
       for (int c = 0; c < 3; ++c) {
-        const double mean = r.film.at(0, 0).mean[c];
-        const double sigma = std::sqrt(r.film.at(0, 0).varianceOfMean(c));
-        const double expected = white[c] / M_PI * emission[c] * e;
-        EXPECT_NEAR(mean, expected, z * sigma + 1e-6 * expected)
+        const double mean = p.mean[c], sigma = std::sqrt(p.varianceOfMean(c));
+        EXPECT_NEAR(mean, expected(point, c), z * sigma + 1e-6 * expected(point, c))
             << point.name << ", " << preset << ", channel " << c;
         // With light sampling the test resolves a 1 % error in the light (as Cycles 3.4 has).
-        if (settings.nee) {
-          EXPECT_GT(std::fabs(mean - 1.01 * expected), z * sigma) << point.name << ", " << preset;
+        if (std::string(preset) == "nee" || std::string(preset) == "mis") {
+          EXPECT_GT(std::fabs(mean - 1.01 * expected(point, c)), z * sigma)
+              << point.name << ", " << preset;
         }
       }
+    }
+}
+
+// The wrong twin: a light array that claims 2 % more probability than it picks with. Under NEE
+// every estimate is 2 % low, and the same test must reject it at every point and channel.
+TEST(DirectLight, OverstatedLightProbabilitiesAreRejected) {
+  const double z = test::zThreshold(0.01, int(kPoints.size()) * 3);
+  for (const Point& point : kPoints) {
+    const PixelStats p = directLight(point, "nee", test::make<test::OverstatedLightArray>());
+    for (int c = 0; c < 3; ++c) {
+      const double mean = p.mean[c], sigma = std::sqrt(p.varianceOfMean(c));
+      EXPECT_GT(std::fabs(mean - expected(point, c)), z * sigma) << point.name << ", channel " << c;
+      EXPECT_NEAR(mean, expected(point, c) / 1.02, z * sigma) << "the bias is the 2 % it claims";
     }
   }
 }

@@ -7,8 +7,9 @@
 // hemisphere above the plane is lit (the light-leak rule, geometry/interaction.h), and the
 // cosine-weighted sky over that lune is the isotropic-sky formula of tilted surfaces:
 // ∫ cos θ_s dω = π (1 + cos β) / 2, so L = albedo · Le · (1 + cos β) / 2.
-// Every preset must agree (z-test on the measured variances); cosine-weighted sky sampling of a
-// diffuse surface has no variance at all, so nee and mis must hit the value to float rounding.
+// Every preset must agree (z-test on the measured variances); on the untilted plane and the sphere
+// cosine-weighted sky sampling of a diffuse surface has no variance at all, so nee and mis hit the
+// value to float rounding there.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -54,19 +54,23 @@ float PathIntegrator::continuationPdf(const Vertex& v, const Vec3& wi) const {
 }
 
 // THE NEE RULE (lecture slides 28–29), in one place: how much of the emission that a path finds
-// by itself — on `light`, along direction wi from `previous`, at pLight — is counted.
+// by itself — on `light`, along direction wi from `previous`, at pLight — is counted. (The first
+// vertex after the camera has no `previous`: NEE could not have sampled its light, so it counts
+// in full; radiance() passes weight 1 there.)
 float PathIntegrator::emissionWeight(const Vertex& previous, const Light& light, const Vec3& wi,
                                      const Vec3& pLight) const {
   // Without NEE the path is the only way to find light: count it all.
   if (!settings_.nee) return 1.0f;
-  // At the first vertex after the camera, and after a specular bounce, NEE could not have
-  // sampled this light, so the path's own hit is the only estimate: count it.
+  // After a specular bounce NEE could not have sampled this light, so the path's own hit is the
+  // only estimate: count it.
   if (previous.specularBounce) return 1.0f;
+  // Likewise where NEE's density for this direction is 0 (a light it cannot sample from there).
+  const float pdfLight =
+      scene_.lightSampler().pmf(previous.ctx, light) * light.pdfLi(previous.ctx, wi, pLight);
+  if (!(pdfLight > 0)) return 1.0f;
   // Otherwise NEE at `previous` already counted this light…
   if (settings_.mis == MisMode::None) return 0.0f;
   // …unless MIS shares it between both strategies by their pdfs for this same direction.
-  const float pdfLight =
-      scene_.lightSampler().pmf(previous.ctx, light) * light.pdfLi(previous.ctx, wi, pLight);
   return misWeight(previous.directionPdf, pdfLight);
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "strata/sampling/warps.h"
 
@@ -67,6 +69,9 @@ std::vector<uint32_t> allocateSlots(const std::vector<double>& importance, uint3
 LightArray::LightArray(LightList lights) : lights_(lights.begin(), lights.end()) {
   const size_t n = lights_.size();
   if (n == 0) return;
+  // Slots are 32-bit: 2²⁸ lights of 16 slots each, 16 GiB of table, is beyond this machine anyway.
+  if (n > UINT32_MAX / kSlotsPerLight)
+    throw std::length_error("the light array holds at most 2^28 lights, not " + std::to_string(n));
   std::vector<double> importance(n);
   double total = 0;
   for (size_t i = 0; i < n; ++i) {

@@ -980,7 +980,10 @@ TEST(RenderSceneLights, OneLightPerEmissivePrimitiveTrianglesFirstThenTheEnviron
     ASSERT_NE(light, nullptr) << i;
     const Triangle& t = triangles[i];
     EXPECT_EQ(light->emission(), t.emission) << i;
-    EXPECT_FLOAT_EQ(light->area(), 0.5f * length(cross(t.p1 - t.p0, t.p2 - t.p0))) << i;
+    // Φ = π A Le: the power carries the area.
+    EXPECT_FLOAT_EQ(light->power().z,
+                    t.emission.z * kPi * 0.5f * length(cross(t.p1 - t.p0, t.p2 - t.p0)))
+        << i;
     const Vec3 n = normalize(cross(t.p1 - t.p0, t.p2 - t.p0)), c = (t.p0 + t.p1 + t.p2) / 3.0f;
     for (const Vec3& ref : {c + n, c - 2.0f * n, Vec3(3, -1, 0.7f)}) {
       // Both in double from the same float corners: they differ by double rounding only.

@@ -25,7 +25,6 @@ class TriangleLight : public AreaLight {
   // Φ = π · A · Le (per channel): a one-sided Lambertian emitter.
   Color power() const override { return emission() * (kPi * area_); }
 
-  float area() const { return area_; }
   // The solid angle the triangle subtends at `ref` (Van Oosterom & Strackee 1983), in double.
   double solidAngle(const Vec3& ref) const;
 

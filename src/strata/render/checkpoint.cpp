@@ -9,6 +9,7 @@
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
 #include "strata/core/hash.h"
+#include "strata/samplers/registry.h"
 
 namespace strata {
 
@@ -27,7 +28,8 @@ struct Header {
 uint64_t renderFingerprint(const Scene& scene, const Settings& settings) {
   uint64_t h = hashCombine(0x5354524154414650ull, scene.contentHash);
   for (const SettingValue& setting : describeSettings(settings)) {
-    if (setting.name == "spp") continue;
+    // The target spp may grow on resume — unless the sampler's numbers depend on it.
+    if (setting.name == "spp" && !samplerNeedsFixedSpp(settings.sampler)) continue;
     h = hashCombine(h, hashBytes(setting.name));
     h = hashCombine(h, std::visit(
                            [](const auto& v) {

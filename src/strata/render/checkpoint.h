@@ -5,8 +5,8 @@
 //
 // A fingerprint of everything that shapes the image is stored alongside: the bytes of every file
 // the scene was loaded from, and every setting as describeSettings() writes it out — except the
-// target spp, which may grow. Resuming with anything else is refused; a setting added later is
-// covered without touching this file.
+// target spp, which may grow (unless the sampler needs its spp fixed in advance). Resuming with
+// anything else is refused; a setting added later is covered without touching this file.
 #pragma once
 
 #include <cstdint>

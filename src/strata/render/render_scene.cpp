@@ -56,8 +56,10 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
     sphereLights_[i] = add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()));
   }
   if (scene_.environment && !isBlack(scene_.environment->radiance))
-    infiniteLights_.push_back(add(std::make_unique<EnvironmentLight>(
-        scene_.environment->radiance, boundingRadius(scene_), lights_.size())));
+    add(std::make_unique<EnvironmentLight>(scene_.environment->radiance, boundingRadius(scene_),
+                                           lights_.size()));
+  for (const Light* light : lightList_)
+    if (light->type() == Light::Type::Infinite) infiniteLights_.push_back(light);
 
   if (lightSampler) {
     lightSampler_ = lightSampler(lightList_);

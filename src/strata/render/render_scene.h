@@ -43,7 +43,6 @@ class RenderScene {
   bool intersect(const Ray& ray, SurfaceInteraction& hit) const;
   // Whether anything lies in (0, ray.tMax): the shadow-ray query.
   bool occluded(const Ray& ray) const { return accel_.occluded(ray); }
-  const Accel& accel() const { return accel_; }
 
   LightList lights() const { return lightList_; }
   LightList infiniteLights() const { return infiniteLights_; }

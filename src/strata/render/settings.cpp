@@ -21,11 +21,19 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
   };
 }
 
-std::vector<std::string_view> ineffectiveSettings(const Settings& s) {
+std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
+  std::vector<IneffectiveSetting> none;
   // Light selection, triangle sampling and the MIS heuristic only act on NEE's shadow rays and on
   // the weights of the light hits NEE competes with.
-  if (!s.nee) return {"mis", "light_select", "triangle_sampling"};
-  return {};
+  constexpr std::string_view kWithoutNee = "without next event estimation";
+  if (!s.nee)
+    for (std::string_view name : {"mis", "light_select", "triangle_sampling"})
+      none.push_back({name, kWithoutNee});
+  // Roulette starts at the third vertex (PathIntegrator::kRouletteDepth), which max_depth ≤ 2
+  // never reaches.
+  if (s.russianRoulette && s.maxDepth <= 2)
+    none.push_back({"rr", "at max_depth 2 or less (roulette starts at the third vertex)"});
+  return none;
 }
 
 }  // namespace strata

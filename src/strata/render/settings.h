@@ -78,8 +78,11 @@ struct SettingValue {
 };
 std::vector<SettingValue> describeSettings(const Settings& settings);
 
-// The switches that change nothing for these settings (e.g. a MIS heuristic without NEE),
-// by their describeSettings() names, so a CLI can warn about those the user gave.
-std::vector<std::string_view> ineffectiveSettings(const Settings& settings);
+// The switches that change nothing for these settings (e.g. a MIS heuristic without NEE), by
+// their describeSettings() names and why, so a CLI can warn about those the user gave.
+struct IneffectiveSetting {
+  std::string_view name, reason;
+};
+std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& settings);
 
 }  // namespace strata

@@ -16,6 +16,7 @@ class IndependentSampler {
   static constexpr std::string_view kName = "independent";
   static constexpr std::string_view kDescription =
       "independent uniform random numbers in every dimension (no stratification)";
+  static constexpr bool kFixedSpp = false;  // any spp, and a resume may raise it
 
   explicit IndependentSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
 

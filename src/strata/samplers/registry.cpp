@@ -9,7 +9,8 @@ namespace {
 template <size_t... I>
 std::vector<SamplerInfo> infos(std::index_sequence<I...>) {
   return {SamplerInfo{std::variant_alternative_t<I, AnySampler>::kName,
-                      std::variant_alternative_t<I, AnySampler>::kDescription}...};
+                      std::variant_alternative_t<I, AnySampler>::kDescription,
+                      std::variant_alternative_t<I, AnySampler>::kFixedSpp}...};
 }
 
 template <size_t I = 0>
@@ -33,6 +34,12 @@ const std::vector<SamplerInfo>& samplerInfos() {
 bool isSamplerName(std::string_view name) {
   for (const SamplerInfo& info : samplerInfos())
     if (info.name == name) return true;
+  return false;
+}
+
+bool samplerNeedsFixedSpp(std::string_view name) {
+  for (const SamplerInfo& info : samplerInfos())
+    if (info.name == name) return info.fixedSpp;
   return false;
 }
 

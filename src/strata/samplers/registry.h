@@ -15,11 +15,14 @@ using AnySampler = std::variant<IndependentSampler>;
 
 struct SamplerInfo {
   std::string_view name, description;
+  bool fixedSpp;  // its numbers depend on the spp (see SamplerConfig)
 };
 
 // In the order of AnySampler; the first is the default.
 const std::vector<SamplerInfo>& samplerInfos();
 bool isSamplerName(std::string_view name);
+// Whether the sampler called `name` needs its spp fixed in advance (false for unknown names).
+bool samplerNeedsFixedSpp(std::string_view name);
 
 // The sampler called `name` (which must be one of samplerInfos()), configured for a render.
 AnySampler makeSampler(std::string_view name, const SamplerConfig& config);

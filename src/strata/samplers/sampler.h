@@ -50,7 +50,9 @@ constexpr Bounce bounce(int vertex) {
 }
 }  // namespace dims
 
-// What a render asks of a sampler type when it makes one: samplers with strata need the spp.
+// What a render asks of a sampler type when it makes one: samplers with strata need the spp. A
+// sampler whose numbers depend on the spp says so (kFixedSpp): a checkpoint then records the spp
+// and refuses a resume with another one (render/checkpoint.h), since its samples would differ.
 struct SamplerConfig {
   uint64_t seed = 0;
   int spp = 1;
@@ -60,6 +62,7 @@ template <class S>
 concept PixelSampler = std::copyable<S> &&
     requires(S s, const S c, Point2i p, uint64_t i, uint32_t d, const SamplerConfig& config) {
   S(config);
+  { S::kFixedSpp } -> std::convertible_to<bool>;
   s.startPixelSample(p, i);
   { c.get1D(d) } -> std::same_as<float>;       // in [0, 1)
   { c.get2D(d) } -> std::same_as<Point2>;      // dimensions d and d + 1, as one 2-D point

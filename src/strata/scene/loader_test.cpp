@@ -144,8 +144,13 @@ TEST(Loader, NormalsAndTextureCoordinates) {
             std::string::npos);
   EXPECT_NE(error(v + "f 1/1 2/1 3/1\n").find("texture coordinate index 1 is out of range"),
             std::string::npos);
-  // (tinyobjloader reads "nan" as 0; 1e40 overflows float to inf.)
-  EXPECT_NE(error(v + "vn 1e40 0 1\n").find("m.obj: line 5: normal (vn) must be finite"),
+  // tinyobjloader alone would read each of these as 0 or fill in 0.
+  for (const char* bad : {"vn 1e40 0 1", "vn nan 0 1", "vn a b c", "vn 0 0x 1", "vt inf 0"})
+    EXPECT_NE(error(v + bad + "\n").find("m.obj: line 5: "), std::string::npos) << bad;
+  EXPECT_NE(error(v + "vn nan 0 1\n").find("normal (vn) must be finite numbers, got 'nan'"),
+            std::string::npos);
+  EXPECT_NE(error(v + "vn 0 1\n").find("normal (vn) needs 3 numbers, got 2"), std::string::npos);
+  EXPECT_NE(error(v + "vt 0 0 0 0\n").find("texture coordinate (vt) needs 1 to 3 numbers"),
             std::string::npos);
   EXPECT_NE(
       error(v + "f 1//4294967298 2//1 3//1\n").find("normal index 4294967298 is out of range"),

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -328,6 +329,24 @@ void checkFaceIndices(const std::vector<std::string_view>& words, const ObjState
   }
 }
 
+// vn takes exactly 3 numbers, vt 1 to 3; each must be a finite float as a whole word
+// (tinyobjloader would read "nan", "abc" or "1x" as 0, and fill missing ones with 0).
+void checkNumbers(const std::vector<std::string_view>& words, const ObjState& state) {
+  const bool normal = words[0] == "vn";
+  const std::string what = normal ? "normal (vn)" : "texture coordinate (vt)";
+  const size_t count = words.size() - 1;
+  if (normal ? count != 3 : (count < 1 || count > 3))
+    state.fail(what + (normal ? " needs 3 numbers" : " needs 1 to 3 numbers") + ", got " +
+               std::to_string(count));
+  for (size_t k = 1; k < words.size(); ++k) {
+    const std::string word(words[k]);
+    char* end = nullptr;
+    const float value = std::strtof(word.c_str(), &end);
+    if (end != word.c_str() + word.size() || !std::isfinite(value))
+      state.fail(what + " must be finite numbers, got '" + shown(words[k]) + "'");
+  }
+}
+
 }  // namespace
 
 void appendObjMesh(const FileSource& files, const std::string& path, const std::string& content,
@@ -353,16 +372,16 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
   cb.normal_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
     auto& s = *static_cast<ObjState*>(user);
+    // Finite (checkNumbers saw the line); scaled by its largest component first, so that the
+    // length of a normal near FLT_MAX cannot overflow. A zero normal is kept as it is: the faces
+    // using it shade flat where it dominates.
     const Vec3 n{x, y, z};
-    if (!isFinite(n)) s.fail("normal (vn) must be finite");
-    const float len = length(n);
-    // A zero normal is kept as it is: the faces using it shade flat where it dominates.
-    s.scene.mesh.normals.push_back(len > 0 && std::isfinite(len) ? n / len : n);
+    const float largest = maxComponent(abs(n));
+    s.scene.mesh.normals.push_back(largest > 0 ? normalize(n / largest) : n);
     ++s.normalCount;
   };
   cb.texcoord_cb = [](void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
     auto& s = *static_cast<ObjState*>(user);
-    if (!std::isfinite(u) || !std::isfinite(v)) s.fail("texture coordinate (vt) must be finite");
     s.scene.mesh.uvs.push_back({u, v});
     ++s.uvCount;
   };
@@ -392,6 +411,7 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
         for (size_t k = 1; k < words.size(); ++k)
           if (exponentTooLong(words[k]))
             state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+        if (keyword != "v") checkNumbers(words, state);
       } else if (keyword == "f") {
         checkFaceIndices(words, state);
       } else if (keyword != "usemtl" && keyword != "mtllib") {

@@ -38,7 +38,7 @@ struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Corners> triangles;
   std::vector<uint32_t> materialIds;
-  std::vector<Vec3> normals;  // unit length
+  std::vector<Vec3> normals;  // unit length (zero where the file gave a zero normal)
   std::vector<Point2> uvs;
   std::vector<Corners> normalIndices;  // empty, or one per triangle
   std::vector<Corners> uvIndices;      // empty, or one per triangle
