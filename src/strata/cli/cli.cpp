@@ -107,6 +107,9 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   s.maxDepth = args.maxDepth.value_or(s.maxDepth);
   s.seed = args.seed.value_or(s.seed);
   s.sampler = args.sampler.value_or(s.sampler);
+  if (const auto problem = samplerSppProblem(s.sampler, s.spp))
+    throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
+                     fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
     throw InputError("--width/--height", "",
                      "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");

@@ -93,3 +93,39 @@ TEST(Renderer, AnySampleCanBeReplayed) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// Every sampler: bit-identical for any thread count, and any sample replays to what the render
+// added.
+TEST(Renderer, EverySamplerIsDeterministicAndReplayable) {
+  Scene scene = loadSceneByPathOrName("cornell-spheres");
+  scene.settings.width = 20;
+  scene.settings.height = 16;
+  for (const SamplerInfo& info : samplerInfos()) {
+    Settings settings = test::presetSettings(scene, "mis");
+    settings.sampler = std::string(info.name);
+    settings.maxDepth = 8;
+    const auto one = test::renderScene(scene, settings, 4, 1, 3);
+    const auto two = test::renderScene(scene, settings, 4, 2, 3);
+    EXPECT_EQ(one.film.meanRgb(), two.film.meanRgb()) << info.name;
+    EXPECT_EQ(one.film.varianceOfMeanRgb(), two.film.varianceOfMeanRgb()) << info.name;
+
+    settings.spp = 1;
+    settings.seed = 3;
+    const auto single = test::renderScene(scene, settings, 1, 2, 3);
+    const RenderScene renderScene(scene, settings);
+    const PathIntegrator integrator(renderScene);
+    const AnySampler sampler = makeSampler(settings.sampler, {3, 1});
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 20; ++x) {
+        std::vector<TraceVertex> trace;
+        const Color L = integrator.replaySample(sampler, {x, y}, 0, trace);
+        ASSERT_EQ(double(L.y), single.film.at(x, y).mean[1]) << info.name << " " << x << " " << y;
+      }
+  }
+}
+
+}  // namespace
+}  // namespace strata

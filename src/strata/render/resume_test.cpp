@@ -119,6 +119,12 @@ TEST(Resume, FingerprintCoversEverySettingButSpp) {
   Settings moreSpp = base;
   moreSpp.spp *= 2;
   EXPECT_EQ(renderFingerprint(scene, moreSpp), renderFingerprint(scene, base));
+  // …unless the sampler lays its strata out for the spp: then a resume with another is refused.
+  Settings stratified = base, moreStrata = base;
+  stratified.sampler = moreStrata.sampler = "stratified";
+  stratified.spp = 16;
+  moreStrata.spp = 64;
+  EXPECT_NE(renderFingerprint(scene, moreStrata), renderFingerprint(scene, stratified));
 }
 
 // Through the command line: checkpoint a short render, resume it to more spp.

@@ -4,6 +4,8 @@
 // are as independent as those of different samples).
 #pragma once
 
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include "strata/core/hash.h"
@@ -17,6 +19,7 @@ class IndependentSampler {
   static constexpr std::string_view kDescription =
       "independent uniform random numbers in every dimension (no stratification)";
   static constexpr bool kFixedSpp = false;  // any spp, and a resume may raise it
+  static std::optional<std::string> sppProblem(int) { return std::nullopt; }
 
   explicit IndependentSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
 

@@ -10,7 +10,8 @@ template <size_t... I>
 std::vector<SamplerInfo> infos(std::index_sequence<I...>) {
   return {SamplerInfo{std::variant_alternative_t<I, AnySampler>::kName,
                       std::variant_alternative_t<I, AnySampler>::kDescription,
-                      std::variant_alternative_t<I, AnySampler>::kFixedSpp}...};
+                      std::variant_alternative_t<I, AnySampler>::kFixedSpp,
+                      &std::variant_alternative_t<I, AnySampler>::sppProblem}...};
 }
 
 template <size_t I = 0>
@@ -41,6 +42,12 @@ bool samplerNeedsFixedSpp(std::string_view name) {
   for (const SamplerInfo& info : samplerInfos())
     if (info.name == name) return info.fixedSpp;
   return false;
+}
+
+std::optional<std::string> samplerSppProblem(std::string_view name, int spp) {
+  for (const SamplerInfo& info : samplerInfos())
+    if (info.name == name) return info.sppProblem(spp);
+  return std::nullopt;
 }
 
 AnySampler makeSampler(std::string_view name, const SamplerConfig& config) {

@@ -8,14 +8,18 @@
 #include <vector>
 
 #include "strata/samplers/independent_sampler.h"
+#include "strata/samplers/sobol_sampler.h"
+#include "strata/samplers/stratified_sampler.h"
 
 namespace strata {
 
-using AnySampler = std::variant<IndependentSampler>;
+using AnySampler =
+    std::variant<IndependentSampler, StratifiedSampler, UnpaddedStratifiedSampler, SobolSampler>;
 
 struct SamplerInfo {
   std::string_view name, description;
   bool fixedSpp;  // its numbers depend on the spp (see SamplerConfig)
+  std::optional<std::string> (*sppProblem)(int spp);  // why an spp cannot be used, if it cannot
 };
 
 // In the order of AnySampler; the first is the default.
@@ -23,6 +27,8 @@ const std::vector<SamplerInfo>& samplerInfos();
 bool isSamplerName(std::string_view name);
 // Whether the sampler called `name` needs its spp fixed in advance (false for unknown names).
 bool samplerNeedsFixedSpp(std::string_view name);
+// Why the sampler called `name` cannot render `spp` samples per pixel, if it cannot.
+std::optional<std::string> samplerSppProblem(std::string_view name, int spp);
 
 // The sampler called `name` (which must be one of samplerInfos()), configured for a render.
 AnySampler makeSampler(std::string_view name, const SamplerConfig& config);

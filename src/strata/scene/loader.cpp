@@ -65,6 +65,8 @@ void parseRender(const JsonNode& node, Settings& settings) {
         names += (names.empty() ? "" : ", ") + std::string(info.name);
       sampler->fail("unknown sampler \"" + settings.sampler + "\" (expected " + names + ")");
     }
+    if (const auto problem = samplerSppProblem(settings.sampler, settings.spp))
+      node.at("spp").fail("the " + settings.sampler + " sampler " + *problem);
   }
 }
 

@@ -1,0 +1,132 @@
+// Correlated samplers converge to the independent image. A stratified or QMC pixel's samples are
+// not independent, so the film's s²/n is no error bar for them; independent replicates are: K
+// renders with independent seeds (independent scrambles and permutations), whose block means
+// vary as the estimator does. z = (mean of replicates − reference) / √(s²_K/K + Var_ref), the
+// reference an `independent` render (whose s²/n is valid), Šidák over every comparison here.
+// The lecture's warning must show as a failure: `stratified-unpadded` is biased where dimensions
+// couple. And a wrong light sampler (MIS without the selection pmf) must fail under `sobol` too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "strata/scene/loader.h"
+#include "tests/support/render.h"
+#include "tests/support/stats.h"
+#include "tests/support/wrong_light_samplers.h"
+
+namespace strata {
+namespace {
+
+constexpr double kAlpha = 0.01;
+constexpr int kFilm = 12, kBlock = 6, kReplicates = 16, kSpp = 256;
+constexpr int kBlocks = (kFilm / kBlock) * (kFilm / kBlock) * 3;
+
+Scene smallScene(const char* name) {
+  Scene scene = loadSceneByPathOrName(name);
+  scene.settings.width = scene.settings.height = kFilm;
+  scene.settings.maxDepth = 6;
+  return scene;
+}
+
+// Per block and channel: the mean over replicates and the variance of that mean.
+struct BlockEstimate {
+  std::vector<double> mean, variance;
+};
+
+double blockMean(const Film& film, int bx, int by, int c) {
+  double sum = 0;
+  for (int y = by; y < by + kBlock; ++y)
+    for (int x = bx; x < bx + kBlock; ++x) sum += film.at(x, y).mean[c];
+  return sum / (kBlock * kBlock);
+}
+
+BlockEstimate replicates(const Scene& scene, const Settings& settings,
+                         const RenderScene::LightSamplerFactory& lightSampler = {}) {
+  std::vector<std::vector<double>> values(kBlocks);
+  for (int k = 0; k < kReplicates; ++k) {
+    const auto r = test::renderScene(scene, settings, kSpp, 0, 100 + k, lightSampler);
+    int b = 0;
+    for (int by = 0; by < kFilm; by += kBlock)
+      for (int bx = 0; bx < kFilm; bx += kBlock)
+        for (int c = 0; c < 3; ++c) values[b++].push_back(blockMean(r.film, bx, by, c));
+  }
+  BlockEstimate e;
+  for (const std::vector<double>& v : values) {
+    double m = 0, s2 = 0;
+    for (double x : v) m += x / kReplicates;
+    for (double x : v) s2 += (x - m) * (x - m) / (kReplicates - 1);
+    e.mean.push_back(m);
+    e.variance.push_back(s2 / kReplicates);
+  }
+  return e;
+}
+
+BlockEstimate independentReference(const Scene& scene) {
+  const auto r = test::renderScene(scene, test::presetSettings(scene, "mis"), 8192, 0, 7);
+  BlockEstimate e;
+  for (int by = 0; by < kFilm; by += kBlock)
+    for (int bx = 0; bx < kFilm; bx += kBlock)
+      for (int c = 0; c < 3; ++c) {
+        double v = 0;
+        for (int y = by; y < by + kBlock; ++y)
+          for (int x = bx; x < bx + kBlock; ++x) v += r.film.at(x, y).varianceOfMean(c);
+        e.mean.push_back(blockMean(r.film, bx, by, c));
+        e.variance.push_back(v / double(kBlock * kBlock * kBlock * kBlock));
+      }
+  return e;
+}
+
+double worstZ(const BlockEstimate& t, const BlockEstimate& r) {
+  double worst = 0;
+  for (size_t b = 0; b < t.mean.size(); ++b)
+    worst = std::max(worst, std::fabs(t.mean[b] - r.mean[b]) / std::sqrt(t.variance[b] + r.variance[b]));
+  return worst;
+}
+
+const char* const kScenes[] = {"cornell-box", "cornell-spheres"};
+const char* const kSamplers[] = {"stratified", "sobol"};
+// Honest comparisons (scenes × samplers) and the twins share one false-alarm budget.
+const double kZ = test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) + 2) * kBlocks);
+
+TEST(SamplerConsistency, CorrelatedSamplersConvergeToTheIndependentImage) {
+  for (const char* name : kScenes) {
+    const Scene scene = smallScene(name);
+    const BlockEstimate reference = independentReference(scene);
+    for (const char* sampler : kSamplers) {
+      Settings settings = test::presetSettings(scene, "mis");
+      settings.sampler = sampler;
+      const double z = worstZ(replicates(scene, settings), reference);
+      EXPECT_LT(z, kZ) << name << " / " << sampler;
+      RecordProperty(std::string(name) + "_" + sampler, std::to_string(z));
+    }
+  }
+}
+
+// The lecture's problem with stratifying several dimensions: without padding, light, lens and
+// direction strata move together, and the replicate test rejects the result.
+TEST(SamplerConsistency, UnpaddedStratificationIsBiased) {
+  const Scene scene = smallScene("cornell-box");
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.sampler = "stratified-unpadded";
+  const double z = worstZ(replicates(scene, settings), independentReference(scene));
+  EXPECT_GT(z, kZ);
+  RecordProperty("unpadded", std::to_string(z));
+}
+
+// Replicates keep the test's power under QMC: MIS that forgets the light-selection pmf is rejected
+// with `sobol` as it is with `independent` (on the furnace, whose every wall is a light, as in
+// consistency_test.cpp).
+TEST(SamplerConsistency, WrongMisWeightsAreCaughtUnderSobol) {
+  const Scene scene = smallScene("furnace");
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.sampler = "sobol";
+  const double z = worstZ(replicates(scene, settings, test::make<test::ForgottenPmfLightArray>()),
+                          independentReference(scene));
+  EXPECT_GT(z, kZ);
+  RecordProperty("sobol_forgotten_pmf", std::to_string(z));
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,257 @@
+// The samplers: what stratification and (0, 2)-sequences promise, checked exactly; the lecture's
+// convergence experiment (RMS error against N over independent seeds, log-log slope) on a disk
+// indicator, a Gaussian and a bilinear ramp; and determinism in (seed, pixel, index, dimension).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "strata/samplers/permutation.h"
+#include "strata/samplers/registry.h"
+
+namespace strata {
+namespace {
+
+// Dimensions of the table (samplers/sampler.h) that hold 2-D pairs and 1-D quantities, over the
+// camera and the first two bounces.
+std::vector<uint32_t> pairDimensions() {
+  std::vector<uint32_t> d = {dims::kFilm, dims::kLens};
+  for (int b = 0; b < 2; ++b) d.insert(d.end(), {dims::bounce(b).lightPoint, dims::bounce(b).bsdfDirection});
+  return d;
+}
+std::vector<uint32_t> singleDimensions() {
+  std::vector<uint32_t> d = {dims::kTime};
+  for (int b = 0; b < 2; ++b)
+    d.insert(d.end(), {dims::bounce(b).lightPick, dims::bounce(b).bsdfLobe, dims::bounce(b).roulette});
+  return d;
+}
+
+template <class S>
+std::vector<S> samplesOfPixel(const SamplerConfig& config, Point2i pixel, int count) {
+  std::vector<S> out;
+  S s(config);
+  for (int i = 0; i < count; ++i) {
+    s.startPixelSample(pixel, uint64_t(i));
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(Permutation, IsABijectionForEverySizeAndSeed) {
+  for (uint32_t n : {1u, 2u, 3u, 16u, 17u, 1000u, 4096u})
+    for (uint32_t seed : {0u, 1u, 0xdeadbeefu}) {
+      std::set<uint32_t> seen;
+      for (uint32_t i = 0; i < n; ++i) seen.insert(permutationElement(i, n, seed));
+      EXPECT_EQ(seen.size(), n) << n << " " << seed;
+      EXPECT_LT(*seen.rbegin(), n);
+    }
+}
+
+// Exactly one sample per stratum, in every 2-D pair (n × n cells) and every 1-D quantity (n²
+// intervals), for each of the pixel's spp = n² samples.
+TEST(Stratified, OneSamplePerStratumInEveryDimension) {
+  for (int n : {4, 8}) {
+    const int spp = n * n;
+    const auto samples = samplesOfPixel<StratifiedSampler>({7, spp}, {3, 5}, spp);
+    for (uint32_t d : pairDimensions()) {
+      std::vector<int> cells(spp, 0);
+      for (const auto& s : samples) {
+        const Point2 p = s.get2D(d);
+        ++cells[int(p.y * n) * n + int(p.x * n)];
+      }
+      for (int c = 0; c < spp; ++c) EXPECT_EQ(cells[c], 1) << "n " << n << " dim " << d << " cell " << c;
+    }
+    for (uint32_t d : singleDimensions()) {
+      std::vector<int> strata(spp, 0), strataOfBits(spp, 0);
+      for (const auto& s : samples) {
+        ++strata[int(s.get1D(d) * spp)];
+        ++strataOfBits[int((static_cast<unsigned __int128>(s.getBits(d)) * spp) >> 64)];
+      }
+      for (int c = 0; c < spp; ++c) {
+        EXPECT_EQ(strata[c], 1) << "dim " << d;
+        EXPECT_EQ(strataOfBits[c], 1) << "dim " << d;
+      }
+    }
+  }
+}
+
+// Padded pairs visit their strata in unrelated orders; unpadded ones in the same order (the
+// lecture's warning), identical up to the permutation.
+TEST(Stratified, UnpaddedPairsShareTheirStratumOrder) {
+  constexpr int n = 8, spp = n * n;
+  auto cell = [](Point2 p) { return int(p.y * n) * n + int(p.x * n); };
+  const auto padded = samplesOfPixel<StratifiedSampler>({3, spp}, {1, 2}, spp);
+  const auto unpadded = samplesOfPixel<UnpaddedStratifiedSampler>({3, spp}, {1, 2}, spp);
+  int paddedSame = 0;
+  for (int i = 0; i < spp; ++i) {
+    for (uint32_t d : pairDimensions())
+      EXPECT_EQ(cell(unpadded[i].get2D(d)), cell(unpadded[i].get2D(dims::kFilm))) << i << " " << d;
+    paddedSame += cell(padded[i].get2D(dims::kLens)) == cell(padded[i].get2D(dims::kFilm));
+  }
+  EXPECT_LT(paddedSame, spp / 4) << "padded pairs must not move together";
+  EXPECT_EQ(StratifiedSampler::sppProblem(16), std::nullopt);
+  EXPECT_EQ(*StratifiedSampler::sppProblem(20),
+            "needs a square number of samples per pixel (n x n strata); nearest: 16 or 25");
+}
+
+// Every elementary interval of area 2^-m (2^a columns × 2^(m−a) rows, every a) holds exactly one
+// of the first 2^m points.
+void expectElementaryIntervals(const std::function<Point2(uint32_t)>& point, int m,
+                               const std::string& what) {
+  const uint32_t count = 1u << m;
+  for (int a = 0; a <= m; ++a) {
+    std::vector<int> cells(count, 0);
+    for (uint32_t i = 0; i < count; ++i) {
+      const Point2 p = point(i);
+      ++cells[(uint32_t(p.y * float(1u << (m - a))) << a) + uint32_t(p.x * float(1u << a))];
+    }
+    int wrong = 0;
+    for (int c : cells) wrong += c != 1;
+    EXPECT_EQ(wrong, 0) << what << ": 2^" << m << " points, intervals 2^" << a << " x 2^" << m - a;
+  }
+}
+
+TEST(Sobol, ElementaryIntervalsBeforeAndAfterScrambling) {
+  SobolSampler sampler({11, 1});
+  for (int m = 2; m <= 12; ++m) {
+    expectElementaryIntervals(
+        [](uint32_t i) {
+          return Point2{sobolDimension0(i) * 0x1p-32f, sobolDimension1(i) * 0x1p-32f};
+        },
+        m, "unscrambled");
+    for (uint32_t d : pairDimensions())
+      expectElementaryIntervals(
+          [&](uint32_t i) {
+            sampler.startPixelSample({5, 9}, i);
+            return sampler.get2D(d);
+          },
+          m, "scrambled and shuffled, dimension " + std::to_string(d));
+  }
+  // 1-D quantities: one point in each 1/2^m interval.
+  for (uint32_t d : singleDimensions()) {
+    std::vector<int> strata(256, 0);
+    for (uint32_t i = 0; i < 256; ++i) {
+      sampler.startPixelSample({5, 9}, i);
+      ++strata[int(sampler.get1D(d) * 256)];
+    }
+    for (int c : strata) EXPECT_EQ(c, 1) << "dim " << d;
+  }
+}
+
+// Owen scrambling randomises: different pixels and seeds give different points, and the scramble
+// is a bijection on 32-bit values (a permutation of the binary intervals).
+TEST(Sobol, ScramblesDifferPerPixelAndSeed) {
+  SobolSampler a({1, 1}), b({2, 1});
+  a.startPixelSample({0, 0}, 3);
+  b.startPixelSample({0, 0}, 3);
+  SobolSampler c = a;
+  c.startPixelSample({1, 0}, 3);
+  EXPECT_NE(a.get2D(dims::kFilm).x, b.get2D(dims::kFilm).x);
+  EXPECT_NE(a.get2D(dims::kFilm).x, c.get2D(dims::kFilm).x);
+  std::set<uint32_t> seen;
+  for (uint32_t x = 0; x < 4096; ++x) seen.insert(owenScramble(x << 20, 0x1234) >> 20);
+  EXPECT_EQ(seen.size(), 4096u);
+}
+
+// The lecture's experiment: integrate over [0,1)² with N = 16 … 4096 samples, RMS error over 64
+// seeds, least-squares slope of log RMS against log N. Independent sampling converges as N^-1/2;
+// jittered strata as N^-3/4 on a discontinuity and N^-1 on smooth integrands, scrambled Sobol as
+// N^-3/4 and N^-3/2. The bounds leave room for the fit's noise but not for a sampler that only
+// shuffles independent points.
+struct Integrand {
+  const char* name;
+  std::function<double(Point2)> f;
+  double integral;
+  bool smooth;
+};
+
+std::vector<Integrand> integrands() {
+  constexpr double r = 0.4, sigma = 0.2;
+  const double g1 = sigma * std::sqrt(2 * M_PI) * std::erf(0.5 / (sigma * std::sqrt(2.0)));
+  return {
+      {"disk", [=](Point2 p) { return (p.x - .5) * (p.x - .5) + (p.y - .5) * (p.y - .5) < r * r; },
+       M_PI * r * r, false},
+      {"gaussian",
+       [=](Point2 p) {
+         return std::exp(-((p.x - .5) * (p.x - .5) + (p.y - .5) * (p.y - .5)) / (2 * sigma * sigma));
+       },
+       g1 * g1, true},
+      {"bilinear", [](Point2 p) { return double(p.x) * p.y; }, 0.25, true},
+  };
+}
+
+template <class S>
+double convergenceSlope(const Integrand& integrand) {
+  std::vector<double> logN, logRms;
+  for (int n : {16, 64, 256, 1024, 4096}) {
+    double sumSq = 0;
+    constexpr int kSeeds = 64;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      S s({uint64_t(seed), n});
+      double sum = 0;
+      for (int i = 0; i < n; ++i) {
+        s.startPixelSample({2, 3}, uint64_t(i));
+        sum += integrand.f(s.get2D(dims::bounce(0).bsdfDirection));
+      }
+      const double e = sum / n - integrand.integral;
+      sumSq += e * e;
+    }
+    logN.push_back(std::log(double(n)));
+    logRms.push_back(0.5 * std::log(sumSq / kSeeds));
+  }
+  const double k = double(logN.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t i = 0; i < logN.size(); ++i) {
+    sx += logN[i];
+    sy += logRms[i];
+    sxx += logN[i] * logN[i];
+    sxy += logN[i] * logRms[i];
+  }
+  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+TEST(Convergence, LogLogSlopesOfTheLecturesExperiment) {
+  for (const Integrand& f : integrands()) {
+    const double independent = convergenceSlope<IndependentSampler>(f);
+    const double stratified = convergenceSlope<StratifiedSampler>(f);
+    const double sobol = convergenceSlope<SobolSampler>(f);
+    RecordProperty(std::string(f.name) + "_slopes", std::to_string(independent) + " " +
+                                                        std::to_string(stratified) + " " +
+                                                        std::to_string(sobol));
+    EXPECT_GE(independent, -0.6) << f.name;
+    EXPECT_LE(independent, -0.4) << f.name;
+    const double bound = f.smooth ? -0.9 : -0.7;
+    EXPECT_LE(stratified, bound) << f.name;
+    EXPECT_LE(sobol, bound) << f.name;
+    // The bound tells the samplers apart: independent sampling cannot meet it.
+    EXPECT_GT(independent, bound) << f.name;
+  }
+}
+
+// Every sampler is a pure function of (seed, pixel, index, dimension): the same numbers whatever
+// was drawn before, and a copy replays them.
+TEST(Samplers, DeterministicInSeedPixelIndexDimension) {
+  for (const SamplerInfo& info : samplerInfos()) {
+    const SamplerConfig config{9, 16};
+    std::visit(
+        [&](auto prototype) {
+          auto a = prototype, b = prototype;
+          a.startPixelSample({4, 7}, 5);
+          b.startPixelSample({1, 1}, 2);
+          (void)b.get2D(0);
+          b.startPixelSample({4, 7}, 5);
+          for (uint32_t d = 0; d < 40; ++d) {
+            EXPECT_EQ(a.getBits(d), b.getBits(d)) << info.name << " " << d;
+            EXPECT_EQ(a.get1D(d), b.get1D(d)) << info.name;
+            EXPECT_GE(a.get1D(d), 0.0f);
+            EXPECT_LT(a.get1D(d), 1.0f);
+          }
+        },
+        makeSampler(info.name, config));
+  }
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,79 @@
+// `sobol` — the first two dimensions of the Sobol sequence (a (0, 2)-sequence in base 2: every
+// power-of-two prefix of 2^m points has one point in each of the 2^m elementary intervals of
+// every shape), used for every 2-D pair of the dimension table and its first dimension for every
+// 1-D quantity — "padded", as pbrt-v4's PaddedSobolSampler — with
+// - Owen scrambling by hashing (Burley 2020, "Practical Hash-based Owen Scrambling"), seeded per
+//   (pixel, dimension): randomised QMC, each point uniform, the net property kept;
+// - the sample order shuffled per (pixel, dimension) by an Owen scramble of the index (Burley
+//   2020, §4), which keeps every power-of-two prefix a (0, m, 2)-net while decorrelating pairs.
+// Progressive: any spp, best at powers of two.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "strata/samplers/permutation.h"
+#include "strata/samplers/sampler.h"
+
+namespace strata {
+
+// Sobol dimension 0 (the van der Corput sequence) and 1 of index i, as 32-bit fixed point.
+constexpr uint32_t sobolDimension0(uint32_t i) { return reverseBits(i); }
+constexpr uint32_t sobolDimension1(uint32_t i) {
+  // Generator matrix of dimension 1: column k is the binary expansion of Pascal's triangle row
+  // mod 2, built as v ← v ⊕ (v >> 1) from v = 2³¹ (Kollig & Keller 2002's sobol2).
+  uint32_t r = 0;
+  for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
+    if (i & 1) r ^= v;
+  return r;
+}
+
+class SobolSampler {
+ public:
+  static constexpr std::string_view kName = "sobol";
+  static constexpr std::string_view kDescription =
+      "Owen-scrambled Sobol points, padded per dimension pair (any spp, best at powers of two)";
+  static constexpr bool kFixedSpp = false;
+  static std::optional<std::string> sppProblem(int) { return std::nullopt; }
+
+  explicit SobolSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
+
+  void startPixelSample(Point2i pixel, uint64_t index) {
+    pixelKey_ = hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))),
+                            uint64_t(uint32_t(pixel.y)));
+    index_ = uint32_t(index);  // 2³² samples per pixel before the sequence repeats
+    lowBitsKey_ = hashCombine(pixelKey_, index);
+  }
+
+  // The 32 scrambled bits on top, 32 random bits below (what a discrete choice needs).
+  uint64_t getBits(uint32_t dimension) const {
+    return (uint64_t(value1D(dimension)) << 32) | (counterBits(lowBitsKey_, dimension) >> 32);
+  }
+  float get1D(uint32_t dimension) const { return toUnitFloat(uint64_t(value1D(dimension)) << 32); }
+  Point2 get2D(uint32_t dimension) const {
+    const uint32_t i = shuffledIndex(dimension);
+    return {toUnitFloat(uint64_t(scrambled(sobolDimension0(i), dimension, 0)) << 32),
+            toUnitFloat(uint64_t(scrambled(sobolDimension1(i), dimension, 1)) << 32)};
+  }
+
+ private:
+  uint32_t shuffledIndex(uint32_t dimension) const {
+    return owenScramble(index_, hash32(pixelKey_, dimension, 0x5e));
+  }
+  uint32_t scrambled(uint32_t point, uint32_t dimension, int c) const {
+    return owenScramble(point, hash32(pixelKey_, dimension, 0x5c + c));
+  }
+  // A 1-D quantity at `dimension`: the first component of its pair.
+  uint32_t value1D(uint32_t dimension) const {
+    return scrambled(sobolDimension0(shuffledIndex(dimension)), dimension, 0);
+  }
+
+  uint64_t seed_;
+  uint64_t pixelKey_ = 0, lowBitsKey_ = 0;
+  uint32_t index_ = 0;
+};
+
+static_assert(PixelSampler<SobolSampler>);
+
+}  // namespace strata
