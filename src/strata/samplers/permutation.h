@@ -63,9 +63,9 @@ constexpr uint32_t owenScramble(uint32_t x, uint32_t seed) {
   return reverseBits(x);
 }
 
-// A 32-bit hash of (key, a, b) for per-pixel, per-dimension seeds.
-constexpr uint32_t hash32(uint64_t key, uint64_t a, uint64_t b) {
-  return uint32_t(hashCombine(hashCombine(key, a), b) >> 32);
+// 64 hashed bits for (pixel key, dimension): the per-dimension seeds of a sample, one mix each.
+constexpr uint64_t dimensionHash(uint64_t pixelKey, uint32_t dimension) {
+  return counterBits(pixelKey, uint64_t(dimension) + 1);
 }
 
 }  // namespace strata

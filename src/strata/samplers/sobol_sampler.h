@@ -52,21 +52,26 @@ class SobolSampler {
   }
   float get1D(uint32_t dimension) const { return toUnitFloat(uint64_t(value1D(dimension)) << 32); }
   Point2 get2D(uint32_t dimension) const {
-    const uint32_t i = shuffledIndex(dimension);
-    return {toUnitFloat(uint64_t(scrambled(sobolDimension0(i), dimension, 0)) << 32),
-            toUnitFloat(uint64_t(scrambled(sobolDimension1(i), dimension, 1)) << 32)};
+    const Seeds s = seeds(dimension);
+    const uint32_t i = owenScramble(index_, s.shuffle);
+    return {toUnitFloat(uint64_t(owenScramble(sobolDimension0(i), s.x)) << 32),
+            toUnitFloat(uint64_t(owenScramble(sobolDimension1(i), s.y)) << 32)};
   }
 
  private:
-  uint32_t shuffledIndex(uint32_t dimension) const {
-    return owenScramble(index_, hash32(pixelKey_, dimension, 0x5e));
-  }
-  uint32_t scrambled(uint32_t point, uint32_t dimension, int c) const {
-    return owenScramble(point, hash32(pixelKey_, dimension, 0x5c + c));
+  // The scramble seeds of the pair at `dimension`: the index shuffle's and each component's, from
+  // one hash of (pixel, dimension) (the y seed an odd multiple of it: still a function of both).
+  struct Seeds {
+    uint32_t shuffle, x, y;
+  };
+  Seeds seeds(uint32_t dimension) const {
+    const uint64_t h = dimensionHash(pixelKey_, dimension);
+    return {uint32_t(h), uint32_t(h >> 32), uint32_t(h >> 32) * 0x9e3779b9u ^ uint32_t(h)};
   }
   // A 1-D quantity at `dimension`: the first component of its pair.
   uint32_t value1D(uint32_t dimension) const {
-    return scrambled(sobolDimension0(shuffledIndex(dimension)), dimension, 0);
+    const Seeds s = seeds(dimension);
+    return owenScramble(sobolDimension0(owenScramble(index_, s.shuffle)), s.x);
   }
 
   uint64_t seed_;

@@ -70,7 +70,7 @@ class StratifiedSamplerT {
   // The stratum of the current sample in `dimension`: its index permuted per (pixel, dimension),
   // or per pixel only when unpadded.
   uint32_t stratum(uint32_t dimension, uint32_t count) const {
-    return permutationElement(index_, count, hash32(pixelKey_, kPadded ? dimension : 0, 0x57));
+    return permutationElement(index_, count, uint32_t(dimensionHash(pixelKey_, kPadded ? dimension : 0)));
   }
   uint64_t jitter(uint32_t dimension) const { return counterBits(jitterKey_, dimension + 1); }
 
