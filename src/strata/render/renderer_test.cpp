@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "strata/integrators/path_integrator.h"
@@ -63,16 +64,20 @@ TEST(Renderer, CountsSamplesAndRays) {
 namespace strata {
 namespace {
 
-// Any single sample can be replayed: sample i of pixel p, traced on its own, is exactly the value
-// the render added (with 1 spp, the pixel's mean).
-TEST(Renderer, AnySampleCanBeReplayed) {
+// Any single sample can be replayed, with every sampler: sample i of pixel p, traced on its own,
+// is exactly the value the render added (with 1 spp, the pixel's mean).
+class Replay : public testing::TestWithParam<std::string> {};
+
+TEST_P(Replay, AnySampleCanBeReplayed) {
   Scene scene = loadSceneByPathOrName("cornell-spheres");
   scene.settings.width = 24;
   scene.settings.height = 20;
   Settings settings = test::presetSettings(scene, "mis");
   settings.maxDepth = 10;
+  settings.sampler = GetParam();
   const auto rendered = test::renderScene(scene, settings, 1, 2, 3);
   settings.seed = 3;
+  settings.spp = 1;
   const RenderScene renderScene(scene, settings);
   const PathIntegrator integrator(renderScene);
   const AnySampler sampler = makeSampler(settings.sampler, {3, 1});
@@ -91,39 +96,31 @@ TEST(Renderer, AnySampleCanBeReplayed) {
   EXPECT_GT(nonBlack, 24 * 20 / 2);
 }
 
-}  // namespace
-}  // namespace strata
+std::vector<std::string> samplerNames() {
+  std::vector<std::string> names;
+  for (const SamplerInfo& info : samplerInfos()) names.emplace_back(info.name);
+  return names;
+}
 
-namespace strata {
-namespace {
+INSTANTIATE_TEST_SUITE_P(Samplers, Replay, testing::ValuesIn(samplerNames()), [](const auto& info) {
+  std::string name = info.param;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+});
 
-// Every sampler: bit-identical for any thread count, and any sample replays to what the render
-// added.
-TEST(Renderer, EverySamplerIsDeterministicAndReplayable) {
+// Every sampler gives a bit-identical image for any thread count.
+TEST(Renderer, EverySamplerIsBitIdenticalForAnyThreadCount) {
   Scene scene = loadSceneByPathOrName("cornell-spheres");
   scene.settings.width = 20;
   scene.settings.height = 16;
-  for (const SamplerInfo& info : samplerInfos()) {
+  for (const std::string& name : samplerNames()) {
     Settings settings = test::presetSettings(scene, "mis");
-    settings.sampler = std::string(info.name);
+    settings.sampler = name;
     settings.maxDepth = 8;
     const auto one = test::renderScene(scene, settings, 4, 1, 3);
     const auto two = test::renderScene(scene, settings, 4, 2, 3);
-    EXPECT_EQ(one.film.meanRgb(), two.film.meanRgb()) << info.name;
-    EXPECT_EQ(one.film.varianceOfMeanRgb(), two.film.varianceOfMeanRgb()) << info.name;
-
-    settings.spp = 1;
-    settings.seed = 3;
-    const auto single = test::renderScene(scene, settings, 1, 2, 3);
-    const RenderScene renderScene(scene, settings);
-    const PathIntegrator integrator(renderScene);
-    const AnySampler sampler = makeSampler(settings.sampler, {3, 1});
-    for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 20; ++x) {
-        std::vector<TraceVertex> trace;
-        const Color L = integrator.replaySample(sampler, {x, y}, 0, trace);
-        ASSERT_EQ(double(L.y), single.film.at(x, y).mean[1]) << info.name << " " << x << " " << y;
-      }
+    EXPECT_EQ(one.film.meanRgb(), two.film.meanRgb()) << name;
+    EXPECT_EQ(one.film.varianceOfMeanRgb(), two.film.varianceOfMeanRgb()) << name;
   }
 }
 

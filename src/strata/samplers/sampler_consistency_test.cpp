@@ -81,14 +81,16 @@ BlockEstimate independentReference(const Scene& scene) {
 double worstZ(const BlockEstimate& t, const BlockEstimate& r) {
   double worst = 0;
   for (size_t b = 0; b < t.mean.size(); ++b)
-    worst = std::max(worst, std::fabs(t.mean[b] - r.mean[b]) / std::sqrt(t.variance[b] + r.variance[b]));
+    worst = std::max(worst,
+                     std::fabs(t.mean[b] - r.mean[b]) / std::sqrt(t.variance[b] + r.variance[b]));
   return worst;
 }
 
 const char* const kScenes[] = {"cornell-box", "cornell-spheres"};
 const char* const kSamplers[] = {"stratified", "sobol"};
 // Honest comparisons (scenes × samplers) and the twins share one false-alarm budget.
-const double kZ = test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) + 2) * kBlocks);
+const double kZ =
+    test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) + 2) * kBlocks);
 
 TEST(SamplerConsistency, CorrelatedSamplersConvergeToTheIndependentImage) {
   for (const char* name : kScenes) {

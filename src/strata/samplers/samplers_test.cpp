@@ -18,13 +18,15 @@ namespace {
 // camera and the first two bounces.
 std::vector<uint32_t> pairDimensions() {
   std::vector<uint32_t> d = {dims::kFilm, dims::kLens};
-  for (int b = 0; b < 2; ++b) d.insert(d.end(), {dims::bounce(b).lightPoint, dims::bounce(b).bsdfDirection});
+  for (int b = 0; b < 2; ++b)
+    d.insert(d.end(), {dims::bounce(b).lightPoint, dims::bounce(b).bsdfDirection});
   return d;
 }
 std::vector<uint32_t> singleDimensions() {
   std::vector<uint32_t> d = {dims::kTime};
   for (int b = 0; b < 2; ++b)
-    d.insert(d.end(), {dims::bounce(b).lightPick, dims::bounce(b).bsdfLobe, dims::bounce(b).roulette});
+    d.insert(d.end(),
+             {dims::bounce(b).lightPick, dims::bounce(b).bsdfLobe, dims::bounce(b).roulette});
   return d;
 }
 
@@ -61,7 +63,8 @@ TEST(Stratified, OneSamplePerStratumInEveryDimension) {
         const Point2 p = s.get2D(d);
         ++cells[int(p.y * n) * n + int(p.x * n)];
       }
-      for (int c = 0; c < spp; ++c) EXPECT_EQ(cells[c], 1) << "n " << n << " dim " << d << " cell " << c;
+      for (int c = 0; c < spp; ++c)
+        EXPECT_EQ(cells[c], 1) << "n " << n << " dim " << d << " cell " << c;
     }
     for (uint32_t d : singleDimensions()) {
       std::vector<int> strata(spp, 0), strataOfBits(spp, 0);
@@ -175,7 +178,8 @@ std::vector<Integrand> integrands() {
        M_PI * r * r, false},
       {"gaussian",
        [=](Point2 p) {
-         return std::exp(-((p.x - .5) * (p.x - .5) + (p.y - .5) * (p.y - .5)) / (2 * sigma * sigma));
+         return std::exp(-((p.x - .5) * (p.x - .5) + (p.y - .5) * (p.y - .5)) /
+                         (2 * sigma * sigma));
        },
        g1 * g1, true},
       {"bilinear", [](Point2 p) { return double(p.x) * p.y; }, 0.25, true},

@@ -40,8 +40,8 @@ class SobolSampler {
   explicit SobolSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
 
   void startPixelSample(Point2i pixel, uint64_t index) {
-    pixelKey_ = hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))),
-                            uint64_t(uint32_t(pixel.y)));
+    pixelKey_ =
+        hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))), uint64_t(uint32_t(pixel.y)));
     index_ = uint32_t(index);  // 2³² samples per pixel before the sequence repeats
     lowBitsKey_ = hashCombine(pixelKey_, index);
   }

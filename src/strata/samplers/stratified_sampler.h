@@ -44,8 +44,8 @@ class StratifiedSamplerT {
         n_(uint32_t(std::sqrt(double(config.spp)))) {}
 
   void startPixelSample(Point2i pixel, uint64_t index) {
-    pixelKey_ = hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))),
-                            uint64_t(uint32_t(pixel.y)));
+    pixelKey_ =
+        hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))), uint64_t(uint32_t(pixel.y)));
     index_ = uint32_t(index % spp_);  // beyond spp (a resume to more spp is refused) strata repeat
     jitterKey_ = hashCombine(pixelKey_, index);
   }
@@ -70,7 +70,8 @@ class StratifiedSamplerT {
   // The stratum of the current sample in `dimension`: its index permuted per (pixel, dimension),
   // or per pixel only when unpadded.
   uint32_t stratum(uint32_t dimension, uint32_t count) const {
-    return permutationElement(index_, count, uint32_t(dimensionHash(pixelKey_, kPadded ? dimension : 0)));
+    return permutationElement(index_, count,
+                              uint32_t(dimensionHash(pixelKey_, kPadded ? dimension : 0)));
   }
   uint64_t jitter(uint32_t dimension) const { return counterBits(jitterKey_, dimension + 1); }
 
