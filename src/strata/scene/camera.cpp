@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "strata/sampling/warps.h"
+
 namespace strata {
 
 // Float is enough: positions are limited to kMaxCoordinate = 1e17 (scene.h), so squared distances
@@ -21,6 +23,9 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
       up_(cross(right_, forward_)),
       tanHalfFovY_(std::tan(0.5f * desc.fovYDegrees * kPi / 180.0f)),
       aspect_(static_cast<float>(width) / static_cast<float>(height)),
+      apertureRadius_(desc.apertureRadius),
+      focusDistance_(desc.focusDistance > 0 ? desc.focusDistance
+                                            : length(desc.lookAt - desc.position)),
       width_(width),
       height_(height) {}
 
@@ -33,6 +38,12 @@ Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
       (1.0f - 2.0f * (static_cast<float>(pixel.y) + u.y) / static_cast<float>(height_)) *
       tanHalfFovY_;
   Ray ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
+  if (apertureRadius_ > 0) {
+    const Point2 lens = sampleConcentricDisk(sample.lens);
+    const Vec3 focus = position_ + ray.direction * (focusDistance_ / dot(ray.direction, forward_));
+    ray.origin = position_ + (right_ * lens.x + up_ * lens.y) * apertureRadius_;
+    ray.direction = normalize(focus - ray.origin);
+  }
   ray.time = sample.time;
   return ray;
 }

@@ -23,7 +23,8 @@ namespace {
 constexpr double kHuge = 1e30;  // bound of directions and radiances (positions: kMaxCoordinate)
 
 CameraDesc parseCamera(const JsonNode& node) {
-  node.allowOnly({"type", "position", "look_at", "up", "fov_y"});
+  node.allowOnly(
+      {"type", "position", "look_at", "up", "fov_y", "aperture_radius", "focus_distance"});
   const JsonNode type = node.at("type");
   if (type.string() != "perspective") type.fail("unknown camera type (expected \"perspective\")");
   CameraDesc camera;
@@ -31,6 +32,10 @@ CameraDesc parseCamera(const JsonNode& node) {
   camera.lookAt = node.at("look_at").vec3(-kMaxCoordinate, kMaxCoordinate);
   camera.up = node.at("up").vec3(-kMaxCoordinate, kMaxCoordinate);
   camera.fovYDegrees = static_cast<float>(node.at("fov_y").number(1e-3, 179.0));
+  if (auto a = node.find("aperture_radius"))
+    camera.apertureRadius = static_cast<float>(a->number(0, kMaxCoordinate));
+  if (auto f = node.find("focus_distance"))
+    camera.focusDistance = static_cast<float>(f->number(1e-6, kMaxCoordinate));
   // Checked by the camera itself, so the loader refuses exactly what the camera cannot build.
   switch (cameraProblem(camera)) {
     case CameraProblem::LookAtEqualsPosition:

@@ -26,6 +26,8 @@ struct CameraDesc {
   Vec3 lookAt{0, 0, 1};
   Vec3 up{0, 1, 0};
   float fovYDegrees = 40.0f;  // vertical field of view
+  float apertureRadius = 0;   // thin lens; 0: a pinhole
+  float focusDistance = 0;    // distance of the plane in focus; 0: |look_at − position|
 };
 
 // All triangles of all meshes in one indexed list; one material per triangle. Per-corner normals
