@@ -149,7 +149,7 @@ int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
   const uint64_t index = uint64_t(args.debugSample.value_or(0));
   std::vector<TraceVertex> trace;
   const Color L = PathIntegrator(scene).replaySample(
-      makeSampler(s.sampler, {uint64_t(s.seed), s.spp}), {x, y}, index, trace);
+      makeSampler(s), {x, y}, index, trace);
   auto rgb = [](const Color& c) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", c.x, c.y, c.z); };
   fmt::print("pixel {} {}, sample {}, seed {}, integrator {}, sampler {}\n", x, y, index, s.seed,
              s.integrator, s.sampler);

@@ -69,11 +69,15 @@ void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t targe
 
 }  // namespace
 
+AnySampler makeSampler(const Settings& s) {
+  return makeSampler(s.sampler, {uint64_t(s.seed), s.spp, {s.width, s.height}});
+}
+
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
                    RenderProgress* progress) {
   const Settings& settings = scene.settings();
   const PathIntegrator integrator(scene);
-  const AnySampler sampler = makeSampler(settings.sampler, {uint64_t(settings.seed), settings.spp});
+  const AnySampler sampler = makeSampler(settings);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

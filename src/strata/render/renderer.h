@@ -15,6 +15,7 @@
 
 #include "strata/image/film.h"
 #include "strata/render/render_scene.h"
+#include "strata/samplers/registry.h"
 
 namespace strata {
 
@@ -51,6 +52,9 @@ struct RenderStats {
 
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.
 int samplesInPass(int passIndex, int done, int target, int maxPerPass);
+
+// The sampler the settings name, configured with their seed, spp and resolution.
+AnySampler makeSampler(const Settings& settings);
 
 // Brings `film` (which may hold a resumed render's samples) up to scene.settings().spp.
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& control,

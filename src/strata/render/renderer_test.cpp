@@ -80,7 +80,7 @@ TEST_P(Replay, AnySampleCanBeReplayed) {
   settings.spp = 1;
   const RenderScene renderScene(scene, settings);
   const PathIntegrator integrator(renderScene);
-  const AnySampler sampler = makeSampler(settings.sampler, {3, 1});
+  const AnySampler sampler = makeSampler(settings);
   int nonBlack = 0;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 24; ++x) {

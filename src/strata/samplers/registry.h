@@ -10,11 +10,12 @@
 #include "strata/samplers/independent_sampler.h"
 #include "strata/samplers/sobol_sampler.h"
 #include "strata/samplers/stratified_sampler.h"
+#include "strata/samplers/zsobol_sampler.h"
 
 namespace strata {
 
-using AnySampler =
-    std::variant<IndependentSampler, StratifiedSampler, UnpaddedStratifiedSampler, SobolSampler>;
+using AnySampler = std::variant<IndependentSampler, StratifiedSampler, UnpaddedStratifiedSampler,
+                                SobolSampler, ZSobolSampler>;
 
 struct SamplerInfo {
   std::string_view name, description;

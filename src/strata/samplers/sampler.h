@@ -52,12 +52,14 @@ constexpr Bounce bounce(int vertex) {
 }
 }  // namespace dims
 
-// What a render asks of a sampler type when it makes one: samplers with strata need the spp. A
-// sampler whose numbers depend on the spp says so (kFixedSpp): a checkpoint then records the spp
-// and refuses a resume with another one (render/checkpoint.h), since its samples would differ.
+// What a render asks of a sampler type when it makes one: samplers with strata need the spp, and
+// zsobol the resolution. A sampler whose numbers depend on the spp says so (kFixedSpp): a
+// checkpoint then records the spp and refuses a resume with another one (render/checkpoint.h),
+// since its samples would differ.
 struct SamplerConfig {
   uint64_t seed = 0;
   int spp = 1;
+  Point2i resolution{1, 1};  // the image's pixels (zsobol orders them along a Morton curve)
 };
 
 template <class S>

@@ -4,7 +4,7 @@
 // vary as the estimator does. z = (mean of replicates − reference) / √(s²_K/K + Var_ref), the
 // reference an `independent` render (whose s²/n is valid), Šidák over every comparison here.
 // The lecture's warning must show as a failure: `stratified-unpadded` is biased where dimensions
-// couple. And a wrong light sampler (MIS without the selection pmf) must fail under `sobol` too.
+// couple. And the wrong light samplers must fail under `sobol` and `zsobol` too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,11 +86,25 @@ double worstZ(const BlockEstimate& t, const BlockEstimate& r) {
   return worst;
 }
 
-const char* const kScenes[] = {"cornell-box", "cornell-spheres"};
-const char* const kSamplers[] = {"stratified", "sobol"};
+const char* const kScenes[] = {"cornell-box", "veach-mis"};
+const char* const kSamplers[] = {"stratified", "sobol", "zsobol"};
+
+// The deliberately wrong twins, each rejected under each QMC sampler.
+struct Twin {
+  const char* name;
+  RenderScene::LightSamplerFactory make;
+};
+const Twin kTwins[] = {
+    // MIS weights that sum to (p_l + p_b) / (1.02 p_l + p_b) instead of 1: up to 2 % low.
+    {"pmf_overstated_2_percent", test::make<test::OverstatedLightArray>()},
+    {"mis_forgets_the_pmf", test::make<test::ForgottenPmfLightArray>()},
+};
+const char* const kTwinSamplers[] = {"sobol", "zsobol"};
+
 // Honest comparisons (scenes × samplers) and the twins share one false-alarm budget.
-const double kZ =
-    test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) + 2) * kBlocks);
+const double kZ = test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) +
+                                               std::size(kTwins) * std::size(kTwinSamplers) + 1) *
+                                               kBlocks);
 
 TEST(SamplerConsistency, CorrelatedSamplersConvergeToTheIndependentImage) {
   for (const char* name : kScenes) {
@@ -117,17 +131,20 @@ TEST(SamplerConsistency, UnpaddedStratificationIsBiased) {
   RecordProperty("unpadded", std::to_string(z));
 }
 
-// Replicates keep the test's power under QMC: MIS that forgets the light-selection pmf is rejected
-// with `sobol` as it is with `independent` (on the furnace, whose every wall is a light, as in
+// Replicates keep the test's power under QMC: the twins are rejected with `sobol` and `zsobol` as
+// they are with `independent` (on the furnace, whose every wall is a light, as in
 // consistency_test.cpp).
-TEST(SamplerConsistency, WrongMisWeightsAreCaughtUnderSobol) {
+TEST(SamplerConsistency, WrongTwinsAreCaughtUnderQmc) {
   const Scene scene = smallScene("furnace");
-  Settings settings = test::presetSettings(scene, "mis");
-  settings.sampler = "sobol";
-  const double z = worstZ(replicates(scene, settings, test::make<test::ForgottenPmfLightArray>()),
-                          independentReference(scene));
-  EXPECT_GT(z, kZ);
-  RecordProperty("sobol_forgotten_pmf", std::to_string(z));
+  const BlockEstimate reference = independentReference(scene);
+  for (const Twin& twin : kTwins)
+    for (const char* sampler : kTwinSamplers) {
+      Settings settings = test::presetSettings(scene, "mis");
+      settings.sampler = sampler;
+      const double z = worstZ(replicates(scene, settings, twin.make), reference);
+      EXPECT_GT(z, kZ) << twin.name << " / " << sampler;
+      RecordProperty(std::string(twin.name) + "_" + sampler, std::to_string(z));
+    }
 }
 
 }  // namespace

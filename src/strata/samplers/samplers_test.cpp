@@ -1,6 +1,7 @@
 // The samplers: what stratification and (0, 2)-sequences promise, checked exactly; the lecture's
 // convergence experiment (RMS error against N over independent seeds, log-log slope) on a disk
 // indicator, a Gaussian and a bilinear ramp; and determinism in (seed, pixel, index, dimension).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -158,6 +159,79 @@ TEST(Sobol, ScramblesDifferPerPixelAndSeed) {
   EXPECT_EQ(seen.size(), 4096u);
 }
 
+TEST(ZSobol, MortonCodeInterleavesBits) {
+  EXPECT_EQ(mortonCode(0, 0), 0u);
+  EXPECT_EQ(mortonCode(1, 0), 1u);
+  EXPECT_EQ(mortonCode(0, 1), 2u);
+  EXPECT_EQ(mortonCode(3, 5), 0b100111u);  // y = 101, x = 011 → y2 x2 y1 x1 y0 x0
+  EXPECT_EQ(mortonCode(0xffff, 0xffff), 0xffffffffu);
+}
+
+// Ahmed & Wonka's ordering, checked on the shuffled indices: in every dimension, the samples of a
+// pixel are one aligned block of 2^k consecutive indices of the shared sequence (so they are a net,
+// below), distinct pixels get distinct blocks, and each 2 × 2 quad of pixels gets one aligned block
+// of 4 · 2^k — the hierarchy that makes neighbours' errors cancel. Odd k (32 spp) and even k (16).
+TEST(ZSobol, PixelsOwnMortonPermutedBlocks) {
+  for (int sampleBits : {4, 5}) {
+    const int spp = 1 << sampleBits, side = 8;
+    const int digits = (2 * 3 + sampleBits + 1) / 2;
+    for (uint32_t d : {dims::kFilm, dims::kLens, dims::bounce(1).bsdfDirection}) {
+      std::set<uint64_t> blocks, quads;
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+          std::set<uint64_t> block, offsets;
+          for (int i = 0; i < spp; ++i) {
+            const uint64_t index = zsobolIndex((mortonCode(x, y) << sampleBits) | uint64_t(i), d,
+                                               77, digits, sampleBits);
+            block.insert(index >> sampleBits);
+            offsets.insert(index & uint64_t(spp - 1));
+          }
+          ASSERT_EQ(block.size(), 1u) << x << " " << y << " dimension " << d;
+          EXPECT_EQ(offsets.size(), size_t(spp));
+          blocks.insert(*block.begin());
+          if (x % 2 == 0 && y % 2 == 0) {
+            std::set<uint64_t> quad;
+            for (int q = 0; q < 4; ++q)
+              for (int i = 0; i < spp; ++i)
+                quad.insert(zsobolIndex((mortonCode(x + q % 2, y + q / 2) << sampleBits) | i, d, 77,
+                                        digits, sampleBits) >>
+                            (sampleBits + 2));
+            EXPECT_EQ(quad.size(), 1u) << x << " " << y;
+            quads.insert(*quad.begin());
+          }
+        }
+      EXPECT_EQ(blocks.size(), size_t(side * side));
+      EXPECT_EQ(quads.size(), size_t(side * side / 4));
+    }
+    // Dimensions see the pixels in different orders (they would be correlated otherwise).
+    EXPECT_NE(zsobolIndex(5 << sampleBits, dims::kFilm, 77, digits, sampleBits) >> sampleBits,
+              zsobolIndex(5 << sampleBits, dims::kLens, 77, digits, sampleBits) >> sampleBits);
+  }
+}
+
+// What the blocks buy, on the scrambled points themselves: a pixel's 2^m samples are a
+// (0, m, 2)-net in every pair, and so are the 4 · 2^m samples of a 2 × 2 quad of pixels.
+TEST(ZSobol, PixelsAndQuadsAreNets) {
+  for (int m = 2; m <= 8; m += 3) {
+    ZSobolSampler sampler({5, 1 << m, {16, 12}});
+    for (uint32_t d : pairDimensions()) {
+      expectElementaryIntervals(
+          [&](uint32_t i) {
+            sampler.startPixelSample({5, 9}, i);
+            return sampler.get2D(d);
+          },
+          m, "pixel, dimension " + std::to_string(d));
+      expectElementaryIntervals(
+          [&](uint32_t i) {
+            sampler.startPixelSample({6 + int(i >> m) % 2, 2 + int(i >> m) / 2},
+                                     i & ((1u << m) - 1));
+            return sampler.get2D(d);
+          },
+          m + 2, "quad, dimension " + std::to_string(d));
+    }
+  }
+}
+
 // The lecture's experiment: integrate over [0,1)² with N = 16 … 4096 samples, RMS error over 64
 // seeds, least-squares slope of log RMS against log N. Independent sampling converges as N^-1/2;
 // jittered strata as N^-3/4 on a discontinuity and N^-1 on smooth integrands, scrambled Sobol as
@@ -193,7 +267,7 @@ double convergenceSlope(const Integrand& integrand) {
     double sumSq = 0;
     constexpr int kSeeds = 64;
     for (int seed = 0; seed < kSeeds; ++seed) {
-      S s({uint64_t(seed), n});
+      S s({uint64_t(seed), n, {4, 4}});
       double sum = 0;
       for (int i = 0; i < n; ++i) {
         s.startPixelSample({2, 3}, uint64_t(i));
@@ -221,14 +295,15 @@ TEST(Convergence, LogLogSlopesOfTheLecturesExperiment) {
     const double independent = convergenceSlope<IndependentSampler>(f);
     const double stratified = convergenceSlope<StratifiedSampler>(f);
     const double sobol = convergenceSlope<SobolSampler>(f);
-    RecordProperty(std::string(f.name) + "_slopes", std::to_string(independent) + " " +
-                                                        std::to_string(stratified) + " " +
-                                                        std::to_string(sobol));
+    const double zsobol = convergenceSlope<ZSobolSampler>(f);
+    RecordProperty(std::string(f.name) + "_slopes",
+                   fmt::format("{} {} {} {}", independent, stratified, sobol, zsobol));
     EXPECT_GE(independent, -0.6) << f.name;
     EXPECT_LE(independent, -0.4) << f.name;
     const double bound = f.smooth ? -0.9 : -0.7;
     EXPECT_LE(stratified, bound) << f.name;
     EXPECT_LE(sobol, bound) << f.name;
+    EXPECT_LE(zsobol, bound) << f.name;
     // The bound tells the samplers apart: independent sampling cannot meet it.
     EXPECT_GT(independent, bound) << f.name;
   }
