@@ -49,16 +49,23 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
+  // Moving geometry gets two time steps (its positions at time 0 and 1), which Embree
+  // interpolates linearly at each ray's time; static geometry keeps the faster one-step BVH.
   const TriangleMesh& mesh = scene.mesh;
   if (mesh.size() > 0) {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                3 * sizeof(float), mesh.positions.size()));
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      vertices[3 * i + 0] = mesh.positions[i].x;
-      vertices[3 * i + 1] = mesh.positions[i].y;
-      vertices[3 * i + 2] = mesh.positions[i].z;
+    const unsigned steps = mesh.moves() ? 2 : 1;
+    rtcSetGeometryTimeStepCount(geometry, steps);
+    for (unsigned step = 0; step < steps; ++step) {
+      auto* vertices = static_cast<float*>(
+          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
+                                  3 * sizeof(float), mesh.positions.size()));
+      for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3 p = step == 0 ? mesh.positions[i] : mesh.positions[i] + mesh.motions[i];
+        vertices[3 * i + 0] = p.x;
+        vertices[3 * i + 1] = p.y;
+        vertices[3 * i + 2] = p.z;
+      }
     }
     auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.size()));
@@ -72,15 +79,22 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     // Embree's sphere primitive (a point with a radius) reports both the entry and the exit hit,
     // so rays inside a glass sphere find its far side.
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* spheres = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                4 * sizeof(float), scene.spheres.size()));
-    for (size_t i = 0; i < scene.spheres.size(); ++i) {
-      const Sphere& sphere = scene.spheres[i];
-      spheres[4 * i + 0] = sphere.center.x;
-      spheres[4 * i + 1] = sphere.center.y;
-      spheres[4 * i + 2] = sphere.center.z;
-      spheres[4 * i + 3] = sphere.radius;
+    bool moves = false;
+    for (const Sphere& sphere : scene.spheres) moves |= sphere.motion != Vec3(0.0f);
+    const unsigned steps = moves ? 2 : 1;
+    rtcSetGeometryTimeStepCount(geometry, steps);
+    for (unsigned step = 0; step < steps; ++step) {
+      auto* spheres = static_cast<float*>(
+          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT4,
+                                  4 * sizeof(float), scene.spheres.size()));
+      for (size_t i = 0; i < scene.spheres.size(); ++i) {
+        const Sphere& sphere = scene.spheres[i];
+        const Vec3 c = sphere.centerAt(float(step));
+        spheres[4 * i + 0] = c.x;
+        spheres[4 * i + 1] = c.y;
+        spheres[4 * i + 2] = c.z;
+        spheres[4 * i + 3] = sphere.radius;
+      }
     }
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(impl_->scene, geometry, kSphereGeometry);

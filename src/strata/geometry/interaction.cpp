@@ -22,9 +22,10 @@ Vec3 someTangent(const Vec3& n) { return Frame(n).s; }
 
 void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInteraction& s) {
   // Re-project o + t·d onto the sphere: removes the error of t along the radius (pbrt-v4 §6.8.5).
-  const Vec3 radial = normalize(ray.origin + ray.direction * t - sphere.center);
-  s.p = sphere.center + radial * sphere.radius;
-  s.pError = (abs(s.p) + abs(sphere.center)) * kSphereErrorScale;
+  const Vec3 center = sphere.centerAt(ray.time);
+  const Vec3 radial = normalize(ray.origin + ray.direction * t - center);
+  s.p = center + radial * sphere.radius;
+  s.pError = (abs(s.p) + abs(center)) * kSphereErrorScale;
   s.ng = s.ns = radial;
   // u = φ / 2π around +z, v = θ / π from +z; ∂p/∂u = 2π r (−sin φ sin θ, cos φ sin θ, 0).
   const float phi = std::atan2(radial.y, radial.x);
@@ -34,9 +35,10 @@ void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInt
   if (!(length(s.dpdu) > 0)) s.dpdu = someTangent(radial);
 }
 
-void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
+void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit, float time,
                          SurfaceInteraction& s) {
-  const Vec3 p0 = mesh.vertex(tri, 0), p1 = mesh.vertex(tri, 1), p2 = mesh.vertex(tri, 2);
+  const Vec3 p0 = mesh.vertexAt(tri, 0, time), p1 = mesh.vertexAt(tri, 1, time),
+             p2 = mesh.vertexAt(tri, 2, time);
   const float b0 = 1.0f - hit.u - hit.v, b1 = hit.u, b2 = hit.v;
   s.p = p0 * b0 + p1 * b1 + p2 * b2;
   s.pError = (abs(p0 * b0) + abs(p1 * b1) + abs(p2 * b2)) * kTriangleErrorScale;
@@ -73,7 +75,7 @@ SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, co
     sphereInteraction(sphere, ray, hit.t, s);
     s.material = &scene.materials[sphere.materialId];
   } else {
-    triangleInteraction(scene.mesh, hit.index, hit, s);
+    triangleInteraction(scene.mesh, hit.index, hit, ray.time, s);
     s.material = &scene.materials[scene.mesh.materialIds[hit.index]];
   }
   s.time = ray.time;

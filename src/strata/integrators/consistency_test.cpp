@@ -1,13 +1,14 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// converges to the reference. On five small scenes (one under a constant sky) each configuration's
-// image is compared with a reference render (independent seed) block by block: z = (mean_t −
-// mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
+// converges to the reference. On seven small scenes (one under a constant sky, two in motion) each
+// configuration's image is compared with a reference render (independent seed) block by block: z =
+// (mean_t − mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
 // Šidák-corrected threshold over every comparison in this file. Deliberately wrong light samplers
 // must fail the same test: one whose probabilities claim 2 % more than it picks (under NEE: every
 // NEE estimate 2 % low), and one that tells MIS the light-pdf without the selection probability (a
 // classic MIS bug).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -58,6 +59,15 @@ std::vector<TestScene> testScenes() {
   scenes.push_back({"glossy-two-lights-sky", sky, 8192, 1024});
   scenes.push_back(
       {"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});
+  // Motion blur: a moving sphere light and a moving diffuse sphere (NEE aims at the light where it
+  // is at the path's time), and the two-lights plate with both quad lights moving.
+  scenes.push_back({"motion", shrink(loadSceneByPathOrName("motion"), 6), 16384, 1024});
+  Scene moving = glossy;
+  moving.mesh.motions.assign(moving.mesh.positions.size(), Vec3(0.0f));
+  for (size_t i = 0; i < moving.mesh.size(); ++i)
+    if (moving.materials[moving.mesh.materialIds[i]].isEmissive())
+      for (uint32_t v : moving.mesh.triangles[i]) moving.mesh.motions[v] = Vec3(0.6f, 0, 0.4f);
+  scenes.push_back({"two-lights-moving", moving, 8192, 1024});
   return scenes;
 }
 
@@ -173,6 +183,28 @@ TEST_P(WrongLightProbabilities, AreCaught) {
   std::string where;
   const double worst = maxBlockZ(img.film, ref.film, &where);
   EXPECT_GT(worst, z) << "the wrong twin went unnoticed: |z| = " << worst << " at " << where;
+  RecordProperty("max_abs_z", std::to_string(worst));
+}
+
+// A renderer that forgets that lights move (NEE, and every ray, sees the light at time 0) must
+// fail against the moving reference.
+TEST(Consistency, LightsFrozenAtTimeZeroAreRejected) {
+  const std::vector<TestScene> scenes = testScenes();
+  const double z =
+      test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
+  const TestScene& motion = *std::find_if(scenes.begin(), scenes.end(), [](const TestScene& t) {
+    return std::string(t.name) == "motion";
+  });
+  const auto ref = test::renderScene(motion.scene, test::presetSettings(motion.scene, "reference"),
+                                     motion.referenceSpp, 0, 1000);
+  Scene frozen = motion.scene;
+  for (Sphere& s : frozen.spheres)
+    if (frozen.materials[s.materialId].isEmissive()) s.motion = Vec3(0.0f);
+  const auto img =
+      test::renderScene(frozen, test::presetSettings(frozen, "nee"), motion.testSpp, 0, 1);
+  std::string where;
+  const double worst = maxBlockZ(img.film, ref.film, &where);
+  EXPECT_GT(worst, z) << "the frozen light went unnoticed: |z| = " << worst << " at " << where;
   RecordProperty("max_abs_z", std::to_string(worst));
 }
 

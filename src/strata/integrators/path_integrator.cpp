@@ -23,7 +23,7 @@ struct PathIntegrator::Vertex {
         frame(hit.frontFace ? hit.ns : -hit.ns),
         bsdf(*hit.material, hit.frontFace),
         wo(frame.toLocal(woWorld)),
-        ctx{hit.p, frame.n} {}
+        ctx{hit.p, frame.n, hit.time} {}
 
   // The light-leak rule of geometry/interaction.h: local direction wi (world wiWorld) counts only
   // if the geometric surface agrees with the shading frame about the side it leaves on.

@@ -31,6 +31,7 @@ namespace strata {
 struct LightSampleContext {
   Vec3 p;
   Vec3 n;
+  float time = 0;  // the path's time: where moving lights are (lights/moving_light.h)
 };
 
 struct LightLiSample {

@@ -5,23 +5,26 @@
 
 #include "strata/lights/environment_light.h"
 #include "strata/lights/light_samplers.h"
+#include "strata/lights/moving_light.h"
 #include "strata/lights/sphere_light.h"
 #include "strata/lights/triangle_light.h"
 
 namespace strata {
 
 namespace {
-// Radius of a sphere around everything in the scene (for an infinite light's power).
+// Radius of a sphere around everything in the scene at any time (for an infinite light's power).
 float boundingRadius(const Scene& scene) {
   Vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
-  for (const auto& tri : scene.mesh.triangles)
-    for (uint32_t v : tri) {
-      lo = min(lo, scene.mesh.positions[v]);
-      hi = max(hi, scene.mesh.positions[v]);
+  for (float time : {0.0f, 1.0f}) {
+    for (size_t i = 0; i < scene.mesh.size(); ++i)
+      for (int corner = 0; corner < 3; ++corner) {
+        lo = min(lo, scene.mesh.vertexAt(i, corner, time));
+        hi = max(hi, scene.mesh.vertexAt(i, corner, time));
+      }
+    for (const Sphere& s : scene.spheres) {
+      lo = min(lo, s.centerAt(time) - Vec3(s.radius));
+      hi = max(hi, s.centerAt(time) + Vec3(s.radius));
     }
-  for (const Sphere& s : scene.spheres) {
-    lo = min(lo, s.center - Vec3(s.radius));
-    hi = max(hi, s.center + Vec3(s.radius));
   }
   const float r = 0.5f * length(hi - lo);
   return std::isfinite(r) && r > 0 ? r : 1.0f;
@@ -36,7 +39,8 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
       accel_(scene_),
       triangleLights_(scene_.mesh.size(), nullptr),
       sphereLights_(scene_.spheres.size(), nullptr) {
-  auto add = [&](std::unique_ptr<Light> light) -> const Light* {
+  auto add = [&](std::unique_ptr<Light> light, const Vec3& motion = Vec3(0.0f)) -> const Light* {
+    if (motion != Vec3(0.0f)) light = std::make_unique<MovingLight>(std::move(light), motion);
     lights_.push_back(std::move(light));
     lightList_.push_back(lights_.back().get());
     return lights_.back().get();
@@ -47,13 +51,15 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
     if (!m.isEmissive()) continue;
     triangleLights_[i] =
         add(std::make_unique<TriangleLight>(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2),
-                                            m, settings_.triangleSampling, lights_.size()));
+                                            m, settings_.triangleSampling, lights_.size()),
+            mesh.motion(i));
   }
   for (size_t i = 0; i < scene_.spheres.size(); ++i) {
     const Sphere& s = scene_.spheres[i];
     const Material& m = scene_.materials[s.materialId];
     if (!m.isEmissive()) continue;
-    sphereLights_[i] = add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()));
+    sphereLights_[i] =
+        add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()), s.motion);
   }
   if (scene_.environment && !isBlack(scene_.environment->radiance))
     add(std::make_unique<EnvironmentLight>(scene_.environment->radiance, boundingRadius(scene_),

@@ -86,7 +86,7 @@ double worstZ(const BlockEstimate& t, const BlockEstimate& r) {
   return worst;
 }
 
-const char* const kScenes[] = {"cornell-box", "veach-mis"};
+const char* const kScenes[] = {"cornell-box", "veach-mis", "dof", "motion"};
 const char* const kSamplers[] = {"stratified", "sobol", "zsobol"};
 
 // The deliberately wrong twins, each rejected under each QMC sampler.

@@ -8,28 +8,53 @@ namespace strata {
 
 // Float is enough: positions are limited to kMaxCoordinate = 1e17 (scene.h), so squared distances
 // stay below 1e35, far from float's overflow at 3e38.
-CameraProblem cameraProblem(const CameraDesc& desc) {
-  const Vec3 forward = desc.lookAt - desc.position;
+CameraProblem cameraProblem(const CameraPose& pose) {
+  const Vec3 forward = pose.lookAt - pose.position;
   if (!(length(forward) > 0)) return CameraProblem::LookAtEqualsPosition;
-  if (!(length(desc.up) > 0) || !(length(cross(normalize(forward), normalize(desc.up))) > 1e-6f))
+  if (!(length(pose.up) > 0) || !(length(cross(normalize(forward), normalize(pose.up))) > 1e-6f))
     return CameraProblem::UpParallel;
   return CameraProblem::None;
 }
 
+CameraProblem cameraMotionProblem(const CameraPose& start, const CameraPose& end, int steps) {
+  for (int i = 0; i <= steps; ++i)
+    if (const CameraProblem p = cameraProblem(poseAt(start, end, float(i) / float(steps)));
+        p != CameraProblem::None)
+      return p;
+  return CameraProblem::None;
+}
+
+CameraPose startPose(const CameraDesc& desc) { return {desc.position, desc.lookAt, desc.up}; }
+
+CameraPose poseAt(const CameraPose& start, const CameraPose& end, float time) {
+  auto lerp = [time](const Vec3& a, const Vec3& b) { return a * (1 - time) + b * time; };
+  return {lerp(start.position, end.position), lerp(start.lookAt, end.lookAt),
+          lerp(start.up, end.up)};
+}
+
+Camera::Frame Camera::frameOf(const CameraPose& pose) {
+  const Vec3 forward = normalize(pose.lookAt - pose.position);
+  const Vec3 right = normalize(cross(forward, pose.up));
+  return {pose.position, forward, right, cross(right, forward)};
+}
+
 Camera::Camera(const CameraDesc& desc, int width, int height)
-    : position_(desc.position),
-      forward_(normalize(desc.lookAt - desc.position)),
-      right_(normalize(cross(forward_, desc.up))),
-      up_(cross(right_, forward_)),
+    : start_(frameOf(startPose(desc))),
+      startPose_(desc.end ? std::optional(startPose(desc)) : std::nullopt),
+      endPose_(desc.end),
       tanHalfFovY_(std::tan(0.5f * desc.fovYDegrees * kPi / 180.0f)),
       aspect_(static_cast<float>(width) / static_cast<float>(height)),
       apertureRadius_(desc.apertureRadius),
       focusDistance_(desc.focusDistance > 0 ? desc.focusDistance
                                             : length(desc.lookAt - desc.position)),
+      shutterOpen_(desc.shutterOpen),
+      shutterLength_(desc.shutterClose - desc.shutterOpen),
       width_(width),
       height_(height) {}
 
 Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
+  const float time = shutterOpen_ + sample.time * shutterLength_;
+  const Frame f = endPose_ ? frameOf(poseAt(*startPose_, *endPose_, time)) : start_;
   const Point2 u = sample.film;
   const float sx =
       (2.0f * (static_cast<float>(pixel.x) + u.x) / static_cast<float>(width_) - 1.0f) *
@@ -37,14 +62,15 @@ Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
   const float sy =
       (1.0f - 2.0f * (static_cast<float>(pixel.y) + u.y) / static_cast<float>(height_)) *
       tanHalfFovY_;
-  Ray ray{position_, normalize(forward_ + right_ * sx + up_ * sy)};
+  Ray ray{f.position, normalize(f.forward + f.right * sx + f.up * sy)};
   if (apertureRadius_ > 0) {
     const Point2 lens = sampleConcentricDisk(sample.lens);
-    const Vec3 focus = position_ + ray.direction * (focusDistance_ / dot(ray.direction, forward_));
-    ray.origin = position_ + (right_ * lens.x + up_ * lens.y) * apertureRadius_;
+    const Vec3 focus =
+        f.position + ray.direction * (focusDistance_ / dot(ray.direction, f.forward));
+    ray.origin = f.position + (f.right * lens.x + f.up * lens.y) * apertureRadius_;
     ray.direction = normalize(focus - ray.origin);
   }
-  ray.time = sample.time;
+  ray.time = time;
   return ray;
 }
 

@@ -5,6 +5,10 @@
 // the sample's lens dimensions; every ray through film point x passes through the point the
 // pinhole ray through x meets on the plane in focus (at focus_distance along forward), so that
 // plane is sharp and everything else is blurred by a disk of confusion.
+//
+// Motion blur: a ray's time is open + u·(close − open) for the sample's time dimension u (the
+// shutter of scene.h). A moving camera (desc.end) interpolates position, look_at and up linearly
+// to that time and builds its frame there; the focus distance stays the one of time 0.
 #pragma once
 
 #include "strata/core/vec.h"
@@ -14,9 +18,14 @@
 
 namespace strata {
 
-// Why `desc` cannot make a camera (the loader reports it with the JSON path).
+// Why a pose cannot make a camera (the loader reports it with the JSON path).
 enum class CameraProblem { None, LookAtEqualsPosition, UpParallel };
-CameraProblem cameraProblem(const CameraDesc& desc);
+CameraProblem cameraProblem(const CameraPose& pose);
+// The first problem of the pose at any of `steps` + 1 evenly spaced times of a moving camera's
+// interpolation (the ends included); a degenerate pose strictly between them cannot be excluded.
+CameraProblem cameraMotionProblem(const CameraPose& start, const CameraPose& end, int steps = 64);
+CameraPose startPose(const CameraDesc& desc);
+CameraPose poseAt(const CameraPose& start, const CameraPose& end, float time);
 
 class Camera {
  public:
@@ -27,8 +36,14 @@ class Camera {
   Ray generateRay(Point2i pixel, const CameraSample& sample) const;
 
  private:
-  Vec3 position_, forward_, right_, up_;
-  float tanHalfFovY_, aspect_, apertureRadius_, focusDistance_;
+  struct Frame {
+    Vec3 position, forward, right, up;
+  };
+  static Frame frameOf(const CameraPose& pose);
+
+  Frame start_;
+  std::optional<CameraPose> startPose_, endPose_;  // set when the camera moves
+  float tanHalfFovY_, aspect_, apertureRadius_, focusDistance_, shutterOpen_, shutterLength_;
   int width_, height_;
 };
 

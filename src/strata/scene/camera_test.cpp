@@ -80,7 +80,7 @@ TEST(ThinLens, ADefocusedLightIsADiskOfConfusion) {
   settings.maxDepth = 0;
   const auto r = test::renderScene(scene, settings, 16384, 0, 1);
 
-  const double small = kR * kF / (kD - kF);           // the hit region's radius on the lens
+  const double small = kR * kF / (kD - kF);            // the hit region's radius on the lens
   const double inner = (kA - small) * (kD - kF) / kD;  // film radius of the uniform disk
   const double outer = (kA + small) * (kD - kF) / kD;  // and of the light's image
   const double expected = kLe * (small / kA) * (small / kA);
@@ -93,8 +93,10 @@ TEST(ThinLens, ADefocusedLightIsADiskOfConfusion) {
       const double x0 = -kHalf + x * pixel, y0 = kHalf - (y + 1) * pixel;
       const double fx = std::max(std::fabs(x0), std::fabs(x0 + pixel));
       const double fy = std::max(std::fabs(y0), std::fabs(y0 + pixel));
-      const double nx = x0 <= 0 && x0 + pixel >= 0 ? 0 : std::min(std::fabs(x0), std::fabs(x0 + pixel));
-      const double ny = y0 <= 0 && y0 + pixel >= 0 ? 0 : std::min(std::fabs(y0), std::fabs(y0 + pixel));
+      const double nx =
+          x0 <= 0 && x0 + pixel >= 0 ? 0 : std::min(std::fabs(x0), std::fabs(x0 + pixel));
+      const double ny =
+          y0 <= 0 && y0 + pixel >= 0 ? 0 : std::min(std::fabs(y0), std::fabs(y0 + pixel));
       const PixelStats& p = r.film.at(x, y);
       if (std::hypot(fx, fy) < inner) {
         ++inside;

@@ -22,30 +22,63 @@ namespace {
 
 constexpr double kHuge = 1e30;  // bound of directions and radiances (positions: kMaxCoordinate)
 
+CameraPose parsePose(const JsonNode& node) {
+  return {node.at("position").vec3(-kMaxCoordinate, kMaxCoordinate),
+          node.at("look_at").vec3(-kMaxCoordinate, kMaxCoordinate),
+          node.at("up").vec3(-kMaxCoordinate, kMaxCoordinate)};
+}
+
+// Checked by the camera itself, so the loader refuses exactly what the camera cannot build.
+void checkPose(const JsonNode& node, CameraProblem problem, const char* when) {
+  switch (problem) {
+    case CameraProblem::LookAtEqualsPosition:
+      node.at("look_at").fail(std::string("must differ from the camera position") + when);
+    case CameraProblem::UpParallel:
+      node.at("up").fail(std::string("must not be zero or parallel to the viewing direction") +
+                         when);
+    case CameraProblem::None:
+      break;
+  }
+}
+
 CameraDesc parseCamera(const JsonNode& node) {
-  node.allowOnly(
-      {"type", "position", "look_at", "up", "fov_y", "aperture_radius", "focus_distance"});
+  node.allowOnly({"type", "position", "look_at", "up", "fov_y", "aperture_radius", "focus_distance",
+                  "shutter", "end"});
   const JsonNode type = node.at("type");
   if (type.string() != "perspective") type.fail("unknown camera type (expected \"perspective\")");
   CameraDesc camera;
-  camera.position = node.at("position").vec3(-kMaxCoordinate, kMaxCoordinate);
-  camera.lookAt = node.at("look_at").vec3(-kMaxCoordinate, kMaxCoordinate);
-  camera.up = node.at("up").vec3(-kMaxCoordinate, kMaxCoordinate);
+  const CameraPose start = parsePose(node);
+  camera.position = start.position;
+  camera.lookAt = start.lookAt;
+  camera.up = start.up;
   camera.fovYDegrees = static_cast<float>(node.at("fov_y").number(1e-3, 179.0));
   if (auto a = node.find("aperture_radius"))
     camera.apertureRadius = static_cast<float>(a->number(0, kMaxCoordinate));
   if (auto f = node.find("focus_distance"))
     camera.focusDistance = static_cast<float>(f->number(1e-6, kMaxCoordinate));
-  // Checked by the camera itself, so the loader refuses exactly what the camera cannot build.
-  switch (cameraProblem(camera)) {
-    case CameraProblem::LookAtEqualsPosition:
-      node.at("look_at").fail("must differ from the camera position");
-    case CameraProblem::UpParallel:
-      node.at("up").fail("must not be zero or parallel to the viewing direction");
-    case CameraProblem::None:
-      break;
+  checkPose(node, cameraProblem(start), "");
+  if (auto shutter = node.find("shutter")) {
+    const std::vector<JsonNode> ends =
+        shutter->isArray() ? shutter->elements() : std::vector<JsonNode>{};
+    if (ends.size() != 2) shutter->fail("must be [open, close], two times within [0, 1]");
+    camera.shutterOpen = static_cast<float>(ends[0].number(0, 1));
+    camera.shutterClose = static_cast<float>(ends[1].number(camera.shutterOpen, 1));
+  }
+  if (auto end = node.find("end")) {
+    end->allowOnly({"position", "look_at", "up"});
+    camera.end = parsePose(*end);
+    checkPose(*end, cameraMotionProblem(start, *camera.end),
+              " at every time of the camera's motion");
   }
   return camera;
+}
+
+// A shape's optional "motion": {"translate": [x, y, z]}, its displacement from time 0 to 1.
+Vec3 parseMotion(const JsonNode& shape) {
+  const std::optional<JsonNode> motion = shape.find("motion");
+  if (!motion) return Vec3(0.0f);
+  motion->allowOnly({"translate"});
+  return motion->at("translate").vec3(-kMaxCoordinate, kMaxCoordinate);
 }
 
 void parseFilm(const JsonNode& node, Settings& settings) {
@@ -148,9 +181,10 @@ uint32_t requireMaterial(const Scene& scene, const JsonNode& node, size_t sceneM
 }
 
 void parseSphere(const JsonNode& node, size_t sceneMaterialCount, Scene& scene) {
-  node.allowOnly({"type", "center", "radius", "material"});
+  node.allowOnly({"type", "center", "radius", "material", "motion"});
   Sphere sphere;
   sphere.center = node.at("center").vec3(-kMaxCoordinate, kMaxCoordinate);
+  sphere.motion = parseMotion(node);
   sphere.radius = static_cast<float>(node.at("radius").number(1e-20, kMaxCoordinate));
   sphere.materialId = requireMaterial(scene, node.at("material"), sceneMaterialCount);
   scene.spheres.push_back(sphere);
@@ -162,7 +196,8 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
   const std::string t = type.string();
   if (t == "sphere") return parseSphere(node, sceneMaterialCount, scene);
   if (t != "obj") type.fail("unknown shape type \"" + t + "\" (expected \"obj\" or \"sphere\")");
-  node.allowOnly({"type", "file", "material"});
+  node.allowOnly({"type", "file", "material", "motion"});
+  const Vec3 motion = parseMotion(node);
 
   std::optional<uint32_t> material;
   if (auto m = node.find("material")) material = requireMaterial(scene, *m, sceneMaterialCount);
@@ -186,7 +221,13 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
   } catch (const InputError& e) {
     file.fail(std::string("cannot read the mesh: ") + e.what());
   }
+  const size_t firstPosition = scene.mesh.positions.size();
   appendObjMesh(files, objPath, content, material, resolver, scene);
+  // Each OBJ appends its own positions, so a translation moves exactly this shape.
+  if (motion != Vec3(0.0f) || scene.mesh.moves())
+    scene.mesh.motions.resize(scene.mesh.positions.size(), Vec3(0.0f));
+  if (motion != Vec3(0.0f))
+    std::fill(scene.mesh.motions.begin() + long(firstPosition), scene.mesh.motions.end(), motion);
 }
 
 Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {

@@ -21,6 +21,15 @@ namespace strata {
 // the limit, every surface point stays well inside Embree's range.
 inline constexpr double kMaxCoordinate = 1e17;
 
+// Motion. Everything that moves is defined over scene time [0, 1]: a shape translates linearly by
+// its `motion` from time 0 to time 1, the camera moves linearly from its pose to `end`. The
+// shutter [open, close] ⊆ [0, 1] is the part of that interval the image integrates over; each
+// camera ray carries its time, and so do the rays of its path (the film sees one instant per
+// path, as with a global shutter).
+struct CameraPose {
+  Vec3 position, lookAt, up;
+};
+
 struct CameraDesc {
   Vec3 position{0, 0, 0};
   Vec3 lookAt{0, 0, 1};
@@ -28,6 +37,9 @@ struct CameraDesc {
   float fovYDegrees = 40.0f;  // vertical field of view
   float apertureRadius = 0;   // thin lens; 0: a pinhole
   float focusDistance = 0;    // distance of the plane in focus; 0: |look_at − position|
+  std::optional<CameraPose> end =
+      std::nullopt;                         // the pose at time 1; none: the camera stands still
+  float shutterOpen = 0, shutterClose = 1;  // 0 ≤ open ≤ close ≤ 1
 };
 
 // All triangles of all meshes in one indexed list; one material per triangle. Per-corner normals
@@ -44,9 +56,18 @@ struct TriangleMesh {
   std::vector<Point2> uvs;
   std::vector<Corners> normalIndices;  // empty, or one per triangle
   std::vector<Corners> uvIndices;      // empty, or one per triangle
+  // Per position: its displacement from time 0 to time 1 (its shape's translation, so all corners
+  // of a triangle share it); empty when nothing moves.
+  std::vector<Vec3> motions;
 
   size_t size() const { return triangles.size(); }
+  bool moves() const { return !motions.empty(); }
+  // Corner positions at time 0, and at `time`.
   Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
+  Vec3 motion(size_t tri) const { return moves() ? motions[triangles[tri][0]] : Vec3(0.0f); }
+  Vec3 vertexAt(size_t tri, int corner, float time) const {
+    return vertex(tri, corner) + motion(tri) * time;
+  }
   bool hasNormals(size_t tri) const {
     return !normalIndices.empty() && normalIndices[tri][0] != kNone;
   }
@@ -55,9 +76,12 @@ struct TriangleMesh {
 
 // An analytic sphere; its outside is its front face (where an emissive sphere emits).
 struct Sphere {
-  Vec3 center;
+  Vec3 center;  // at time 0
   float radius;
   uint32_t materialId;
+  Vec3 motion{0.0f};  // displacement of the centre from time 0 to time 1
+
+  Vec3 centerAt(float time) const { return center + motion * time; }
 };
 
 // A constant sky: radiance arriving from every direction no geometry blocks.
