@@ -24,6 +24,7 @@
 #include "strata/lights/light_samplers.h"
 #include "strata/render/checkpoint.h"
 #include "strata/render/renderer.h"
+#include "strata/render/replicates.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/loader.h"
 #include "strata/scene/printable.h"
@@ -54,6 +55,7 @@ struct RenderArgs {
   double checkpointEvery = 60;
   std::vector<int> debugPixel;
   std::optional<int64_t> debugSample;
+  int replicates = 1;
 };
 
 // SIGINT / SIGTERM: the first asks the render to stop after the tiles in flight (the images of
@@ -148,8 +150,7 @@ int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
                      fmt::format("pixel {} {} is outside the {}x{} film", x, y, s.width, s.height));
   const uint64_t index = uint64_t(args.debugSample.value_or(0));
   std::vector<TraceVertex> trace;
-  const Color L = PathIntegrator(scene).replaySample(
-      makeSampler(s), {x, y}, index, trace);
+  const Color L = PathIntegrator(scene).replaySample(makeSampler(s), {x, y}, index, trace);
   auto rgb = [](const Color& c) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", c.x, c.y, c.z); };
   fmt::print("pixel {} {}, sample {}, seed {}, integrator {}, sampler {}\n", x, y, index, s.seed,
              s.integrator, s.sampler);
@@ -176,8 +177,15 @@ std::vector<std::string> defaultOutputs(const Scene& scene) {
 
 // Every setting, as typed EXR attributes: integers as int, switches as "true"/"false", names as
 // strings; then what the render reached.
+// What the variance layer holds: the film's s²/n, or the spread of independent replicates.
+std::string varianceSource(int replicates) {
+  return replicates > 1
+             ? fmt::format("replicates (s^2/K over K = {} independent renders)", replicates)
+             : "samples (s^2/n; overstates the error of stratified and QMC samplers)";
+}
+
 std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Settings& settings,
-                                                   const RenderStats& stats) {
+                                                   const RenderStats& stats, int replicates) {
   std::map<std::string, MetadataValue> m;
   for (const SettingValue& setting : describeSettings(settings)) {
     const std::string name(setting.name);
@@ -196,6 +204,8 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
   m["spp_requested"] = settings.spp;
   m["spp"] = stats.spp;
   m["spp_max"] = stats.sppMax;
+  m["replicates"] = replicates;
+  m["variance"] = varianceSource(replicates);
   m["interrupted"] = std::string(stats.interrupted ? "true" : "false");
   m["seconds"] = float(stats.seconds);
   m["scene"] = scene.name;
@@ -204,12 +214,14 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
 }
 
 void writeStats(const std::string& path, const Scene& scene, const Settings& settings,
-                const RenderStats& stats, double totalSeconds) {
+                const RenderStats& stats, int replicates, double totalSeconds) {
   nlohmann::ordered_json j = {{"scene", scene.name}};
   for (const SettingValue& setting : describeSettings(settings))
     std::visit([&](const auto& v) { j[std::string(setting.name)] = v; }, setting.value);
   j["spp"] = stats.spp;
   j["spp_requested"] = settings.spp;
+  j["replicates"] = replicates;
+  j["variance"] = varianceSource(replicates);
   j["interrupted"] = stats.interrupted;
   j["time_budget_exhausted"] = stats.budgetExhausted;
   j["threads"] = stats.threads;
@@ -277,17 +289,28 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
       lastCheckpoint = now;
     };
   RenderProgress progress;
-  progress.samplesTotal = uint64_t(s.width) * s.height * s.spp;
+  progress.samplesTotal = uint64_t(s.width) * s.height * s.spp * uint64_t(args.replicates);
   progress.samplesDone = film.minSamples() * uint64_t(s.width) * s.height;
   progress.sppDone = int(film.minSamples());
   progress.timeBudgetSeconds = args.timeBudget;
 
   RenderStats stats;
+  int replicates = 1;
   {
     const SignalGuard signals;
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
-    stats = render(scene, film, control, &progress);
+    if (args.replicates > 1) {
+      ReplicatedRender r = renderReplicates(scene, args.replicates, control, &progress);
+      film = std::move(r.film);
+      stats = r.stats;
+      replicates = r.replicates;
+    } else {
+      stats = render(scene, film, control, &progress);
+    }
   }
+  if (replicates < args.replicates)
+    fmt::print(stderr, "strata: warning: {} of {} replicates finished; {}\n", replicates,
+               args.replicates, varianceSource(replicates));
   if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, fingerprint);
   printWarnings(scene.scene(), stats, args);
 
@@ -296,21 +319,23 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   image.height = s.height;
   image.rgb = film.meanRgb();
   image.variance = film.varianceOfMeanRgb();
-  image.metadata = imageMetadata(scene.scene(), s, stats);
+  image.metadata = imageMetadata(scene.scene(), s, stats, replicates);
   for (const std::string& out : args.outputs) writeImage(image, out);
 
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.statsPath.empty()) writeStats(args.statsPath, scene.scene(), s, stats, total);
+  if (!args.statsPath.empty())
+    writeStats(args.statsPath, scene.scene(), s, stats, replicates, total);
   if (!args.quiet) {
     std::string outs;
     for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
     fmt::print(
-        "{}: {}x{}, {} spp, {}, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> "
+        "{}: {}x{}, {} spp{}, {}, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> "
         "{}\n",
-        scene.scene().name, s.width, s.height, stats.spp, s.integrator, stats.threads,
-        stats.seconds, stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6,
-        outs);
+        scene.scene().name, s.width, s.height, stats.spp,
+        replicates > 1 ? fmt::format(" x {} replicates", replicates) : "", s.integrator,
+        stats.threads, stats.seconds, stats.samples / stats.seconds * 1e-6,
+        stats.rays / stats.seconds * 1e-6, outs);
   }
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
@@ -471,9 +496,20 @@ int runCli(int argc, char** argv) {
                    "the sample index for --debug-pixel (default 0)")
       ->check(CLI::Range(int64_t(0), std::numeric_limits<int64_t>::max()))
       ->needs(debugPixel);
-  render->add_option("--resume", args.resumePath,
-                     "continue the render saved in FILE (same scene and settings; --spp may be "
-                     "larger); the result is bit-identical to an uninterrupted render");
+  CLI::Option* resume =
+      render->add_option("--resume", args.resumePath,
+                         "continue the render saved in FILE (same scene and settings; --spp may "
+                         "be larger); the result is bit-identical to an uninterrupted render");
+  render
+      ->add_option("--replicates", args.replicates,
+                   "render K independent replicates (independent seeds: new scrambles and "
+                   "random numbers) and write their mean; the EXR variance layer becomes the "
+                   "variance of that mean over the replicates (s^2/K), the honest error bar for "
+                   "stratified and QMC samplers, whose per-sample s^2/n is not (default 1)")
+      ->check(CLI::Range(1, 4096))
+      ->excludes(resume)
+      ->excludes("--checkpoint")
+      ->excludes("--time-budget");
 
   app.add_subcommand("scenes", "list the built-in scenes");
 

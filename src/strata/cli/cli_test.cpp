@@ -232,7 +232,14 @@ INSTANTIATE_TEST_SUITE_P(
                  scene(),
                  "",
                  {"--integrator", "magic"},
-                 "command line: --integrator"}),
+                 "command line: --integrator"},
+        BadInput{
+            "zero_replicates", scene(), "", {"--replicates", "0"}, "command line: --replicates"},
+        BadInput{"replicates_with_a_budget",
+                 scene(),
+                 "",
+                 {"--replicates", "2", "--time-budget", "1"},
+                 "command line: --time-budget excludes --replicates"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Cli, ThreadCountDoesNotChangeTheExrPixels) {
@@ -255,6 +262,24 @@ TEST(Cli, ThreadCountDoesNotChangeTheExrPixels) {
   EXPECT_EQ(std::get<std::string>(a.metadata.at("integrator")), "mis");  // the default
   EXPECT_EQ(std::get<int>(a.metadata.at("seed")), 0);
   EXPECT_GE(std::get<float>(a.metadata.at("seconds")), 0.0f);
+}
+
+// --replicates K: the EXR says what its variance layer holds, and the stats JSON counts every
+// replicate's samples.
+TEST(Cli, ReplicatesAreRecorded) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(run({"render", "cornell-box", "--spp", "4", "--width", "8", "--height", "8", "--quiet",
+                 "--sampler", "sobol", "--replicates", "3", "-o", dir + "/r.exr", "--stats",
+                 dir + "/r.json"})
+                .code,
+            kExitOk);
+  const Image r = readExr(dir + "/r.exr");
+  EXPECT_EQ(std::get<int>(r.metadata.at("replicates")), 3);
+  EXPECT_EQ(std::get<std::string>(r.metadata.at("variance")).rfind("replicates", 0), 0u);
+  std::ifstream in(dir + "/r.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["samples"], 3 * 4 * 8 * 8);
+  EXPECT_EQ(stats["replicates"], 3);
 }
 
 // Every switch the render used reaches the EXR as a typed attribute and the stats JSON as a typed

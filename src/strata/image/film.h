@@ -3,6 +3,7 @@
 // (a box filter), so a pixel's value is simply the mean of its samples.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -16,9 +17,9 @@ struct PixelStats {
   double mean[3] = {0, 0, 0};
   double m2[3] = {0, 0, 0};  // Σ (x − mean)², Welford's running sum of squared deviations
 
-  void add(const Color& c) {
+  void add(const Color& c) { add(std::array<double, 3>{c.x, c.y, c.z}); }
+  void add(const std::array<double, 3>& x) {
     ++count;
-    const double x[3] = {c.x, c.y, c.z};
     for (int i = 0; i < 3; ++i) {
       const double delta = x[i] - mean[i];
       mean[i] += delta / static_cast<double>(count);

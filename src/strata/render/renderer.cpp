@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "strata/core/hash.h"
 #include "strata/integrators/path_integrator.h"
 
 namespace strata {
@@ -69,15 +70,17 @@ void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t targe
 
 }  // namespace
 
-AnySampler makeSampler(const Settings& s) {
-  return makeSampler(s.sampler, {uint64_t(s.seed), s.spp, {s.width, s.height}});
+AnySampler makeSampler(const Settings& s, uint32_t replicate) {
+  const uint64_t seed =
+      replicate == 0 ? uint64_t(s.seed) : hashCombine(uint64_t(s.seed), replicate);
+  return makeSampler(s.sampler, {seed, s.spp, {s.width, s.height}});
 }
 
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
-                   RenderProgress* progress) {
+                   RenderProgress* progress, uint32_t replicate) {
   const Settings& settings = scene.settings();
   const PathIntegrator integrator(scene);
-  const AnySampler sampler = makeSampler(settings);
+  const AnySampler sampler = makeSampler(settings, replicate);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -53,11 +53,15 @@ struct RenderStats {
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.
 int samplesInPass(int passIndex, int done, int target, int maxPerPass);
 
-// The sampler the settings name, configured with their seed, spp and resolution.
-AnySampler makeSampler(const Settings& settings);
+// The sampler the settings name, configured with their spp and resolution and with the seed of
+// `replicate`: replicate 0 is the settings' seed itself, replicate k > 0 a hash of (seed, k) —
+// an independent re-randomisation (new scrambles, permutations and random numbers) of the same
+// estimator (render/replicates.h).
+AnySampler makeSampler(const Settings& settings, uint32_t replicate = 0);
 
-// Brings `film` (which may hold a resumed render's samples) up to scene.settings().spp.
+// Brings `film` (which may hold a resumed render's samples) up to scene.settings().spp, with the
+// random numbers of `replicate`.
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& control,
-                   RenderProgress* progress = nullptr);
+                   RenderProgress* progress = nullptr, uint32_t replicate = 0);
 
 }  // namespace strata
