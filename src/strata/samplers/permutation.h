@@ -49,18 +49,24 @@ constexpr uint32_t reverseBits(uint32_t x) {
   return (x >> 16) | (x << 16);
 }
 
-// Owen scrambling of a 32-bit fixed-point number, by hashing: each bit is flipped by a function
-// of the bits above it only, so the scramble is a nested uniform permutation of the binary
-// intervals (Burley 2020, "Practical Hash-based Owen Scrambling", its improved Laine–Karras hash
-// applied to the bit-reversed value).
-constexpr uint32_t owenScramble(uint32_t x, uint32_t seed) {
-  x = reverseBits(x);
+// The Laine–Karras-style hash of Burley 2020 ("Practical Hash-based Owen Scrambling", its
+// improved constants): bit k of the result depends only on bits 0…k of x (additions and
+// multiplications carry upwards only), so on bit-reversed values it is a nested scramble.
+constexpr uint32_t laineKarras(uint32_t x, uint32_t seed) {
   x += seed;
   x ^= x * 0x6c50b47cu;
   x ^= x * 0xb82f1e52u;
   x ^= x * 0xc7afe638u;
   x ^= x * 0x8d22f6e6u;
-  return reverseBits(x);
+  return x;
+}
+
+// Owen scrambling of a 32-bit fixed-point number, by hashing: each bit is flipped by a function
+// of the bits above it only, so the scramble is a nested uniform permutation of the binary
+// intervals — the Laine–Karras hash applied to the bit-reversed value. Samplers that already hold
+// reversed values call laineKarras directly and save the two reversals.
+constexpr uint32_t owenScramble(uint32_t x, uint32_t seed) {
+  return reverseBits(laineKarras(reverseBits(x), seed));
 }
 
 // 64 hashed bits for (pixel key, dimension): the per-dimension seeds of a sample, one mix each.

@@ -9,6 +9,7 @@
 // Progressive: any spp, best at powers of two.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,13 +21,38 @@ namespace strata {
 
 // Sobol dimension 0 (the van der Corput sequence) and 1 of index i, as 32-bit fixed point.
 constexpr uint32_t sobolDimension0(uint32_t i) { return reverseBits(i); }
-constexpr uint32_t sobolDimension1(uint32_t i) {
-  // Generator matrix of dimension 1: column k is the binary expansion of Pascal's triangle row
-  // mod 2, built as v ← v ⊕ (v >> 1) from v = 2³¹ (Kollig & Keller 2002's sobol2).
-  uint32_t r = 0;
-  for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
-    if (i & 1) r ^= v;
-  return r;
+
+// Dimension 1 is the XOR of the generator columns of i's set bits; column k is the binary
+// expansion of Pascal's triangle row k mod 2, built as v ← v ⊕ (v >> 1) from v = 2³¹ (Kollig &
+// Keller 2002's sobol2). Precomputed per byte of i — XORs of 8 columns each, stored bit-reversed
+// (reversal commutes with XOR), so the Owen scramble below takes them without reversing.
+namespace detail {
+constexpr std::array<std::array<uint32_t, 256>, 4> sobol1ReversedByByte() {
+  std::array<uint32_t, 32> column{};
+  for (uint32_t k = 0, v = 1u << 31; k < 32; ++k, v ^= v >> 1) column[k] = reverseBits(v);
+  std::array<std::array<uint32_t, 256>, 4> table{};
+  for (int byte = 0; byte < 4; ++byte)
+    for (uint32_t x = 0; x < 256; ++x)
+      for (int j = 0; j < 8; ++j)
+        if (x >> j & 1) table[byte][x] ^= column[8 * byte + j];
+  return table;
+}
+inline constexpr auto kSobol1Reversed = sobol1ReversedByByte();
+}  // namespace detail
+
+constexpr uint32_t sobolDimension1Reversed(uint32_t i) {
+  const auto& t = detail::kSobol1Reversed;
+  return t[0][i & 255] ^ t[1][i >> 8 & 255] ^ t[2][i >> 16 & 255] ^ t[3][i >> 24];
+}
+constexpr uint32_t sobolDimension1(uint32_t i) { return reverseBits(sobolDimension1Reversed(i)); }
+
+// Owen-scrambled Sobol dimensions 0 and 1 of index i (each scramble: owenScramble of the value,
+// written without the reversals that cancel).
+constexpr uint32_t scrambledSobol0(uint32_t i, uint32_t seed) {
+  return reverseBits(laineKarras(i, seed));
+}
+constexpr uint32_t scrambledSobol1(uint32_t i, uint32_t seed) {
+  return reverseBits(laineKarras(sobolDimension1Reversed(i), seed));
 }
 
 class SobolSampler {
@@ -42,7 +68,8 @@ class SobolSampler {
   void startPixelSample(Point2i pixel, uint64_t index) {
     pixelKey_ =
         hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))), uint64_t(uint32_t(pixel.y)));
-    index_ = uint32_t(index);  // 2³² samples per pixel before the sequence repeats
+    // 2³² samples per pixel before the sequence repeats; kept bit-reversed for the shuffle.
+    reversedIndex_ = reverseBits(uint32_t(index));
     lowBitsKey_ = hashCombine(pixelKey_, index);
   }
 
@@ -53,9 +80,9 @@ class SobolSampler {
   float get1D(uint32_t dimension) const { return toUnitFloat(uint64_t(value1D(dimension)) << 32); }
   Point2 get2D(uint32_t dimension) const {
     const Seeds s = seeds(dimension);
-    const uint32_t i = owenScramble(index_, s.shuffle);
-    return {toUnitFloat(uint64_t(owenScramble(sobolDimension0(i), s.x)) << 32),
-            toUnitFloat(uint64_t(owenScramble(sobolDimension1(i), s.y)) << 32)};
+    const uint32_t i = shuffledIndex(s);
+    return {toUnitFloat(uint64_t(scrambledSobol0(i, s.x)) << 32),
+            toUnitFloat(uint64_t(scrambledSobol1(i, s.y)) << 32)};
   }
 
  private:
@@ -71,12 +98,16 @@ class SobolSampler {
   // A 1-D quantity at `dimension`: the first component of its pair.
   uint32_t value1D(uint32_t dimension) const {
     const Seeds s = seeds(dimension);
-    return owenScramble(sobolDimension0(owenScramble(index_, s.shuffle)), s.x);
+    return scrambledSobol0(shuffledIndex(s), s.x);
+  }
+  // owenScramble(index, shuffle), from the index kept reversed.
+  uint32_t shuffledIndex(const Seeds& s) const {
+    return reverseBits(laineKarras(reversedIndex_, s.shuffle));
   }
 
   uint64_t seed_;
   uint64_t pixelKey_ = 0, lowBitsKey_ = 0;
-  uint32_t index_ = 0;
+  uint32_t reversedIndex_ = 0;
 };
 
 static_assert(PixelSampler<SobolSampler>);

@@ -15,8 +15,10 @@
 // powers of two fill their blocks exactly.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bit>
+#include <bitset>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -39,30 +41,43 @@ constexpr uint64_t mortonCode(uint32_t x, uint32_t y) {
   return spread(x) | (spread(y) << 1);
 }
 
-// The shuffled global index of Morton index `morton` (pixel code << sampleBits | sample index) in
-// the pair at `dimension`: each base-4 digit (from the top, `digits` of them) replaced by its image
-// under one of the 24 permutations of {0,1,2,3}, chosen by hashing the digits above it. With an odd
-// `sampleBits` the lowest digit is a single bit, flipped or not the same way.
-constexpr uint64_t zsobolIndex(uint64_t morton, uint32_t dimension, uint64_t seed, int digits,
-                               int sampleBits) {
+// Base-4 digit d of a Morton index covers bits [2d − odd, 2d − odd + 2), odd = sampleBits & 1:
+// with an odd number of sample bits the lowest digit is the single bit 0.
+namespace detail {
+// Digits [lo, hi) of `morton`, each replaced by its image under one of the 24 permutations of
+// {0,1,2,3}, chosen by hashing (key, the digits above it, the level).
+constexpr uint64_t permuteDigits(uint64_t morton, uint64_t key, int odd, int lo, int hi) {
   constexpr std::array<std::array<uint8_t, 4>, 24> kPermutations = {{
       {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}, {0, 3, 2, 1},
       {1, 0, 2, 3}, {1, 0, 3, 2}, {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 0, 2}, {1, 3, 2, 0},
       {2, 0, 1, 3}, {2, 0, 3, 1}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 3, 0, 1}, {2, 3, 1, 0},
       {3, 0, 1, 2}, {3, 0, 2, 1}, {3, 1, 0, 2}, {3, 1, 2, 0}, {3, 2, 0, 1}, {3, 2, 1, 0},
   }};
-  const uint64_t key = dimensionHash(seed, dimension);
-  const int odd = sampleBits & 1;
   uint64_t index = 0;
-  for (int digit = digits - 1; digit >= odd; --digit) {
+  for (int digit = hi - 1; digit >= lo; --digit) {
     const int shift = 2 * digit - odd;
     const uint64_t above = shift + 2 < 64 ? morton >> (shift + 2) : 0;
-    // The top 5+ bits of the hash, reduced mod 24 (a bias below 1e-17: irrelevant for strata).
-    const uint64_t choice = hashCombine(key, above ^ (uint64_t(digit) << 58)) % 24;
-    index |= uint64_t(kPermutations[choice][(morton >> shift) & 3]) << shift;
+    // Reduced mod 24 by a multiply-shift of the top 32 bits (a bias below 1e-8: irrelevant here).
+    const uint64_t h = hashCombine(key, above ^ (uint64_t(digit) << 58));
+    index |= uint64_t(kPermutations[((h >> 32) * 24) >> 32][(morton >> shift) & 3]) << shift;
   }
-  if (odd) index |= (morton & 1) ^ (hashCombine(key, (morton >> 1) | (1ull << 63)) & 1);
   return index;
+}
+// The single lowest bit of an odd sampleBits, flipped or not by a hash of the bits above it.
+constexpr uint64_t permuteOddBit(uint64_t morton, uint64_t key) {
+  return (morton & 1) ^ (hashCombine(key, (morton >> 1) | (1ull << 63)) & 1);
+}
+}  // namespace detail
+
+// The shuffled global index of Morton index `morton` (pixel code << sampleBits | sample index) in
+// the pair at `dimension`: all `digits` base-4 digits permuted, each by a permutation chosen by
+// the digits above it. Blocks map to blocks, so a pixel's samples stay one aligned block.
+constexpr uint64_t zsobolIndex(uint64_t morton, uint32_t dimension, uint64_t seed, int digits,
+                               int sampleBits) {
+  const uint64_t key = dimensionHash(seed, dimension);
+  const int odd = sampleBits & 1;
+  return detail::permuteDigits(morton, key, odd, odd, digits) |
+         (odd ? detail::permuteOddBit(morton, key) : 0);
 }
 
 class ZSobolSampler {
@@ -83,7 +98,12 @@ class ZSobolSampler {
                 2) {}
 
   void startPixelSample(Point2i pixel, uint64_t index) {
-    morton_ = (mortonCode(uint32_t(pixel.x), uint32_t(pixel.y)) << sampleBits_) | index;
+    const uint64_t code = mortonCode(uint32_t(pixel.x), uint32_t(pixel.y));
+    if (code != cachedPixel_) {
+      cachedPixel_ = code;
+      cached_.reset();
+    }
+    morton_ = (code << sampleBits_) | index;
     lowBitsKey_ = hashCombine(
         hashCombine(hashCombine(seed_, uint64_t(uint32_t(pixel.x))), uint64_t(uint32_t(pixel.y))),
         index);
@@ -95,23 +115,53 @@ class ZSobolSampler {
   }
   float get1D(uint32_t dimension) const { return toUnitFloat(uint64_t(value1D(dimension)) << 32); }
   Point2 get2D(uint32_t dimension) const {
-    // Sobol's 32-bit generator matrices see the low 32 index bits: 2³² samples per image.
-    const auto i = uint32_t(zsobolIndex(morton_, dimension, seed_, digits_, sampleBits_));
-    const uint64_t h = dimensionHash(seed_, dimension);
-    return {toUnitFloat(uint64_t(owenScramble(sobolDimension0(i), uint32_t(h))) << 32),
-            toUnitFloat(uint64_t(owenScramble(sobolDimension1(i), uint32_t(h >> 32))) << 32)};
+    const Shuffle s = shuffle(dimension);
+    return {toUnitFloat(uint64_t(scrambledSobol0(s.index, uint32_t(s.key))) << 32),
+            toUnitFloat(uint64_t(scrambledSobol1(s.index, uint32_t(s.key >> 32))) << 32)};
   }
 
  private:
+  // The shuffled index (Sobol's 32-bit generator matrices see its low 32 bits: 2³² samples per
+  // image) and the dimension's hash, which also seeds the Owen scrambles of the points.
+  struct Shuffle {
+    uint32_t index;
+    uint64_t key;
+  };
+  // The pixel's digits (those above the sample bits) depend only on (pixel, dimension): they are
+  // permuted once per pixel and dimension and cached; each sample permutes only its own digits.
+  static constexpr uint32_t kCachedDimensions = 128;
+  Shuffle shuffle(uint32_t dimension) const {
+    const int odd = sampleBits_ & 1, firstPixelDigit = (sampleBits_ + odd) / 2;
+    uint64_t key, pixelDigits;
+    if (dimension < kCachedDimensions && cached_[dimension]) {
+      key = cacheKey_[dimension];
+      pixelDigits = cachePixelDigits_[dimension];
+    } else {
+      key = dimensionHash(seed_, dimension);
+      pixelDigits = detail::permuteDigits(morton_, key, odd, firstPixelDigit, digits_);
+      if (dimension < kCachedDimensions) {
+        cached_[dimension] = true;
+        cacheKey_[dimension] = key;
+        cachePixelDigits_[dimension] = pixelDigits;
+      }
+    }
+    const uint64_t index = pixelDigits |
+                           detail::permuteDigits(morton_, key, odd, odd, firstPixelDigit) |
+                           (odd ? detail::permuteOddBit(morton_, key) : 0);
+    return {uint32_t(index), key};
+  }
   uint32_t value1D(uint32_t dimension) const {
-    const auto i = uint32_t(zsobolIndex(morton_, dimension, seed_, digits_, sampleBits_));
-    return owenScramble(sobolDimension0(i), uint32_t(dimensionHash(seed_, dimension)));
+    const Shuffle s = shuffle(dimension);
+    return scrambledSobol0(s.index, uint32_t(s.key));
   }
 
   uint64_t seed_;
   int sampleBits_;  // k: a pixel's block holds 2^k ≥ spp indices
   int digits_;      // base-4 digits of a Morton index (pixel bits of a 2^n square + k)
   uint64_t morton_ = 0, lowBitsKey_ = 0;
+  uint64_t cachedPixel_ = ~0ull;
+  mutable std::bitset<kCachedDimensions> cached_;
+  mutable std::array<uint64_t, kCachedDimensions> cacheKey_{}, cachePixelDigits_{};
 };
 
 static_assert(PixelSampler<ZSobolSampler>);
