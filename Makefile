@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench study clean format
+.PHONY: run test build deps bench study study-samplers clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -26,6 +26,10 @@ bench: build
 
 study: build
 	@mkdir -p out/study && $(BUILD)/bench/strata_study out/study | tee out/study/study.md
+
+study-samplers: build
+	@mkdir -p out/samplers && $(BUILD)/bench/strata_study_samplers out/samplers | tee out/samplers/samplers.md
+	@python3 scripts/plot-samplers.py out/samplers/samplers.csv docs/images/samplers-convergence.png
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -6,3 +6,7 @@ target_link_libraries(strata_bench PRIVATE strata_lib benchmark::benchmark)
 # The estimator study behind the README's tables and images (`make study`).
 add_executable(strata_study study_estimators.cpp)
 target_link_libraries(strata_study PRIVATE strata_lib fmt::fmt)
+
+# The sampler study: relMSE against spp and at equal time (`make study-samplers`).
+add_executable(strata_study_samplers study_samplers.cpp)
+target_link_libraries(strata_study_samplers PRIVATE strata_lib fmt::fmt)

@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev     # micro-benchmarks
   clang                # scripts/fuzz-smoke.sh: libFuzzer harness (fuzz/)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
+  python3-matplotlib   # the convergence plots of `make study-samplers` (scripts/plot-samplers.py)
 )
 
 missing=()

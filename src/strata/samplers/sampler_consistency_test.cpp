@@ -101,9 +101,10 @@ const Twin kTwins[] = {
 };
 const char* const kTwinSamplers[] = {"sobol", "zsobol"};
 
-// Honest comparisons (scenes × samplers) and the twins share one false-alarm budget.
+// Honest comparisons (scenes × samplers), the twins, the unpadded Cornell box and the three
+// samplers of the soft-shadow demonstration share one false-alarm budget.
 const double kZ = test::zThreshold(kAlpha, int(std::size(kScenes) * std::size(kSamplers) +
-                                               std::size(kTwins) * std::size(kTwinSamplers) + 1) *
+                                               std::size(kTwins) * std::size(kTwinSamplers) + 4) *
                                                kBlocks);
 
 TEST(SamplerConsistency, CorrelatedSamplersConvergeToTheIndependentImage) {
@@ -129,6 +130,72 @@ TEST(SamplerConsistency, UnpaddedStratificationIsBiased) {
   const double z = worstZ(replicates(scene, settings), independentReference(scene));
   EXPECT_GT(z, kZ);
   RecordProperty("unpadded", std::to_string(z));
+}
+
+// The lecture's demonstration, on the effect it names: a soft shadow (an area light behind a
+// sphere) seen through a thin lens, direct light only. Without padding, a sample's film, lens and
+// light-point strata are one and the same, so where the shading point (film × lens) and the point
+// on the light decide the shadow together, their coupling biases the image — smoothly, so the
+// error has structure: neighbouring pixels err alike. Padded strata remove both (as does the
+// control, `independent`). Measured: the
+// replicate z-test, and the correlation of horizontally and vertically adjacent pixels' errors
+// (independent errors: ≈ 0 with standard error 1/√pairs).
+// The built-in scene soft-shadow-lens (its max depth is 1).
+Scene softShadowThroughALens() {
+  Scene scene = loadSceneByPathOrName("soft-shadow-lens");
+  scene.settings.width = scene.settings.height = kFilm;
+  return scene;
+}
+
+double neighbourErrorCorrelation(const Film& test, const Film& reference) {
+  std::vector<double> a, b;
+  auto error = [&](int x, int y) { return test.at(x, y).mean[0] - reference.at(x, y).mean[0]; };
+  for (int y = 0; y < kFilm; ++y)
+    for (int x = 0; x < kFilm; ++x) {
+      if (x + 1 < kFilm) a.push_back(error(x, y)), b.push_back(error(x + 1, y));
+      if (y + 1 < kFilm) a.push_back(error(x, y)), b.push_back(error(x, y + 1));
+    }
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < a.size(); ++i) ma += a[i] / a.size(), mb += b[i] / b.size();
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+TEST(SamplerConsistency, UnpaddedStrataCoupleLensAndLightPaddedDoNot) {
+  const Scene scene = softShadowThroughALens();
+  const BlockEstimate reference = independentReference(scene);
+  const Film referenceFilm =
+      test::renderScene(scene, test::presetSettings(scene, "mis"), 8192, 0, 7).film;
+  constexpr int kCorrelationRenders = 4;
+  const int pairs = kCorrelationRenders * 2 * kFilm * (kFilm - 1);
+  const double zCorrelation = test::zThreshold(kAlpha, 2);
+  for (const char* sampler : {"independent", "stratified", "stratified-unpadded"}) {
+    Settings settings = test::presetSettings(scene, "mis");
+    settings.sampler = sampler;
+    const double z = worstZ(replicates(scene, settings), reference);
+    // Averaged over 4 independent renders: standard error 1/√(4 · pairs) when errors are
+    // independent.
+    double correlation = 0;
+    for (int seed = 0; seed < kCorrelationRenders; ++seed)
+      correlation +=
+          neighbourErrorCorrelation(test::renderScene(scene, settings, kSpp, 0, 100 + seed).film,
+                                    referenceFilm) /
+          kCorrelationRenders;
+    RecordProperty(std::string(sampler) + "_z", std::to_string(z));
+    RecordProperty(std::string(sampler) + "_error_correlation", std::to_string(correlation));
+    if (std::string(sampler) != "stratified-unpadded") {  // and `independent`, the control
+      EXPECT_LT(z, kZ);
+      EXPECT_LT(std::fabs(correlation) * std::sqrt(pairs), zCorrelation) << correlation;
+    } else {
+      EXPECT_GT(z, kZ);
+      EXPECT_GT(correlation * std::sqrt(pairs), zCorrelation) << correlation;
+    }
+  }
 }
 
 // Replicates keep the test's power under QMC: the twins are rejected with `sobol` and `zsobol` as
