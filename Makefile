@@ -29,7 +29,7 @@ study: build
 
 study-samplers: build
 	@mkdir -p out/samplers && $(BUILD)/bench/strata_study_samplers out/samplers | tee out/samplers/samplers.md
-	@python3 scripts/plot-samplers.py out/samplers/samplers.csv docs/images/samplers-convergence.png
+	@/usr/bin/python3 scripts/plot-samplers.py out/samplers/samplers.csv docs/images/samplers-convergence.png
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

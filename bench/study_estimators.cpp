@@ -30,6 +30,7 @@ struct Result {
 Result renderWith(const Scene& scene, const char* preset, int spp, int64_t seed,
                   double timeBudget = 0) {
   Settings settings = withPreset(scene.settings, preset);
+  settings.sampler = "independent";  // the estimators alone; study_samplers.cpp measures samplers
   settings.spp = spp;
   settings.seed = seed;
   const RenderScene renderScene(scene, settings);

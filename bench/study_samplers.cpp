@@ -10,7 +10,7 @@
 // reference. The reference's own noise adds E[(r − μ)²] to every value, which would flatten the
 // curves at high spp; it is known from the reference's variance layer and subtracted (t and r are
 // independent, so E[(t − r)²] = E[(t − μ)²] + E[(r − μ)²]). Low spp points average several seeds
-// (64 / spp of them, at most 8) — the mean, as MSE is a mean.
+// (256 / spp of them, at most 8; 4 at 64 spp) — the mean, as MSE is a mean.
 #include <fmt/core.h>
 
 #include <chrono>
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
       std::vector<std::pair<int, double>> points;
       for (int spp = 1; spp <= maxSpp; spp *= 2) {
         if (sampler == "stratified" && !isSquare(spp)) continue;
-        const int seeds = std::min(8, std::max(1, kRatioSpp / spp));
+        const int seeds = std::min(8, std::max(1, 256 / spp));
         double e = 0, seconds = 0;
         for (int s = 0; s < seeds; ++s) {
           const Rendered r = renderWith(scene, sampler, spp, 1 + s);

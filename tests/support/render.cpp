@@ -13,7 +13,9 @@
 namespace strata::test {
 
 Settings presetSettings(const Scene& scene, const std::string& preset) {
-  return withPreset(scene.settings, preset);
+  Settings settings = withPreset(scene.settings, preset);
+  settings.sampler = "independent";
+  return settings;
 }
 
 Rendered renderScene(const Scene& scene, Settings settings, int spp, int threads, int64_t seed,

@@ -17,7 +17,10 @@ struct Rendered {
   RenderStats stats;
 };
 
-// The scene's own settings (film, max depth, …) with the switches of `preset`.
+// The scene's own settings (film, max depth, …) with the switches of `preset` — and the
+// `independent` sampler whatever the preset's default: tests whose statistics rest on the film's
+// s²/n need independent samples. Tests of other samplers set `sampler` themselves (and use
+// replicates, samplers/sampler_consistency_test.cpp).
 Settings presetSettings(const Scene& scene, const std::string& preset);
 
 // Renders `scene` as the CLI does (RenderScene + render), with `settings` at spp and seed.

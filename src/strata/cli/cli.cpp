@@ -102,6 +102,7 @@ void checkOutputPath(const std::string& path, bool image) {
 // nothing for the result.
 Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   Settings s = withPreset(scene.settings, args.integrator.value_or(integratorPresets()[0].name));
+  if (scene.samplerGiven) s.sampler = scene.settings.sampler;
   // A time budget without an explicit --spp renders as many samples as the budget allows.
   s.spp = args.spp.value_or(args.timeBudget > 0 ? kMaxSpp : s.spp);
   s.width = args.width.value_or(s.width);
@@ -109,12 +110,12 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   s.maxDepth = args.maxDepth.value_or(s.maxDepth);
   s.seed = args.seed.value_or(s.seed);
   s.sampler = args.sampler.value_or(s.sampler);
-  if (const auto problem = samplerSppProblem(s.sampler, s.spp))
-    throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
-                     fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
     throw InputError("--width/--height", "",
                      "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
+  if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}}))
+    throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
+                     fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
   if (args.nee) s.nee = true;
   if (args.noNee) s.nee = false;
   if (args.russianRoulette) s.russianRoulette = true;

@@ -233,6 +233,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "",
                  {"--integrator", "magic"},
                  "command line: --integrator"},
+        BadInput{"zsobol_without_spp_under_a_budget",
+                 scene(),
+                 "",
+                 {"--sampler", "zsobol", "--time-budget", "1"},
+                 "render.spp: 16777216 spp: the zsobol sampler needs spp x pixels <= 2^32"},
         BadInput{
             "zero_replicates", scene(), "", {"--replicates", "0"}, "command line: --replicates"},
         BadInput{"replicates_with_a_budget",
@@ -262,6 +267,30 @@ TEST(Cli, ThreadCountDoesNotChangeTheExrPixels) {
   EXPECT_EQ(std::get<std::string>(a.metadata.at("integrator")), "mis");  // the default
   EXPECT_EQ(std::get<int>(a.metadata.at("seed")), 0);
   EXPECT_GE(std::get<float>(a.metadata.at("seconds")), 0.0f);
+}
+
+// The sampler: the preset's default (sobol for the estimators with tricks, independent for the
+// reference), unless the scene file names one, unless --sampler does.
+TEST(Cli, SamplerDefaultsComeFromThePresetThenTheSceneThenTheFlag) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/scene.json", R"({"camera": {"type": "perspective", "position": [0, 0, 5],
+    "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40}, "film": {"width": 4, "height": 4},
+    "render": {"spp": 4, "max_depth": 1, "sampler": "stratified"}})");
+  auto samplerOf = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "render");
+    args.insert(args.end(), {"--quiet", "--spp", "4", "-o", dir + "/s.exr"});
+    EXPECT_EQ(run(args).code, kExitOk);
+    return std::get<std::string>(readExr(dir + "/s.exr").metadata.at("sampler"));
+  };
+  EXPECT_EQ(samplerOf({"cornell-box", "--width", "4", "--height", "4"}), "sobol");
+  EXPECT_EQ(samplerOf({"cornell-box", "--width", "4", "--height", "4", "--integrator", "nee"}),
+            "sobol");
+  EXPECT_EQ(
+      samplerOf({"cornell-box", "--width", "4", "--height", "4", "--integrator", "reference"}),
+      "independent");
+  EXPECT_EQ(samplerOf({dir + "/scene.json"}), "stratified");
+  EXPECT_EQ(samplerOf({dir + "/scene.json", "--integrator", "reference"}), "stratified");
+  EXPECT_EQ(samplerOf({dir + "/scene.json", "--sampler", "zsobol"}), "zsobol");
 }
 
 // --replicates K: the EXR says what its variance layer holds, and the stats JSON counts every
@@ -303,6 +332,7 @@ TEST(Cli, MetadataRoundTripsEverySetting) {
                            "--stats",      dir + "/m.json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   Settings expected = withPreset(loadSceneByPathOrName("cornell-box").settings, "nee");
+  expected.sampler = "independent";  // not the preset's sobol: the flag must win
   expected.width = 8;
   expected.height = 6;
   expected.spp = 3;

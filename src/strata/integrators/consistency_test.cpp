@@ -150,6 +150,7 @@ TEST(Consistency, EveryConfigurationConvergesToTheReference) {
     for (const Config& cfg : cfgs) {
       Settings s = ts.scene.settings;
       cfg.apply(s);
+      s.sampler = "independent";  // the z-test takes the film's s²/n: independent samples
       const auto img = test::renderScene(ts.scene, s, ts.testSpp, 0, 1);
       std::string where;
       const double worst = maxBlockZ(img.film, ref.film, &where);

@@ -59,7 +59,7 @@ struct Settings {
   // Sampling.
   int spp = 16;
   int64_t seed = 0;
-  std::string sampler = "independent";  // samplers/registry.h
+  std::string sampler = "sobol";  // samplers/registry.h
   // Estimator: the name of the preset the switches started from, then the switches.
   std::string integrator = "mis";
   int maxDepth = 16;  // bounces: 0 = emission only, 1 = direct light only

@@ -19,7 +19,7 @@ class IndependentSampler {
   static constexpr std::string_view kDescription =
       "independent uniform random numbers in every dimension (no stratification)";
   static constexpr bool kFixedSpp = false;  // any spp, and a resume may raise it
-  static std::optional<std::string> sppProblem(int) { return std::nullopt; }
+  static std::optional<std::string> configProblem(const SamplerConfig&) { return std::nullopt; }
 
   explicit IndependentSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}
 

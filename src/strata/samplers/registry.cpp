@@ -11,7 +11,7 @@ std::vector<SamplerInfo> infos(std::index_sequence<I...>) {
   return {SamplerInfo{std::variant_alternative_t<I, AnySampler>::kName,
                       std::variant_alternative_t<I, AnySampler>::kDescription,
                       std::variant_alternative_t<I, AnySampler>::kFixedSpp,
-                      &std::variant_alternative_t<I, AnySampler>::sppProblem}...};
+                      &std::variant_alternative_t<I, AnySampler>::configProblem}...};
 }
 
 template <size_t I = 0>
@@ -44,9 +44,10 @@ bool samplerNeedsFixedSpp(std::string_view name) {
   return false;
 }
 
-std::optional<std::string> samplerSppProblem(std::string_view name, int spp) {
+std::optional<std::string> samplerConfigProblem(std::string_view name,
+                                                const SamplerConfig& config) {
   for (const SamplerInfo& info : samplerInfos())
-    if (info.name == name) return info.sppProblem(spp);
+    if (info.name == name) return info.configProblem(config);
   return std::nullopt;
 }
 

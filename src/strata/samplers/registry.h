@@ -20,7 +20,8 @@ using AnySampler = std::variant<IndependentSampler, StratifiedSampler, UnpaddedS
 struct SamplerInfo {
   std::string_view name, description;
   bool fixedSpp;  // its numbers depend on the spp (see SamplerConfig)
-  std::optional<std::string> (*sppProblem)(int spp);  // why an spp cannot be used, if it cannot
+  // Why the sampler cannot render with a configuration (spp, resolution), if it cannot.
+  std::optional<std::string> (*configProblem)(const SamplerConfig& config);
 };
 
 // In the order of AnySampler; the first is the default.
@@ -28,8 +29,8 @@ const std::vector<SamplerInfo>& samplerInfos();
 bool isSamplerName(std::string_view name);
 // Whether the sampler called `name` needs its spp fixed in advance (false for unknown names).
 bool samplerNeedsFixedSpp(std::string_view name);
-// Why the sampler called `name` cannot render `spp` samples per pixel, if it cannot.
-std::optional<std::string> samplerSppProblem(std::string_view name, int spp);
+// Why the sampler called `name` cannot render with `config`, if it cannot.
+std::optional<std::string> samplerConfigProblem(std::string_view name, const SamplerConfig& config);
 
 // The sampler called `name` (which must be one of samplerInfos()), configured for a render.
 AnySampler makeSampler(std::string_view name, const SamplerConfig& config);

@@ -67,7 +67,8 @@ concept PixelSampler = std::copyable<S> &&
     requires(S s, const S c, Point2i p, uint64_t i, uint32_t d, const SamplerConfig& config) {
   S(config);
   { S::kFixedSpp } -> std::convertible_to<bool>;
-  { S::sppProblem(int()) } -> std::same_as<std::optional<std::string>>;  // why spp cannot be used
+  // Why the sampler cannot render with this configuration (spp, resolution), if it cannot.
+  { S::configProblem(config) } -> std::same_as<std::optional<std::string>>;
   s.startPixelSample(p, i);
   { c.get1D(d) } -> std::same_as<float>;       // in [0, 1)
   { c.get2D(d) } -> std::same_as<Point2>;      // dimensions d and d + 1, as one 2-D point

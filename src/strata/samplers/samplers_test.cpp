@@ -95,8 +95,8 @@ TEST(Stratified, UnpaddedPairsShareTheirStratumOrder) {
     paddedSame += cell(padded[i].get2D(dims::kLens)) == cell(padded[i].get2D(dims::kFilm));
   }
   EXPECT_LT(paddedSame, spp / 4) << "padded pairs must not move together";
-  EXPECT_EQ(StratifiedSampler::sppProblem(16), std::nullopt);
-  EXPECT_EQ(*StratifiedSampler::sppProblem(20),
+  EXPECT_EQ(StratifiedSampler::configProblem({0, 16}), std::nullopt);
+  EXPECT_EQ(*StratifiedSampler::configProblem({0, 20}),
             "needs a square number of samples per pixel (n x n strata); nearest: 16 or 25");
 }
 
@@ -207,6 +207,16 @@ TEST(ZSobol, PixelsOwnMortonPermutedBlocks) {
     EXPECT_NE(zsobolIndex(5 << sampleBits, dims::kFilm, 77, digits, sampleBits) >> sampleBits,
               zsobolIndex(5 << sampleBits, dims::kLens, 77, digits, sampleBits) >> sampleBits);
   }
+}
+
+// 32 index bits: a 512 × 512 image (18 Morton bits) leaves 14 for samples, and a 500 × 300 one is
+// padded to the same square.
+TEST(ZSobol, RefusesImagesWhoseIndicesExceed32Bits) {
+  EXPECT_EQ(ZSobolSampler::configProblem({0, 16384, {512, 512}}), std::nullopt);
+  EXPECT_EQ(ZSobolSampler::configProblem({0, 10000, {500, 300}}), std::nullopt);
+  EXPECT_EQ(*ZSobolSampler::configProblem({0, 16385, {512, 512}}),
+            "needs spp x pixels <= 2^32 (the image padded to a 512x512 square, spp to a power of "
+            "two): at most 16384 spp at this resolution");
 }
 
 // What the blocks buy, on the scrambled points themselves: a pixel's 2^m samples are a

@@ -30,8 +30,9 @@ class StratifiedSamplerT {
                 "(correlated, and biased where dimensions couple)";
   static constexpr bool kFixedSpp = true;  // the strata are laid out for spp = n²
 
-  // Why `spp` cannot be used (it must be a square), naming the nearest valid values.
-  static std::optional<std::string> sppProblem(int spp) {
+  // Why the spp cannot be used (it must be a square), naming the nearest valid values.
+  static std::optional<std::string> configProblem(const SamplerConfig& config) {
+    const int spp = config.spp;
     const int n = int(std::sqrt(double(spp)));
     if (n * n == spp) return std::nullopt;
     return "needs a square number of samples per pixel (n x n strata); nearest: " +

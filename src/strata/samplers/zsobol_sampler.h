@@ -87,15 +87,22 @@ class ZSobolSampler {
       "Morton-ordered Owen-scrambled Sobol (Ahmed & Wonka 2020): blue-noise error across pixels; "
       "spp fixed in advance, best at powers of two";
   static constexpr bool kFixedSpp = true;
-  static std::optional<std::string> sppProblem(int) { return std::nullopt; }
+  // Sobol's 32-bit generator matrices see 32 index bits: the Morton indices of the whole image
+  // (its pixels padded to a power-of-two square, each pixel's spp to a power of two) must fit,
+  // or distant pixels would share their points.
+  static std::optional<std::string> configProblem(const SamplerConfig& config) {
+    const int pixelBits = 2 * sideBits(config.resolution), sampleBits = sampleBitsOf(config.spp);
+    if (pixelBits + sampleBits <= 32) return std::nullopt;
+    const int side = 1 << (pixelBits / 2);
+    return "needs spp x pixels <= 2^32 (the image padded to a " + std::to_string(side) + "x" +
+           std::to_string(side) + " square, spp to a power of two): at most " +
+           std::to_string(1ull << (32 - std::min(pixelBits, 32))) + " spp at this resolution";
+  }
 
   explicit ZSobolSampler(const SamplerConfig& config)
       : seed_(mix64(config.seed)),
-        sampleBits_(std::bit_width(uint32_t(std::max(config.spp, 1) - 1))),
-        digits_((2 * std::bit_width(
-                         uint32_t(std::max({config.resolution.x, config.resolution.y, 1}) - 1)) +
-                 sampleBits_ + 1) /
-                2) {}
+        sampleBits_(sampleBitsOf(config.spp)),
+        digits_((2 * sideBits(config.resolution) + sampleBits_ + 1) / 2) {}
 
   void startPixelSample(Point2i pixel, uint64_t index) {
     const uint64_t code = mortonCode(uint32_t(pixel.x), uint32_t(pixel.y));
@@ -130,6 +137,10 @@ class ZSobolSampler {
   // The pixel's digits (those above the sample bits) depend only on (pixel, dimension): they are
   // permuted once per pixel and dimension and cached; each sample permutes only its own digits.
   static constexpr uint32_t kCachedDimensions = 128;
+  static int sampleBitsOf(int spp) { return std::bit_width(uint32_t(std::max(spp, 1) - 1)); }
+  static int sideBits(Point2i resolution) {
+    return std::bit_width(uint32_t(std::max({resolution.x, resolution.y, 1}) - 1));
+  }
   Shuffle shuffle(uint32_t dimension) const {
     const int odd = sampleBits_ & 1, firstPixelDigit = (sampleBits_ + odd) / 2;
     uint64_t key, pixelDigits;

@@ -103,7 +103,8 @@ void parseRender(const JsonNode& node, Settings& settings) {
         names += (names.empty() ? "" : ", ") + std::string(info.name);
       sampler->fail("unknown sampler \"" + settings.sampler + "\" (expected " + names + ")");
     }
-    if (const auto problem = samplerSppProblem(settings.sampler, settings.spp))
+    if (const auto problem = samplerConfigProblem(
+            settings.sampler, {0, settings.spp, {settings.width, settings.height}}))
       node.at("spp").fail("the " + settings.sampler + " sampler " + *problem);
   }
 }
@@ -240,6 +241,7 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   scene.camera = parseCamera(root.at("camera"));
   parseFilm(root.at("film"), scene.settings);
   parseRender(root.at("render"), scene.settings);
+  scene.samplerGiven = root.at("render").has("sampler");
   if (auto environment = root.find("environment"))
     scene.environment = parseEnvironment(*environment);
   if (auto materials = root.find("materials"))

@@ -94,6 +94,7 @@ struct Scene {
   uint64_t contentHash = 0;  // of every file the loader read: checkpoints refuse another scene
   CameraDesc camera;
   Settings settings;  // the scene's film and render defaults; the command line overrides them
+  bool samplerGiven = false;  // render.sampler named one: it beats the preset's (presets.h)
   std::vector<Material> materials;
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
