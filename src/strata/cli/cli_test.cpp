@@ -236,7 +236,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"zsobol_without_spp_under_a_budget",
                  scene(),
                  "",
-                 {"--sampler", "zsobol", "--time-budget", "1"},
+                 {"--sampler", "zsobol", "--time-budget", "1", "--width", "256", "--height", "256"},
                  "render.spp: 16777216 spp: the zsobol sampler needs spp x pixels <= 2^32"},
         BadInput{
             "zero_replicates", scene(), "", {"--replicates", "0"}, "command line: --replicates"},
