@@ -435,7 +435,9 @@ int runCli(int argc, char** argv) {
                  "estimator preset (default mis):", integratorPresets());
   addNamedOption(
       render, "--sampler", args.sampler,
-      "sample generator (overrides render.sampler; default independent):", samplerInfos());
+      "sample generator (overrides render.sampler; default: the preset's — sobol, or independent "
+      "for reference):",
+      samplerInfos());
   render->add_flag("--nee", args.nee, "next event estimation on (default: the preset's)");
   render->add_flag("--no-nee", args.noNee, "next event estimation off")->excludes("--nee");
   render
