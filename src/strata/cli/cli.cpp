@@ -42,7 +42,9 @@ struct RenderArgs {
   std::vector<std::string> outputs;
   std::optional<int> spp, width, height, maxDepth, threads;
   std::optional<int64_t> seed;
-  std::optional<std::string> integrator, sampler, lightSelect;
+  std::optional<std::string> integrator, sampler, lightSelect, risSource;
+  std::optional<int> risCandidates;
+  std::optional<RisWeight> risWeight;
   bool russianRoulette = false, noRussianRoulette = false;
   bool nee = false, noNee = false;
   std::optional<MisMode> mis;
@@ -122,12 +124,18 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   if (args.noRussianRoulette) s.russianRoulette = false;
   s.mis = args.mis.value_or(s.mis);
   s.lightSelect = args.lightSelect.value_or(s.lightSelect);
+  s.risSource = args.risSource.value_or(s.risSource);
+  s.risCandidates = args.risCandidates.value_or(s.risCandidates);
+  s.risWeight = args.risWeight.value_or(s.risWeight);
   s.directions = args.directions.value_or(s.directions);
   s.triangleSampling = args.triangleSampling.value_or(s.triangleSampling);
 
   const std::pair<std::string_view, bool> given[] = {
       {"mis", args.mis.has_value()},
       {"light_select", args.lightSelect.has_value()},
+      {"ris_source", args.risSource.has_value()},
+      {"ris_candidates", args.risCandidates.has_value()},
+      {"ris_weight", args.risWeight.has_value()},
       {"triangle_sampling", args.triangleSampling.has_value()},
       {"rr", args.russianRoulette}};
   for (const IneffectiveSetting& setting : ineffectiveSettings(s))
@@ -446,8 +454,33 @@ int runCli(int argc, char** argv) {
                    "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
                    "preset's")
       ->transform(choices(kMisModeNames));
+  struct Choice {
+    std::string_view name, description;
+  };
+  std::vector<Choice> lightSelections;
+  for (const LightSamplerInfo& info : lightSamplerInfos())
+    lightSelections.push_back({info.name, info.description});
+  lightSelections.push_back(
+      {kRisLightSelect,
+       "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
+       "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
   addNamedOption(render, "--light-select", args.lightSelect,
-                 "light selection for NEE (default power):", lightSamplerInfos());
+                 "light selection for NEE (default power):", lightSelections);
+  std::vector<Choice> risSources;
+  for (const LightSamplerInfo& info : lightSamplerInfos())
+    risSources.push_back({info.name, info.description});
+  addNamedOption(render, "--ris-source", args.risSource,
+                 "where --light-select ris draws its candidates from (default power):", risSources);
+  render
+      ->add_option("--ris-candidates", args.risCandidates,
+                   "M, the candidates RIS draws per shadow ray (default 8)")
+      ->check(CLI::Range(1, 1024));
+  render
+      ->add_option("--ris-weight", args.risWeight,
+                   "RIS's estimate: talbot (unbiased, Talbot et al. 2005; default), slide (the "
+                   "lecture's I_coarse * I_resampled as a pmf: a teaching variant, M times too "
+                   "bright), slide-normalized (slide / M: unbiased, targets p^ * p_source)")
+      ->transform(choices(kRisWeightNames));
   render
       ->add_option("--directions", args.directions,
                    "continuation directions at non-specular vertices: uniform (hemisphere) or "
@@ -563,6 +596,8 @@ int runCli(int argc, char** argv) {
   try {
     if (app.got_subcommand("scenes")) {
       for (const std::string& name : builtinSceneNames()) fmt::print("{}\n", name);
+      fmt::print("many-lights:N  (generated: N small lights, 1 <= N <= 65536)\n");
+      fmt::print("many-lights-sun:N  (the same plus one large bright light)\n");
       return kExitOk;
     }
     if (app.got_subcommand("compare"))

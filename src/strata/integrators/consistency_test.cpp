@@ -68,6 +68,9 @@ std::vector<TestScene> testScenes() {
     if (moving.materials[moving.mesh.materialIds[i]].isEmissive())
       for (uint32_t v : moving.mesh.triangles[i]) moving.mesh.motions[v] = Vec3(0.6f, 0, 0.4f);
   scenes.push_back({"two-lights-moving", moving, 8192, 1024});
+  // Many lights: 64 small quads of powers over three decades, some hidden (scene/many_lights.h).
+  scenes.push_back(
+      {"many-lights", shrink(loadSceneByPathOrName("many-lights:64"), 4), 16384, 1024});
   return scenes;
 }
 
@@ -95,6 +98,20 @@ std::vector<Config> configs() {
                        s.mis = mis;
                      }});
   }
+  // RIS (integrators/ris.h): under NEE and MIS, both unbiased weights, either source.
+  auto ris = [](const char* preset, int m, RisWeight weight, const char* source) {
+    return [=](Settings& s) {
+      s = withPreset(s, preset);
+      s.lightSelect = std::string(kRisLightSelect);
+      s.risCandidates = m;
+      s.risWeight = weight;
+      s.risSource = source;
+    };
+  };
+  out.push_back({"nee-ris-8", ris("nee", 8, RisWeight::Talbot, "power")});
+  out.push_back({"mis-ris-8", ris("mis", 8, RisWeight::Talbot, "power")});
+  out.push_back({"mis-ris-slide-normalized-4", ris("mis", 4, RisWeight::SlideNormalized, "power")});
+  out.push_back({"mis-ris-2-uniform-source", ris("mis", 2, RisWeight::Talbot, "uniform")});
   out.push_back({"mis-spherical-triangles", [](Settings& s) {
                    s = withPreset(s, "mis");
                    s.triangleSampling = TriangleSampling::Spherical;

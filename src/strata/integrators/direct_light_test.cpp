@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "strata/scene/loader.h"
@@ -60,7 +61,8 @@ constexpr int kSamples = 400'000;
 // point, looking straight at it through a field of view so narrow (1e-4°) that every ray lands
 // within 1e-9 mm of it.
 PixelStats directLight(const Point& point, const char* preset,
-                       const RenderScene::LightSamplerFactory& lightSampler = {}) {
+                       const RenderScene::LightSamplerFactory& lightSampler = {},
+                       const std::function<void(Settings&)>& adjust = {}) {
   Scene scene = loadSceneByPathOrName("cornell-box");
   const Vec3 x(float(point.x.x), float(point.x.y), float(point.x.z));
   const Vec3 n(float(point.n.x), float(point.n.y), float(point.n.z));
@@ -68,6 +70,7 @@ PixelStats directLight(const Point& point, const char* preset,
   scene.settings.width = scene.settings.height = 1;
   Settings settings = test::presetSettings(scene, preset);
   settings.maxDepth = 1;
+  if (adjust) adjust(settings);
   return test::renderScene(scene, settings, kSamples, 0, 17, lightSampler).film.at(0, 0);
 }
 
@@ -106,6 +109,52 @@ TEST(DirectLight, OverstatedLightProbabilitiesAreRejected) {
       EXPECT_NEAR(mean, expected(point, c) / 1.02, z * sigma) << "the bias is the 2 % it claims";
     }
   }
+}
+
+// RIS (integrators/ris.h) against the same closed form. `talbot` and `slide-normalized` must match
+// it for M = 1 … 32, under NEE and under MIS; `slide` must miss it by exactly the factor M the
+// derivation predicts (under NEE alone, where the estimate is all RIS), and so must Talbot's
+// weight without its 1/M — the same renders, scaled by M, must be rejected.
+struct RisCase {
+  int candidates;
+  RisWeight weight;
+  const char* preset;
+};
+
+TEST(DirectLight, ResampledImportanceSamplingMatchesLambertsFormula) {
+  std::vector<RisCase> cases;
+  for (int m : {1, 2, 8, 32})
+    for (const char* preset : {"nee", "mis"}) {
+      cases.push_back({m, RisWeight::Talbot, preset});
+      if (m <= 8) cases.push_back({m, RisWeight::SlideNormalized, preset});
+    }
+  for (int m : {2, 8}) cases.push_back({m, RisWeight::Slide, "nee"});
+  const double z = test::zThreshold(0.01, int(kPoints.size() * cases.size() * 3));
+  for (const Point& point : kPoints)
+    for (const RisCase& c : cases) {
+      const PixelStats p = directLight(point, c.preset, {}, [&](Settings& s) {
+        s.lightSelect = std::string(kRisLightSelect);
+        s.risCandidates = c.candidates;
+        s.risWeight = c.weight;
+      });
+      const std::string what = std::string(point.name) + ", " + c.preset +
+                               ", M = " + std::to_string(c.candidates) + ", " +
+                               std::string(nameOf(kRisWeightNames, c.weight));
+      for (int ch = 0; ch < 3; ++ch) {
+        const double mean = p.mean[ch], sigma = std::sqrt(p.varianceOfMean(ch));
+        const double truth = expected(point, ch);
+        if (c.weight == RisWeight::Slide) {
+          EXPECT_GT(std::fabs(mean - truth), z * sigma) << what;
+          EXPECT_NEAR(mean, c.candidates * truth, z * sigma) << what << ": the predicted factor";
+        } else {
+          EXPECT_NEAR(mean, truth, z * sigma + 1e-6 * truth) << what;
+          if (c.weight == RisWeight::Talbot && c.candidates > 1 && std::string(c.preset) == "nee") {
+            EXPECT_GT(std::fabs(c.candidates * mean - truth), z * c.candidates * sigma)
+                << what << ": Talbot's weight without 1/M went unnoticed";
+          }
+        }
+      }
+    }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "strata/integrators/ris.h"
 #include "strata/materials/bsdf.h"
 #include "strata/sampling/mis.h"
 #include "strata/sampling/warps.h"
@@ -74,13 +75,37 @@ float PathIntegrator::emissionWeight(const Vertex& previous, const Light& light,
   return misWeight(previous.directionPdf, pdfLight);
 }
 
-// Next event estimation: one shadow ray to a point on one light chosen by the light sampler.
+// NEE's light sample: a point on the light the light sampler picks, its density, and the factor
+// its contribution is scaled by (1/density; RIS's contribution weight W, integrators/ris.h).
+std::optional<PathIntegrator::LightSample> PathIntegrator::sampleLight(const Vertex& v,
+                                                                       uint64_t uPick,
+                                                                       Point2 uLight) const {
+  if (settings_.lightSelect == kRisLightSelect) {
+    auto target = [&](const Light&, const LightLiSample& s) {
+      const Vec3 wi = v.frame.toLocal(s.wi);
+      if (!v.leavesAsSampled(wi, s.wi)) return 0.0f;
+      return luminance(v.bsdf.eval(v.wo, wi) * s.L) * std::fabs(wi.z);
+    };
+    const std::optional<RisChoice> c =
+        resampleLight(scene_.lightSampler(), v.ctx, uPick, uLight, settings_.risCandidates,
+                      settings_.risWeight, target);
+    if (!c) return std::nullopt;
+    return LightSample{c->sample, c->sourcePdf, c->contributionWeight};
+  }
+  const std::optional<SampledLight> picked = scene_.lightSampler().sample(v.ctx, uPick);
+  if (!picked) return std::nullopt;
+  const std::optional<LightLiSample> ls = picked->light->sampleLi(v.ctx, uLight);
+  if (!ls) return std::nullopt;
+  const float pdf = picked->pmf * ls->pdf;
+  return LightSample{*ls, pdf, 1 / pdf};
+}
+
+// Next event estimation: one shadow ray to a point on one light.
 Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 uLight,
                                         PathCounters& counters) const {
-  const std::optional<SampledLight> picked = scene_.lightSampler().sample(v.ctx, uPick);
-  if (!picked) return Color(0.0f);
-  const std::optional<LightLiSample> ls = picked->light->sampleLi(v.ctx, uLight);
-  if (!ls || isBlack(ls->L)) return Color(0.0f);
+  const std::optional<LightSample> sampled = sampleLight(v, uPick, uLight);
+  if (!sampled || isBlack(sampled->li.L)) return Color(0.0f);
+  const LightLiSample* ls = &sampled->li;
 
   const Vec3 wi = v.frame.toLocal(ls->wi);
   if (!v.leavesAsSampled(wi, ls->wi)) return Color(0.0f);
@@ -93,10 +118,9 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 
   ++counters.rays;
   if (scene_.occluded(shadow)) return Color(0.0f);
 
-  const float pdfLight = picked->pmf * ls->pdf;
   const float weight =
-      settings_.mis == MisMode::None ? 1.0f : misWeight(pdfLight, continuationPdf(v, wi));
-  return f * ls->L * (std::fabs(wi.z) * weight / pdfLight);
+      settings_.mis == MisMode::None ? 1.0f : misWeight(sampled->pdf, continuationPdf(v, wi));
+  return f * ls->L * (std::fabs(wi.z) * weight * sampled->scale);
 }
 
 // The lecture's iterative form: throughput T and estimate E, one vertex per iteration.

@@ -61,6 +61,12 @@ class PathIntegrator {
   template <PixelSampler S>
   Color radiance(const S& sampler, Point2i pixel, PathCounters& counters,
                  std::vector<TraceVertex>* trace) const;
+  struct LightSample {
+    LightLiSample li;
+    float pdf;    // the light sampler's density of it (what MIS weighs by)
+    float scale;  // what its contribution is multiplied by: 1/pdf, or RIS's W
+  };
+  std::optional<LightSample> sampleLight(const Vertex& v, uint64_t uPick, Point2 uLight) const;
   Color sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 uLight,
                           PathCounters& counters) const;
   float emissionWeight(const Vertex& previous, const Light& light, const Vec3& wi,

@@ -71,8 +71,12 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
     lightSampler_ = lightSampler(lightList_);
     return;
   }
-  const LightSamplerInfo* selector = findLightSampler(settings_.lightSelect);
-  if (!selector) throw std::invalid_argument("unknown light sampler " + settings_.lightSelect);
+  // RIS resamples candidates of its source: the source is the scene's light sampler, whose pmf
+  // is then also what MIS weighs light hits by (integrators/ris.h).
+  const std::string& name =
+      settings_.lightSelect == kRisLightSelect ? settings_.risSource : settings_.lightSelect;
+  const LightSamplerInfo* selector = findLightSampler(name);
+  if (!selector) throw std::invalid_argument("unknown light sampler " + name);
   lightSampler_ = selector->make(lightList_);
 }
 

@@ -103,6 +103,9 @@ TEST(Resume, FingerprintCoversEverySettingButSpp) {
       {"nee", [](Settings& s) { s.nee = !s.nee; }},
       {"mis", [](Settings& s) { s.mis = MisMode::Power; }},
       {"light_select", [](Settings& s) { s.lightSelect = "uniform"; }},
+      {"ris_source", [](Settings& s) { s.risSource = "uniform"; }},
+      {"ris_candidates", [](Settings& s) { s.risCandidates += 1; }},
+      {"ris_weight", [](Settings& s) { s.risWeight = RisWeight::Slide; }},
       {"triangle_sampling", [](Settings& s) { s.triangleSampling = TriangleSampling::Spherical; }},
       {"rr", [](Settings& s) { s.russianRoulette = !s.russianRoulette; }},
   };

@@ -16,6 +16,9 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
       {"nee", s.nee},
       {"mis", str(nameOf(kMisModeNames, s.mis))},
       {"light_select", s.lightSelect},
+      {"ris_source", s.risSource},
+      {"ris_candidates", int64_t(s.risCandidates)},
+      {"ris_weight", str(nameOf(kRisWeightNames, s.risWeight))},
       {"triangle_sampling", str(nameOf(kTriangleSamplingNames, s.triangleSampling))},
       {"rr", s.russianRoulette},
   };
@@ -29,6 +32,9 @@ std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   if (!s.nee)
     for (std::string_view name : {"mis", "light_select", "triangle_sampling"})
       none.push_back({name, kWithoutNee});
+  if (!s.nee || s.lightSelect != kRisLightSelect)
+    for (std::string_view name : {"ris_source", "ris_candidates", "ris_weight"})
+      none.push_back({name, "without --light-select ris (and next event estimation)"});
   // Roulette starts at the third vertex (PathIntegrator::kRouletteDepth), which max_depth ≤ 2
   // never reaches.
   if (s.russianRoulette && s.maxDepth <= 2)

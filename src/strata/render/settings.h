@@ -29,6 +29,13 @@ enum class MisMode {
   Power,    // w_a = p_a² / (p_a² + p_b²) (the power heuristic with β = 2, as in PBR)
 };
 
+// How RIS (`light_select` = "ris", integrators/ris.h) turns its candidates into an estimate.
+enum class RisWeight {
+  Talbot,  // pick ∝ p̂/p_source, W = Σ(p̂/p_source) / (M p̂(y)) (Talbot et al. 2005)
+  Slide,   // the lecture's pmf I_coarse · p̂(y)/Σp̂ taken at face value: M times too bright
+  SlideNormalized,  // the same divided by M: unbiased, but it targets p̂ · p_source
+};
+
 // Points on triangle lights for NEE.
 enum class TriangleSampling {
   Area,       // uniform on the area, converted to solid angle
@@ -41,6 +48,14 @@ inline constexpr std::pair<std::string_view, MisMode> kMisModeNames[] = {
     {"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}};
 inline constexpr std::pair<std::string_view, TriangleSampling> kTriangleSamplingNames[] = {
     {"area", TriangleSampling::Area}, {"spherical", TriangleSampling::Spherical}};
+inline constexpr std::pair<std::string_view, RisWeight> kRisWeightNames[] = {
+    {"talbot", RisWeight::Talbot},
+    {"slide", RisWeight::Slide},
+    {"slide-normalized", RisWeight::SlideNormalized}};
+
+// The light selection that resamples candidates of another one (integrators/ris.h); the other
+// names of `light_select` are the light samplers of lights/light_samplers.h.
+inline constexpr std::string_view kRisLightSelect = "ris";
 
 template <class Enum, size_t N>
 constexpr std::string_view nameOf(const std::pair<std::string_view, Enum> (&names)[N], Enum e) {
@@ -66,7 +81,10 @@ struct Settings {
   DirectionSampling directions = DirectionSampling::Bsdf;
   bool nee = true;  // one shadow ray per non-specular vertex
   MisMode mis = MisMode::Balance;
-  std::string lightSelect = "power";  // lights/light_samplers.h
+  std::string lightSelect = "power";  // lights/light_samplers.h, or kRisLightSelect
+  std::string risSource = "power";    // where RIS draws its candidates from (a light sampler)
+  int risCandidates = 8;              // RIS's M
+  RisWeight risWeight = RisWeight::Talbot;
   TriangleSampling triangleSampling = TriangleSampling::Area;
   bool russianRoulette = true;  // unbiased throughput-based termination after 3 bounces
 };

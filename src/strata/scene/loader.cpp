@@ -13,6 +13,7 @@
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/json_reader.h"
+#include "strata/scene/many_lights.h"
 #include "strata/scene/obj_mesh.h"
 #include "strata/scene/printable.h"
 
@@ -298,6 +299,7 @@ Scene loadSceneByPathOrName(const std::string& pathOrName) {
                              pathOrName.find('.') != std::string::npos ||
                              std::filesystem::exists(pathOrName);
   if (looksLikePath) return loadScene(DiskFileSource(), pathOrName);
+  if (std::optional<Scene> generated = generatedScene(pathOrName)) return std::move(*generated);
   for (const std::string& name : builtinSceneNames())
     if (name == pathOrName) {
       Scene scene = loadScene(EmbeddedFileSource(), builtinScenePath(name));
@@ -306,6 +308,7 @@ Scene loadSceneByPathOrName(const std::string& pathOrName) {
     }
   std::string names;
   for (const std::string& name : builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
+  names += ", many-lights:N, many-lights-sun:N";
   throw InputError(printable(pathOrName), "",
                    "no such scene file or built-in scene (built-ins: " + names + ")");
 }
