@@ -83,7 +83,7 @@ struct Config {
 std::vector<Config> configs() {
   std::vector<Config> out;
   out.push_back({"bsdf", [](Settings& s) { s = withPreset(s, "bsdf"); }});
-  for (const char* selection : {"uniform", "power"}) {
+  for (const char* selection : {"uniform", "power", "bvh"}) {
     // Light selection and the heuristic only matter with NEE.
     const std::string select = selection;
     out.push_back({"nee-" + select, [=](Settings& s) {
@@ -112,6 +112,7 @@ std::vector<Config> configs() {
   out.push_back({"mis-ris-8", ris("mis", 8, RisWeight::Talbot, "power")});
   out.push_back({"mis-ris-slide-normalized-4", ris("mis", 4, RisWeight::SlideNormalized, "power")});
   out.push_back({"mis-ris-2-uniform-source", ris("mis", 2, RisWeight::Talbot, "uniform")});
+  out.push_back({"mis-ris-8-bvh-source", ris("mis", 8, RisWeight::Talbot, "bvh")});
   out.push_back({"mis-spherical-triangles", [](Settings& s) {
                    s = withPreset(s, "mis");
                    s.triangleSampling = TriangleSampling::Spherical;

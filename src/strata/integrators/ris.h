@@ -61,8 +61,10 @@ std::optional<RisChoice> resampleLight(const LightSampler& source, const LightSa
     const Point2 u =
         i == 0 ? uPoint
                : Point2{toUnitFloat(counterBits(key, n + 2)), toUnitFloat(counterBits(key, n + 3))};
+    // A source may fail to pick (the light BVH where every light is culled): that candidate
+    // still counts in M, with weight 0 — skipping the rest would bias the estimate.
     const std::optional<SampledLight> light = source.sample(ctx, pick);
-    if (!light) return std::nullopt;
+    if (!light) continue;
     const std::optional<LightLiSample> ls = light->light->sampleLi(ctx, u);
     if (!ls) continue;
     const float pdf = light->pmf * ls->pdf;

@@ -11,6 +11,8 @@
 //   infinite light sends along a ray that escapes the scene. Both read the emission from its one
 //   source (the emissive material, or the environment), for path hits and NEE alike.
 // - power(): emitted flux Φ, what the light array weighs lights by.
+// - bounds(): where the light is, which way it faces and its power, for the light BVH
+//   (lights/light_bounds.h); none for infinite lights.
 //
 // Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite). Each is
 // χ²-tested in light_test.cpp. Adding one: its file, a line in RenderScene where the scene's
@@ -23,6 +25,7 @@
 #include "strata/core/vec.h"
 #include "strata/geometry/interaction.h"
 #include "strata/geometry/ray.h"
+#include "strata/lights/light_bounds.h"
 
 namespace strata {
 
@@ -58,6 +61,7 @@ class Light {
   virtual Color L(const SurfaceInteraction&, const Vec3&) const { return Color(0.0f); }
   virtual Color Le(const Ray&) const { return Color(0.0f); }
   virtual Color power() const = 0;
+  virtual std::optional<LightBounds> bounds() const { return std::nullopt; }
 
  private:
   Type type_;

@@ -26,7 +26,7 @@ using LightList = std::span<const Light* const>;
 class LightSampler {
  public:
   virtual ~LightSampler() = default;
-  // nullopt only when there is no light.
+  // nullopt when there is no light, or (for context-aware samplers) none that can reach ctx.
   virtual std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const = 0;
   virtual float pmf(const LightSampleContext& ctx, const Light& light) const = 0;
 };

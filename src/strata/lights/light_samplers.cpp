@@ -1,6 +1,7 @@
 #include "strata/lights/light_samplers.h"
 
 #include "strata/lights/light_array.h"
+#include "strata/lights/light_bvh.h"
 #include "strata/lights/uniform_light_sampler.h"
 
 namespace strata {
@@ -17,6 +18,10 @@ const std::vector<LightSamplerInfo>& lightSamplerInfos() {
       {"power", "the light array: probability proportional to power (area x luminance)",
        make<LightArray>},
       {"uniform", "every light with probability 1/N", make<UniformLightSampler>},
+      {"bvh",
+       "a light BVH: probability by each node's importance at the shading point (Conty & Kulla "
+       "2018)",
+       make<LightBvh>},
   };
   return all;
 }

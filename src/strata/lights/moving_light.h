@@ -27,6 +27,15 @@ class MovingLight : public Light {
   Color L(const SurfaceInteraction& hit, const Vec3& w) const override { return light_->L(hit, w); }
   Color Le(const Ray& ray) const override { return light_->Le(ray); }
   Color power() const override { return light_->power(); }
+  // The static light's bounds swept over the motion (a translation keeps the normals).
+  std::optional<LightBounds> bounds() const override {
+    std::optional<LightBounds> b = light_->bounds();
+    if (b) {
+      b->lo = min(b->lo, b->lo + motion_);
+      b->hi = max(b->hi, b->hi + motion_);
+    }
+    return b;
+  }
 
  private:
   Vec3 offset(float time) const { return motion_ * time; }

@@ -21,6 +21,15 @@ class SphereLight : public AreaLight {
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
   // Φ = π · A · Le with A = 4πr².
   Color power() const override { return emission() * (kPi * area_); }
+  // Its box; normals in every direction (θo = π), Lambertian emission.
+  std::optional<LightBounds> bounds() const override {
+    LightBounds b;
+    b.lo = center_ - Vec3(radius_);
+    b.hi = center_ + Vec3(radius_);
+    b.cosThetaO = -1;
+    b.phi = luminance(power());
+    return b;
+  }
 
  private:
   Vec3 center_;

@@ -24,6 +24,15 @@ class TriangleLight : public AreaLight {
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
   // Φ = π · A · Le (per channel): a one-sided Lambertian emitter.
   Color power() const override { return emission() * (kPi * area_); }
+  // The triangle, its normal (a cone of angle 0), Lambertian emission.
+  std::optional<LightBounds> bounds() const override {
+    LightBounds b;
+    b.lo = min(p0_, min(p1_, p2_));
+    b.hi = max(p0_, max(p1_, p2_));
+    b.w = n_;
+    b.phi = luminance(power());
+    return b;
+  }
 
   // The solid angle the triangle subtends at `ref` (Van Oosterom & Strackee 1983), in double.
   double solidAngle(const Vec3& ref) const;
