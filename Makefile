@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench study study-samplers clean format
+.PHONY: run test build deps bench study study-samplers study-lights clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -30,6 +30,9 @@ study: build
 study-samplers: build
 	@mkdir -p out/samplers && $(BUILD)/bench/strata_study_samplers out/samplers | tee out/samplers/samplers.md
 	@/usr/bin/python3 scripts/plot-samplers.py out/samplers/samplers.csv docs/images/samplers-convergence.png
+
+study-lights: build
+	@mkdir -p out/lights && $(BUILD)/bench/strata_study_lights | tee out/lights/lights.md
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')
