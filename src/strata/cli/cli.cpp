@@ -466,11 +466,9 @@ int runCli(int argc, char** argv) {
        "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
   addNamedOption(render, "--light-select", args.lightSelect,
                  "light selection for NEE (default power):", lightSelections);
-  std::vector<Choice> risSources;
-  for (const LightSamplerInfo& info : lightSamplerInfos())
-    risSources.push_back({info.name, info.description});
-  addNamedOption(render, "--ris-source", args.risSource,
-                 "where --light-select ris draws its candidates from (default power):", risSources);
+  addNamedOption(
+      render, "--ris-source", args.risSource,
+      "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());
   render
       ->add_option("--ris-candidates", args.risCandidates,
                    "M, the candidates RIS draws per shadow ray (default 8)")
