@@ -1,5 +1,6 @@
 #include "strata/lights/light.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "strata/core/random.h"
 #include "strata/lights/environment_light.h"
 #include "strata/lights/light_array.h"
+#include "strata/lights/light_bvh.h"
 #include "strata/lights/light_sampler.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/lights/sphere_light.h"
@@ -27,6 +29,7 @@
 #include "strata/sampling/warps.h"
 #include "strata/scene/loader.h"
 #include "tests/support/chi2.h"
+#include "tests/support/render.h"
 #include "tests/support/stats.h"
 
 namespace strata {
@@ -1043,6 +1046,39 @@ TEST(RenderSceneLights, OneLightPerEmissivePrimitiveTrianglesFirstThenTheEnviron
   EXPECT_EQ(rs.infiniteLights()[0], lights[4]);
   const float bound = 0.5f * length(Vec3(8.5f, 7.5f, 7.5f));
   EXPECT_FLOAT_EQ(env->power().z, 4 * kPi * kPi * bound * bound * 0.3f);
+}
+
+// An OBJ/MTL with thousands of Ke triangles: every emissive triangle is its own light, with its
+// material's Ke, and the BVH over them has one leaf per light.
+TEST(RenderSceneLights, ThousandsOfKeTrianglesFromAnObjAreThousandsOfLights) {
+  constexpr int kTriangles = 3000;
+  const std::string dir = test::makeTempDir();
+  std::string obj = "mtllib lights.mtl\n", mtl;
+  for (int i = 0; i < kTriangles; ++i) {
+    const float x = float(i % 100), z = float(i / 100);
+    obj += fmt::format("v {} 2 {}\nv {} 2 {}\nv {} 2 {}\n", x, z, x, z + 0.5f, x + 0.5f, z);
+    if (i % 1000 == 0)
+      mtl += fmt::format("newmtl ke{}\nKd 0 0 0\nKe {} 1 1\n", i / 1000, 1 + i / 1000);
+    if (i % 1000 == 0) obj += fmt::format("usemtl ke{}\n", i / 1000);
+    obj += fmt::format("f {} {} {}\n", 3 * i + 1, 3 * i + 2, 3 * i + 3);
+  }
+  test::writeFile(dir + "/lights.obj", obj);
+  test::writeFile(dir + "/lights.mtl", mtl);
+  test::writeFile(dir + "/scene.json", R"({"camera": {"type": "perspective", "position": [0, 0, 5],
+    "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40}, "film": {"width": 4, "height": 4},
+    "render": {"spp": 1, "max_depth": 1}, "shapes": [{"type": "obj", "file": "lights.obj"}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/scene.json");
+  Settings settings;
+  settings.lightSelect = "bvh";
+  const RenderScene rs(scene, settings);
+  ASSERT_EQ(rs.lights().size(), size_t(kTriangles));
+  for (int i = 0; i < kTriangles; ++i) {
+    const auto* light = dynamic_cast<const TriangleLight*>(rs.lights()[i]);
+    ASSERT_NE(light, nullptr);
+    EXPECT_EQ(light->emission(), Color(float(1 + i / 1000), 1, 1)) << i;
+  }
+  const LightBvh bvh(rs.lights());
+  EXPECT_EQ(bvh.nodeCount(), size_t(2 * kTriangles - 1));
 }
 
 // ---- light selection ---------------------------------------------------------------------------
