@@ -97,13 +97,13 @@ int main(int argc, char** argv) {
     scene.settings.width = 128 / k;
     scene.settings.height = 96 / k;
     fmt::print(stderr, "many-lights:{}: reference…\n", lights);
-    const Rendered reference =
-        renderWith(scene, settingsFor(scene, selectors[2], 4096 / k, 999));
+    const Rendered reference = renderWith(scene, settingsFor(scene, selectors[2], 4096 / k, 999));
     fmt::print("\n#### many-lights:{} ({}×{}), `mis`, relMSE against 4096 spp (bvh)\n\n", lights,
                scene.settings.width, scene.settings.height);
-    fmt::print("| selector | equal spp (16, 3 seeds) relMSE | µs per sample | equal time ({} s) "
-               "relMSE | spp reached |\n|---|---|---|---|---|\n",
-               5.0 / k);
+    fmt::print(
+        "| selector | equal spp (16, 3 seeds) relMSE | µs per sample | equal time ({} s) "
+        "relMSE | spp reached |\n|---|---|---|---|---|\n",
+        5.0 / k);
     for (const Selector& s : selectors) {
       double e = 0, time = 0;
       uint64_t samples = 0;
@@ -120,8 +120,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  fmt::print("\n#### The light BVH: build, memory, pick cost\n\n| lights | build ms | nodes | "
-             "depth | bytes per light | ns per pick |\n|---|---|---|---|---|---|\n");
+  fmt::print(
+      "\n#### The light BVH: build, memory, pick cost\n\n| lights | build ms | nodes | "
+      "depth | bytes per light | ns per pick |\n|---|---|---|---|---|---|\n");
   for (const int n : {1024, 4096, 16384, 65536}) {
     Scene scene = loadSceneByPathOrName(fmt::format("many-lights:{}", n / 2));  // 2 triangles each
     Settings settings = settingsFor(scene, selectors[1], 1, 0);

@@ -61,8 +61,8 @@ double relMse(const Film& test, const Film& reference) {
   for (size_t p = 0; p < test.pixels().size(); ++p)
     for (int c = 0; c < 3; ++c) {
       const double r = reference.pixels()[p].mean[c], t = test.pixels()[p].mean[c];
-      sum += ((t - r) * (t - r) - reference.pixels()[p].varianceOfMean(c)) /
-             (r * r + kRelMseEpsilon);
+      sum +=
+          ((t - r) * (t - r) - reference.pixels()[p].varianceOfMean(c)) / (r * r + kRelMseEpsilon);
     }
   return sum / (3.0 * double(test.pixels().size()));
 }
@@ -116,9 +116,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   fmt::print(csv, "case,sampler,spp,relmse,seconds,seeds\n");
-  fmt::print("| case | sampler | slope | relMSE at {} spp | × independent (equal spp) | seconds | "
-             "× independent (equal time) |\n|---|---|---|---|---|---|---|\n",
-             kRatioSpp);
+  fmt::print(
+      "| case | sampler | slope | relMSE at {} spp | × independent (equal spp) | seconds | "
+      "× independent (equal time) |\n|---|---|---|---|---|---|---|\n",
+      kRatioSpp);
   for (const Case& c : cases) {
     Scene scene = loadSceneByPathOrName(c.scene);
     scene.settings.width = c.width;

@@ -41,11 +41,11 @@ Scene manyLights(int count, bool sun) {
   scene.settings.maxDepth = 8;
   const uint32_t wall = addMaterial(scene, "wall", Color(0.6f), Color(0.0f));
   // Room: floor y = 0, back wall z = −2, side walls x = ±3, ceiling y = 3 (all facing inwards).
-  addQuad(scene, {-3, 0, -2}, {0, 0, 5}, {6, 0, 0}, wall);   // floor
-  addQuad(scene, {-3, 0, -2}, {6, 0, 0}, {0, 3, 0}, wall);   // back
-  addQuad(scene, {-3, 0, -2}, {0, 3, 0}, {0, 0, 5}, wall);   // left
-  addQuad(scene, {3, 0, -2}, {0, 0, 5}, {0, 3, 0}, wall);    // right
-  addQuad(scene, {-3, 3, -2}, {6, 0, 0}, {0, 0, 5}, wall);   // ceiling
+  addQuad(scene, {-3, 0, -2}, {0, 0, 5}, {6, 0, 0}, wall);  // floor
+  addQuad(scene, {-3, 0, -2}, {6, 0, 0}, {0, 3, 0}, wall);  // back
+  addQuad(scene, {-3, 0, -2}, {0, 3, 0}, {0, 0, 5}, wall);  // left
+  addQuad(scene, {3, 0, -2}, {0, 0, 5}, {0, 3, 0}, wall);   // right
+  addQuad(scene, {-3, 3, -2}, {6, 0, 0}, {0, 0, 5}, wall);  // ceiling
   // An open box (no top) on the floor: lights inside it reach the room only through its opening.
   const Vec3 lo(0.8f, 0, -1.2f);
   constexpr float kBox = 0.8f, kBoxHeight = 0.6f;
@@ -97,8 +97,9 @@ std::optional<Scene> generatedScene(const std::string& name) {
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), count);
     if (ec != std::errc() || end != digits.data() + digits.size() || count < 1 ||
         count > kMaxLights)
-      throw InputError(name, "", "the light count must be a whole number from 1 to " +
-                                     std::to_string(kMaxLights));
+      throw InputError(
+          name, "",
+          "the light count must be a whole number from 1 to " + std::to_string(kMaxLights));
     Scene scene = manyLights(count, sun);
     scene.name = name;
     scene.contentHash = hashBytes(name);
