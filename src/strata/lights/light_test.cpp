@@ -22,6 +22,7 @@
 #include "strata/lights/light_bvh.h"
 #include "strata/lights/light_sampler.h"
 #include "strata/lights/light_samplers.h"
+#include "strata/lights/moving_light.h"
 #include "strata/lights/sphere_light.h"
 #include "strata/lights/triangle_light.h"
 #include "strata/lights/uniform_light_sampler.h"
@@ -39,10 +40,11 @@ using test::Chi2Options;
 using test::chi2TestDirections;
 
 constexpr double kAlpha = 0.01;
-// Šidák over every χ² case of this file: 8 triangle + 3 sphere + 1 environment direction tests,
-// 3 spherical-triangle sub-triangle tests, the radial test of a tiny distant sphere, and 4
-// light-selection frequency tests (power and uniform over a few lights, and over 10⁵ lights).
-constexpr int kChi2Cases = 20;
+// Šidák over every χ² case of this file: 8 triangle + 3 sphere + 1 environment + 1 moving-triangle
+// direction tests, 3 spherical-triangle sub-triangle tests, the radial test of a tiny distant
+// sphere, and 4 light-selection frequency tests (power and uniform over a few lights, and over 10⁵
+// lights). The light BVH's frequency tests carry their own budget (LightBvh below).
+constexpr int kChi2Cases = 21;
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 
 // ---- lights and an independent, analytic way to find them along a direction -----------------
@@ -455,6 +457,36 @@ TEST(LightChi2, TriangleSphericalFar) {
 TEST(LightChi2, TriangleSphericalGrazing) {
   expectChi2Passes("triangle spherical grazing", bigTriangle(), kGrazing,
                    TriangleSampling::Spherical, fineBins());
+}
+
+// A moving light at time t is the static light moved by t · motion (lights/moving_light.h): from
+// a context at time t its sampleLi and pdfLi pass the χ² test against the moved triangle's
+// geometry, and the time-0 light's density — what NEE ignoring time would claim — fails it.
+TEST(LightChi2, MovingTriangleAtItsTime) {
+  const Vec3 motion = toWorld(0.3, 0.0, -0.2) - toWorld(0, 0, 0);  // within the light's plane
+  constexpr float kTime = 0.6f;
+  LightDesc moved = bigTriangle();
+  for (Vec3* p : {&moved.p0, &moved.p1, &moved.p2}) *p += motion * kTime;
+  const MovingLight light(makeLight(bigTriangle(), TriangleSampling::Area), motion);
+  LightSampleContext ctx = at(kNear);
+  ctx.time = kTime;
+  const Chi2Options o = coarseBins();
+  const std::function<double(const Vec3&)> pdf = [&](const Vec3& w) {
+    const std::optional<Vec3> p = pointOnLight(moved, kNear, w);
+    return p ? double(light.pdfLi(ctx, w, *p)) : 0.0;
+  };
+  const test::Chi2Result r = chi2TestDirections(
+      directionsOf(light, ctx), SubcellAveragedPdf(pdf, o, silhouetteOf(moved, kNear)), o);
+  std::printf("[chi2] %-34s %s\n", "moving triangle at t = 0.6", r.describe().c_str());
+  expectChi2Passes("moving triangle at t = 0.6", r);
+  const std::unique_ptr<Light> still = makeLight(bigTriangle(), TriangleSampling::Area);
+  const std::function<double(const Vec3&)> stale = [&](const Vec3& w) {
+    return pdfAlong(bigTriangle(), *still, kNear, w);
+  };
+  const test::Chi2Result wrong =
+      chi2TestDirections(directionsOf(light, ctx),
+                         SubcellAveragedPdf(stale, o, silhouetteOf(bigTriangle(), kNear)), o);
+  EXPECT_FALSE(wrong.passes(kCaseAlpha)) << "the time-0 density went unnoticed";
 }
 
 // From behind every sample fails and the pdf is 0 everywhere: the χ² test sees all the mass in
