@@ -2,6 +2,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +23,22 @@ void throwOnEmbreeError(RTCDevice device, const char* what) {
 }
 
 constexpr unsigned kTriangleGeometry = 0, kSphereGeometry = 1;
+
+// The vertex buffers of `steps` time steps (1: static; 2: positions at time 0 and 1, which Embree
+// interpolates at each ray's time), element i of step s being element(s, i), N floats.
+template <int N, class Element>
+void setTimeSteps(RTCGeometry geometry, unsigned steps, RTCFormat format, size_t count,
+                  const Element& element) {
+  rtcSetGeometryTimeStepCount(geometry, steps);
+  for (unsigned step = 0; step < steps; ++step) {
+    auto* out = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
+                                                            format, N * sizeof(float), count));
+    for (size_t i = 0; i < count; ++i) {
+      const std::array<float, N> e = element(step, i);
+      std::copy(e.begin(), e.end(), out + N * i);
+    }
+  }
+}
 
 RTCRayHit toRtcRayHit(const Ray& ray) {
   RTCRayHit rh{};
@@ -49,24 +67,16 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
-  // Moving geometry gets two time steps (its positions at time 0 and 1), which Embree
-  // interpolates linearly at each ray's time; static geometry keeps the faster one-step BVH.
+  // Only moving geometry gets two time steps: static scenes keep the faster one-step BVH.
   const TriangleMesh& mesh = scene.mesh;
   if (mesh.size() > 0) {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    const unsigned steps = mesh.moves() ? 2 : 1;
-    rtcSetGeometryTimeStepCount(geometry, steps);
-    for (unsigned step = 0; step < steps; ++step) {
-      auto* vertices = static_cast<float*>(
-          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
-                                  3 * sizeof(float), mesh.positions.size()));
-      for (size_t i = 0; i < mesh.positions.size(); ++i) {
-        const Vec3 p = step == 0 ? mesh.positions[i] : mesh.positions[i] + mesh.motions[i];
-        vertices[3 * i + 0] = p.x;
-        vertices[3 * i + 1] = p.y;
-        vertices[3 * i + 2] = p.z;
-      }
-    }
+    setTimeSteps<3>(geometry, mesh.moves() ? 2 : 1, RTC_FORMAT_FLOAT3, mesh.positions.size(),
+                    [&](unsigned step, size_t i) {
+                      const Vec3 p =
+                          step == 0 ? mesh.positions[i] : mesh.positions[i] + mesh.motions[i];
+                      return std::array<float, 3>{p.x, p.y, p.z};
+                    });
     auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.size()));
     for (size_t i = 0; i < mesh.size(); ++i)
@@ -81,21 +91,12 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     bool moves = false;
     for (const Sphere& sphere : scene.spheres) moves |= sphere.motion != Vec3(0.0f);
-    const unsigned steps = moves ? 2 : 1;
-    rtcSetGeometryTimeStepCount(geometry, steps);
-    for (unsigned step = 0; step < steps; ++step) {
-      auto* spheres = static_cast<float*>(
-          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT4,
-                                  4 * sizeof(float), scene.spheres.size()));
-      for (size_t i = 0; i < scene.spheres.size(); ++i) {
-        const Sphere& sphere = scene.spheres[i];
-        const Vec3 c = sphere.centerAt(float(step));
-        spheres[4 * i + 0] = c.x;
-        spheres[4 * i + 1] = c.y;
-        spheres[4 * i + 2] = c.z;
-        spheres[4 * i + 3] = sphere.radius;
-      }
-    }
+    setTimeSteps<4>(geometry, moves ? 2 : 1, RTC_FORMAT_FLOAT4, scene.spheres.size(),
+                    [&](unsigned step, size_t i) {
+                      const Sphere& sphere = scene.spheres[i];
+                      const Vec3 c = sphere.centerAt(float(step));
+                      return std::array<float, 4>{c.x, c.y, c.z, sphere.radius};
+                    });
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(impl_->scene, geometry, kSphereGeometry);
     rtcReleaseGeometry(geometry);
