@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "debiased_rel_mse.h"
 #include "strata/image/compare.h"
 #include "strata/integrators/presets.h"
 #include "strata/lights/light_bvh.h"
@@ -61,16 +62,6 @@ Rendered renderWith(const Scene& scene, const Settings& settings, double budget 
   return r;
 }
 
-double relMse(const Film& t, const Film& r) {
-  double sum = 0;
-  for (size_t p = 0; p < t.pixels().size(); ++p)
-    for (int c = 0; c < 3; ++c) {
-      const double a = t.pixels()[p].mean[c], b = r.pixels()[p].mean[c];
-      sum += ((a - b) * (a - b) - r.pixels()[p].varianceOfMean(c)) / (b * b + kRelMseEpsilon);
-    }
-  return sum / (3.0 * double(t.pixels().size()));
-}
-
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -109,13 +100,13 @@ int main(int argc, char** argv) {
       uint64_t samples = 0;
       for (int seed = 1; seed <= 3; ++seed) {
         const Rendered r = renderWith(scene, settingsFor(scene, s, 16, seed));
-        e += relMse(r.film, reference.film) / 3;
+        e += debiasedRelMse(r.film, reference.film) / 3;
         time += r.stats.seconds;
         samples += r.stats.samples;
       }
       const Rendered t = renderWith(scene, settingsFor(scene, s, kMaxSpp, 7), 5.0 / k);
       fmt::print("| {} | {:.4g} | {:.2f} | {:.4g} | {} |\n", s.name, e, time / samples * 1e6 * 2,
-                 relMse(t.film, reference.film), t.stats.spp);
+                 debiasedRelMse(t.film, reference.film), t.stats.spp);
       std::fflush(stdout);
     }
   }

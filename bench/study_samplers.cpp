@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "debiased_rel_mse.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/integrators/presets.h"
@@ -53,18 +54,6 @@ Rendered renderWith(const Scene& scene, const std::string& sampler, int spp, int
   control.maxSamplesPerPass = 1024;  // one pass: the time is the samples', not the passes'
   r.seconds = render(rs, r.film, control).seconds;
   return r;
-}
-
-// relMSE of `test` against the reference, minus the reference's own expected contribution.
-double relMse(const Film& test, const Film& reference) {
-  double sum = 0;
-  for (size_t p = 0; p < test.pixels().size(); ++p)
-    for (int c = 0; c < 3; ++c) {
-      const double r = reference.pixels()[p].mean[c], t = test.pixels()[p].mean[c];
-      sum +=
-          ((t - r) * (t - r) - reference.pixels()[p].varianceOfMean(c)) / (r * r + kRelMseEpsilon);
-    }
-  return sum / (3.0 * double(test.pixels().size()));
 }
 
 // Least-squares slope of log relMSE against log spp.
@@ -136,7 +125,7 @@ int main(int argc, char** argv) {
         double e = 0, seconds = 0;
         for (int s = 0; s < seeds; ++s) {
           const Rendered r = renderWith(scene, sampler, spp, 1 + s);
-          e += relMse(r.film, reference.film) / seeds;
+          e += debiasedRelMse(r.film, reference.film) / seeds;
           seconds += r.seconds / seeds;
         }
         points.emplace_back(spp, e);
