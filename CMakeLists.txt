@@ -40,7 +40,8 @@ add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
 set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
 target_include_directories(strata_lib PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_compile_options(strata_lib PUBLIC -Wall -Wextra)
-target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}"
+                                              STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json

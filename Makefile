@@ -32,7 +32,8 @@ study-samplers: build
 	@/usr/bin/python3 scripts/plot-samplers.py out/samplers/samplers.csv docs/images/samplers-convergence.png
 
 study-lights: build
-	@mkdir -p out/lights && $(BUILD)/bench/strata_study_lights | tee out/lights/lights.md
+	@mkdir -p out/lights && $(BUILD)/bench/strata_study_lights out/lights | tee out/lights/lights.md
+	@/usr/bin/python3 scripts/plot-lights.py out/lights/veach.csv docs/images/veach-plates-selectors.png
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

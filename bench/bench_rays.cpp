@@ -1,8 +1,10 @@
 // Micro-benchmarks, single-threaded (Google Benchmark; built by `make`, run by `make bench`).
 // Raw Embree ray casting on the Cornell box — primary, diffuse-bounce and shadow rays, from
 // pre-generated ray lists so only the ray query is timed — and one pass of the reference and mis
-// presets, so the integrator's rate can be read as a fraction of the raw ray rates; and the cost
-// of a random number drawn directly and through a virtual call.
+// presets, so the integrator's rate can be read as a fraction of the raw ray rates; the cost
+// of a random number drawn directly and through a virtual call; and the cost of one light pick
+// among N = 1k … 64k triangle lights (many-lights), per selector, at shading points spread
+// through the room.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -142,6 +144,32 @@ void BM_SamplerVirtual(benchmark::State& state) {
   drawNumbers(state, *v);
 }
 
+// Args: {triangle lights, selector (0 power, 1 bvh)}.
+void BM_LightPick(benchmark::State& state) {
+  const int triangles = int(state.range(0));
+  Scene scene = loadSceneByPathOrName("many-lights:" + std::to_string(triangles / 2));
+  Settings settings = scene.settings;
+  settings.lightSelect = state.range(1) == 0 ? "power" : "bvh";
+  const RenderScene rs(scene, settings);
+  std::vector<LightSampleContext> points;
+  for (uint64_t i = 0; i < 4096; ++i) {  // the room is [−3, 3] × [0, 3] × [−2, 3]
+    const Vec3 p(-3 + 6 * toUnitFloat(counterBits(1, 3 * i)),
+                 3 * toUnitFloat(counterBits(1, 3 * i + 1)),
+                 -2 + 5 * toUnitFloat(counterBits(1, 3 * i + 2)));
+    points.push_back(
+        {p, sampleUniformSphere({toUnitFloat(counterBits(2, i)), toUnitFloat(counterBits(3, i))}),
+         0});
+  }
+  uint64_t picks = 0, sink = 0;
+  for (auto _ : state)
+    for (const LightSampleContext& ctx : points)
+      if (const auto s = rs.lightSampler().sample(ctx, counterBits(4, picks++)))
+        sink += s->light->index();
+  benchmark::DoNotOptimize(sink);
+  state.counters["ns/pick"] = benchmark::Counter(
+      double(picks) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmbreeDiffuseBounceRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmbreeShadowRays)->Unit(benchmark::kMillisecond);
@@ -149,6 +177,7 @@ BENCHMARK(BM_ReferencePass)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MisPass)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SamplerDirect);
 BENCHMARK(BM_SamplerVirtual);
+BENCHMARK(BM_LightPick)->ArgsProduct({{1024, 4096, 16384, 65536}, {0, 1}});
 
 }  // namespace
 }  // namespace strata

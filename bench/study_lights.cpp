@@ -2,10 +2,14 @@
 // selector — uniform, power (the light array), the light BVH, RIS over power candidates (M = 1,
 // 4, 8, 16, 32, Talbot's weight; M = 8 with slide-normalized) and RIS over BVH candidates — at
 // equal samples (16 spp, mean relMSE over 3 seeds) and at equal time (5 s), against a 4096-spp
-// reference; plus the BVH's build time, memory and pick cost for N = 1k … 64k lights. Prints
-// Markdown. Not a test: run by hand (`make study-lights`), about 15 minutes on 2 cores.
+// reference; plus the BVH's build time, memory and pick cost for N = 1k … 64k lights; and issue
+// 9's motivating case, veach-mis, per plate: direct light (max depth 1), `mis`, 32 spp,
+// relMSE over each plate's pixels (mean of 4 seeds) and at equal time (2 s) over the image,
+// against a 2048-spp render, for every selector under
+// `independent` and `sobol` samples (veach.csv beside, plotted by scripts/plot-lights.py). Prints
+// Markdown. Not a test: run by hand (`make study-lights`), about 20 minutes on 2 cores.
 //
-//   strata_study_lights [--quick]
+//   strata_study_lights [--quick] [--only many|bvh|veach] [CSV_DIR]
 //
 // Every render: the `mis` preset, `independent` samples (the selectors alone), spherical
 // triangle sampling (the lights are small quads, often close to the surfaces they light: area
@@ -13,15 +17,19 @@
 #include <fmt/core.h>
 
 #include <chrono>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "debiased_rel_mse.h"
+#include "strata/geometry/accel.h"
+#include "strata/geometry/interaction.h"
 #include "strata/image/compare.h"
 #include "strata/integrators/presets.h"
 #include "strata/lights/light_bvh.h"
 #include "strata/render/render_scene.h"
 #include "strata/render/renderer.h"
+#include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
 
 using namespace strata;
@@ -66,11 +74,88 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// Per pixel: 1 where the ray through its centre first hits a surface of `material`.
+std::vector<uint8_t> materialMask(const Scene& scene, const std::string& material) {
+  const Accel accel(scene);
+  const Camera camera(scene.camera, scene.settings.width, scene.settings.height);
+  std::vector<uint8_t> mask;
+  for (int y = 0; y < scene.settings.height; ++y)
+    for (int x = 0; x < scene.settings.width; ++x) {
+      const Ray ray = camera.generateRay({x, y}, {{0.5f, 0.5f}, {0.5f, 0.5f}, 0});
+      Hit hit;
+      mask.push_back(accel.intersect(ray, hit) &&
+                     makeSurfaceInteraction(scene, ray, hit).material->name == material);
+    }
+  return mask;
+}
+
+void studyVeach(int k, const std::string& csvDir) {
+  Scene scene = loadSceneByPathOrName("veach-mis");
+  scene.settings.width = 192 / k;
+  scene.settings.height = 128 / k;
+  const std::vector<Selector> selectors = {
+      {"uniform", "uniform", "power", 8, RisWeight::Talbot},
+      {"power", "power", "power", 8, RisWeight::Talbot},
+      {"bvh", "bvh", "power", 8, RisWeight::Talbot},
+      {"ris M=8 (uniform)", "ris", "uniform", 8, RisWeight::Talbot},
+      {"ris M=8 (power)", "ris", "power", 8, RisWeight::Talbot},
+      {"ris M=8 (bvh)", "ris", "bvh", 8, RisWeight::Talbot},
+  };
+  auto settingsAt = [&](const Selector& s, const std::string& sampler, int spp, int64_t seed) {
+    Settings settings = settingsFor(scene, s, spp, seed);
+    settings.sampler = sampler;
+    settings.maxDepth = 1;
+    return settings;
+  };
+  std::vector<std::vector<uint8_t>> plates;
+  for (int i = 1; i <= 4; ++i) plates.push_back(materialMask(scene, fmt::format("plate{}", i)));
+  fmt::print(stderr, "veach-mis: reference…\n");
+  const Rendered reference =
+      renderWith(scene, settingsAt(selectors[2], "independent", 2048 / k, 9));
+  constexpr int kSeeds = 4;
+  std::ofstream csv(csvDir + "/veach.csv");
+  csv << "sampler,selector,plate,relmse\n";
+  for (const std::string sampler : {"independent", "sobol"}) {
+    fmt::print(
+        "\n#### veach-mis ({}×{}), direct light, `mis`, {} samples, 32 spp, relMSE per plate "
+        "(mean of 4 seeds) against 2048 spp; the whole image also at equal time (2 s)\n\n| "
+        "selector | plate 1 (sharpest) | plate 2 | plate 3 | plate 4 (roughest) | whole image | "
+        "whole image, equal time | spp reached |\n|---|---|---|---|---|---|---|---|\n",
+        scene.settings.width, scene.settings.height, sampler);
+    for (const Selector& s : selectors) {
+      std::vector<double> e(plates.size() + 1, 0.0);
+      for (int seed = 1; seed <= kSeeds; ++seed) {
+        const Rendered r = renderWith(scene, settingsAt(s, sampler, 32, seed));
+        for (size_t i = 0; i < plates.size(); ++i)
+          e[i] += debiasedRelMse(r.film, reference.film, &plates[i]) / kSeeds;
+        e.back() += debiasedRelMse(r.film, reference.film) / kSeeds;
+      }
+      const Rendered t = renderWith(scene, settingsAt(s, sampler, kMaxSpp, 7), 2.0 / k);
+      fmt::print("| {} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {} |\n", s.name,
+                 e[0], e[1], e[2], e[3], e[4], debiasedRelMse(t.film, reference.film), t.stats.spp);
+      for (size_t i = 0; i < plates.size(); ++i)
+        csv << sampler << ',' << s.name << ',' << i + 1 << ',' << e[i] << '\n';
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  bool quick = false;
+  std::string only, csvDir = ".";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick")
+      quick = true;
+    else if (arg == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else
+      csvDir = arg;
+  }
   const int k = quick ? 4 : 1;
+  if (only.empty() || only == "veach") studyVeach(k, csvDir);
   std::vector<Selector> selectors = {
       {"uniform", "uniform", "power", 8, RisWeight::Talbot},
       {"power", "power", "power", 8, RisWeight::Talbot},
@@ -84,6 +169,7 @@ int main(int argc, char** argv) {
   selectors.push_back({"ris M=8 (bvh)", "ris", "bvh", 8, RisWeight::Talbot});
 
   for (const int lights : {1024, 16384}) {
+    if (!only.empty() && only != "many") break;
     Scene scene = loadSceneByPathOrName(fmt::format("many-lights:{}", lights));
     scene.settings.width = 128 / k;
     scene.settings.height = 96 / k;
@@ -111,6 +197,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (!only.empty() && only != "bvh") return 0;
   fmt::print(
       "\n#### The light BVH: build, memory, pick cost\n\n| lights | build ms | nodes | "
       "depth | bytes per light | ns per pick |\n|---|---|---|---|---|---|\n");
@@ -121,9 +208,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const LightBvh bvh(rs.lights());
     const double buildMs = seconds(start) * 1e3;
-    const double bytes = double(bvh.nodeCount() * (sizeof(LightBounds) + 8) +
-                                rs.lights().size() * (8 + sizeof(LightBounds) + 8 + 1)) /
-                         double(rs.lights().size());
+    const double bytes = double(bvh.memoryBytes()) / double(rs.lights().size());
     const LightSampleContext ctx{{0.3f, 1.2f, 0.4f}, {0, 1, 0}, 0};
     constexpr int kPicks = 200'000;
     const auto pickStart = std::chrono::steady_clock::now();

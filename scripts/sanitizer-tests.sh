@@ -4,8 +4,7 @@
 # first error (-fno-sanitize-recover=undefined, halt_on_error=1), so any report fails its test.
 # Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design (Consistency and
 # its WrongLightProbabilities twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
-# moving triangle's χ²:
-# convergence to references; Signals, TimeBudget: real signals and wall-clock budgets, whose timing
+# moving triangle's χ², `strata verify` on the Cornell box: convergence to references; Signals, TimeBudget: real signals and wall-clock budgets, whose timing
 # ASan distorts) and any other taking more than 10 s under ASan.
 # Idempotent: configure and build only redo what changed. Environment: ASAN_BUILD (default
 # build-asan), JOBS (default 2), ASAN_EXCLUDE.
@@ -13,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Consistency|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle'}
+exclude=${ASAN_EXCLUDE:-'^(Consistency|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.PassesEvery'}
 
 start=$(date +%s)
 flags='-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'

@@ -5,25 +5,6 @@
 
 namespace strata::test {
 
-double normalQuantile(double p) {
-  if (!(p > 0 && p < 1)) throw std::domain_error("normalQuantile: p outside (0, 1)");
-  // Bisection on Φ(x) = erfc(−x/√2)/2: slow but exact to double precision, and obviously right.
-  double lo = -40, hi = 40;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-double sidakAlpha(double alpha, int comparisons) {
-  return -std::expm1(std::log1p(-alpha) / comparisons);
-}
-
-double zThreshold(double alpha, int comparisons) {
-  return normalQuantile(1.0 - 0.5 * sidakAlpha(alpha, comparisons));
-}
-
 // Numerical Recipes §6.2: the series for x < a + 1, Lentz's continued fraction otherwise.
 double gammaQ(double a, double x) {
   if (x <= 0) return 1.0;

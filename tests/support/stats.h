@@ -2,17 +2,15 @@
 // alarm rate α (Šidák-corrected when one test is many comparisons), never hand-tuned constants.
 #pragma once
 
+#include "strata/lab/statistics.h"
+
 namespace strata::test {
 
-// Φ⁻¹(p): the standard normal quantile.
-double normalQuantile(double p);
-
-// Per-comparison α so that m independent comparisons together raise a false alarm with
-// probability α (Šidák): 1 − (1 − α)^(1/m).
-double sidakAlpha(double alpha, int comparisons);
-
-// The two-sided z threshold for false-alarm rate α over m comparisons.
-double zThreshold(double alpha, int comparisons = 1);
+// Φ⁻¹, Šidák's per-comparison α and the z threshold: the library's (lab/statistics.h), which
+// `strata verify` uses too.
+using strata::normalQuantile;
+using strata::sidakAlpha;
+using strata::zThreshold;
 
 // Regularised upper incomplete gamma Q(a, x): the χ² survival function is Q(dof/2, χ²/2).
 double gammaQ(double a, double x);

@@ -13,7 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "strata/cli/mc_command.h"
+#include "strata/cli/output_path.h"
 #include "strata/cli/progress.h"
+#include "strata/cli/technique_options.h"
+#include "strata/cli/verify_command.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
 #include "strata/geometry/accel.h"
@@ -40,16 +44,9 @@ namespace {
 struct RenderArgs {
   std::string scene;
   std::vector<std::string> outputs;
-  std::optional<int> spp, width, height, maxDepth, threads;
+  std::optional<int> spp, width, height, threads;
   std::optional<int64_t> seed;
-  std::optional<std::string> integrator, sampler, lightSelect, risSource;
-  std::optional<int> risCandidates;
-  std::optional<RisWeight> risWeight;
-  bool russianRoulette = false, noRussianRoulette = false;
-  bool nee = false, noNee = false;
-  std::optional<MisMode> mis;
-  std::optional<DirectionSampling> directions;
-  std::optional<TriangleSampling> triangleSampling;
+  TechniqueArgs technique;
   std::string statsPath;
   bool quiet = false;
   double timeBudget = 0;
@@ -86,66 +83,23 @@ struct SignalGuard {
   }
 };
 
-// Checked before rendering, so a typo in a path never costs a render.
-void checkOutputPath(const std::string& path, bool image) {
-  namespace fs = std::filesystem;
-  const std::string ext = fs::path(path).extension().string();
-  if (image && ext != ".exr" && ext != ".png" && ext != ".pfm")
-    throw InputError(path, "", "unknown output format '" + ext + "' (use .exr, .png or .pfm)");
-  const fs::path parent = fs::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(path, "", "the output directory does not exist");
-  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory");
-}
-
 // The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's
 // switches, then every switch given on the command line. Warns about given switches that change
 // nothing for the result.
 Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
-  Settings s = withPreset(scene.settings, args.integrator.value_or(integratorPresets()[0].name));
-  if (scene.samplerGiven) s.sampler = scene.settings.sampler;
+  Settings s = withTechnique(scene, args.technique);
   // A time budget without an explicit --spp renders as many samples as the budget allows.
   s.spp = args.spp.value_or(args.timeBudget > 0 ? kMaxSpp : s.spp);
   s.width = args.width.value_or(s.width);
   s.height = args.height.value_or(s.height);
-  s.maxDepth = args.maxDepth.value_or(s.maxDepth);
   s.seed = args.seed.value_or(s.seed);
-  s.sampler = args.sampler.value_or(s.sampler);
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
     throw InputError("--width/--height", "",
                      "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
   if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}}))
     throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
                      fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
-  if (args.nee) s.nee = true;
-  if (args.noNee) s.nee = false;
-  if (args.russianRoulette) s.russianRoulette = true;
-  if (args.noRussianRoulette) s.russianRoulette = false;
-  s.mis = args.mis.value_or(s.mis);
-  s.lightSelect = args.lightSelect.value_or(s.lightSelect);
-  s.risSource = args.risSource.value_or(s.risSource);
-  s.risCandidates = args.risCandidates.value_or(s.risCandidates);
-  s.risWeight = args.risWeight.value_or(s.risWeight);
-  s.directions = args.directions.value_or(s.directions);
-  s.triangleSampling = args.triangleSampling.value_or(s.triangleSampling);
-
-  const std::pair<std::string_view, bool> given[] = {
-      {"mis", args.mis.has_value()},
-      {"light_select", args.lightSelect.has_value()},
-      {"ris_source", args.risSource.has_value()},
-      {"ris_candidates", args.risCandidates.has_value()},
-      {"ris_weight", args.risWeight.has_value()},
-      {"triangle_sampling", args.triangleSampling.has_value()},
-      {"rr", args.russianRoulette}};
-  for (const IneffectiveSetting& setting : ineffectiveSettings(s))
-    for (const auto& [flag, wasGiven] : given)
-      if (flag == setting.name && wasGiven) {
-        std::string option(flag);
-        std::replace(option.begin(), option.end(), '_', '-');
-        fmt::print(stderr, "strata: warning: --{} has no effect {} (integrator {}{})\n", option,
-                   setting.reason, s.integrator, args.noNee ? ", --no-nee" : "");
-      }
+  warnIneffective(s, args.technique);
   return s;
 }
 
@@ -268,13 +222,13 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   const Settings settings = resolveSettings(loaded, args);
   loaded.settings = settings;
   if (args.outputs.empty() && args.debugPixel.empty()) args.outputs = defaultOutputs(loaded);
-  for (const std::string& out : args.outputs) checkOutputPath(out, true);
-  if (!args.statsPath.empty()) checkOutputPath(args.statsPath, false);
+  for (const std::string& out : args.outputs) checkOutputPath(out, kImageExtensions);
+  if (!args.statsPath.empty()) checkOutputPath(args.statsPath);
   if (!args.resumePath.empty() && !std::filesystem::is_regular_file(args.resumePath))
     throw InputError(args.resumePath, "", "no such checkpoint file (--resume)");
   const std::string checkpointPath =
       !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
-  if (!checkpointPath.empty()) checkOutputPath(checkpointPath, false);
+  if (!checkpointPath.empty()) checkOutputPath(checkpointPath);
 
   const RenderScene scene(std::move(loaded), settings);
   if (!args.debugPixel.empty()) return debugSampleCommand(scene, args);
@@ -349,35 +303,6 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
 
-// A CLI11 transformer from the names of a settings.h table to its enum values; the help shows
-// just the names: {a,b,c}.
-template <typename Enum, size_t N>
-CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)[N]) {
-  std::vector<std::pair<std::string, Enum>> pairs;
-  std::string list;
-  for (const auto& [name, value] : names) {
-    pairs.emplace_back(name, value);
-    list += (list.empty() ? "" : ",") + std::string(name);
-  }
-  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(pairs.begin(), pairs.end()),
-                            CLI::ignore_case);
-  t.description("{" + list + "}");
-  return t;
-}
-
-// An option taking one of the names of `items` (each with a name and a description), all listed
-// in its help.
-template <class Items>
-void addNamedOption(CLI::App* app, const std::string& flag, std::optional<std::string>& target,
-                    std::string help, const Items& items) {
-  std::vector<std::string> names;
-  for (const auto& item : items) {
-    names.emplace_back(item.name);
-    help += fmt::format("\n  {} — {}", item.name, item.description);
-  }
-  app->add_option(flag, target, help)->check(CLI::IsMember(names));
-}
-
 // A finite number of seconds, > 0 (`strictlyPositive`) or ≥ 0, refused with a message that says
 // so (CLI11's PositiveNumber prints its range as "0.000000 to 1.797…e308").
 CLI::Validator seconds(bool strictlyPositive) {
@@ -394,7 +319,7 @@ CLI::Validator seconds(bool strictlyPositive) {
 
 int compareCommand(const std::string& testPath, const std::string& referencePath,
                    const std::string& heatmapPath) {
-  if (!heatmapPath.empty()) checkOutputPath(heatmapPath, true);
+  if (!heatmapPath.empty()) checkOutputPath(heatmapPath, kImageExtensions);
   const Image test = readExr(testPath);
   const Image reference = readExr(referencePath);
   const ImageComparison c = compareImages(test, reference, testPath);
@@ -435,65 +360,7 @@ int runCli(int argc, char** argv) {
       ->check(CLI::Range(1, kMaxFilmSide));
   render->add_option("--height", args.height, "film height in pixels (overrides film.height)")
       ->check(CLI::Range(1, kMaxFilmSide));
-  render
-      ->add_option("--max-depth", args.maxDepth,
-                   "maximum number of bounces: 0 = emission only, 1 = direct light only")
-      ->check(CLI::Range(0, kMaxDepth));
-  addNamedOption(render, "--integrator", args.integrator,
-                 "estimator preset (default mis):", integratorPresets());
-  addNamedOption(
-      render, "--sampler", args.sampler,
-      "sample generator (overrides render.sampler; default: the preset's — sobol, or independent "
-      "for reference):",
-      samplerInfos());
-  render->add_flag("--nee", args.nee, "next event estimation on (default: the preset's)");
-  render->add_flag("--no-nee", args.noNee, "next event estimation off")->excludes("--nee");
-  render
-      ->add_option("--mis", args.mis,
-                   "how NEE and BSDF-sampled light hits combine: none (NEE rule of slide 29), "
-                   "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
-                   "preset's")
-      ->transform(choices(kMisModeNames));
-  struct Choice {
-    std::string_view name, description;
-  };
-  std::vector<Choice> lightSelections;
-  for (const LightSamplerInfo& info : lightSamplerInfos())
-    lightSelections.push_back({info.name, info.description});
-  lightSelections.push_back(
-      {kRisLightSelect,
-       "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
-       "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
-  addNamedOption(render, "--light-select", args.lightSelect,
-                 "light selection for NEE (default power):", lightSelections);
-  addNamedOption(
-      render, "--ris-source", args.risSource,
-      "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());
-  render
-      ->add_option("--ris-candidates", args.risCandidates,
-                   "M, the candidates RIS draws per shadow ray (default 8)")
-      ->check(CLI::Range(1, 1024));
-  render
-      ->add_option("--ris-weight", args.risWeight,
-                   "RIS's estimate: talbot (unbiased, Talbot et al. 2005; default), slide (the "
-                   "lecture's I_coarse * I_resampled as a pmf: a teaching variant, M times too "
-                   "bright), slide-normalized (slide / M: unbiased, targets p^ * p_source)")
-      ->transform(choices(kRisWeightNames));
-  render
-      ->add_option("--directions", args.directions,
-                   "continuation directions at non-specular vertices: uniform (hemisphere) or "
-                   "bsdf (importance sampled); default: the preset's")
-      ->transform(choices(kDirectionSamplingNames));
-  render
-      ->add_option("--triangle-sampling", args.triangleSampling,
-                   "points on triangle lights: area (uniform area, converted to solid angle) or "
-                   "spherical (uniform solid angle, Arvo 1995); default area")
-      ->transform(choices(kTriangleSamplingNames));
-  CLI::Option* rr = render->add_flag(
-      "--rr", args.russianRoulette,
-      "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
-      "preset's: off for reference, on for the others)");
-  render->add_flag("--no-rr", args.noRussianRoulette, "no Russian roulette")->excludes(rr);
+  addTechniqueOptions(render, args.technique);
   render
       ->add_option("--seed", args.seed,
                    "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
@@ -546,6 +413,10 @@ int runCli(int argc, char** argv) {
       ->excludes("--time-budget");
 
   app.add_subcommand("scenes", "list the built-in scenes");
+  McArgs mcArgs;
+  addMcCommand(app, mcArgs);
+  VerifyArgs verifyArgs;
+  addVerifyCommand(app, verifyArgs);
 
   std::string compareTest, compareReference, heatmapPath;
   CLI::App* compare = app.add_subcommand(
@@ -598,6 +469,8 @@ int runCli(int argc, char** argv) {
       fmt::print("many-lights-sun:N  (the same plus one large bright light)\n");
       return kExitOk;
     }
+    if (app.got_subcommand("mc")) return mcCommand(mcArgs);
+    if (app.got_subcommand("verify")) return verifyCommand(verifyArgs);
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
     return renderCommand(args, start);

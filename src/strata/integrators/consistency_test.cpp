@@ -128,33 +128,13 @@ std::vector<Config> configs() {
   return out;
 }
 
-// The largest |z| over blocks and channels.
+// The largest |z| over blocks and channels (lab/statistics.h), and where.
 double maxBlockZ(const Film& test, const Film& reference, std::string* where) {
-  double worst = 0;
-  for (int by = 0; by < kFilmSide; by += kBlock)
-    for (int bx = 0; bx < kFilmSide; bx += kBlock)
-      for (int c = 0; c < 3; ++c) {
-        double mt = 0, vt = 0, mr = 0, vr = 0;
-        for (int y = by; y < by + kBlock; ++y)
-          for (int x = bx; x < bx + kBlock; ++x) {
-            mt += test.at(x, y).mean[c];
-            vt += test.at(x, y).varianceOfMean(c);
-            mr += reference.at(x, y).mean[c];
-            vr += reference.at(x, y).varianceOfMean(c);
-          }
-        const double n = kBlock * kBlock;
-        const double sigma = std::sqrt(vt + vr) / n;
-        const double diff = (mt - mr) / n;
-        // Two zero-variance images (e.g. a block that sees only black) must agree exactly.
-        const double z = sigma > 0 ? diff / sigma : (std::fabs(diff) > 1e-9 ? INFINITY : 0.0);
-        if (std::fabs(z) > std::fabs(worst)) {
-          worst = z;
-          *where = "block (" + std::to_string(bx) + ", " + std::to_string(by) + ") channel " +
-                   std::to_string(c) + ": test " + std::to_string(mt / n) + " vs reference " +
-                   std::to_string(mr / n);
-        }
-      }
-  return std::fabs(worst);
+  const BlockZTest r = blockZTest(test, reference, kBlock);
+  *where = "block (" + std::to_string(r.blockX) + ", " + std::to_string(r.blockY) + ") channel " +
+           std::to_string(r.channel) + ": test " + std::to_string(r.testMean) + " vs reference " +
+           std::to_string(r.referenceMean);
+  return std::fabs(r.worstZ);
 }
 
 TEST(Consistency, EveryConfigurationConvergesToTheReference) {

@@ -14,6 +14,13 @@ namespace {
 // pbrt's shadow-ray convention: stop a relative 1e-4 short of the light so the light itself never
 // occludes its own sample (relative, so it holds at every scene scale).
 constexpr float kShadowEpsilon = 1e-4f;
+
+// The light BVH weighs its nodes by a glossy BSDF's lobe (lights/light_bounds.h).
+GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec3& n) {
+  if (const auto* glossy = material.as<GlossyMaterial>())
+    return {reflect(woWorld, n), glossy->roughness};
+  return {};
+}
 }  // namespace
 
 // What the integrator remembers of a path vertex: where, which BSDF, and how the ray that leaves
@@ -24,7 +31,7 @@ struct PathIntegrator::Vertex {
         frame(hit.frontFace ? hit.ns : -hit.ns),
         bsdf(*hit.material, hit.frontFace),
         wo(frame.toLocal(woWorld)),
-        ctx{hit.p, frame.n, hit.time} {}
+        ctx{hit.p, frame.n, hit.time, glossyLobeOf(*hit.material, woWorld, frame.n)} {}
 
   // The light-leak rule of geometry/interaction.h: local direction wi (world wiWorld) counts only
   // if the geometric surface agrees with the shading frame about the side it leaves on.

@@ -11,6 +11,17 @@
 // importance is unbiased. The receiver's |cos θi| is bounded the same way (|·|: light from
 // below still reaches a refractive surface). Lights facing one way are also culled exactly
 // behind their plane.
+//
+// At a glossy surface the BSDF matters more than distance: on veach-mis the big far fill light
+// outweighs the plates' own lights by φ/d², yet a sharp plate reflects only what lies near its
+// mirror direction. So where the shading point has a GGX lobe (GlossyLobe), the importance is
+// also weighed by the lobe at the smallest angle θ between the mirror direction and the box: D at
+// a microfacet normal θ/2 off the normal, relative to D's peak (exact at normal incidence; the
+// exact half vector of the closest direction measured worse, study_lights). A guess, not a bound,
+// so it is floored at 1e-2 (a sweep on veach-mis: docs/lights-study.md): a light the guess
+// undervalues keeps a fair chance, and every light keeps a positive one. strata's extension
+// (pbrt-v4's BVH has no BSDF term); light_test.cpp and the consistency suite check it stays
+// unbiased, study_lights measures what it buys.
 #pragma once
 
 #include <algorithm>
@@ -20,6 +31,13 @@
 #include "strata/core/vec.h"
 
 namespace strata {
+
+// A receiver's glossy lobe: the mirror image of the direction towards the viewer about the
+// shading normal (world, unit) and GGX α; α = 0 for none.
+struct GlossyLobe {
+  Vec3 mirror;
+  float alpha = 0;
+};
 
 struct LightBounds {
   Vec3 lo{std::numeric_limits<float>::infinity()}, hi{-std::numeric_limits<float>::infinity()};
@@ -69,50 +87,101 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
   return u;
 }
 
-// cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π].
-inline double cosOfClampedDifference(double cosA, double sinA, double cosB, double sinB) {
-  if (cosA >= cosB) return 1;  // θa ≤ θb
-  return cosA * cosB + sinA * sinB;
+// The bounds as the traversal reads them (48 bytes, float): the box as its centre and bounding
+// sphere, the cone's sine beside its cosine, and the reach of the box along w for the plane cull
+// (negative: no cull — two-sided emitters or normals that are not all parallel).
+struct PackedLightBounds {
+  Vec3 centre;
+  float radius = 0;
+  Vec3 w{0, 0, 1};
+  float cosThetaO = 1, sinThetaO = 0, cosThetaE = 0, phi = 0, reach = -1;
+  bool twoSided = false;
+};
+
+inline PackedLightBounds pack(const LightBounds& b) {
+  PackedLightBounds p;
+  p.centre = (b.lo + b.hi) * 0.5f;
+  p.radius = 0.5f * length(b.hi - b.lo);
+  p.w = b.w;
+  p.cosThetaO = b.cosThetaO;
+  p.sinThetaO = std::sqrt(std::max(0.0f, 1 - b.cosThetaO * b.cosThetaO));
+  p.cosThetaE = b.cosThetaE;
+  p.phi = b.phi > 0 ? b.phi : 0;
+  p.twoSided = b.twoSided;
+  if (b.cosThetaO >= 1 && !b.twoSided) {
+    const Vec3 half = (b.hi - b.lo) * 0.5f;
+    p.reach = std::fabs(b.w.x) * half.x + std::fabs(b.w.y) * half.y + std::fabs(b.w.z) * half.z;
+  }
+  return p;
 }
 
-inline double importance(const LightBounds& b, const Vec3& p, const Vec3& n) {
+// cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π] — no trigonometry.
+inline float cosOfClampedDifference(float cosA, float sinA, float cosB, float sinB) {
+  return cosA >= cosB ? 1.0f : cosA * cosB + sinA * sinB;
+}
+
+// Float arithmetic, four square roots. Rounding can only matter where the true bound is within
+// 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps a
+// small positive importance instead of a false zero.
+inline float importance(const PackedLightBounds& b, const Vec3& p, const Vec3& n,
+                        const GlossyLobe& lobe = {}) {
+  constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
   if (!(b.phi > 0)) return 0;
-  const Vec3 centre = (b.lo + b.hi) * 0.5f;
-  const Vec3 toP = p - centre;
+  const Vec3 toP = p - b.centre;
   // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
   // behind the lowest plane of their box along that normal — exact where the cone bound is loose
   // (a point on the ceiling beside a ceiling light, which the box subtends widely).
-  if (b.cosThetaO >= 1 && !b.twoSided) {
-    const Vec3 half = (b.hi - b.lo) * 0.5f;
-    const float reach =
-        std::fabs(b.w.x) * half.x + std::fabs(b.w.y) * half.y + std::fabs(b.w.z) * half.z;
-    if (dot(toP, b.w) <= -reach) return 0;
+  if (b.reach >= 0 && dot(toP, b.w) <= -b.reach - kSlack * (b.radius + std::fabs(dot(toP, b.w))))
+    return 0;
+  const float dist2 = dot(toP, toP), radius2 = b.radius * b.radius;
+  const float invDist = dist2 > 0 ? 1 / std::sqrt(dist2) : 0;
+  // The box's angular radius θb seen from p (all directions when p is inside its bounding sphere).
+  float cosB = -1, sinB = 0;
+  if (dist2 > radius2) {
+    sinB = b.radius * invDist;
+    cosB = std::sqrt(std::max(0.0f, 1 - sinB * sinB));
   }
-  const double radius = 0.5 * double(length(b.hi - b.lo));
-  const double d2 = std::max(double(dot(toP, toP)), radius * radius);
-  const double d = std::sqrt(double(dot(toP, toP)));
-  // The box's angular radius seen from p (all directions when p is inside its bounding sphere).
-  double cosB = -1, sinB = 0;
-  if (d > radius) {
-    sinB = radius / d;
-    cosB = std::sqrt(std::max(0.0, 1 - sinB * sinB));
-  }
-  const Vec3 wi = d > 0 ? toP / float(d) : Vec3(0, 0, 1);  // from the lights towards p
-  double cosW = dot(b.w, wi);
+  const Vec3 wi = dist2 > 0 ? toP * invDist : Vec3(0, 0, 1);  // from the lights towards p
+  float cosW = dot(b.w, wi);
   if (b.twoSided) cosW = std::fabs(cosW);
-  const double sinW = std::sqrt(std::max(0.0, 1 - cosW * cosW));
-  const double cosO = b.cosThetaO, sinO = std::sqrt(std::max(0.0, 1 - cosO * cosO));
-  // θx = max(0, θw − θo − θb), as cosines.
-  const double cosWo = cosOfClampedDifference(cosW, sinW, cosO, sinO);
-  const double sinWo = std::sqrt(std::max(0.0, 1 - cosWo * cosWo));
-  const double cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
-  if (cosX <= b.cosThetaE) return 0;
-  double result = b.phi * cosX / d2;
+  const float sinW = std::sqrt(std::max(0.0f, 1 - cosW * cosW));
+  // θx = max(0, θw − θo − θb), as cosines; sin(θw − θo) by the difference formula.
+  const bool insideCone = cosW >= b.cosThetaO;
+  const float cosWo = insideCone ? 1.0f : cosW * b.cosThetaO + sinW * b.sinThetaO;
+  const float sinWo = insideCone ? 0.0f : std::max(0.0f, sinW * b.cosThetaO - cosW * b.sinThetaO);
+  const float cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
+  if (cosX <= b.cosThetaE - kSlack) return 0;
+  float result = b.phi * std::max(cosX, kSlack) / std::max(dist2, radius2);
   if (n != Vec3(0.0f)) {
-    const double cosI = std::fabs(dot(wi, n)), sinI = std::sqrt(std::max(0.0, 1 - cosI * cosI));
-    result *= cosOfClampedDifference(cosI, sinI, cosB, sinB);
+    const float cosI = std::fabs(dot(wi, n)), sinI = std::sqrt(std::max(0.0f, 1 - cosI * cosI));
+    result *= std::max(cosOfClampedDifference(cosI, sinI, cosB, sinB), kSlack);
+  }
+  if (lobe.alpha > 0) {
+    const float cosR = -dot(wi, lobe.mirror), sinR = std::sqrt(std::max(0.0f, 1 - cosR * cosR));
+    const float cosT = cosOfClampedDifference(cosR, sinR, cosB, sinB);
+    // D(θ/2) / D(0) = 1 / (cos²(θ/2) + sin²(θ/2) / α²)²  (ggxD in materials/glossy.cpp).
+    const float q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) / (lobe.alpha * lobe.alpha);
+    result *= std::max(1 / (q * q), kLobeFloor);
   }
   return result;
+}
+
+// The surface area orientation heuristic's cost of a group (Conty Estevez & Kulla 2018, eq. 1):
+// power × the solid-angle measure of its emission, M_Ω = 2π(1 − cos θo) + π/2 · (2θw sin θo −
+// cos(θo − 2θw) − 2θo sin θo + cos θo) with θw = min(θo + θe, π), × the box's surface area × the
+// regularisation Kr = (longest extent of the parent) / (its extent along the split axis), which
+// keeps thin slabs from being cut across.
+inline double orientationCost(const LightBounds& b, double kr) {
+  const double cosO = std::clamp(double(b.cosThetaO), -1.0, 1.0);
+  const double thetaO = std::acos(cosO),
+               thetaE = std::acos(std::clamp(double(b.cosThetaE), -1.0, 1.0));
+  const double thetaW = std::min(thetaO + thetaE, M_PI), sinO = std::sqrt(1 - cosO * cosO);
+  const double mOmega =
+      2 * M_PI * (1 - cosO) +
+      M_PI / 2 * (2 * thetaW * sinO - std::cos(thetaO - 2 * thetaW) - 2 * thetaO * sinO + cosO);
+  const Vec3 d = b.hi - b.lo;
+  const double area = 2.0 * (double(d.x) * d.y + double(d.y) * d.z + double(d.z) * d.x);
+  return double(b.phi) * mOmega * area * kr;
 }
 
 }  // namespace strata

@@ -9,12 +9,12 @@ namespace strata {
 
 LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<uint32_t> bounded;
-  lightBounds_.resize(lights_.size());
+  std::vector<LightBounds> bounds(lights_.size());
   trail_.assign(lights_.size(), 0);
   inTree_.assign(lights_.size(), false);
   for (const Light* light : lights_) {
     if (const std::optional<LightBounds> b = light->bounds()) {
-      lightBounds_[light->index()] = *b;
+      bounds[light->index()] = *b;
       bounded.push_back(light->index());
     } else {
       infinite_.push_back(light);
@@ -22,29 +22,61 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   }
   if (!bounded.empty()) {
     nodes_.reserve(2 * bounded.size() - 1);
-    build(bounded, 0, bounded.size(), 0, 0);
+    LightBounds all;
+    build(bounded, 0, bounded.size(), 0, 0, bounds, all);
   }
 }
 
-uint32_t LightBvh::build(std::vector<uint32_t>& lights, size_t begin, size_t end, uint64_t trail,
-                         int depth) {
-  if (depth >= 64) throw std::length_error("light BVH deeper than 64 levels");
-  depth_ = std::max(depth_, depth);
-  const auto index = uint32_t(nodes_.size());
-  if (end - begin == 1) {
-    const uint32_t light = lights[begin];
-    nodes_.push_back({lightBounds_[light], light, true});
-    trail_[light] = trail;
-    inTree_[light] = true;
-    return index;
-  }
+namespace {
+
+// Where to cut lights[begin, end) (sorted along the returned axis, in place): the split of 12
+// centroid buckets per axis with the lowest orientation cost (light_bounds.h). Past depth 32, or
+// when every centroid coincides, the median: the tree stays within the 64 levels a trail holds.
+size_t chooseSplit(std::vector<uint32_t>& lights, size_t begin, size_t end, int depth,
+                   const std::vector<LightBounds>& bounds) {
+  auto centroid = [&](uint32_t l) { return (bounds[l].lo + bounds[l].hi) * 0.5f; };
   Vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
-  auto centroid = [&](uint32_t l) { return (lightBounds_[l].lo + lightBounds_[l].hi) * 0.5f; };
   for (size_t i = begin; i < end; ++i) {
     lo = min(lo, centroid(lights[i]));
     hi = max(hi, centroid(lights[i]));
   }
   const Vec3 extent = hi - lo;
+  const float longest = std::max(extent.x, std::max(extent.y, extent.z));
+  constexpr int kBuckets = 12;
+  auto bucketOf = [&](uint32_t l, int axis) {
+    return std::min(kBuckets - 1, int(kBuckets * (centroid(l)[axis] - lo[axis]) / extent[axis]));
+  };
+  int bestAxis = -1, bestBucket = 0;
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (int axis = 0; depth < 32 && axis < 3; ++axis) {
+    if (!(extent[axis] > 0)) continue;
+    LightBounds bucket[kBuckets];
+    int count[kBuckets] = {};
+    for (size_t i = begin; i < end; ++i) {
+      const int b = bucketOf(lights[i], axis);
+      bucket[b] = unite(bucket[b], bounds[lights[i]]);
+      ++count[b];
+    }
+    const double kr = longest / extent[axis];
+    LightBounds below[kBuckets];  // below[i]: buckets 0..i
+    below[0] = bucket[0];
+    for (int i = 1; i < kBuckets; ++i) below[i] = unite(below[i - 1], bucket[i]);
+    LightBounds above;  // buckets i+1..
+    int countBelow = int(end - begin);
+    for (int i = kBuckets - 2; i >= 0; --i) {
+      above = unite(above, bucket[i + 1]);
+      countBelow -= count[i + 1];
+      if (countBelow == 0 || countBelow == int(end - begin)) continue;
+      const double cost = orientationCost(below[i], kr) + orientationCost(above, kr);
+      if (cost < bestCost) bestCost = cost, bestAxis = axis, bestBucket = i;
+    }
+  }
+  if (bestAxis >= 0) {
+    const auto mid =
+        std::partition(lights.begin() + long(begin), lights.begin() + long(end),
+                       [&](uint32_t l) { return bucketOf(l, bestAxis) <= bestBucket; });
+    return size_t(mid - lights.begin());
+  }
   const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
   const size_t mid = begin + (end - begin) / 2;
   std::nth_element(lights.begin() + long(begin), lights.begin() + long(mid),
@@ -52,14 +84,42 @@ uint32_t LightBvh::build(std::vector<uint32_t>& lights, size_t begin, size_t end
                      return centroid(a)[axis] < centroid(b)[axis] ||
                             (centroid(a)[axis] == centroid(b)[axis] && a < b);
                    });
+  return mid;
+}
+
+}  // namespace
+
+uint32_t LightBvh::build(std::vector<uint32_t>& lights, size_t begin, size_t end, uint64_t trail,
+                         int depth, const std::vector<LightBounds>& bounds, LightBounds& united) {
+  if (depth >= 64) throw std::length_error("light BVH deeper than 64 levels");
+  depth_ = std::max(depth_, depth);
+  const auto index = uint32_t(nodes_.size());
+  if (end - begin == 1) {
+    const uint32_t light = lights[begin];
+    united = bounds[light];
+    nodes_.push_back({pack(united), light, true});
+    trail_[light] = trail;
+    inTree_[light] = true;
+    return index;
+  }
+  const size_t mid = chooseSplit(lights, begin, end, depth, bounds);
   nodes_.push_back({});
-  build(lights, begin, mid, trail, depth + 1);
-  const uint32_t second = build(lights, mid, end, trail | (1ull << depth), depth + 1);
+  LightBounds firstBounds, secondBounds;
+  build(lights, begin, mid, trail, depth + 1, bounds, firstBounds);
+  const uint32_t second =
+      build(lights, mid, end, trail | (1ull << depth), depth + 1, bounds, secondBounds);
+  united = unite(firstBounds, secondBounds);
   Node& node = nodes_[index];
   node.leaf = false;
   node.secondChildOrLight = second;
-  node.bounds = unite(nodes_[index + 1].bounds, nodes_[second].bounds);
+  node.bounds = pack(united);
   return index;
+}
+
+size_t LightBvh::memoryBytes() const {
+  return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
+         infinite_.capacity() * sizeof(const Light*) + trail_.capacity() * sizeof(uint64_t) +
+         inTree_.capacity() / 8;
 }
 
 double LightBvh::treeProbability() const {
@@ -68,8 +128,8 @@ double LightBvh::treeProbability() const {
 }
 
 double LightBvh::firstChildProbability(const Node& node, const LightSampleContext& ctx) const {
-  const double a = importance(nodes_[&node - nodes_.data() + 1].bounds, ctx.p, ctx.n);
-  const double b = importance(nodes_[node.secondChildOrLight].bounds, ctx.p, ctx.n);
+  const double a = importance(nodes_[&node - nodes_.data() + 1].bounds, ctx.p, ctx.n, ctx.lobe);
+  const double b = importance(nodes_[node.secondChildOrLight].bounds, ctx.p, ctx.n, ctx.lobe);
   return a + b > 0 ? a / (a + b) : -1;  // −1: neither child can light ctx
 }
 
@@ -98,7 +158,8 @@ std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint
       node = &nodes_[node->secondChildOrLight];
     }
   }
-  if (nodes_.size() == 1 && !(importance(node->bounds, ctx.p, ctx.n) > 0)) return std::nullopt;
+  if (nodes_.size() == 1 && !(importance(node->bounds, ctx.p, ctx.n, ctx.lobe) > 0))
+    return std::nullopt;
   return SampledLight{lights_[node->secondChildOrLight], float(pmf)};
 }
 
@@ -119,7 +180,7 @@ float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
       node = &nodes_[node->secondChildOrLight];
     }
   }
-  if (nodes_.size() == 1 && !(importance(node->bounds, ctx.p, ctx.n) > 0)) return 0;
+  if (nodes_.size() == 1 && !(importance(node->bounds, ctx.p, ctx.n, ctx.lobe) > 0)) return 0;
   return float(pmf);
 }
 

@@ -1474,13 +1474,16 @@ struct BvhScene {
     s.lightSelect = "bvh";
     return s;
   }
-  // Shading points across the room, with normals in every direction.
+  // Shading points across the room, with normals in every direction; every other one glossy (a
+  // sharp or a rough GGX lobe about a random mirror direction), which the BVH weighs by.
   static std::vector<LightSampleContext> contexts() {
     std::vector<LightSampleContext> out;
     RandomStream r(5, 0, 0);
     for (int i = 0; i < 12; ++i) {
       const Vec3 p(-2.8f + 5.6f * r.get1D(), 0.05f + 2.9f * r.get1D(), -1.9f + 4.6f * r.get1D());
       out.push_back({p, sampleUniformSphere(r.get2D()), 0});
+      if (i % 2 == 1)
+        out.back().lobe = {sampleUniformSphere(r.get2D()), i % 4 == 1 ? 0.005f : 0.1f};
     }
     out.push_back({{1.2f, 0.05f, -0.8f}, {0, 1, 0}, 0});   // inside the open box, on its floor
     out.push_back({{0.0f, 2.995f, 0.0f}, {0, -1, 0}, 0});  // on the ceiling, among its lights
@@ -1498,7 +1501,7 @@ TEST(LightBvh, PmfsAndNoPickSumToOneAndPicksFollowThemAtEveryShadingPoint) {
   const LightList lights = scene.rs.lights();
   const auto contexts = BvhScene::contexts();
   const double alpha = test::sidakAlpha(0.01, int(contexts.size()));
-  int rejectedWrong = 0;
+  int rejectedWrong = 0, glossy = 0, rejectedLobeless = 0;
   double noPick = 0;
   for (const LightSampleContext& ctx : contexts) {
     std::vector<double> pmf(lights.size() + 1), uniform(lights.size() + 1);
@@ -1524,8 +1527,19 @@ TEST(LightBvh, PmfsAndNoPickSumToOneAndPicksFollowThemAtEveryShadingPoint) {
     EXPECT_GT(frequencyChi2PValue(count, pmf, "bvh"), alpha);
     noPick = std::max(noPick, pmf.back());
     rejectedWrong += frequencyChi2PValue(count, uniform, "bvh against uniform (wrong)") < alpha;
+    if (ctx.lobe.alpha > 0) {  // wrong twin: the pmf of a BVH that forgets the lobe
+      LightSampleContext lobeless = ctx;
+      lobeless.lobe = {};
+      std::vector<double> wrong(lights.size() + 1);
+      double wrongSum = 0;
+      for (const Light* l : lights) wrongSum += wrong[l->index()] = bvh.pmf(lobeless, *l);
+      wrong.back() = std::max(0.0, 1 - wrongSum);
+      ++glossy;
+      rejectedLobeless += frequencyChi2PValue(count, wrong, "bvh without the lobe (wrong)") < alpha;
+    }
   }
   EXPECT_EQ(rejectedWrong, int(contexts.size())) << "the test must tell the BVH from uniform";
+  EXPECT_EQ(rejectedLobeless, glossy) << "the test must see the glossy lobe";
   RecordProperty("worst_no_pick_probability", std::to_string(noPick));
 }
 

@@ -40,7 +40,10 @@ class MovingLight : public Light {
  private:
   Vec3 offset(float time) const { return motion_ * time; }
   LightSampleContext atTimeZero(const LightSampleContext& ctx) const {
-    return {ctx.p - offset(ctx.time), ctx.n, 0.0f};
+    LightSampleContext moved = ctx;
+    moved.p = ctx.p - offset(ctx.time);
+    moved.time = 0;
+    return moved;
   }
 
   std::unique_ptr<Light> light_;

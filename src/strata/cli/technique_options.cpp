@@ -1,0 +1,177 @@
+#include "strata/cli/technique_options.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+
+#include "strata/core/error.h"
+#include "strata/integrators/presets.h"
+#include "strata/lights/light_samplers.h"
+#include "strata/samplers/registry.h"
+#include "strata/scene/loader.h"
+
+namespace strata {
+
+namespace {
+
+// A CLI11 transformer from the names of a settings.h table to its enum values; the help shows
+// just the names: {a,b,c}.
+template <typename Enum, size_t N>
+CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)[N]) {
+  std::vector<std::pair<std::string, Enum>> pairs;
+  std::string list;
+  for (const auto& [name, value] : names) {
+    pairs.emplace_back(name, value);
+    list += (list.empty() ? "" : ",") + std::string(name);
+  }
+  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(pairs.begin(), pairs.end()),
+                            CLI::ignore_case);
+  t.description("{" + list + "}");
+  return t;
+}
+
+// An option taking one of the names of `items` (each with a name and a description), all listed
+// in its help.
+template <class Items>
+void addNamedOption(CLI::App* app, const std::string& flag, std::optional<std::string>& target,
+                    std::string help, const Items& items) {
+  std::vector<std::string> names;
+  for (const auto& item : items) {
+    names.emplace_back(item.name);
+    help += fmt::format("\n  {} — {}", item.name, item.description);
+  }
+  app->add_option(flag, target, help)->check(CLI::IsMember(names));
+}
+
+}  // namespace
+
+void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
+  app->add_option("--max-depth", t.maxDepth,
+                  "maximum number of bounces: 0 = emission only, 1 = direct light only")
+      ->check(CLI::Range(0, kMaxDepth));
+  addNamedOption(app, "--integrator", t.integrator,
+                 "estimator preset (default mis):", integratorPresets());
+  addNamedOption(
+      app, "--sampler", t.sampler,
+      "sample generator (overrides render.sampler; default: the preset's — sobol, or independent "
+      "for reference):",
+      samplerInfos());
+  app->add_flag("--nee", t.nee, "next event estimation on (default: the preset's)");
+  app->add_flag("--no-nee", t.noNee, "next event estimation off")->excludes("--nee");
+  app->add_option("--mis", t.mis,
+                  "how NEE and BSDF-sampled light hits combine: none (NEE rule of slide 29), "
+                  "balance (balance heuristic), power (power heuristic, beta = 2); default: the "
+                  "preset's")
+      ->transform(choices(kMisModeNames));
+  struct Choice {
+    std::string_view name, description;
+  };
+  std::vector<Choice> lightSelections;
+  for (const LightSamplerInfo& info : lightSamplerInfos())
+    lightSelections.push_back({info.name, info.description});
+  lightSelections.push_back(
+      {kRisLightSelect,
+       "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
+       "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
+  addNamedOption(app, "--light-select", t.lightSelect,
+                 "light selection for NEE (default power):", lightSelections);
+  addNamedOption(
+      app, "--ris-source", t.risSource,
+      "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());
+  app->add_option("--ris-candidates", t.risCandidates,
+                  "M, the candidates RIS draws per shadow ray (default 8)")
+      ->check(CLI::Range(1, 1024));
+  app->add_option("--ris-weight", t.risWeight,
+                  "RIS's estimate: talbot (unbiased, Talbot et al. 2005; default), slide (the "
+                  "lecture's I_coarse * I_resampled as a pmf: a teaching variant, M times too "
+                  "bright), slide-normalized (slide / M: unbiased, targets p^ * p_source)")
+      ->transform(choices(kRisWeightNames));
+  app->add_option("--directions", t.directions,
+                  "continuation directions at non-specular vertices: uniform (hemisphere) or "
+                  "bsdf (importance sampled); default: the preset's")
+      ->transform(choices(kDirectionSamplingNames));
+  app->add_option("--triangle-sampling", t.triangleSampling,
+                  "points on triangle lights: area (uniform area, converted to solid angle) or "
+                  "spherical (uniform solid angle, Arvo 1995); default area")
+      ->transform(choices(kTriangleSamplingNames));
+  CLI::Option* rr = app->add_flag(
+      "--rr", t.russianRoulette,
+      "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
+      "preset's: off for reference, on for the others)");
+  app->add_flag("--no-rr", t.noRussianRoulette, "no Russian roulette")->excludes(rr);
+}
+
+Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
+  Settings s = withPreset(scene.settings, t.integrator.value_or(integratorPresets()[0].name));
+  if (scene.samplerGiven) s.sampler = scene.settings.sampler;
+  s.maxDepth = t.maxDepth.value_or(s.maxDepth);
+  s.sampler = t.sampler.value_or(s.sampler);
+  if (t.nee) s.nee = true;
+  if (t.noNee) s.nee = false;
+  if (t.russianRoulette) s.russianRoulette = true;
+  if (t.noRussianRoulette) s.russianRoulette = false;
+  s.mis = t.mis.value_or(s.mis);
+  s.lightSelect = t.lightSelect.value_or(s.lightSelect);
+  s.risSource = t.risSource.value_or(s.risSource);
+  s.risCandidates = t.risCandidates.value_or(s.risCandidates);
+  s.risWeight = t.risWeight.value_or(s.risWeight);
+  s.directions = t.directions.value_or(s.directions);
+  s.triangleSampling = t.triangleSampling.value_or(s.triangleSampling);
+  return s;
+}
+
+void warnIneffective(const Settings& s, const TechniqueArgs& t) {
+  const std::pair<std::string_view, bool> given[] = {
+      {"mis", t.mis.has_value()},
+      {"light_select", t.lightSelect.has_value()},
+      {"ris_source", t.risSource.has_value()},
+      {"ris_candidates", t.risCandidates.has_value()},
+      {"ris_weight", t.risWeight.has_value()},
+      {"triangle_sampling", t.triangleSampling.has_value()},
+      {"rr", t.russianRoulette}};
+  for (const IneffectiveSetting& setting : ineffectiveSettings(s))
+    for (const auto& [flag, wasGiven] : given)
+      if (flag == setting.name && wasGiven) {
+        std::string option(flag);
+        std::replace(option.begin(), option.end(), '_', '-');
+        fmt::print(stderr, "strata: warning: --{} has no effect {} (integrator {}{})\n", option,
+                   setting.reason, s.integrator, t.noNee ? ", --no-nee" : "");
+      }
+}
+
+std::vector<std::vector<std::string>> varyAxisFlags(const std::string& axis) {
+  const size_t eq = axis.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == axis.size())
+    throw InputError("--vary " + axis, "",
+                     "expected KEY=VALUE[,VALUE...], e.g. integrator=nee,mis");
+  const std::string key = axis.substr(0, eq);
+  std::vector<std::vector<std::string>> out;
+  size_t begin = eq + 1;
+  while (begin <= axis.size()) {
+    const size_t end = std::min(axis.find(',', begin), axis.size());
+    const std::string value = axis.substr(begin, end - begin);
+    if (value.empty()) throw InputError("--vary " + axis, "", "an empty value");
+    if (value == "on")
+      out.push_back({"--" + key});
+    else if (value == "off")
+      out.push_back({"--no-" + key});
+    else
+      out.push_back({"--" + key, value});
+    begin = end + 1;
+  }
+  return out;
+}
+
+void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
+                         const std::string& what) {
+  CLI::App app;
+  addTechniqueOptions(&app, t);
+  std::vector<std::string> reversed(flags.rbegin(), flags.rend());  // CLI11 parses from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError(what, "", e.what());
+  }
+}
+
+}  // namespace strata

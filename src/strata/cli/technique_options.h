@@ -1,0 +1,45 @@
+// The switches that make a technique — preset, sampler, NEE, MIS, light selection, RIS,
+// directions, triangle sampling, Russian roulette, max depth — shared by `strata render` and by
+// the lab's `--vary` (`strata verify`), so a variant is written exactly as a render's flags.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strata/render/settings.h"
+#include "strata/scene/scene.h"
+
+namespace strata {
+
+struct TechniqueArgs {
+  std::optional<std::string> integrator, sampler, lightSelect, risSource;
+  std::optional<int> maxDepth, risCandidates;
+  std::optional<RisWeight> risWeight;
+  bool russianRoulette = false, noRussianRoulette = false;
+  bool nee = false, noNee = false;
+  std::optional<MisMode> mis;
+  std::optional<DirectionSampling> directions;
+  std::optional<TriangleSampling> triangleSampling;
+};
+
+void addTechniqueOptions(CLI::App* app, TechniqueArgs& t);
+
+// The scene's settings under the preset (--integrator, default mis; the scene's render.sampler
+// beats the preset's), then every switch given.
+Settings withTechnique(const Scene& scene, const TechniqueArgs& t);
+
+// A warning on stderr for each given switch that changes nothing under `s`.
+void warnIneffective(const Settings& s, const TechniqueArgs& t);
+
+// One --vary axis "key=v1,v2,…" as the flag lists of its values: "integrator=nee,mis" gives
+// {"--integrator", "nee"}, {"--integrator", "mis"}; the values on and off of a flag give "--key"
+// and "--no-key" ("nee=on,off"). Throws InputError naming the axis when it has no '=' or values.
+std::vector<std::vector<std::string>> varyAxisFlags(const std::string& axis);
+
+// Parses technique flags (as varyAxisFlags makes them) into t; throws InputError naming `what`.
+void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
+                         const std::string& what);
+
+}  // namespace strata
