@@ -74,7 +74,7 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
        "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
        "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
   addNamedOption(app, "--light-select", t.lightSelect,
-                 "light selection for NEE (default power):", lightSelections);
+                 "light selection for NEE (default bvh):", lightSelections);
   addNamedOption(
       app, "--ris-source", t.risSource,
       "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());

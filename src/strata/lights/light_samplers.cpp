@@ -15,13 +15,13 @@ std::unique_ptr<LightSampler> make(LightList lights) {
 
 const std::vector<LightSamplerInfo>& lightSamplerInfos() {
   static const std::vector<LightSamplerInfo> all = {
+      {"bvh",
+       "a light BVH: probability by each node's importance at the shading point, weighed by a "
+       "glossy BSDF's lobe (Conty & Kulla 2018; the default)",
+       make<LightBvh>},
       {"power", "the light array: probability proportional to power (area x luminance)",
        make<LightArray>},
       {"uniform", "every light with probability 1/N", make<UniformLightSampler>},
-      {"bvh",
-       "a light BVH: probability by each node's importance at the shading point (Conty & Kulla "
-       "2018)",
-       make<LightBvh>},
   };
   return all;
 }

@@ -81,7 +81,7 @@ struct Settings {
   DirectionSampling directions = DirectionSampling::Bsdf;
   bool nee = true;  // one shadow ray per non-specular vertex
   MisMode mis = MisMode::Balance;
-  std::string lightSelect = "power";  // lights/light_samplers.h, or kRisLightSelect
+  std::string lightSelect = "bvh";  // lights/light_samplers.h, or kRisLightSelect; bvh by issue 9's study
   std::string risSource = "power";    // where RIS draws its candidates from (a light sampler)
   int risCandidates = 8;              // RIS's M
   RisWeight risWeight = RisWeight::Talbot;
