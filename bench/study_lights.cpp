@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
     const LightBvh bvh(rs.lights());
     const double buildMs = seconds(start) * 1e3;
     const double bytes = double(bvh.memoryBytes()) / double(rs.lights().size());
-    const LightSampleContext ctx{{0.3f, 1.2f, 0.4f}, {0, 1, 0}, 0};
+    const LightSampleContext ctx{{0.3f, 1.2f, 0.4f}, {0, 1, 0}, 0, {}};
     constexpr int kPicks = 200'000;
     const auto pickStart = std::chrono::steady_clock::now();
     uint64_t sink = 0;

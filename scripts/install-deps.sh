@@ -17,7 +17,8 @@ packages=(
   libbenchmark-dev     # micro-benchmarks
   clang                # scripts/fuzz-smoke.sh: libFuzzer harness (fuzz/)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
-  python3-matplotlib   # the convergence plots of `make study-samplers` (scripts/plot-samplers.py)
+  python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
+  chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
 )
 
 missing=()

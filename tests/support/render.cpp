@@ -1,6 +1,8 @@
 #include "tests/support/render.h"
 
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -60,6 +62,21 @@ std::string makeTempDir() {
 
 void writeFile(const std::string& path, const std::string& content) {
   std::ofstream(path, std::ios::binary) << content;
+}
+
+int spawnStrata(const std::vector<std::string>& args, pid_t* pid) {
+  std::vector<std::string> all = {STRATA_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return posix_spawn(pid, STRATA_BINARY, nullptr, nullptr, argv.data(), environ);
+}
+
+int waitExitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace strata::test

@@ -1,6 +1,8 @@
 // Renders a scene in-process for tests, and the statistics tests compare images with.
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
 #include <vector>
 
@@ -41,6 +43,10 @@ struct CliResult {
   std::string err, out;
 };
 CliResult runStrata(std::vector<std::string> args);
+
+// The real process (the built binary), for signals: posix_spawn's result, and the exit code.
+int spawnStrata(const std::vector<std::string>& args, pid_t* pid);
+int waitExitCode(pid_t pid);
 
 // Writes a scene file (and any extra files beside it) into a fresh temporary directory.
 std::string makeTempDir();

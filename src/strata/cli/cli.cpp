@@ -16,6 +16,8 @@
 #include "strata/cli/mc_command.h"
 #include "strata/cli/output_path.h"
 #include "strata/cli/progress.h"
+#include "strata/cli/signals.h"
+#include "strata/cli/study_command.h"
 #include "strata/cli/technique_options.h"
 #include "strata/cli/verify_command.h"
 #include "strata/core/atomic_file.h"
@@ -55,32 +57,6 @@ struct RenderArgs {
   std::vector<int> debugPixel;
   std::optional<int64_t> debugSample;
   int replicates = 1;
-};
-
-// SIGINT / SIGTERM: the first asks the render to stop after the tiles in flight (the images of
-// the samples so far are then written as usual); the second exits at once — every output is
-// written to a temporary file and renamed, so even then no half-written file is left behind.
-std::atomic<bool> gStopRequested{false};
-
-void onSignal(int) {
-  if (gStopRequested.exchange(true)) _exit(kExitInterrupted);
-}
-
-struct SignalGuard {
-  struct sigaction previousInt {
-  }, previousTerm{};
-  SignalGuard() {
-    gStopRequested = false;
-    struct sigaction action {};
-    action.sa_handler = onSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previousInt);
-    sigaction(SIGTERM, &action, &previousTerm);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &previousInt, nullptr);
-    sigaction(SIGTERM, &previousTerm, nullptr);
-  }
 };
 
 // The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's
@@ -277,11 +253,7 @@ int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point 
   if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, fingerprint);
   printWarnings(scene.scene(), stats, args);
 
-  Image image;
-  image.width = s.width;
-  image.height = s.height;
-  image.rgb = film.meanRgb();
-  image.variance = film.varianceOfMeanRgb();
+  Image image = imageFromFilm(film);
   image.metadata = imageMetadata(scene.scene(), s, stats, replicates);
   for (const std::string& out : args.outputs) writeImage(image, out);
 
@@ -417,6 +389,8 @@ int runCli(int argc, char** argv) {
   addMcCommand(app, mcArgs);
   VerifyArgs verifyArgs;
   addVerifyCommand(app, verifyArgs);
+  StudyArgs studyArgs;
+  addStudyCommand(app, studyArgs);
 
   std::string compareTest, compareReference, heatmapPath;
   CLI::App* compare = app.add_subcommand(
@@ -471,6 +445,7 @@ int runCli(int argc, char** argv) {
     }
     if (app.got_subcommand("mc")) return mcCommand(mcArgs);
     if (app.got_subcommand("verify")) return verifyCommand(verifyArgs);
+    if (app.got_subcommand("study")) return studyCommand(studyArgs);
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
     return renderCommand(args, start);

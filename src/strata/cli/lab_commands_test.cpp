@@ -1,11 +1,23 @@
 // The lab's commands as users run them: `strata verify` passes every honest technique on the
-// Cornell box at its default settings and rejects an injected 1 % bias; `strata mc` prints its
+// Cornell box at its default settings and rejects an injected 1 % bias; `strata study` writes the
+// rows it should, a report and a page that a real browser (headless Chromium) renders with every
+// image decoded, and continues after Ctrl-C with only the missing rows; `strata mc` prints its
 // table and writes its CSV and plot; bad input exits 2 naming the place.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <stb/stb_image.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "tests/support/render.h"
 
@@ -14,6 +26,51 @@ namespace {
 
 using test::CliResult;
 CliResult run(std::vector<std::string> args) { return test::runStrata(std::move(args)); }
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// The CSV's rows as maps from the header's names (the technique is the one quoted field).
+std::vector<std::map<std::string, std::string>> csvRows(const std::string& path) {
+  const std::vector<std::string> all = lines(readText(path));
+  std::vector<std::string> names;
+  std::stringstream header(all.at(0));
+  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  for (size_t i = 1; i < all.size(); ++i) {
+    const size_t close = all[i].find('"', 1);
+    std::map<std::string, std::string> row = {{"technique", all[i].substr(1, close - 1)}};
+    std::stringstream rest(all[i].substr(close + 2));
+    size_t k = 1;
+    for (std::string f; std::getline(rest, f, ',') && k < names.size(); ++k) row[names[k]] = f;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string shell(const std::string& command) {
+  std::string out;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  if (!pipe) return out;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe.get())) > 0;) out.append(buffer, n);
+  return out;
+}
+
+const char* kChromium = "/usr/bin/chromium";
+const std::string kChromiumFlags =
+    " --headless --no-sandbox --disable-gpu --hide-scrollbars --virtual-time-budget=5000 ";
 
 int count(const std::string& text, const std::string& word) {
   int n = 0;
@@ -56,6 +113,113 @@ TEST(Verify, BadAxesExitTwoNamingTheAxis) {
     EXPECT_NE(r.err.find("--vary"), std::string::npos) << r.err;
     EXPECT_EQ(count(r.err, "\n"), 1) << r.err;
   }
+}
+
+std::vector<std::string> smallStudy(const std::string& dir, const std::string& seeds) {
+  return {"study",
+          "cornell-box",
+          "--size",
+          "16",
+          "--spp",
+          "1,4,16",
+          "--seeds",
+          seeds,
+          "--reference-spp",
+          "64",
+          "--vary",
+          "integrator=bsdf,mis",
+          "-o",
+          dir};
+}
+
+TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
+  const std::string dir = test::makeTempDir() + "/study";
+  const CliResult r = run(smallStudy(dir, "2"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = csvRows(dir + "/results.csv");
+  ASSERT_EQ(rows.size(), 2u * 3 * 2);  // techniques × budgets × seeds
+  std::map<std::string, int> lastSpp;
+  for (const auto& row : rows) {
+    EXPECT_TRUE(std::isfinite(std::stod(row.at("relmse")))) << row.at("technique");
+    EXPECT_GT(std::stod(row.at("seconds")), 0);
+    EXPECT_EQ(row.at("integrator"), row.at("technique").substr(row.at("technique").rfind(' ') + 1));
+    const int spp = std::stoi(row.at("spp"));
+    EXPECT_EQ(spp, std::stoi(row.at("budget")));
+    if (row.at("seed") == "1") {  // budgets ascend within a technique
+      EXPECT_GT(spp, lastSpp[row.at("technique")]);
+      lastSpp[row.at("technique")] = spp;
+    }
+  }
+  for (const char* file :
+       {"report.md", "index.html", "plots/error-vs-spp.png", "plots/error-vs-seconds.png",
+        "images/reference.png", "images/integrator-mis.png", "images/integrator-mis-error.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+
+  // A real browser: every image decodes (2 plots, the comparison viewer, and image, crop and
+  // error map per technique), no script error; and the screenshot is not blank.
+  ASSERT_TRUE(std::filesystem::exists(kChromium)) << "chromium is missing: make deps";
+  const std::string dom = shell(std::string(kChromium) + kChromiumFlags + "--dump-dom 'file://" +
+                                dir + "/index.html' 2>/dev/null");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      dom, m,
+      std::regex(R"re(data-images-ok="(\d+)" data-images-failed="(\d+)" data-errors="(\d+)")re")))
+      << dom.substr(0, 400);
+  EXPECT_EQ(std::stoi(m[1]), 2 + 1 + 3 * 2);
+  EXPECT_EQ(std::stoi(m[2]), 0);
+  EXPECT_EQ(std::stoi(m[3]), 0);
+  const std::string shot = dir + "/screenshot.png";
+  shell(std::string(kChromium) + kChromiumFlags + "--window-size=1200,1600 --screenshot=" + shot +
+        " 'file://" + dir + "/index.html' 2>/dev/null");
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(shot.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr) << "no screenshot";
+  size_t dark = 0;
+  for (int i = 0; i < w * h; ++i)
+    dark += pixels[3 * i] + pixels[3 * i + 1] + pixels[3 * i + 2] < 300;
+  stbi_image_free(pixels);
+  EXPECT_EQ(w, 1200);
+  EXPECT_GT(dark, size_t(w) * h / 100) << "the page rendered nearly blank";
+}
+
+// Ctrl-C on the real process keeps the rows finished so far; the same command continues and adds
+// only the missing ones (a line torn by a kill is dropped and redone); other arguments are refused.
+TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
+  const std::string dir = test::makeTempDir() + "/study";
+  pid_t pid;
+  std::vector<std::string> args = smallStudy(dir, "100");
+  ASSERT_EQ(test::spawnStrata(args, &pid), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (!std::filesystem::exists(dir + "/results.csv") ||
+          lines(readText(dir + "/results.csv")).size() < 6))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGINT);
+  EXPECT_EQ(test::waitExitCode(pid), 130);
+  const std::vector<std::string> before = lines(readText(dir + "/results.csv"));
+  ASSERT_GE(before.size(), 6u);
+  ASSERT_LT(before.size(), 1u + 2 * 3 * 100) << "the study finished before the interrupt";
+  {
+    std::ofstream torn(dir + "/results.csv", std::ios::app);
+    torn << "\"--integrator bsdf\",integrator-bsdf,3";  // no newline: a kill mid-append
+  }
+  const CliResult resumed = run(args);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find(std::to_string(before.size() - 1) + " of 600 renders already done"),
+            std::string::npos)
+      << resumed.err;
+  const std::vector<std::string> after = lines(readText(dir + "/results.csv"));
+  ASSERT_EQ(after.size(), 1u + 2 * 3 * 100);
+  for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(after[i], before[i]) << "row " << i;
+  std::set<std::string> keys;
+  for (const auto& row : csvRows(dir + "/results.csv"))
+    keys.insert(row.at("technique") + row.at("budget") + "/" + row.at("seed"));
+  EXPECT_EQ(keys.size(), 2u * 3 * 100) << "a row rendered twice";
+
+  args[args.size() - 3] = "integrator=nee";  // another study in the same directory
+  const CliResult other = run(args);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("study.json"), std::string::npos) << other.err;
 }
 
 TEST(Mc, PrintsTheTableAndWritesItsCsvAndPlot) {

@@ -162,6 +162,26 @@ std::vector<std::vector<std::string>> varyAxisFlags(const std::string& axis) {
   return out;
 }
 
+std::vector<std::vector<std::string>> varyProduct(const std::vector<std::string>& axes) {
+  std::vector<std::vector<std::string>> out = {{}};
+  for (const std::string& axis : axes) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& prefix : out)
+      for (const auto& flags : varyAxisFlags(axis)) {
+        next.push_back(prefix);
+        next.back().insert(next.back().end(), flags.begin(), flags.end());
+      }
+    out = std::move(next);
+  }
+  return out;
+}
+
+std::string flagsLabel(const std::vector<std::string>& flags) {
+  std::string s;
+  for (const std::string& f : flags) s += (s.empty() ? "" : " ") + f;
+  return s.empty() ? "(the scene's defaults)" : s;
+}
+
 void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
                          const std::string& what) {
   CLI::App app;

@@ -38,6 +38,12 @@ void warnIneffective(const Settings& s, const TechniqueArgs& t);
 // and "--no-key" ("nee=on,off"). Throws InputError naming the axis when it has no '=' or values.
 std::vector<std::vector<std::string>> varyAxisFlags(const std::string& axis);
 
+// The cartesian product of --vary axes as flag lists, the first axis slowest; {{}} for no axes.
+std::vector<std::vector<std::string>> varyProduct(const std::vector<std::string>& axes);
+
+// The flags as typed ("--integrator nee --sampler sobol"), or "(the scene's defaults)".
+std::string flagsLabel(const std::vector<std::string>& flags);
+
 // Parses technique flags (as varyAxisFlags makes them) into t; throws InputError naming `what`.
 void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
                          const std::string& what);

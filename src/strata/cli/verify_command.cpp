@@ -24,27 +24,6 @@ struct Technique {
   int replicates;
 };
 
-// The cartesian product of the axes' flag lists (technique_options.h), first axis slowest.
-std::vector<std::vector<std::string>> product(const std::vector<std::string>& axes) {
-  std::vector<std::vector<std::string>> out = {{}};
-  for (const std::string& axis : axes) {
-    std::vector<std::vector<std::string>> next;
-    for (const auto& prefix : out)
-      for (const auto& flags : varyAxisFlags(axis)) {
-        next.push_back(prefix);
-        next.back().insert(next.back().end(), flags.begin(), flags.end());
-      }
-    out = std::move(next);
-  }
-  return out;
-}
-
-std::string joined(const std::vector<std::string>& flags) {
-  std::string s;
-  for (const std::string& f : flags) s += (s.empty() ? "" : " ") + f;
-  return s.empty() ? "(the scene's defaults)" : s;
-}
-
 Film renderFilm(const Scene& scene, const Settings& settings, int replicates,
                 const std::optional<int>& threads) {
   const RenderScene rs(scene, settings);
@@ -117,14 +96,14 @@ int verifyCommand(const VerifyArgs& args) {
   const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
 
   std::vector<Technique> techniques;
-  for (const std::vector<std::string>& flags : product(axes)) {
+  for (const std::vector<std::string>& flags : varyProduct(axes)) {
     TechniqueArgs t;
-    parseTechniqueFlags(flags, t, "--vary " + joined(flags));
+    parseTechniqueFlags(flags, t, "--vary " + flagsLabel(flags));
     Settings s = withTechnique(scene, t);
     s.width = width, s.height = height, s.seed = args.seed;
     const int k = s.sampler == "independent" ? 1 : args.replicates;
     s.spp = std::max(1, args.spp / k);
-    techniques.push_back({joined(flags), s, k});
+    techniques.push_back({flagsLabel(flags), s, k});
   }
   const int blocks =
       ((width + args.block - 1) / args.block) * ((height + args.block - 1) / args.block);

@@ -26,6 +26,28 @@ double pixelRelMse(const Image& t, const Image& r, size_t pixel) {
 }
 }  // namespace
 
+DebiasedError debiasedError(const Image& test, const Image& reference,
+                            const std::vector<uint8_t>* mask) {
+  checkSameSize(test, reference, "test");
+  DebiasedError out;
+  size_t count = 0;
+  for (size_t p = 0; p < size_t(test.width) * test.height; ++p) {
+    if (mask && !(*mask)[p]) continue;
+    ++count;
+    for (size_t i = 3 * p; i < 3 * p + 3; ++i) {
+      const double r = reference.rgb[i], d = double(test.rgb[i]) - r;
+      const double e = d * d - (reference.variance.empty() ? 0.0 : double(reference.variance[i]));
+      out.mse += e;
+      out.relMse += e / (r * r + kRelMseEpsilon);
+    }
+  }
+  if (count > 0) {
+    out.mse /= 3.0 * double(count);
+    out.relMse /= 3.0 * double(count);
+  }
+  return out;
+}
+
 ImageComparison compareImages(const Image& test, const Image& reference,
                               const std::string& testName) {
   checkSameSize(test, reference, testName);

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "strata/image/image.h"
 
@@ -28,6 +30,16 @@ struct ImageComparison {
 // Throws InputError when the sizes differ.
 ImageComparison compareImages(const Image& test, const Image& reference,
                               const std::string& testName = "test");
+
+// MSE and relMSE with the reference's own expected contribution removed: test and reference are
+// independent, so E[(t − r)²] = E[(t − μ)²] + Var(r), and Var(r) is the reference's variance
+// layer (none: taken as exact). Without it every convergence curve would flatten at the
+// reference's noise. Over the pixels flagged in `mask` when one is given (one flag per pixel).
+struct DebiasedError {
+  double mse = 0, relMse = 0;
+};
+DebiasedError debiasedError(const Image& test, const Image& reference,
+                            const std::vector<uint8_t>* mask = nullptr);
 
 // Per-pixel relMSE (averaged over channels) as a false-colour image on a log scale from
 // 1e-4 (black) to 10 (white) through blue, magenta, orange and yellow.

@@ -8,6 +8,8 @@
 #include <variant>
 #include <vector>
 
+#include "strata/image/film.h"
+
 namespace strata {
 
 // A metadata value: written as a typed EXR attribute (int, float or string).
@@ -19,6 +21,9 @@ struct Image {
   std::vector<float> variance;  // variance of each pixel's mean, same layout; may be empty
   std::map<std::string, MetadataValue> metadata;  // EXR header attributes "strata:KEY"
 };
+
+// A film's pixel means and the variances of those means (no metadata).
+Image imageFromFilm(const Film& film);
 
 // Chooses the format by the file's extension: .exr, .png, .pfm. Throws InputError otherwise.
 void writeImage(const Image& image, const std::string& path);

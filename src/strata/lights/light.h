@@ -34,8 +34,8 @@ namespace strata {
 struct LightSampleContext {
   Vec3 p;
   Vec3 n;
-  float time = 0;   // the path's time: where moving lights are (lights/moving_light.h)
-  GlossyLobe lobe;  // the BSDF's glossy lobe, which the light BVH weighs by (light_bounds.h)
+  float time = 0;        // the path's time: where moving lights are (lights/moving_light.h)
+  GlossyLobe lobe = {};  // the BSDF's glossy lobe, which the light BVH weighs by (light_bounds.h)
 };
 
 struct LightLiSample {

@@ -156,34 +156,20 @@ TEST(Resume, CommandLineCheckpointAndResume) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
-int spawnStrata(const std::vector<std::string>& args, pid_t* pid) {
-  std::vector<std::string> all = {STRATA_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  return posix_spawn(pid, STRATA_BINARY, nullptr, nullptr, argv.data(), environ);
-}
-
-int waitExitCode(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // The real process: SIGINT during a long render writes a valid EXR of the passes so far and
 // exits with 130.
 TEST(Signals, InterruptWritesAValidImageAndExits130) {
   const std::string dir = test::makeTempDir();
   pid_t pid;
-  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
+  ASSERT_EQ(
+      test::spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
                          "1000000", "--quiet", "-o", dir + "/i.exr", "--stats", dir + "/i.json"},
                         &pid),
-            0);
+      0);
   // Wait until it has rendered something (the first passes are short), then interrupt.
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGINT);
-  EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
+  EXPECT_EQ(test::waitExitCode(pid), kExitInterrupted);
   const Image image = readExr(dir + "/i.exr");
   const int spp = std::get<int>(image.metadata.at("spp"));
   EXPECT_GT(spp, 0);
@@ -198,14 +184,14 @@ TEST(Signals, InterruptWritesAValidImageAndExits130) {
 TEST(Signals, SecondInterruptExitsAtOnceWithoutACorruptFile) {
   const std::string dir = test::makeTempDir();
   pid_t pid;
-  ASSERT_EQ(spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
-                         "1000000", "--quiet", "-o", dir + "/j.exr"},
-                        &pid),
+  ASSERT_EQ(test::spawnStrata({"render", "cornell-box", "--width", "64", "--height", "64", "--spp",
+                               "1000000", "--quiet", "-o", dir + "/j.exr"},
+                              &pid),
             0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(pid, SIGINT);
   kill(pid, SIGINT);
-  EXPECT_EQ(waitExitCode(pid), kExitInterrupted);
+  EXPECT_EQ(test::waitExitCode(pid), kExitInterrupted);
   if (std::filesystem::exists(dir + "/j.exr")) {
     EXPECT_NO_THROW(readExr(dir + "/j.exr"));
   }
@@ -215,12 +201,12 @@ TEST(Signals, SecondInterruptExitsAtOnceWithoutACorruptFile) {
 TEST(TimeBudget, NoPassStartsAfterTheBudget) {
   const std::string dir = test::makeTempDir();
   pid_t pid;
-  ASSERT_EQ(
-      spawnStrata({"render", "cornell-box", "--width", "32", "--height", "32", "--time-budget", "1",
-                   "--quiet", "-o", dir + "/t.exr", "--stats", dir + "/t.json"},
-                  &pid),
-      0);
-  EXPECT_EQ(waitExitCode(pid), kExitOk);
+  ASSERT_EQ(test::spawnStrata(
+                {"render", "cornell-box", "--width", "32", "--height", "32", "--time-budget", "1",
+                 "--quiet", "-o", dir + "/t.exr", "--stats", dir + "/t.json"},
+                &pid),
+            0);
+  EXPECT_EQ(test::waitExitCode(pid), kExitOk);
   const auto stats = nlohmann::json::parse(std::ifstream(dir + "/t.json"));
   EXPECT_TRUE(stats["time_budget_exhausted"].get<bool>());
   EXPECT_LT(stats["last_pass_start_seconds"].get<double>(), 1.0);

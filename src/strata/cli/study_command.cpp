@@ -1,0 +1,346 @@
+#include "strata/cli/study_command.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "strata/cli/cli.h"
+#include "strata/cli/signals.h"
+#include "strata/cli/technique_options.h"
+#include "strata/core/atomic_file.h"
+#include "strata/core/error.h"
+#include "strata/image/compare.h"
+#include "strata/image/image.h"
+#include "strata/render/checkpoint.h"
+#include "strata/render/render_scene.h"
+#include "strata/render/renderer.h"
+#include "strata/samplers/registry.h"
+#include "strata/scene/loader.h"
+
+namespace strata {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Technique {
+  std::string label, slug;
+  Settings settings;
+};
+
+struct Budget {
+  bool time;     // seconds, else spp
+  double value;  // spp or seconds
+  std::string text() const {
+    return time ? fmt::format("{:g}", value) : fmt::format("{}", int(value));
+  }
+};
+
+// "--integrator nee --sampler sobol" → "integrator-nee_sampler-sobol": a file name.
+std::string slugOf(const std::vector<std::string>& flags) {
+  std::string slug;
+  for (const std::string& f : flags) {
+    std::string part = f.rfind("--", 0) == 0 ? f.substr(2) : f;
+    for (char& c : part)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.') c = '-';
+    slug += (slug.empty() ? "" : (f.rfind("--", 0) == 0 ? "_" : "-")) + part;
+  }
+  return slug.empty() ? "defaults" : slug;
+}
+
+std::string settingText(const SettingValue& v) {
+  if (const bool* b = std::get_if<bool>(&v.value)) return *b ? "on" : "off";
+  if (const int64_t* i = std::get_if<int64_t>(&v.value)) return std::to_string(*i);
+  return std::get<std::string>(v.value);
+}
+
+// Every setting is a column, except spp and seed: the row's own columns hold them.
+bool isSettingColumn(const SettingValue& v) { return v.name != "spp" && v.name != "seed"; }
+
+// The rows already in results.csv (whole lines: a line torn by a kill during its append is left
+// out), and their keys: technique, budget and seed.
+struct FinishedRows {
+  std::set<std::string> keys;
+  std::string lines;
+};
+FinishedRows finishedRows(const std::string& csvPath) {
+  FinishedRows rows;
+  std::ifstream in(csvPath);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (line.size() < 3 || line.front() != '"') continue;
+    const size_t close = line.find('"', 1);
+    if (close == std::string::npos) continue;
+    std::vector<std::string> fields;
+    std::stringstream rest(line.substr(close + 2));
+    for (std::string f; std::getline(rest, f, ',');) fields.push_back(f);
+    if (fields.size() < 10 || in.eof()) continue;  // slug, seed, kind, budget, spp, …, efficiency
+    rows.keys.insert(line.substr(1, close - 1) + "|" + fields[2] + "|" + fields[3] + "|" +
+                     fields[1]);
+    rows.lines += line + "\n";
+  }
+  return rows;
+}
+
+std::string rowKey(const Technique& t, const Budget& b, int seed) {
+  return t.label + "|" + (b.time ? "seconds" : "spp") + "|" + b.text() + "|" + std::to_string(seed);
+}
+
+std::string progressBar(size_t done, size_t total) {
+  const size_t width = 24, filled = total ? done * width / total : width;
+  return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
+}
+
+std::string duration(double seconds) {
+  const auto s = static_cast<long>(std::lround(seconds));
+  return fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+// The study's identity: the arguments that shape its rows.
+nlohmann::json identity(const StudyArgs& args, const Scene& scene) {
+  return {{"scene", args.scene},
+          {"scene_hash", fmt::format("{:016x}", scene.contentHash)},
+          {"vary", args.vary},
+          {"spp", args.spp},
+          {"time", args.times},
+          {"seeds", args.seeds},
+          {"size", args.size},
+          {"reference", args.referencePath.empty() ? nlohmann::json{{"spp", args.referenceSpp}}
+                                                   : nlohmann::json{{"file", args.referencePath}}}};
+}
+
+Image referenceImage(const StudyArgs& args, const Scene& scene, int width, int height,
+                     int maxDepth) {
+  if (!args.referencePath.empty()) {
+    Image ref = readExr(args.referencePath);
+    if (ref.width != width || ref.height != height)
+      throw InputError(args.referencePath, "",
+                       fmt::format("is {}x{}, the study renders {}x{} (--size {})", ref.width,
+                                   ref.height, width, height, args.size));
+    return ref;
+  }
+  TechniqueArgs t;
+  t.integrator = "mis";
+  t.sampler = "independent";
+  t.maxDepth = maxDepth;
+  Settings s = withTechnique(scene, t);
+  s.width = width, s.height = height, s.spp = args.referenceSpp, s.seed = 1'000'003;
+  const std::string path =
+      args.outDir + fmt::format("/reference-{:016x}.exr", renderFingerprint(scene, s));
+  if (fs::exists(path)) return readExr(path);
+  fmt::print(stderr, "study: the reference (mis, independent, {} spp)…\n", s.spp);
+  const RenderScene rs(scene, s);
+  Film film(width, height);
+  RenderControl control;
+  control.stop = &gStopRequested;
+  const RenderStats stats = render(rs, film, control);
+  if (stats.interrupted) throw std::runtime_error("interrupted");
+  const Image image = imageFromFilm(film);
+  writeImage(image, path);
+  return image;
+}
+
+}  // namespace
+
+CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
+  CLI::App* study = app.add_subcommand(
+      "study",
+      "error against samples and time: render every technique of the --vary axes at every budget "
+      "for several seeds against a reference; results.csv, report.md and index.html in DIR");
+  study->add_option("scene", args.scene, "scene file (.json) or built-in scene name")->required();
+  study->add_option("-o,--output", args.outDir, "the study's directory (created if missing)")
+      ->required();
+  study->add_option(
+      "--vary", args.vary,
+      "an axis of techniques, KEY=V1,V2,... with KEY any render switch (integrator, sampler, "
+      "light-select, ...; on/off for flags); repeat for a cartesian product. Default: "
+      "integrator=reference,bsdf,nee,mis");
+  CLI::Option* spp = study->add_option("--spp", args.spp, "budgets in samples per pixel: 1,4,16,64")
+                         ->delimiter(',')
+                         ->check(CLI::Range(1, 1 << 20));
+  study->add_option("--time", args.times, "budgets in seconds of rendering: 0.5,1,2,4")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-3, 1e5))
+      ->excludes(spp);
+  study
+      ->add_option("--seeds", args.seeds,
+                   "renders per technique and budget, with seeds 1..K: the confidence intervals "
+                   "(default 4)")
+      ->check(CLI::Range(1, 1000));
+  study->add_option("--reference", args.referencePath,
+                    "the reference image (.exr, the study's size); default: mis with independent "
+                    "samples at --reference-spp, cached in DIR");
+  study->add_option("--reference-spp", args.referenceSpp, "default 1024")
+      ->check(CLI::Range(1, 1 << 20));
+  study
+      ->add_option("--size", args.size,
+                   "the film's longer side in pixels; the scene's aspect is kept (default 128)")
+      ->check(CLI::Range(8, 4096));
+  study->add_option("--threads", args.threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  study->add_flag("--no-report", args.noReport,
+                  "only the renders and results.csv (no report.md, index.html, plots)");
+  return study;
+}
+
+int studyCommand(const StudyArgs& args) {
+  if (args.spp.empty() && args.times.empty())
+    throw InputError("--spp/--time", "", "give the budgets: --spp 1,4,16 or --time 0.5,1,2");
+  const Scene scene = loadSceneByPathOrName(args.scene);
+  const fs::path parent = fs::path(args.outDir).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(args.outDir, "", "its parent directory does not exist");
+  fs::create_directories(fs::path(args.outDir) / "images", ec);
+  if (ec) throw InputError(args.outDir, "", "cannot create the directory: " + ec.message());
+
+  const std::string identityPath = args.outDir + "/study.json";
+  const nlohmann::json id = identity(args, scene);
+  if (fs::exists(identityPath)) {
+    std::ifstream in(identityPath);
+    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+    if (old != id)
+      throw InputError(identityPath, "",
+                       "holds a study with other arguments; use another -o DIR, or the same "
+                       "arguments to continue it");
+  } else {
+    writeFileAtomically(identityPath, id.dump(2) + "\n");
+  }
+
+  const double aspect = double(scene.settings.width) / scene.settings.height;
+  const int width = aspect >= 1 ? args.size : std::max(1, int(std::lround(args.size * aspect)));
+  const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
+  std::vector<Budget> budgets;
+  for (int s : args.spp) budgets.push_back({false, double(s)});
+  for (double t : args.times) budgets.push_back({true, t});
+  std::sort(budgets.begin(), budgets.end(),
+            [](const Budget& a, const Budget& b) { return a.value < b.value; });
+
+  const std::vector<std::string> axes =
+      args.vary.empty() ? std::vector<std::string>{"integrator=reference,bsdf,nee,mis"} : args.vary;
+  std::vector<Technique> techniques;
+  for (const std::vector<std::string>& flags : varyProduct(axes)) {
+    TechniqueArgs t;
+    parseTechniqueFlags(flags, t, "--vary " + flagsLabel(flags));
+    Settings s = withTechnique(scene, t);
+    s.width = width, s.height = height;
+    for (const Budget& b : budgets) {
+      const int spp = b.time ? kMaxSpp : int(b.value);
+      if (const auto problem = samplerConfigProblem(s.sampler, {0, spp, {width, height}}))
+        throw InputError(
+            "--vary " + flagsLabel(flags), "",
+            fmt::format("the {} sampler {}{}", s.sampler, *problem,
+                        b.time ? " (time budgets need a sampler without a fixed spp)" : ""));
+    }
+    techniques.push_back({flagsLabel(flags), slugOf(flags), s});
+  }
+
+  const SignalGuard signals;
+  const int maxDepth = techniques.front().settings.maxDepth;
+  for (const Technique& t : techniques)
+    if (t.settings.maxDepth != maxDepth)
+      throw InputError("--vary", "",
+                       "every technique of a study must share max-depth (one reference)");
+  Image reference;
+  try {
+    reference = referenceImage(args, scene, width, height, maxDepth);
+  } catch (const std::runtime_error& e) {
+    if (!gStopRequested) throw;
+    fmt::print(stderr, "study: interrupted while rendering the reference; nothing else was done\n");
+    return kExitInterrupted;
+  }
+  writeImage(reference, args.outDir + "/images/reference.png");
+
+  const std::string csvPath = args.outDir + "/results.csv";
+  const FinishedRows previous = finishedRows(csvPath);
+  const std::set<std::string>& done = previous.keys;
+  std::string header =
+      "technique,slug,seed,budget_kind,budget,spp,seconds,samples,mse,relmse,efficiency";
+  for (const SettingValue& c : describeSettings(techniques.front().settings))
+    if (isSettingColumn(c)) header += "," + std::string(c.name);
+  writeFileAtomically(csvPath, header + "\n" + previous.lines);
+
+  const size_t total = techniques.size() * budgets.size() * size_t(args.seeds);
+  size_t finished = 0, renderedNow = 0;
+  double renderSeconds = 0;
+  for (const Technique& t : techniques)
+    for (const Budget& b : budgets)
+      for (int seed = 1; seed <= args.seeds; ++seed) finished += done.count(rowKey(t, b, seed));
+  if (finished > 0)
+    fmt::print(stderr, "study: {} of {} renders already done, continuing\n", finished, total);
+
+  for (const Technique& t : techniques)
+    for (const Budget& b : budgets)
+      for (int seed = 1; seed <= args.seeds; ++seed) {
+        if (done.count(rowKey(t, b, seed))) continue;
+        Settings s = t.settings;
+        s.seed = seed;
+        s.spp = b.time ? kMaxSpp : int(b.value);
+        RenderControl control;
+        control.threads = args.threads.value_or(0);
+        control.stop = &gStopRequested;
+        if (b.time) {
+          control.timeBudgetSeconds = b.value;
+          control.maxSamplesPerPass = 1;
+        }
+        const RenderScene rs(scene, s);
+        Film film(width, height);
+        const RenderStats stats = render(rs, film, control);
+        if (stats.interrupted) {
+          fmt::print(stderr,
+                     "\nstudy: interrupted; {} of {} renders are in {} — rerun the same command "
+                     "to continue\n",
+                     finished, total, csvPath);
+          return kExitInterrupted;
+        }
+        const Image image = imageFromFilm(film);
+        const DebiasedError e = debiasedError(image, reference);
+        const double efficiency =
+            e.relMse > 0 && stats.seconds > 0 ? 1 / (e.relMse * stats.seconds) : 0;
+        std::string row =
+            fmt::format("\"{}\",{},{},{},{},{},{:.6g},{},{:.9g},{:.9g},{:.9g}", t.label, t.slug,
+                        seed, b.time ? "seconds" : "spp", b.text(), stats.spp, stats.seconds,
+                        stats.samples, e.mse, e.relMse, efficiency);
+        for (const SettingValue& c : describeSettings(s))
+          if (isSettingColumn(c)) row += "," + settingText(c);
+        {
+          std::ofstream out(csvPath, std::ios::app);
+          out << row << '\n';
+          out.flush();
+          if (!out) throw std::runtime_error("cannot append to " + csvPath);
+        }
+        if (&b == &budgets.back() && seed == 1) {
+          writeImage(image, args.outDir + "/images/" + t.slug + ".png");
+          writeImage(relMseHeatmap(image, reference),
+                     args.outDir + "/images/" + t.slug + "-error.png");
+        }
+        ++finished, ++renderedNow;
+        renderSeconds += stats.seconds;
+        const double eta = renderSeconds / double(renderedNow) * double(total - finished);
+        fmt::print(stderr, "study {} {}/{}  {}  {} {}  seed {}: relMSE {:.4g} ({:.2f} s)  ETA {}\n",
+                   progressBar(finished, total), finished, total, t.label, b.text(),
+                   b.time ? "s" : "spp", seed, e.relMse, stats.seconds, duration(eta));
+      }
+
+  if (args.noReport) return kExitOk;
+  const std::string script = std::string(STRATA_SCRIPTS_DIR) + "/study-report.py";
+  if (!fs::exists(script))
+    throw InputError(script, "", "not found: the report needs the source tree (or --no-report)");
+  const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, args.outDir);
+  if (std::system(command.c_str()) != 0)
+    throw InputError(args.outDir, "",
+                     "the report script failed (is python3-matplotlib installed? make deps)");
+  fmt::print("study: {} renders; {}/report.md, {}/index.html\n", total, args.outDir, args.outDir);
+  return kExitOk;
+}
+
+}  // namespace strata
