@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench study study-samplers study-lights clean format
+.PHONY: run test build deps bench study study-presets study-samplers study-lights gallery clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -24,8 +24,19 @@ test: build
 bench: build
 	@$(BUILD)/bench/strata_bench
 
+# The four presets on the Cornell box and veach-mis with `strata study`: out/study/*/report.md.
 study: build
-	@mkdir -p out/study && $(BUILD)/bench/strata_study out/study | tee out/study/study.md
+	@mkdir -p out/study
+	@for scene in cornell-box veach-mis; do \
+	  $(BUILD)/strata study $$scene --vary integrator=reference,bsdf,nee,mis --spp 1,4,16,64 -o out/study/$$scene || exit 1; \
+	done
+
+# The README's preset tables (equal spp 16 and equal time 10 s, per plate on veach-mis).
+study-presets: build
+	@mkdir -p out/presets && $(BUILD)/bench/strata_study out/presets | tee out/presets/study.md
+
+gallery: build
+	@BUILD=$(BUILD) bash scripts/gallery.sh
 
 study-samplers: build
 	@mkdir -p out/samplers && $(BUILD)/bench/strata_study_samplers out/samplers | tee out/samplers/samplers.md

@@ -118,8 +118,9 @@ nlohmann::json identity(const StudyArgs& args, const Scene& scene) {
                                                    : nlohmann::json{{"file", args.referencePath}}}};
 }
 
-Image referenceImage(const StudyArgs& args, const Scene& scene, int width, int height,
+Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, int height,
                      int maxDepth) {
+  const Scene& scene = base.scene();
   if (!args.referencePath.empty()) {
     Image ref = readExr(args.referencePath);
     if (ref.width != width || ref.height != height)
@@ -138,7 +139,7 @@ Image referenceImage(const StudyArgs& args, const Scene& scene, int width, int h
       args.outDir + fmt::format("/reference-{:016x}.exr", renderFingerprint(scene, s));
   if (fs::exists(path)) return readExr(path);
   fmt::print(stderr, "study: the reference (mis, independent, {} spp)…\n", s.spp);
-  const RenderScene rs(scene, s);
+  const RenderScene rs(base, s);
   Film film(width, height);
   RenderControl control;
   control.stop = &gStopRequested;
@@ -244,6 +245,8 @@ int studyCommand(const StudyArgs& args) {
     techniques.push_back({flagsLabel(flags), slugOf(flags), s});
   }
 
+  // The scene's ray-query structure, built once and shared by every render of the study.
+  const RenderScene base(scene, techniques.front().settings);
   const SignalGuard signals;
   const int maxDepth = techniques.front().settings.maxDepth;
   for (const Technique& t : techniques)
@@ -252,7 +255,7 @@ int studyCommand(const StudyArgs& args) {
                        "every technique of a study must share max-depth (one reference)");
   Image reference;
   try {
-    reference = referenceImage(args, scene, width, height, maxDepth);
+    reference = referenceImage(args, base, width, height, maxDepth);
   } catch (const std::runtime_error& e) {
     if (!gStopRequested) throw;
     fmt::print(stderr, "study: interrupted while rendering the reference; nothing else was done\n");
@@ -292,7 +295,7 @@ int studyCommand(const StudyArgs& args) {
           control.timeBudgetSeconds = b.value;
           control.maxSamplesPerPass = 1;
         }
-        const RenderScene rs(scene, s);
+        const RenderScene rs(base, s);
         Film film(width, height);
         const RenderStats stats = render(rs, film, control);
         if (stats.interrupted) {

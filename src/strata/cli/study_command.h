@@ -12,7 +12,8 @@
 //   report.md, index.html, plots/   made by scripts/study-report.py (matplotlib): mean ± 95 % CI
 //                    over seeds, fitted slopes, efficiency ratios, convergence plots, crops, and in
 //                    the page an image comparison (flip, zoom); self-contained, no network.
-// A progress line per render (done / total, ETA) on stderr. Ctrl-C keeps every finished row
+// The scene is loaded and its ray-query structure built once for the whole study (RenderScene's
+// sharing constructor). A progress line per render (done / total, ETA) on stderr. Ctrl-C keeps every finished row
 // (each is appended whole and flushed); rerunning the same command does only the missing ones.
 #pragma once
 

@@ -33,10 +33,17 @@ float boundingRadius(const Scene& scene) {
 
 RenderScene::RenderScene(Scene scene, const Settings& settings,
                          const LightSamplerFactory& lightSampler)
+    : RenderScene(std::move(scene), settings, nullptr, lightSampler) {}
+
+RenderScene::RenderScene(const RenderScene& base, const Settings& settings)
+    : RenderScene(base.scene_, settings, base.accel_, {}) {}
+
+RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<const Accel> accel,
+                         const LightSamplerFactory& lightSampler)
     : scene_(std::move(scene)),
       settings_(settings),
       camera_(scene_.camera, settings.width, settings.height),
-      accel_(scene_),
+      accel_(accel ? std::move(accel) : std::make_shared<const Accel>(scene_)),
       triangleLights_(scene_.mesh.size(), nullptr),
       sphereLights_(scene_.spheres.size(), nullptr) {
   auto add = [&](std::unique_ptr<Light> light, const Vec3& motion = Vec3(0.0f)) -> const Light* {
@@ -82,7 +89,7 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
 
 bool RenderScene::intersect(const Ray& ray, SurfaceInteraction& hit) const {
   Hit h;
-  if (!accel_.intersect(ray, h)) return false;
+  if (!accel_->intersect(ray, h)) return false;
   hit = makeSurfaceInteraction(scene_, ray, h);
   hit.areaLight = h.shape == Shape::Sphere ? sphereLights_[h.index] : triangleLights_[h.index];
   return true;

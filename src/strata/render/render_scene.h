@@ -32,6 +32,10 @@ class RenderScene {
   // test's deliberately wrong one).
   using LightSamplerFactory = std::function<std::unique_ptr<LightSampler>(LightList)>;
   RenderScene(Scene scene, const Settings& settings, const LightSamplerFactory& lightSampler = {});
+  // The same scene and ray-query structure under other settings (another technique of a study,
+  // another seed or spp): the lights and the light sampler follow `settings`, the Embree scene is
+  // shared, not rebuilt (it owns copies of the geometry, and depends on no setting).
+  RenderScene(const RenderScene& base, const Settings& settings);
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
 
@@ -42,17 +46,20 @@ class RenderScene {
   // Closest hit in (0, ray.tMax), as a full interaction; false on a miss.
   bool intersect(const Ray& ray, SurfaceInteraction& hit) const;
   // Whether anything lies in (0, ray.tMax): the shadow-ray query.
-  bool occluded(const Ray& ray) const { return accel_.occluded(ray); }
+  bool occluded(const Ray& ray) const { return accel_->occluded(ray); }
 
   LightList lights() const { return lightList_; }
   LightList infiniteLights() const { return infiniteLights_; }
   const LightSampler& lightSampler() const { return *lightSampler_; }
 
  private:
+  RenderScene(Scene scene, const Settings& settings, std::shared_ptr<const Accel> accel,
+              const LightSamplerFactory& lightSampler);
+
   Scene scene_;
   Settings settings_;
   Camera camera_;
-  Accel accel_;
+  std::shared_ptr<const Accel> accel_;
   std::vector<std::unique_ptr<Light>> lights_;
   std::vector<const Light*> lightList_, infiniteLights_;
   std::vector<const Light*> triangleLights_, sphereLights_;  // per primitive; null: not emissive
