@@ -59,7 +59,7 @@ def main():
     md = ["# Gallery", "",
           "Made by `make gallery` (scripts/gallery.sh): `strata study` of the four presets at equal spp "
           "and at equal time, 3 seeds, 192 px, against a `mis` reference at 1024 spp with independent "
-          "samples. Strips: reference, bsdf, nee, mis, then the reference image. Efficiency = "
+          "samples. Strips, left to right: the `reference`, `bsdf`, `nee` and `mis` presets (seed 1, the largest budget), then the study's reference image. Efficiency = "
           "1/(relMSE · seconds).", ""]
     for name in sorted({d.rsplit("-", 1)[0] for d in os.listdir(studies)
                         if os.path.isdir(os.path.join(studies, d))}):

@@ -107,13 +107,13 @@ std::string duration(double seconds) {
 
 // The study's identity: the arguments that shape its rows.
 nlohmann::json identity(const StudyArgs& args, const Scene& scene) {
-  return {{"scene", args.scene},
+  return {{"scene", args.lab.scene},
           {"scene_hash", fmt::format("{:016x}", scene.contentHash)},
-          {"vary", args.vary},
+          {"vary", args.lab.vary},
           {"spp", args.spp},
           {"time", args.times},
           {"seeds", args.seeds},
-          {"size", args.size},
+          {"size", args.lab.size},
           {"reference", args.referencePath.empty() ? nlohmann::json{{"spp", args.referenceSpp}}
                                                    : nlohmann::json{{"file", args.referencePath}}}};
 }
@@ -126,7 +126,7 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
     if (ref.width != width || ref.height != height)
       throw InputError(args.referencePath, "",
                        fmt::format("is {}x{}, the study renders {}x{} (--size {})", ref.width,
-                                   ref.height, width, height, args.size));
+                                   ref.height, width, height, args.lab.size));
     return ref;
   }
   TechniqueArgs t;
@@ -157,14 +157,9 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
       "study",
       "error against samples and time: render every technique of the --vary axes at every budget "
       "for several seeds against a reference; results.csv, report.md and index.html in DIR");
-  study->add_option("scene", args.scene, "scene file (.json) or built-in scene name")->required();
+  addLabOptions(study, args.lab);
   study->add_option("-o,--output", args.outDir, "the study's directory (created if missing)")
       ->required();
-  study->add_option(
-      "--vary", args.vary,
-      "an axis of techniques, KEY=V1,V2,... with KEY any render switch (integrator, sampler, "
-      "light-select, ...; on/off for flags); repeat for a cartesian product. Default: "
-      "integrator=reference,bsdf,nee,mis");
   CLI::Option* spp = study->add_option("--spp", args.spp, "budgets in samples per pixel: 1,4,16,64")
                          ->delimiter(',')
                          ->check(CLI::Range(1, 1 << 20));
@@ -182,12 +177,6 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
                     "samples at --reference-spp, cached in DIR");
   study->add_option("--reference-spp", args.referenceSpp, "default 1024")
       ->check(CLI::Range(1, 1 << 20));
-  study
-      ->add_option("--size", args.size,
-                   "the film's longer side in pixels; the scene's aspect is kept (default 128)")
-      ->check(CLI::Range(8, 4096));
-  study->add_option("--threads", args.threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
   study->add_flag("--no-report", args.noReport,
                   "only the renders and results.csv (no report.md, index.html, plots)");
   return study;
@@ -196,7 +185,7 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
 int studyCommand(const StudyArgs& args) {
   if (args.spp.empty() && args.times.empty())
     throw InputError("--spp/--time", "", "give the budgets: --spp 1,4,16 or --time 0.5,1,2");
-  const Scene scene = loadSceneByPathOrName(args.scene);
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
   const fs::path parent = fs::path(args.outDir).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec))
@@ -217,34 +206,26 @@ int studyCommand(const StudyArgs& args) {
     writeFileAtomically(identityPath, id.dump(2) + "\n");
   }
 
-  const double aspect = double(scene.settings.width) / scene.settings.height;
-  const int width = aspect >= 1 ? args.size : std::max(1, int(std::lround(args.size * aspect)));
-  const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
   std::vector<Budget> budgets;
   for (int s : args.spp) budgets.push_back({false, double(s)});
   for (double t : args.times) budgets.push_back({true, t});
   std::sort(budgets.begin(), budgets.end(),
             [](const Budget& a, const Budget& b) { return a.value < b.value; });
 
-  const std::vector<std::string> axes =
-      args.vary.empty() ? std::vector<std::string>{"integrator=reference,bsdf,nee,mis"} : args.vary;
   std::vector<Technique> techniques;
-  for (const std::vector<std::string>& flags : varyProduct(axes)) {
-    TechniqueArgs t;
-    parseTechniqueFlags(flags, t, "--vary " + flagsLabel(flags));
-    Settings s = withTechnique(scene, t);
-    s.width = width, s.height = height;
+  for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
     for (const Budget& b : budgets) {
       const int spp = b.time ? kMaxSpp : int(b.value);
-      if (const auto problem = samplerConfigProblem(s.sampler, {0, spp, {width, height}}))
+      if (const auto problem = samplerConfigProblem(
+              v.settings.sampler, {0, spp, {v.settings.width, v.settings.height}}))
         throw InputError(
-            "--vary " + flagsLabel(flags), "",
-            fmt::format("the {} sampler {}{}", s.sampler, *problem,
+            "--vary " + v.label, "",
+            fmt::format("the {} sampler {}{}", v.settings.sampler, *problem,
                         b.time ? " (time budgets need a sampler without a fixed spp)" : ""));
     }
-    techniques.push_back({flagsLabel(flags), slugOf(flags), s});
+    techniques.push_back({v.label, slugOf(v.flags), v.settings});
   }
-
+  const int width = techniques.front().settings.width, height = techniques.front().settings.height;
   // The scene's ray-query structure, built once and shared by every render of the study.
   const RenderScene base(scene, techniques.front().settings);
   const SignalGuard signals;
@@ -289,7 +270,7 @@ int studyCommand(const StudyArgs& args) {
         s.seed = seed;
         s.spp = b.time ? kMaxSpp : int(b.value);
         RenderControl control;
-        control.threads = args.threads.value_or(0);
+        control.threads = args.lab.threads.value_or(0);
         control.stop = &gStopRequested;
         if (b.time) {
           control.timeBudgetSeconds = b.value;

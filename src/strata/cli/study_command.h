@@ -13,8 +13,9 @@
 //                    over seeds, fitted slopes, efficiency ratios, convergence plots, crops, and in
 //                    the page an image comparison (flip, zoom); self-contained, no network.
 // The scene is loaded and its ray-query structure built once for the whole study (RenderScene's
-// sharing constructor). A progress line per render (done / total, ETA) on stderr. Ctrl-C keeps every finished row
-// (each is appended whole and flushed); rerunning the same command does only the missing ones.
+// sharing constructor). A progress line per render (done / total, ETA) on stderr. Ctrl-C keeps
+// every finished row (each is appended whole and flushed); rerunning the same command does only the
+// missing ones.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -22,15 +23,16 @@
 #include <string>
 #include <vector>
 
+#include "strata/cli/technique_options.h"
+
 namespace strata {
 
 struct StudyArgs {
-  std::string scene, outDir, referencePath;
-  std::vector<std::string> vary;
+  LabArgs lab;  // SCENE, --vary, --size, --threads
+  std::string outDir, referencePath;
   std::vector<int> spp;
   std::vector<double> times;
-  int seeds = 4, referenceSpp = 1024, size = 128;
-  std::optional<int> threads;
+  int seeds = 4, referenceSpp = 1024;
   bool noReport = false;
 };
 

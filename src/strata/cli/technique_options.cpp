@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "strata/core/error.h"
 #include "strata/integrators/presets.h"
@@ -192,6 +193,37 @@ void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t
   } catch (const CLI::ParseError& e) {
     throw InputError(what, "", e.what());
   }
+}
+
+void addLabOptions(CLI::App* app, LabArgs& args) {
+  app->add_option("scene", args.scene, "scene file (.json) or built-in scene name")->required();
+  app->add_option(
+      "--vary", args.vary,
+      "an axis of techniques, KEY=V1,V2,... with KEY any render switch (integrator, sampler, "
+      "light-select, mis, ris-candidates, max-depth, ...; on/off for flags: nee=on,off); repeat "
+      "for a cartesian product. Default: integrator=reference,bsdf,nee,mis");
+  app->add_option("--size", args.size,
+                  "the film's longer side in pixels; the scene's aspect is kept (default 128)")
+      ->check(CLI::Range(8, 4096));
+  app->add_option("--threads", args.threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+}
+
+std::vector<VariedTechnique> variedTechniques(const Scene& scene, const LabArgs& args) {
+  const double aspect = double(scene.settings.width) / scene.settings.height;
+  const int width = aspect >= 1 ? args.size : std::max(1, int(std::lround(args.size * aspect)));
+  const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
+  const std::vector<std::string> axes =
+      args.vary.empty() ? std::vector<std::string>{"integrator=reference,bsdf,nee,mis"} : args.vary;
+  std::vector<VariedTechnique> out;
+  for (const std::vector<std::string>& flags : varyProduct(axes)) {
+    TechniqueArgs t;
+    parseTechniqueFlags(flags, t, "--vary " + flagsLabel(flags));
+    Settings s = withTechnique(scene, t);
+    s.width = width, s.height = height;
+    out.push_back({flags, flagsLabel(flags), s});
+  }
+  return out;
 }
 
 }  // namespace strata

@@ -48,4 +48,23 @@ std::string flagsLabel(const std::vector<std::string>& flags);
 void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
                          const std::string& what);
 
+// What the lab's commands (verify, study) share: SCENE, --vary, --size, --threads.
+struct LabArgs {
+  std::string scene;
+  std::vector<std::string> vary;
+  int size = 128;
+  std::optional<int> threads;
+};
+void addLabOptions(CLI::App* app, LabArgs& args);
+
+// A lab command's techniques: the product of the --vary axes (default
+// integrator=reference,bsdf,nee,mis), each with its flags, label and settings on a film of
+// args.size pixels along the scene's longer side (its aspect kept).
+struct VariedTechnique {
+  std::vector<std::string> flags;
+  std::string label;
+  Settings settings;
+};
+std::vector<VariedTechnique> variedTechniques(const Scene& scene, const LabArgs& args);
+
 }  // namespace strata

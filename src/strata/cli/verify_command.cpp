@@ -51,22 +51,13 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       "verify",
       "check that techniques are unbiased: render each and the reference preset, and z-test them "
       "block by block and over the image (Sidak-corrected); exit 1 if any fails");
-  verify->add_option("scene", args.scene, "scene file (.json) or built-in scene name")->required();
-  verify->add_option(
-      "--vary", args.vary,
-      "an axis of techniques, KEY=V1,V2,... with KEY any render switch (integrator, sampler, "
-      "light-select, mis, ris-candidates, max-depth, ...; on/off for flags: nee=on,off); repeat "
-      "for a cartesian product. Default: integrator=reference,bsdf,nee,mis");
+  addLabOptions(verify, args.lab);
   verify->add_option("--spp", args.spp, "samples per pixel of each technique (default 512)")
       ->check(CLI::Range(1, 1 << 20));
   verify
       ->add_option("--reference-spp", args.referenceSpp,
                    "samples per pixel of the reference (default 2048)")
       ->check(CLI::Range(1, 1 << 20));
-  verify
-      ->add_option("--size", args.size,
-                   "the film's longer side in pixels; the scene's aspect is kept (default 128)")
-      ->check(CLI::Range(8, 4096));
   verify->add_option("--block", args.block, "block side in pixels for the z-test (default 16)")
       ->check(CLI::Range(1, 4096));
   verify
@@ -81,30 +72,21 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       ->check(CLI::Range(1e-12, 0.5));
   verify->add_option("--seed", args.seed, "seed of the techniques; the reference takes another")
       ->check(CLI::Range(int64_t(0), int64_t(1) << 30));
-  verify->add_option("--threads", args.threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
   verify->add_option("--inject-bias", args.injectBias)->group("");  // tests: a known bias
   return verify;
 }
 
 int verifyCommand(const VerifyArgs& args) {
-  const Scene scene = loadSceneByPathOrName(args.scene);
-  const std::vector<std::string> axes =
-      args.vary.empty() ? std::vector<std::string>{"integrator=reference,bsdf,nee,mis"} : args.vary;
-  const double aspect = double(scene.settings.width) / scene.settings.height;
-  const int width = aspect >= 1 ? args.size : std::max(1, int(std::lround(args.size * aspect)));
-  const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
-
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
   std::vector<Technique> techniques;
-  for (const std::vector<std::string>& flags : varyProduct(axes)) {
-    TechniqueArgs t;
-    parseTechniqueFlags(flags, t, "--vary " + flagsLabel(flags));
-    Settings s = withTechnique(scene, t);
-    s.width = width, s.height = height, s.seed = args.seed;
+  for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
+    Settings s = v.settings;
+    s.seed = args.seed;
     const int k = s.sampler == "independent" ? 1 : args.replicates;
     s.spp = std::max(1, args.spp / k);
-    techniques.push_back({flagsLabel(flags), s, k});
+    techniques.push_back({v.label, s, k});
   }
+  const int width = techniques.front().settings.width, height = techniques.front().settings.height;
   const int blocks =
       ((width + args.block - 1) / args.block) * ((height + args.block - 1) / args.block);
   const int perTechnique = 3 * blocks + 3;
@@ -131,10 +113,11 @@ int verifyCommand(const VerifyArgs& args) {
       s.width = width, s.height = height, s.spp = args.referenceSpp;
       s.seed = args.seed + 1'000'003;  // independent of every technique
       fmt::print(stderr, "verify: the reference ({} spp, max depth {})…\n", s.spp, s.maxDepth);
-      found = references.emplace(t.settings.maxDepth, renderFilm(scene, s, 1, args.threads)).first;
+      found =
+          references.emplace(t.settings.maxDepth, renderFilm(scene, s, 1, args.lab.threads)).first;
     }
     fmt::print(stderr, "verify: {}/{} {}…\n", i + 1, techniques.size(), t.label);
-    Film film = renderFilm(scene, t.settings, t.replicates, args.threads);
+    Film film = renderFilm(scene, t.settings, t.replicates, args.lab.threads);
     if (args.injectBias != 0) scaleFilm(film, 1 + args.injectBias);
     const BlockZTest r = blockZTest(film, found->second, args.block);
     bool pass = std::fabs(r.worstZ) < z;

@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "strata/cli/technique_options.h"
+
 namespace strata {
 
 struct VerifyArgs {
-  std::string scene;
-  std::vector<std::string> vary;
-  int spp = 512, referenceSpp = 2048, size = 128, block = 16, replicates = 8;
+  LabArgs lab;  // SCENE, --vary, --size, --threads
+  int spp = 512, referenceSpp = 2048, block = 16, replicates = 8;
   double alpha = 0.01;
   int64_t seed = 1;
-  std::optional<int> threads;
   double injectBias = 0;  // test only: every technique's image × (1 + bias)
 };
 
