@@ -175,7 +175,9 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
   study->add_option("--reference", args.referencePath,
                     "the reference image (.exr, the study's size); default: mis with independent "
                     "samples at --reference-spp, cached in DIR");
-  study->add_option("--reference-spp", args.referenceSpp, "default 1024")
+  study
+      ->add_option("--reference-spp", args.referenceSpp,
+                   "samples per pixel of the default reference (default 1024)")
       ->check(CLI::Range(1, 1 << 20));
   study->add_flag("--no-report", args.noReport,
                   "only the renders and results.csv (no report.md, index.html, plots)");
