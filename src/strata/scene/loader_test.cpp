@@ -157,6 +157,37 @@ TEST(Loader, NormalsAndTextureCoordinates) {
       std::string::npos);
 }
 
+// Statements reach tinyobjloader in batches (obj_mesh.cpp); errors still name their own line, and
+// the first error in the file is the one reported, whichever check finds it.
+TEST(Loader, BatchedStatementsKeepTheirLineNumbers) {
+  const std::string dir = test::makeTempDir();
+  auto error = [&](const std::string& obj) {
+    try {
+      loadSceneByPathOrName(objScene(dir, obj));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string big;  // 60000 vertices and 30000 faces: several batches
+  for (int i = 0; i < 30000; ++i)
+    big += "v " + std::to_string(i) + " 0 0\nv " + std::to_string(i) + " 1 0\nf " +
+           std::to_string(2 * i + 1) + " " + std::to_string(2 * i + 2) + " 1\n";
+  const Scene scene = loadSceneByPathOrName(objScene(dir, big));
+  EXPECT_EQ(scene.mesh.size(), 29999u);  // the first face is degenerate (1, 2, 1)
+  // A face error found by a callback deep in a batch: line 90001.
+  EXPECT_NE(
+      error(big + "f 1 2 60001\n").find("m.obj: line 90001: vertex index 60001 is out of range"),
+      std::string::npos)
+      << error(big + "f 1 2 60001\n");
+  // The batched face error at line 90001 comes before the checked vn error at 90002.
+  EXPECT_NE(error(big + "f 1 2 60001\nvn nan 0 1\n").find("line 90001: vertex index"),
+            std::string::npos);
+  // And a checked error before a batched one is reported as itself.
+  EXPECT_NE(error(big + "vn nan 0 1\nf 1 2 60001\n").find("line 90001: normal (vn) must be finite"),
+            std::string::npos);
+}
+
 TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {
   const std::string dir = test::makeTempDir();
   test::writeFile(dir + "/m.obj",

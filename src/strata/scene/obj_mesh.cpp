@@ -222,6 +222,13 @@ struct ObjState {
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
   const std::map<std::string, std::string>* mtlPathOf = nullptr;
   std::optional<uint32_t> current;  // material of the faces that follow
+  // While a batch of statements is parsed, their line numbers in order: each statement of a
+  // batch makes exactly one callback, which takes the next one (so errors name the right line).
+  const std::vector<int>* batchLines = nullptr;
+  size_t batchCursor = 0;
+  void nextStatement() {
+    if (batchLines) line = (*batchLines)[batchCursor++];
+  }
 
   [[noreturn]] void fail(const std::string& message) const {
     throw InputError(path, "line " + std::to_string(line), message);
@@ -364,6 +371,7 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
                     tinyobj::real_t) {
     auto& s = *static_cast<ObjState*>(user);
+    s.nextStatement();
     const Vec3 p{x, y, z};
     s.scene.mesh.positions.push_back(p);
     // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
@@ -372,6 +380,7 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
   cb.normal_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
     auto& s = *static_cast<ObjState*>(user);
+    s.nextStatement();
     // Finite (checkNumbers saw the line); scaled by its largest component first, so that the
     // length of a normal near FLT_MAX cannot overflow. A zero normal is kept as it is: the faces
     // using it shade flat where it dominates.
@@ -382,11 +391,14 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
   cb.texcoord_cb = [](void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
     auto& s = *static_cast<ObjState*>(user);
+    s.nextStatement();
     s.scene.mesh.uvs.push_back({u, v});
     ++s.uvCount;
   };
   cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
-    static_cast<ObjState*>(user)->addFace(indices, count);
+    auto& s = *static_cast<ObjState*>(user);
+    s.nextStatement();
+    s.addFace(indices, count);
   };
   cb.usemtl_cb = [](void* user, const char* name, int) {
     auto& s = *static_cast<ObjState*>(user);
@@ -399,6 +411,31 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
 
   MtlReader mtlReader(files, path, state.line);
   state.mtlPathOf = &mtlReader.mtlPathOf;
+  // Statements go to tinyobjloader in batches (v, vt, vn and f, each of which makes exactly one
+  // callback) and one by one (usemtl, mtllib, and a face without indices, which makes none): one
+  // call per statement cost more than the parse itself (1M triangles: 2.3 s → see README).
+  std::istringstream statementStream;
+  std::string batch;
+  std::vector<int> batchLines;
+  auto parse = [&](const std::string& text, const std::vector<int>* lines) {
+    state.batchLines = lines;
+    state.batchCursor = 0;
+    statementStream.clear();
+    statementStream.str(text);
+    std::string warn, err;
+    const bool ok =
+        tinyobj::LoadObjWithCallback(statementStream, cb, &state, &mtlReader, &warn, &err);
+    state.batchLines = nullptr;
+    if (!ok) state.fail(err.empty() ? "cannot parse this line" : err);
+  };
+  auto flush = [&] {
+    if (batch.empty()) return;
+    const int current = state.line;
+    parse(batch, &batchLines);
+    state.line = current;
+    batch.clear();
+    batchLines.clear();
+  };
   std::istringstream in(content);
   std::string line;
   while (std::getline(in, line)) {
@@ -407,22 +444,33 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
       const std::vector<std::string_view> words = wordsOf(statement);
       if (words.empty()) continue;
       const std::string_view keyword = words[0];
-      if (keyword == "v" || keyword == "vn" || keyword == "vt") {
-        for (size_t k = 1; k < words.size(); ++k)
-          if (exponentTooLong(words[k]))
-            state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
-        if (keyword != "v") checkNumbers(words, state);
-      } else if (keyword == "f") {
-        checkFaceIndices(words, state);
-      } else if (keyword != "usemtl" && keyword != "mtllib") {
+      const bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "f";
+      if (!geometry && keyword != "usemtl" && keyword != "mtllib")
         continue;  // not read by strata: never reaches tinyobjloader
+      try {  // the checks see the line first; an error in an earlier, batched line comes first
+        if (keyword == "v" || keyword == "vn" || keyword == "vt") {
+          for (size_t k = 1; k < words.size(); ++k)
+            if (exponentTooLong(words[k]))
+              state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
+          if (keyword != "v") checkNumbers(words, state);
+        } else if (keyword == "f") {
+          checkFaceIndices(words, state);
+        }
+      } catch (const InputError&) {
+        flush();
+        throw;
       }
-      std::istringstream statementStream{std::string(statement)};
-      std::string warn, err;
-      if (!tinyobj::LoadObjWithCallback(statementStream, cb, &state, &mtlReader, &warn, &err))
-        state.fail(err.empty() ? "cannot parse this line" : err);
+      if (geometry && words.size() > 1) {
+        batch.append(statement).push_back('\n');
+        batchLines.push_back(state.line);
+        if (batch.size() > (1 << 20)) flush();
+      } else {
+        flush();
+        parse(std::string(statement), nullptr);
+      }
     }
   }
+  flush();
 }
 
 }  // namespace strata
