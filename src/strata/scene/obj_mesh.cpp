@@ -366,6 +366,20 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   state.firstVertex = static_cast<uint32_t>(scene.mesh.positions.size());
   state.firstNormal = static_cast<uint32_t>(scene.mesh.normals.size());
   state.firstUv = static_cast<uint32_t>(scene.mesh.uvs.size());
+  // Room for the vertices and (at least) the triangles up front: growing vectors of a million
+  // entries by doubling copied them a dozen times and touched twice the memory.
+  size_t vertices = 0, faces = 0;
+  for (size_t at = 0; at < content.size();) {
+    vertices += content.compare(at, 2, "v ") == 0;
+    faces += content.compare(at, 2, "f ") == 0;
+    const size_t newline = content.find('\n', at);
+    if (newline == std::string::npos) break;
+    at = newline + 1;
+  }
+  scene.mesh.positions.reserve(scene.mesh.positions.size() + vertices);
+  state.finiteVertex.reserve(vertices);
+  scene.mesh.triangles.reserve(scene.mesh.triangles.size() + faces);
+  scene.mesh.materialIds.reserve(scene.mesh.materialIds.size() + faces);
 
   tinyobj::callback_t cb;
   cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
@@ -436,9 +450,11 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     batch.clear();
     batchLines.clear();
   };
-  std::istringstream in(content);
-  std::string line;
-  while (std::getline(in, line)) {
+  const std::string_view text(content);
+  for (size_t start = 0; start < text.size();) {  // lines as std::getline splits them, uncopied
+    const size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line = text.substr(start, end - start);
+    start = end + 1;
     ++state.line;
     for (std::string_view statement : statementLines(line)) {
       const std::vector<std::string_view> words = wordsOf(statement);
