@@ -41,6 +41,7 @@ def strip(study_dir, summary, path):
 
 def table(summary, unit):
     first = list(summary.values())[0]["points"][-1]["efficiency"]
+    first = first if first == first else 0.0
     rows = [f"| technique | relMSE at {report.fmt(list(summary.values())[0]['points'][-1]['budget'])} {unit} (95 % CI) "
             f"| seconds | spp | efficiency | × the first |", "|---|---|---|---|---|---|"]
     for name, s in summary.items():

@@ -5,7 +5,7 @@ plots/ in the study's directory, from its results.csv and images/.
     study-report.py DIR
 
 Per technique and budget: the mean relMSE over seeds with a 95 % confidence interval (Student's
-t, since there are few seeds), seconds, spp and efficiency 1/(relMSE * seconds); the fitted
+t, since there are few seeds), seconds, spp and efficiency 1/(mean relMSE * mean seconds); the fitted
 log-log convergence slope (least squares of log relMSE on log spp); each technique's efficiency
 at the largest budget as a ratio to the first technique's. Plots: relMSE against spp and against
 seconds (log-log, CI bands). Images: each technique at the largest budget (seed 1), a zoomed crop,
@@ -99,11 +99,13 @@ def summarise(techniques):
             rel = [float(r["relmse"]) for r in rs]
             sec = [float(r["seconds"]) for r in rs]
             spp = [float(r["spp"]) for r in rs]
-            eff = [float(r["efficiency"]) for r in rs]
             m, ci = mean_ci(rel)
-            points.append({"budget": budget, "relmse": m, "ci": ci, "seconds": sum(sec) / len(sec),
-                           "spp": sum(spp) / len(spp), "efficiency": sum(eff) / len(eff),
-                           "seeds": len(rs)})
+            seconds = sum(sec) / len(sec)
+            # 1/(mean relMSE · mean seconds), not the mean of the seeds' reciprocals, which one lucky
+            # seed (or a relMSE at or below 0 after debiasing) would dominate.
+            efficiency = 1 / (m * seconds) if m > 0 and seconds > 0 else float("nan")
+            points.append({"budget": budget, "relmse": m, "ci": ci, "seconds": seconds,
+                           "spp": sum(spp) / len(spp), "efficiency": efficiency, "seeds": len(rs)})
         out[name] = {"slug": t["slug"], "points": points,
                      "slope": slope([p["spp"] for p in points], [p["relmse"] for p in points])}
     return out
@@ -167,7 +169,7 @@ def main():
     for name, s in summary.items():
         img = os.path.join(d, "images", s["slug"] + ".png")
         err = os.path.join(d, "images", s["slug"] + "-error.png")
-        if os.path.exists(img):
+        if os.path.exists(img) and os.path.exists(err):
             c = os.path.join(d, "plots", s["slug"] + "-crop.png")
             crop(img, c)
             images[name] = {"image": img, "error": err, "crop": c}
@@ -177,6 +179,7 @@ def main():
 
     names = list(summary)
     first = summary[names[0]]["points"][-1]["efficiency"]
+    first = first if first == first else 0.0  # nan: no ratio
     unit = "spp" if kind == "spp" else "s"
 
     # report.md

@@ -113,6 +113,11 @@ TEST(Verify, BadAxesExitTwoNamingTheAxis) {
     EXPECT_NE(r.err.find("--vary"), std::string::npos) << r.err;
     EXPECT_EQ(count(r.err, "\n"), 1) << r.err;
   }
+  // 100 spp over 8 replicates is 12 per replicate: not a square, which `stratified` needs.
+  const CliResult split =
+      run({"verify", "cornell-box", "--size", "8", "--vary", "sampler=stratified", "--spp", "100"});
+  EXPECT_EQ(split.code, 2);
+  EXPECT_NE(split.err.find("12 spp per replicate"), std::string::npos) << split.err;
 }
 
 std::vector<std::string> smallStudy(const std::string& dir, const std::string& seeds) {

@@ -105,9 +105,19 @@ std::string duration(double seconds) {
   return fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
-// The study's identity: the arguments that shape its rows.
-nlohmann::json identity(const StudyArgs& args, const Scene& scene) {
+// The study's identity: the arguments that shape its rows, and every technique's settings as
+// they resolve (a default that changed between versions must not mix into one study).
+nlohmann::json identity(const StudyArgs& args, const Scene& scene,
+                        const std::vector<Technique>& techniques) {
+  nlohmann::json settings = nlohmann::json::array();
+  for (const Technique& t : techniques) {
+    std::string text;
+    for (const SettingValue& v : describeSettings(t.settings))
+      text += std::string(v.name) + "=" + settingText(v) + " ";
+    settings.push_back(text);
+  }
   return {{"scene", args.lab.scene},
+          {"settings", settings},
           {"scene_hash", fmt::format("{:016x}", scene.contentHash)},
           {"vary", args.lab.vary},
           {"spp", args.spp},
@@ -127,6 +137,24 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
       throw InputError(args.referencePath, "",
                        fmt::format("is {}x{}, the study renders {}x{} (--size {})", ref.width,
                                    ref.height, width, height, args.lab.size));
+    // Its variance layer is subtracted from every error (compare.h), so it must be honest: s²/n
+    // of independent samples, or the spread of replicates. Any other is dropped (the reference is
+    // then taken as exact, which overstates small errors rather than hiding them).
+    const auto sampler = ref.metadata.find("sampler");
+    const auto replicates = ref.metadata.find("replicates");
+    const bool independent = sampler != ref.metadata.end() &&
+                             std::holds_alternative<std::string>(sampler->second) &&
+                             std::get<std::string>(sampler->second) == "independent";
+    const bool replicated = replicates != ref.metadata.end() &&
+                            std::holds_alternative<int>(replicates->second) &&
+                            std::get<int>(replicates->second) > 1;
+    if (!ref.variance.empty() && !independent && !replicated) {
+      fmt::print(stderr,
+                 "strata: warning: {}: its variance layer is not from independent samples or "
+                 "replicates; the reference is taken as exact\n",
+                 args.referencePath);
+      ref.variance.clear();
+    }
     return ref;
   }
   TechniqueArgs t;
@@ -136,7 +164,7 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
   Settings s = withTechnique(scene, t);
   s.width = width, s.height = height, s.spp = args.referenceSpp, s.seed = 1'000'003;
   const std::string path =
-      args.outDir + fmt::format("/reference-{:016x}.exr", renderFingerprint(scene, s));
+      args.outDir + fmt::format("/reference-{:016x}-{}spp.exr", renderFingerprint(scene, s), s.spp);
   if (fs::exists(path)) return readExr(path);
   fmt::print(stderr, "study: the reference (mis, independent, {} spp)…\n", s.spp);
   const RenderScene rs(base, s);
@@ -195,19 +223,6 @@ int studyCommand(const StudyArgs& args) {
   fs::create_directories(fs::path(args.outDir) / "images", ec);
   if (ec) throw InputError(args.outDir, "", "cannot create the directory: " + ec.message());
 
-  const std::string identityPath = args.outDir + "/study.json";
-  const nlohmann::json id = identity(args, scene);
-  if (fs::exists(identityPath)) {
-    std::ifstream in(identityPath);
-    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    if (old != id)
-      throw InputError(identityPath, "",
-                       "holds a study with other arguments; use another -o DIR, or the same "
-                       "arguments to continue it");
-  } else {
-    writeFileAtomically(identityPath, id.dump(2) + "\n");
-  }
-
   std::vector<Budget> budgets;
   for (int s : args.spp) budgets.push_back({false, double(s)});
   for (double t : args.times) budgets.push_back({true, t});
@@ -228,6 +243,19 @@ int studyCommand(const StudyArgs& args) {
     techniques.push_back({v.label, slugOf(v.flags), v.settings});
   }
   const int width = techniques.front().settings.width, height = techniques.front().settings.height;
+  const std::string identityPath = args.outDir + "/study.json";
+  const nlohmann::json id = identity(args, scene, techniques);
+  if (fs::exists(identityPath)) {
+    std::ifstream in(identityPath);
+    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+    if (old != id)
+      throw InputError(identityPath, "",
+                       "holds a study with other arguments; use another -o DIR, or the same "
+                       "arguments to continue it");
+  } else {
+    writeFileAtomically(identityPath, id.dump(2) + "\n");
+  }
+
   // The scene's ray-query structure, built once and shared by every render of the study.
   const RenderScene base(scene, techniques.front().settings);
   const SignalGuard signals;
@@ -298,16 +326,17 @@ int studyCommand(const StudyArgs& args) {
                         stats.samples, e.mse, e.relMse, efficiency);
         for (const SettingValue& c : describeSettings(s))
           if (isSettingColumn(c)) row += "," + settingText(c);
+        // The images first: the row is the mark of a finished render.
+        if (&b == &budgets.back() && seed == 1) {
+          writeImage(image, args.outDir + "/images/" + t.slug + ".png");
+          writeImage(relMseHeatmap(image, reference),
+                     args.outDir + "/images/" + t.slug + "-error.png");
+        }
         {
           std::ofstream out(csvPath, std::ios::app);
           out << row << '\n';
           out.flush();
           if (!out) throw std::runtime_error("cannot append to " + csvPath);
-        }
-        if (&b == &budgets.back() && seed == 1) {
-          writeImage(image, args.outDir + "/images/" + t.slug + ".png");
-          writeImage(relMseHeatmap(image, reference),
-                     args.outDir + "/images/" + t.slug + "-error.png");
         }
         ++finished, ++renderedNow;
         renderSeconds += stats.seconds;

@@ -12,6 +12,7 @@
 #include "strata/lab/statistics.h"
 #include "strata/render/render_scene.h"
 #include "strata/render/replicates.h"
+#include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
 
 namespace strata {
@@ -58,8 +59,12 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       ->add_option("--reference-spp", args.referenceSpp,
                    "samples per pixel of the reference (default 2048)")
       ->check(CLI::Range(1, 1 << 20));
-  verify->add_option("--block", args.block, "block side in pixels for the z-test (default 16)")
-      ->check(CLI::Range(1, 4096));
+  // ≥ 8: a block's variance sums ≥ 64 pixels' estimates, each with K − 1 degrees of freedom, so
+  // its z is close enough to normal for the normal threshold (one pixel of 8 replicates would be
+  // a Student t with 7 and raise false alarms far beyond α).
+  verify
+      ->add_option("--block", args.block, "block side in pixels for the z-test, >= 8 (default 16)")
+      ->check(CLI::Range(8, 4096));
   verify
       ->add_option("--replicates", args.replicates,
                    "replicates for correlated samplers: their variance is honest, the film's "
@@ -84,6 +89,10 @@ int verifyCommand(const VerifyArgs& args) {
     s.seed = args.seed;
     const int k = s.sampler == "independent" ? 1 : args.replicates;
     s.spp = std::max(1, args.spp / k);
+    if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}}))
+      throw InputError("--vary " + v.label, "",
+                       fmt::format("{} spp per replicate ({} / {}): the {} sampler {}", s.spp,
+                                   args.spp, k, s.sampler, *problem));
     techniques.push_back({v.label, s, k});
   }
   const int width = techniques.front().settings.width, height = techniques.front().settings.height;

@@ -46,6 +46,10 @@ struct LightBounds {
   float cosThetaE = 0;  // emission spread beyond the normals (0: a Lambertian emitter, θe = π/2)
   float phi = 0;        // power, luminance
   bool twoSided = false;  // emits from both sides of its normals
+  // Every emitter's normal is exactly w (a triangle; triangles with bit-identical normals): only
+  // then is the plane cull exact. A cone of angle ~0 is not enough: cos θo rounds to 1 below
+  // ~2.4e-4 rad, and a receiver just above a tilted neighbour's plane would be culled.
+  bool oneNormal = false;
 };
 
 // The smallest cone holding both cones (pbrt-v4's DirectionCone::Union, written for θ = acos).
@@ -84,6 +88,7 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
   u.cosThetaE = std::min(a.cosThetaE, b.cosThetaE);
   u.phi = a.phi + b.phi;
   u.twoSided = a.twoSided || b.twoSided;
+  u.oneNormal = a.oneNormal && b.oneNormal && a.w == b.w;
   return u;
 }
 
@@ -108,7 +113,7 @@ inline PackedLightBounds pack(const LightBounds& b) {
   p.cosThetaE = b.cosThetaE;
   p.phi = b.phi > 0 ? b.phi : 0;
   p.twoSided = b.twoSided;
-  if (b.cosThetaO >= 1 && !b.twoSided) {
+  if (b.oneNormal && !b.twoSided) {
     const Vec3 half = (b.hi - b.lo) * 0.5f;
     p.reach = std::fabs(b.w.x) * half.x + std::fabs(b.w.y) * half.y + std::fabs(b.w.z) * half.z;
   }
@@ -160,7 +165,8 @@ inline float importance(const PackedLightBounds& b, const Vec3& p, const Vec3& n
     const float cosR = -dot(wi, lobe.mirror), sinR = std::sqrt(std::max(0.0f, 1 - cosR * cosR));
     const float cosT = cosOfClampedDifference(cosR, sinR, cosB, sinB);
     // D(θ/2) / D(0) = 1 / (cos²(θ/2) + sin²(θ/2) / α²)²  (ggxD in materials/glossy.cpp).
-    const float q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) / (lobe.alpha * lobe.alpha);
+    const float alpha = std::max(lobe.alpha, 1e-4f);  // glossy.cpp's smallest α
+    const float q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) / (alpha * alpha);
     result *= std::max(1 / (q * q), kLobeFloor);
   }
   return result;

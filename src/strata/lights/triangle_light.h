@@ -30,6 +30,7 @@ class TriangleLight : public AreaLight {
     b.lo = min(p0_, min(p1_, p2_));
     b.hi = max(p0_, max(p1_, p2_));
     b.w = n_;
+    b.oneNormal = true;
     b.phi = luminance(power());
     return b;
   }
