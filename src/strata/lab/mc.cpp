@@ -279,8 +279,10 @@ McExperiment ris(uint64_t samples, uint64_t seed) {
   const std::pair<Weight, const char*> weights[] = {{Weight::Talbot, "talbot"},
                                                     {Weight::SlideNormalized, "slide-normalized"},
                                                     {Weight::Slide, "slide"}};
-  for (const auto& [weight, name] : weights)
+  for (const auto& entry : weights)  // not a structured binding: lambdas capture `weight`
     for (const int m : {1, 2, 4, 8}) {
+      const Weight weight = entry.first;
+      const char* name = entry.second;
       if (m == 1 && weight != Weight::Talbot) continue;  // with one candidate all three agree
       e.estimators.push_back(measure(
           std::string(name) + ", M = " + std::to_string(m), m + 1,
