@@ -106,6 +106,16 @@ std::string objScene(const std::string& dir, const std::string& obj) {
   return dir + "/s.json";
 }
 
+// The message loading objScene(dir, obj) fails with, or "no error".
+std::string objSceneError(const std::string& dir, const std::string& obj) {
+  try {
+    loadSceneByPathOrName(objScene(dir, obj));
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(Loader, NormalsAndTextureCoordinates) {
   const std::string dir = test::makeTempDir();
   const Scene scene = loadSceneByPathOrName(objScene(dir,
@@ -128,14 +138,7 @@ TEST(Loader, NormalsAndTextureCoordinates) {
   EXPECT_EQ(scene.mesh.normalIndices[3], (TriangleMesh::Corners{1, 0, 1}));  // negative indices
   EXPECT_EQ(scene.environment->radiance, Color(0.5f, 0.25f, 1));
 
-  auto error = [&](const std::string& obj) {
-    try {
-      loadSceneByPathOrName(objScene(dir, obj));
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& obj) { return objSceneError(dir, obj); };
   const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";
   EXPECT_NE(error(v + "f 1//1 2 3//1\n").find("m.obj: line 5: a face gives normals for only some"),
             std::string::npos);
@@ -161,14 +164,7 @@ TEST(Loader, NormalsAndTextureCoordinates) {
 // the first error in the file is the one reported, whichever check finds it.
 TEST(Loader, BatchedStatementsKeepTheirLineNumbers) {
   const std::string dir = test::makeTempDir();
-  auto error = [&](const std::string& obj) {
-    try {
-      loadSceneByPathOrName(objScene(dir, obj));
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& obj) { return objSceneError(dir, obj); };
   std::string big;  // 60000 vertices and 30000 faces: several batches
   for (int i = 0; i < 30000; ++i)
     big += "v " + std::to_string(i) + " 0 0\nv " + std::to_string(i) + " 1 0\nf " +
