@@ -18,6 +18,7 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
@@ -44,7 +45,7 @@ target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}
                                               STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
+  PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
           CLI11::CLI11 fmt::fmt ${STB_LIBRARY})
 
 add_executable(strata src/strata/cli/main.cpp)

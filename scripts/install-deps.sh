@@ -10,6 +10,7 @@ packages=(
   libopenexr-dev       # EXR output (OpenEXR 3)
   libstb-dev           # PNG output (stb_image_write)
   libtinyobjloader-dev # OBJ/MTL meshes
+  libtinygltf-dev      # glTF 2.0 scenes
   nlohmann-json3-dev   # scene files
   libcli11-dev         # command line
   libfmt-dev           # formatting

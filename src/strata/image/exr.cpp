@@ -7,15 +7,19 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
+#include <algorithm>
+#include <cstring>
 #include <exception>
 
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
 #include "strata/image/image.h"
+#include "strata/textures/texture.h"
 
 namespace strata {
 
@@ -29,6 +33,25 @@ void insertSlices(Imf::FrameBuffer& fb, const char* const names[3], const float*
   for (int c = 0; c < 3; ++c)
     fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(base + c), xStride, yStride));
 }
+// An EXR file held in memory (textures come through the scene's FileSource, not from disk).
+class MemoryStream : public Imf::IStream {
+ public:
+  MemoryStream(std::span<const unsigned char> bytes, const std::string& name)
+      : Imf::IStream(name.c_str()), bytes_(bytes) {}
+  bool read(char c[], int n) override {
+    if (n < 0 || uint64_t(n) > bytes_.size() - position_)
+      throw std::runtime_error("unexpected end of file");
+    std::memcpy(c, bytes_.data() + position_, size_t(n));
+    position_ += uint64_t(n);
+    return position_ < bytes_.size();
+  }
+  uint64_t tellg() override { return position_; }
+  void seekg(uint64_t pos) override { position_ = std::min<uint64_t>(pos, bytes_.size()); }
+
+ private:
+  std::span<const unsigned char> bytes_;
+  uint64_t position_ = 0;
+};
 }  // namespace
 
 void writeExr(const Image& image, const std::string& path) {
@@ -99,6 +122,36 @@ Image readExr(const std::string& path) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(path, "", std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+// R, G, B and A as floats (a missing channel reads as 0, a missing A as 1).
+TextureImage decodeExrImage(std::span<const unsigned char> bytes, const std::string& name) {
+  try {
+    MemoryStream stream(bytes, name);
+    Imf::InputFile file(stream);
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    if (w <= 0 || h <= 0 || w * h > kMaxTextureTexels)
+      throw InputError(name, "", "EXR of " + std::to_string(w) + " x " + std::to_string(h) +
+                                     " texels is beyond the limit of " +
+                                     std::to_string(kMaxTextureTexels));
+    TextureImage out{int(w), int(h), std::vector<Rgba>(size_t(w * h))};
+    static_assert(sizeof(Rgba) == 4 * sizeof(float));
+    char* base = reinterpret_cast<char*>(out.texels.data()) -
+                 (ptrdiff_t(dw.min.y) * w + dw.min.x) * ptrdiff_t(sizeof(Rgba));
+    Imf::FrameBuffer fb;
+    const char* names[4] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c)
+      fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Rgba),
+                                     sizeof(Rgba) * size_t(w), 1, 1, c == 3 ? 1.0 : 0.0));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return out;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(name, "", std::string("cannot read EXR: ") + e.what());
   }
 }
 

@@ -22,10 +22,29 @@ namespace strata {
 using MaterialKind =
     std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial, GlossyMaterial>;
 
+// The image textures a material's parameters are multiplied by, as indices into Scene::textures
+// (kNone: untextured); glTF's metallic-roughness conventions (materials/textured.h applies them).
+struct MaterialTextures {
+  static constexpr int kNone = -1;
+  int baseColor = kNone;          // × base colour / albedo / reflectance (sRGB-decoded), alpha × α
+  int metallicRoughness = kNone;  // B × metallic, G × roughness
+  int normal = kNone;             // tangent-space normal map
+  int emission = kNone;           // × emission (sRGB-decoded)
+  float normalScale = 1;          // scales the map's x and y
+  float alpha = 1;                // base colour's alpha factor
+  float alphaCutoff = -1;         // alpha mode MASK: cut out where α < cutoff; < 0: opaque
+
+  bool any() const {
+    return baseColor != kNone || metallicRoughness != kNone || normal != kNone ||
+           emission != kNone || alphaCutoff >= 0;
+  }
+};
+
 struct Material {
   std::string name;
   MaterialKind kind = DiffuseMaterial{};
   Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
+  MaterialTextures textures;
 
   bool isEmissive() const { return !isBlack(emission); }
   bool isSpecular() const {

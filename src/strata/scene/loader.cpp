@@ -112,7 +112,9 @@ void parseRender(const JsonNode& node, Settings& settings) {
 
 EnvironmentDesc parseEnvironment(const JsonNode& node) {
   node.allowOnly({"radiance"});
-  return {node.at("radiance").vec3(0.0f, kHuge)};
+  EnvironmentDesc environment;
+  environment.radiance = node.at("radiance").vec3(0.0f, kHuge);
+  return environment;
 }
 
 // A material kind's parameters, read from its JSON object.

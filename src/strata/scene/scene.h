@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "strata/core/vec.h"
 #include "strata/materials/material.h"
 #include "strata/render/settings.h"
+#include "strata/textures/texture.h"
 
 namespace strata {
 
@@ -56,6 +58,10 @@ struct TriangleMesh {
   std::vector<Point2> uvs;
   std::vector<Corners> normalIndices;  // empty, or one per triangle
   std::vector<Corners> uvIndices;      // empty, or one per triangle
+  // Per-corner tangents (glTF TANGENT: xyz along ∂p/∂u, w = ±1 the bitangent's handedness),
+  // for normal maps; without them the tangent is the triangle's ∂p/∂u.
+  std::vector<std::array<float, 4>> tangents;
+  std::vector<Corners> tangentIndices;  // empty, or one per triangle
   // Per position: its displacement from time 0 to time 1 (its shape's translation, so all corners
   // of a triangle share it); empty when nothing moves.
   std::vector<Vec3> motions;
@@ -72,6 +78,9 @@ struct TriangleMesh {
     return !normalIndices.empty() && normalIndices[tri][0] != kNone;
   }
   bool hasUvs(size_t tri) const { return !uvIndices.empty() && uvIndices[tri][0] != kNone; }
+  bool hasTangents(size_t tri) const {
+    return !tangentIndices.empty() && tangentIndices[tri][0] != kNone;
+  }
 };
 
 // An analytic sphere; its outside is its front face (where an emissive sphere emits).
@@ -84,9 +93,27 @@ struct Sphere {
   Vec3 centerAt(float time) const { return center + motion * time; }
 };
 
-// A constant sky: radiance arriving from every direction no geometry blocks.
+// The sky: radiance arriving from every direction no geometry blocks. Without a map it is the
+// constant `radiance`; with one, radiance(ω) = scale · map(ω), the map equirectangular (lat-long)
+// and turned by `rotationDegrees` about +y (lights/environment_light.h has the mapping).
 struct EnvironmentDesc {
-  Color radiance;
+  Color radiance{1.0f};
+  std::shared_ptr<const Texture> map;
+  float scale = 1;
+  float rotationDegrees = 0;
+};
+
+// A punctual light (KHR_lights_punctual): a delta light that only NEE can sample, since no ray
+// ever hits it (lights/punctual_light.h). Intensities are taken as radiometric: point and spot
+// give radiant intensity I (W/sr), a directional light the irradiance E (W/m²) it gives a surface
+// facing it.
+struct PunctualLightDesc {
+  enum class Kind { Point, Spot, Directional };
+  Kind kind = Kind::Point;
+  Vec3 position{0.0f};             // point, spot
+  Vec3 direction{0.0f, 0.0f, -1};  // spot, directional: unit, the way the light travels
+  Color intensity{1.0f};
+  float innerConeRadians = 0, outerConeRadians = kPi / 4;  // spot: full below inner, 0 past outer
 };
 
 struct Scene {
@@ -99,6 +126,10 @@ struct Scene {
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
   std::optional<EnvironmentDesc> environment;
+  std::vector<PunctualLightDesc> punctualLights;
+  // Image textures, which materials refer to by index (MaterialTextures); shared, since render
+  // scenes of one study copy the scene.
+  std::vector<std::shared_ptr<const Texture>> textures;
   size_t skippedDegenerateTriangles = 0;  // zero-area or non-finite faces left out at load time
 };
 
