@@ -187,10 +187,19 @@ void printWarnings(const Scene& scene, const RenderStats& stats, const RenderArg
                "sample {})\n",
                stats.droppedSamples, stats.firstDroppedPixel % width,
                stats.firstDroppedPixel / width, stats.firstDroppedSample);
-  if (scene.skippedDegenerateTriangles > 0 && !args.quiet)
+  if (args.quiet) return;
+  if (scene.skippedDegenerateTriangles > 0)
     fmt::print(stderr,
                "strata: warning: skipped {} degenerate triangles (zero area or non-finite)\n",
                scene.skippedDegenerateTriangles);
+  for (const std::string& warning : scene.warnings)
+    fmt::print(stderr, "strata: warning: {}\n", warning);
+  // Delta lights have no area a path could hit (lights/punctual_light.h).
+  if (!scene.punctualLights.empty() && !scene.settings.nee)
+    fmt::print(stderr,
+               "strata: warning: the scene's {} punctual lights are invisible without next event "
+               "estimation (integrator {})\n",
+               scene.punctualLights.size(), scene.settings.integrator);
 }
 
 int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {

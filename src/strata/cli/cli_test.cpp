@@ -328,6 +328,7 @@ TEST(Cli, MetadataRoundTripsEverySetting) {
                            "--max-depth",  "5",
                            "--seed",       "7",
                            "--sampler",    "independent",
+                           "--env-sampling", "uniform",
                            "-o",           dir + "/m.exr",
                            "--stats",      dir + "/m.json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
@@ -339,6 +340,7 @@ TEST(Cli, MetadataRoundTripsEverySetting) {
   expected.mis = MisMode::Power;
   expected.lightSelect = "uniform";
   expected.triangleSampling = TriangleSampling::Spherical;
+  expected.envSampling = EnvironmentSampling::Uniform;
   expected.russianRoulette = false;
   expected.directions = DirectionSampling::Uniform;
   expected.maxDepth = 5;

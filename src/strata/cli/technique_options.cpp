@@ -95,6 +95,11 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
                   "points on triangle lights: area (uniform area, converted to solid angle) or "
                   "spherical (uniform solid angle, Arvo 1995); default area")
       ->transform(choices(kTriangleSamplingNames));
+  app->add_option("--env-sampling", t.envSampling,
+                  "directions towards the environment for NEE: importance (a map: by luminance * "
+                  "sin(theta) over its texels; a constant sky: cosine-weighted about the normal; "
+                  "default) or uniform (over the sphere)")
+      ->transform(choices(kEnvironmentSamplingNames));
   CLI::Option* rr = app->add_flag(
       "--rr", t.russianRoulette,
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
@@ -118,6 +123,7 @@ Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   s.risWeight = t.risWeight.value_or(s.risWeight);
   s.directions = t.directions.value_or(s.directions);
   s.triangleSampling = t.triangleSampling.value_or(s.triangleSampling);
+  s.envSampling = t.envSampling.value_or(s.envSampling);
   return s;
 }
 
@@ -129,6 +135,7 @@ void warnIneffective(const Settings& s, const TechniqueArgs& t) {
       {"ris_candidates", t.risCandidates.has_value()},
       {"ris_weight", t.risWeight.has_value()},
       {"triangle_sampling", t.triangleSampling.has_value()},
+      {"env_sampling", t.envSampling.has_value()},
       {"rr", t.russianRoulette}};
   for (const IneffectiveSetting& setting : ineffectiveSettings(s))
     for (const auto& [flag, wasGiven] : given)

@@ -1,5 +1,5 @@
 // The switches that make a technique — preset, sampler, NEE, MIS, light selection, RIS,
-// directions, triangle sampling, Russian roulette, max depth — shared by `strata render` and by
+// directions, triangle and environment sampling, Russian roulette, max depth — shared by `strata render` and by
 // the lab's `--vary` (`strata verify`), so a variant is written exactly as a render's flags.
 #pragma once
 
@@ -22,6 +22,7 @@ struct TechniqueArgs {
   std::optional<MisMode> mis;
   std::optional<DirectionSampling> directions;
   std::optional<TriangleSampling> triangleSampling;
+  std::optional<EnvironmentSampling> envSampling;
 };
 
 void addTechniqueOptions(CLI::App* app, TechniqueArgs& t);

@@ -6,12 +6,39 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "strata/materials/textured.h"
 
 namespace strata {
+
+// What the alpha test needs, copied from the scene (the accel may outlive the scene it was built
+// from: render scenes of one study share it). Only built when some material has an alpha mask.
+struct AlphaMask {
+  std::vector<Material> materials;
+  std::vector<std::shared_ptr<const Texture>> textures;
+  std::vector<uint32_t> materialIds;
+  std::vector<Point2> uvs;
+  std::vector<TriangleMesh::Corners> uvIndices;
+
+  bool keeps(uint32_t tri, float b1, float b2) const {
+    const Material& m = materials[materialIds[tri]];
+    if (m.textures.alphaCutoff < 0) return true;
+    Point2 uv{0, 0};
+    if (!uvIndices.empty() && uvIndices[tri][0] != TriangleMesh::kNone) {
+      const auto& c = uvIndices[tri];
+      const float b0 = 1 - b1 - b2;
+      uv = {uvs[c[0]].x * b0 + uvs[c[1]].x * b1 + uvs[c[2]].x * b2,
+            uvs[c[0]].y * b0 + uvs[c[1]].y * b1 + uvs[c[2]].y * b2};
+    }
+    return alphaKeeps(m, textures, uv);
+  }
+};
 
 struct Accel::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  std::unique_ptr<AlphaMask> alphaMask;
 };
 
 namespace {
@@ -59,6 +86,24 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
   return rh;
 }
 
+// Embree's filter callback for both queries: a candidate hit where the alpha mask cuts the surface
+// out is rejected, and the ray goes on to the next one (glTF alpha mode MASK).
+void alphaTestFilter(const RTCFilterFunctionNArguments* args) {
+  const auto* mask = static_cast<const AlphaMask*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const uint32_t tri = RTCHitN_primID(args->hit, args->N, i);
+    if (!mask->keeps(tri, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)))
+      args->valid[i] = 0;
+  }
+}
+
+bool anyAlphaMask(const Scene& scene) {
+  for (const Material& m : scene.materials)
+    if (m.textures.alphaCutoff >= 0) return true;
+  return false;
+}
+
 }  // namespace
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
@@ -81,6 +126,13 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.size()));
     for (size_t i = 0; i < mesh.size(); ++i)
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+    if (anyAlphaMask(scene)) {
+      impl_->alphaMask.reset(new AlphaMask{scene.materials, scene.textures, mesh.materialIds,
+                                           mesh.uvs, mesh.uvIndices});
+      rtcSetGeometryUserData(geometry, impl_->alphaMask.get());
+      rtcSetGeometryIntersectFilterFunction(geometry, alphaTestFilter);
+      rtcSetGeometryOccludedFilterFunction(geometry, alphaTestFilter);
+    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(impl_->scene, geometry, kTriangleGeometry);
     rtcReleaseGeometry(geometry);

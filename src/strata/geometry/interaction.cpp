@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "strata/materials/textured.h"
+
 namespace strata {
 
 namespace {
@@ -36,7 +38,7 @@ void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInt
 }
 
 void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit, float time,
-                         SurfaceInteraction& s) {
+                         const Material& material, TextureList textures, SurfaceInteraction& s) {
   const Vec3 p0 = mesh.vertexAt(tri, 0, time), p1 = mesh.vertexAt(tri, 1, time),
              p2 = mesh.vertexAt(tri, 2, time);
   const float b0 = 1.0f - hit.u - hit.v, b1 = hit.u, b2 = hit.v;
@@ -64,6 +66,35 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
   const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;
   s.dpdu = determinant != 0 ? (dp02 * dv12 - dp12 * dv02) / determinant : Vec3(0.0f);
   if (!(length(s.dpdu) > 0) || !isFinite(s.dpdu)) s.dpdu = someTangent(s.ng);
+
+  // The normal map turns ns within the tangent frame (T, B, ns) of glTF §3.7.2.1: T the mesh's
+  // tangent (interpolated) or else ∂p/∂u, made orthogonal to ns; B = cross(ns, T) · w. Without
+  // mesh tangents w makes B point towards −∂p/∂v: glTF's v runs down the image, and a normal
+  // map's +y is up (glTF §3.9.3), as in the tangents Blender's exporter writes.
+  const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
+  if (mapped == Vec3(0, 0, 1)) return;
+  Vec3 tangent = s.dpdu;
+  float handedness = 1;
+  if (mesh.hasTangents(tri)) {
+    const auto& ti = mesh.tangentIndices[tri];
+    const float bs[3] = {b0, b1, b2};
+    tangent = Vec3(0.0f);
+    for (int k = 0; k < 3; ++k) {
+      const auto& t = mesh.tangents[ti[k]];
+      tangent += Vec3(t[0], t[1], t[2]) * bs[k];
+    }
+    handedness = mesh.tangents[ti[0]][3] < 0 ? -1.0f : 1.0f;
+  } else if (determinant != 0) {
+    const Vec3 dpdv = (dp12 * du02 - dp02 * du12) / determinant;
+    handedness = dot(cross(s.ns, s.dpdu), dpdv) > 0 ? -1.0f : 1.0f;
+  }
+  const Vec3 t = tangent - s.ns * dot(s.ns, tangent);
+  if (!(length(t) > 0) || !isFinite(t)) return;
+  const Vec3 tn = normalize(t), bn = cross(s.ns, tn) * handedness;
+  const Vec3 n = normalize(tn * mapped.x + bn * mapped.y + s.ns * mapped.z);
+  // A mapped normal below the geometric surface would break ns's invariant (ng's side): keep the
+  // interpolated one there.
+  if (isFinite(n) && dot(n, s.ng) > 0) s.ns = n;
 }
 
 }  // namespace
@@ -75,8 +106,8 @@ SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, co
     sphereInteraction(sphere, ray, hit.t, s);
     s.material = &scene.materials[sphere.materialId];
   } else {
-    triangleInteraction(scene.mesh, hit.index, hit, ray.time, s);
     s.material = &scene.materials[scene.mesh.materialIds[hit.index]];
+    triangleInteraction(scene.mesh, hit.index, hit, ray.time, *s.material, scene.textures, s);
   }
   s.time = ray.time;
   s.frontFace = dot(s.ng, ray.direction) < 0;

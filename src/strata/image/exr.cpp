@@ -6,8 +6,8 @@
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
-#include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
@@ -133,9 +133,9 @@ TextureImage decodeExrImage(std::span<const unsigned char> bytes, const std::str
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w * h > kMaxTextureTexels)
-      throw InputError(name, "", "EXR of " + std::to_string(w) + " x " + std::to_string(h) +
-                                     " texels is beyond the limit of " +
-                                     std::to_string(kMaxTextureTexels));
+      throw InputError(name, "",
+                       "EXR of " + std::to_string(w) + " x " + std::to_string(h) +
+                           " texels is beyond the limit of " + std::to_string(kMaxTextureTexels));
     TextureImage out{int(w), int(h), std::vector<Rgba>(size_t(w * h))};
     static_assert(sizeof(Rgba) == 4 * sizeof(float));
     char* base = reinterpret_cast<char*>(out.texels.data()) -

@@ -1,6 +1,7 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// converges to the reference. On seven small scenes (one under a constant sky, two in motion) each
-// configuration's image is compared with a reference render (independent seed) block by block: z =
+// converges to the reference. On ten small scenes (one under a constant sky, two in motion, two
+// from glTF with textures, one of those under an environment map) each configuration's image is
+// compared with a reference render (independent seed) block by block: z =
 // (mean_t − mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
 // Šidák-corrected threshold over every comparison in this file. Deliberately wrong light samplers
 // must fail the same test: one whose probabilities claim 2 % more than it picks (under NEE: every
@@ -71,6 +72,12 @@ std::vector<TestScene> testScenes() {
   // Many lights: 64 small quads of powers over three decades, some hidden (scene/many_lights.h).
   scenes.push_back(
       {"many-lights", shrink(loadSceneByPathOrName("many-lights:64"), 4), 16384, 1024});
+  // glTF: textured base colour and roughness, a normal map, an alpha mask, metal and glass, lit by
+  // an emission-textured panel (NEE looks up the texture at its sample) — and the same objects
+  // under the sun-and-sky map (importance-sampled environment).
+  scenes.push_back(
+      {"textured-room", shrink(loadSceneByPathOrName("textured-room"), 6), 16384, 1024});
+  scenes.push_back({"textured-sky", shrink(loadSceneByPathOrName("textured-sky"), 6), 16384, 1024});
   return scenes;
 }
 

@@ -18,7 +18,7 @@
 #include "strata/integrators/presets.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
-#include "tests/support/stats.h"
+#include "tests/support/sky.h"
 
 namespace strata {
 namespace {
@@ -26,42 +26,12 @@ namespace {
 constexpr double kAlpha = 0.01;
 const Color kSky(0.5f, 1.0f, 2.0f);
 constexpr float kAlbedo = 0.6f;
+const EnvironmentDesc kConstantSky = test::constantSky(kSky);
 
-Scene skyScene() {
-  Scene scene;
-  scene.name = "sky";
-  Material white;
-  white.name = "white";
-  white.kind = DiffuseMaterial{Color(kAlbedo)};
-  scene.materials.push_back(white);
-  scene.environment = EnvironmentDesc{kSky};
-  scene.settings.width = scene.settings.height = 8;
-  return scene;
-}
-
-// A 20 × 20 quad in the plane y = 0, facing +y, seen from straight above so it fills the film;
-// its vertex normals (when tilt is given) lean by `tilt` radians towards +x.
 Scene planeScene(std::optional<float> tilt) {
-  Scene scene = skyScene();
-  TriangleMesh& mesh = scene.mesh;
-  mesh.positions = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
-  mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
-  mesh.materialIds = {0, 0};
-  if (tilt) {
-    mesh.normals = {{std::sin(*tilt), std::cos(*tilt), 0}};
-    mesh.normalIndices = {{0, 0, 0}, {0, 0, 0}};
-  }
-  scene.camera = {{0, 5, 0}, {0, 0, 0}, {0, 0, 1}, 30};
-  return scene;
+  return test::skyPlaneScene(kConstantSky, kAlbedo, tilt);
 }
-
-// A unit sphere seen from 3 units away through a field of view narrower than its silhouette.
-Scene sphereScene() {
-  Scene scene = skyScene();
-  scene.spheres.push_back({{0, 0, 0}, 1, 0});
-  scene.camera = {{0, 0, -3}, {0, 0, 0}, {0, 1, 0}, 20};
-  return scene;
-}
+Scene sphereScene() { return test::skySphereScene(kConstantSky, kAlbedo); }
 
 struct Case {
   const char* preset;
@@ -72,28 +42,16 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.preset << " at max dept
 
 class ConstantSky : public testing::TestWithParam<Case> {};
 
-// Checks every pixel (and channel) of a render against `expected`, and that the test resolves a
+// Checks every pixel (and channel) of a render against factor · sky, and that the test resolves a
 // 1 % error in the image mean.
 void expectEverywhere(const Scene& scene, double factor, const Case& c) {
   Settings settings = test::presetSettings(scene, c.preset);
   settings.maxDepth = c.maxDepth;
   const auto r = test::renderScene(scene, settings, 4096, 0, 3);
-  const int pixels = scene.settings.width * scene.settings.height;
-  const double z = test::zThreshold(kAlpha, pixels * 3);
-  for (int y = 0; y < scene.settings.height; ++y)
-    for (int x = 0; x < scene.settings.width; ++x)
-      for (int ch = 0; ch < 3; ++ch) {
-        const double expected = factor * kSky[ch];
-        const PixelStats& p = r.film.at(x, y);
-        ASSERT_NEAR(p.mean[ch], expected, z * std::sqrt(p.varianceOfMean(ch)) + 1e-5 * expected)
-            << c.preset << " pixel " << x << " " << y << " channel " << ch;
-      }
-  const double zMean = test::zThreshold(kAlpha, 3);
-  for (int ch = 0; ch < 3; ++ch) {
-    const test::Estimate e = test::imageMean(r.film, ch);
-    EXPECT_GT(std::fabs(e.mean - 1.01 * factor * kSky[ch]), zMean * std::sqrt(e.variance))
-        << "a 1 % error in the image mean would go unnoticed";
-  }
+  const Color expected = kSky * float(factor);
+  EXPECT_EQ(test::disagreementWithConstant(r.film, expected, kAlpha), "") << c.preset;
+  EXPECT_TRUE(test::resolvesRelativeError(r.film, expected, 0.01, kAlpha))
+      << "a 1 % error in the image mean would go unnoticed";
 }
 
 TEST_P(ConstantSky, DiffusePlaneReflectsAlbedoTimesSky) {
@@ -137,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, ConstantSky,
 
 // A camera ray that misses everything sees the sky itself.
 TEST(ConstantSky, EscapedCameraRaysSeeTheSky) {
-  Scene scene = skyScene();
+  Scene scene = test::skyScene(kConstantSky, kAlbedo);
   scene.camera = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 40};
   const auto r = test::renderScene(scene, test::presetSettings(scene, "mis"), 4);
   for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(r.film.at(3, 3).mean[ch], kSky[ch]);

@@ -5,6 +5,7 @@
 
 #include "strata/integrators/ris.h"
 #include "strata/materials/bsdf.h"
+#include "strata/materials/textured.h"
 #include "strata/sampling/mis.h"
 #include "strata/sampling/warps.h"
 
@@ -19,6 +20,11 @@ constexpr float kShadowEpsilon = 1e-4f;
 GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec3& n) {
   if (const auto* glossy = material.as<GlossyMaterial>())
     return {reflect(woWorld, n), glossy->roughness};
+  // Only where the specular lobe takes ≥ 90 % of the samples (metals, grazing dielectrics): the
+  // lobe term would starve a plastic's diffuse lobe of the lights away from the mirror direction.
+  if (const auto* mr = material.as<MetallicRoughnessMaterial>();
+      mr && mr->specularProbability({0, 0, dot(woWorld, n)}) >= 0.9f)
+    return {reflect(woWorld, n), mr->specularLobe().roughness};
   return {};
 }
 }  // namespace
@@ -26,10 +32,10 @@ GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec
 // What the integrator remembers of a path vertex: where, which BSDF, and how the ray that leaves
 // it was sampled (needed to weight the emission that ray finds).
 struct PathIntegrator::Vertex {
-  Vertex(const SurfaceInteraction& hit, const Vec3& woWorld)
+  Vertex(const SurfaceInteraction& hit, const Vec3& woWorld, TextureList textures)
       : hit(hit),
         frame(hit.frontFace ? hit.ns : -hit.ns),
-        bsdf(*hit.material, hit.frontFace),
+        bsdf(scatteringAt(*hit.material, textures, hit.uv), hit.frontFace),
         wo(frame.toLocal(woWorld)),
         ctx{hit.p, frame.n, hit.time, glossyLobeOf(*hit.material, woWorld, frame.n)} {}
 
@@ -125,8 +131,10 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 
   ++counters.rays;
   if (scene_.occluded(shadow)) return Color(0.0f);
 
-  const float weight =
-      settings_.mis == MisMode::None ? 1.0f : misWeight(sampled->pdf, continuationPdf(v, wi));
+  // A delta light's direction has density 0 under the BSDF: NEE is its only strategy.
+  const float weight = settings_.mis == MisMode::None || ls->delta
+                           ? 1.0f
+                           : misWeight(sampled->pdf, continuationPdf(v, wi));
   return f * ls->L * (std::fabs(wi.z) * weight * sampled->scale);
 }
 
@@ -176,7 +184,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     if (depth == settings_.maxDepth) break;
 
     const dims::Bounce dim = dims::bounce(depth);
-    Vertex& v = slots[depth & 1].emplace(hit, -ray.direction);
+    Vertex& v = slots[depth & 1].emplace(hit, -ray.direction, scene_.scene().textures);
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {

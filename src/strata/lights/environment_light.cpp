@@ -3,26 +3,119 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <vector>
 
 #include "strata/sampling/warps.h"
 
 namespace strata {
 
-EnvironmentLight::EnvironmentLight(const Color& radiance, float sceneRadius, uint32_t index)
-    : Light(Type::Infinite, index), radiance_(radiance), sceneRadius_(sceneRadius) {}
+namespace {
+
+constexpr double kTwoPiSquared = 2 * M_PI * M_PI;
+
+// cos θ at the top edge of row y of h rows (v = y / h).
+double cosThetaAtRow(int y, int h) { return std::cos(M_PI * y / h); }
+
+// Importance weights: luminance · sin θ at each row's centre.
+std::vector<float> importanceWeights(const Texture& map) {
+  const int w = map.width(), h = map.height();
+  std::vector<float> weights(size_t(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const float sinTheta = float(std::sin(M_PI * (y + 0.5) / h));
+    for (int x = 0; x < w; ++x)
+      weights[size_t(y) * w + x] = luminance(map.texel(x, y).rgb) * sinTheta;
+  }
+  return weights;
+}
+
+// The map's radiance averaged over the sphere: texel (x, y) subtends (2π / w) · (cos θ_top −
+// cos θ_bottom), exactly.
+Color meanOverSphere(const Texture& map) {
+  const int w = map.width(), h = map.height();
+  double sum[3] = {0, 0, 0};
+  for (int y = 0; y < h; ++y) {
+    const double solidAngle = 2 * M_PI / w * (cosThetaAtRow(y, h) - cosThetaAtRow(y + 1, h));
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) sum[c] += map.texel(x, y).rgb[c] * solidAngle;
+  }
+  return {float(sum[0] / (4 * M_PI)), float(sum[1] / (4 * M_PI)), float(sum[2] / (4 * M_PI))};
+}
+
+bool anyLight(const Texture& map) {
+  for (int y = 0; y < map.height(); ++y)
+    for (int x = 0; x < map.width(); ++x)
+      if (!isBlack(map.texel(x, y).rgb)) return true;
+  return false;
+}
+
+}  // namespace
+
+bool emitsLight(const EnvironmentDesc& sky) {
+  if (!sky.map) return !isBlack(sky.radiance);
+  return sky.scale > 0 && anyLight(*sky.map);
+}
+
+EnvironmentLight::EnvironmentLight(const EnvironmentDesc& sky, float sceneRadius,
+                                   EnvironmentSampling sampling, uint32_t index)
+    : Light(Type::Infinite, index),
+      constant_(sky.radiance),
+      map_(sky.map),
+      scale_(sky.scale),
+      cosRotation_(float(std::cos(sky.rotationDegrees * M_PI / 180))),
+      sinRotation_(float(std::sin(sky.rotationDegrees * M_PI / 180))),
+      sampling_(sampling),
+      meanRadiance_(map_ ? meanOverSphere(*map_) * scale_ : constant_),
+      sceneRadius_(sceneRadius) {
+  if (map_ && sampling_ == EnvironmentSampling::Importance)
+    distribution_.emplace(importanceWeights(*map_), map_->width(), map_->height());
+}
+
+Point2 EnvironmentLight::mapCoordinates(const Vec3& w) const {
+  // Undo the rotation: the map's own direction is R_y(−α) w.
+  const double x = double(w.x) * cosRotation_ - double(w.z) * sinRotation_;
+  const double z = double(w.x) * sinRotation_ + double(w.z) * cosRotation_;
+  const double phi = std::atan2(z, x), theta = std::atan2(std::hypot(x, z), double(w.y));
+  return {float(0.5 + phi / (2 * M_PI)), float(theta / M_PI)};
+}
+
+Vec3 EnvironmentLight::direction(Point2 uv) const {
+  const double phi = 2 * M_PI * (double(uv.x) - 0.5), theta = M_PI * double(uv.y);
+  const double x = std::sin(theta) * std::cos(phi), z = std::sin(theta) * std::sin(phi);
+  return {float(x * cosRotation_ + z * sinRotation_), float(std::cos(theta)),
+          float(z * cosRotation_ - x * sinRotation_)};
+}
+
+Color EnvironmentLight::radiance(const Vec3& w) const {
+  if (!map_) return constant_;
+  const Point2 uv = mapCoordinates(w);
+  return map_->texel(cellIndex(uv.x, map_->width()), cellIndex(uv.y, map_->height())).rgb * scale_;
+}
 
 std::optional<LightLiSample> EnvironmentLight::sampleLi(const LightSampleContext& ctx,
                                                         Point2 u) const {
-  const Vec3 wi = Frame(ctx.n).toWorld(sampleCosineHemisphere(u));
-  // The density from pdfLi itself, so that the two agree to the bit (also at the horizon).
+  Vec3 wi;
+  if (sampling_ == EnvironmentSampling::Uniform)
+    wi = sampleUniformSphere(u);
+  else if (distribution_)
+    wi = direction(distribution_->sample(u).uv);
+  else
+    wi = Frame(ctx.n).toWorld(sampleCosineHemisphere(u));
+  // The density from pdfLi itself, so that the two agree to the bit (also at the horizon, the
+  // poles and a texel's edge).
   const float pdf = pdfLi(ctx, wi, {});
-  if (!(pdf > 0)) return std::nullopt;
-  return LightLiSample{radiance_, wi, pdf, {}, true};
+  if (!(pdf > 0 && std::isfinite(pdf))) return std::nullopt;
+  return LightLiSample{radiance(wi), wi, pdf, {}, true};
 }
 
 float EnvironmentLight::pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3&) const {
-  const float cosTheta = dot(ctx.n, wi);
-  return cosTheta > 0 ? cosTheta * kInvPi : 0.0f;
+  if (sampling_ == EnvironmentSampling::Uniform) return pdfUniformSphere(wi);
+  if (!distribution_) {
+    const float cosTheta = dot(ctx.n, wi);
+    return cosTheta > 0 ? cosTheta * kInvPi : 0.0f;
+  }
+  const double sinTheta = std::hypot(double(wi.x), double(wi.z)) / length(wi);
+  if (!(sinTheta > 0)) return 0;
+  return float(distribution_->pdf(mapCoordinates(wi)) / (kTwoPiSquared * sinTheta));
 }
 
 Color EnvironmentLight::power() const {
@@ -30,7 +123,7 @@ Color EnvironmentLight::power() const {
   // would count as no importance at all in the light array.
   const double area = 4 * M_PI * M_PI * double(sceneRadius_) * double(sceneRadius_);
   auto channel = [&](float le) { return float(std::min<double>(FLT_MAX, le * area)); };
-  return {channel(radiance_.x), channel(radiance_.y), channel(radiance_.z)};
+  return {channel(meanRadiance_.x), channel(meanRadiance_.y), channel(meanRadiance_.z)};
 }
 
 }  // namespace strata

@@ -1,29 +1,77 @@
-// A constant environment ("environment": {"radiance": [r, g, b]}): radiance Le arrives from every
-// direction that escapes the scene.
+// The environment ("environment" in a scene file): radiance arriving from every direction that
+// escapes the scene — a constant sky, or an equirectangular (lat-long) map.
 //
-// NEE samples it cosine-weighted about the context's shading normal, pdf = cos θ / π on that
-// hemisphere and 0 below: a reflecting BSDF at the context scatters only into that hemisphere, so
-// this strategy covers every direction that can contribute (and NEE without MIS stays unbiased),
-// and for a diffuse surface the estimate Le · albedo has no variance at all from the cosine.
-// Its power, for light selection, is that of a sphere of the scene's bounding radius R bathed in
-// Le: Φ = π · 4πR² · Le (pbrt-v4's UniformInfiniteLight::Phi).
+// Mapping (+y up; Blender's equirectangular convention after its z-up → y-up export, and the u of
+// Khronos glTF-Sample-Viewer's panorama shader): for a direction d = (x, y, z),
+//   θ = acos(y) ∈ [0, π] from +y,  φ = atan2(z, x) ∈ (−π, π],
+//   u = 1/2 + φ / (2π),  v = θ / π,
+// so row 0 (v = 0) is the zenith, the image centre looks along +x, u = 3/4 along +z and the left
+// and right edges along −x, as seen from inside the sphere (not mirrored). rotation_degrees = α
+// turns the map about +y by the right-hand rule (counter-clockwise seen from above): what the
+// unrotated map shows in direction d is seen in direction R_y(α) d.
+//
+// Radiance: scale · the texel (u, v) lies in — nearest texel, piecewise constant. So Le, the
+// sampling density and pdfLi describe one and the same function, and closed forms (a map that is
+// L above the horizon and 0 below gives a diffuse floor exactly ρL) hold without filtering error;
+// the price is visible texels in a mirror when the map is coarse.
+//
+// NEE's strategies (--env-sampling):
+// - importance, with a map: a piecewise-constant distribution over texels ∝ luminance · sin θ of
+//   the row centre (sampling/distribution2d.h; PBR 3rd ed. §14.2.4, pbrt-v3 InfiniteAreaLight). A
+//   point (u, v) of density p(u, v) is direction d with dω = 2π² sin θ du dv, so
+//   pdf_ω = p(u, v) / (2π² sin θ). Texels of zero luminance have density 0: sampleLi never returns
+//   them, pdfLi is 0 there, and the path's own escape counts them (emissionWeight gives 1).
+// - importance, constant sky: cosine-weighted about the context's shading normal, pdf cos θ / π
+//   on that hemisphere — for a constant Le this is the exact importance of Le · cos θ (a diffuse
+//   surface's estimate then has no variance), and a reflecting BSDF scatters only into that
+//   hemisphere, so NEE without MIS still covers every contributing direction.
+// - uniform: uniform over the sphere, pdf 1/(4π), map or not.
+//
+// Power, for light selection: a sphere of the scene's bounding radius R bathed in the sky,
+// Φ = π · 4πR² · L̄ per channel, L̄ the radiance averaged over the sphere of directions (each
+// texel weighted by its exact solid angle) — pbrt-v4's ImageInfiniteLight::Phi, and for a constant
+// sky its UniformInfiniteLight::Phi.
 #pragma once
 
+#include <memory>
+#include <optional>
+
 #include "strata/lights/light.h"
+#include "strata/render/settings.h"
+#include "strata/sampling/distribution2d.h"
+#include "strata/scene/scene.h"
 
 namespace strata {
 
+// Whether the environment sends any light at all (a black sky or map, or scale 0, does not).
+bool emitsLight(const EnvironmentDesc& sky);
+
 class EnvironmentLight : public Light {
  public:
-  EnvironmentLight(const Color& radiance, float sceneRadius, uint32_t index = 0);
+  // sky.map's texels must be finite and ≥ 0 (the loader checks).
+  EnvironmentLight(const EnvironmentDesc& sky, float sceneRadius,
+                   EnvironmentSampling sampling = EnvironmentSampling::Importance,
+                   uint32_t index = 0);
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
-  Color Le(const Ray&) const override { return radiance_; }
+  Color Le(const Ray& ray) const override { return radiance(ray.direction); }
   Color power() const override;
 
+  // The radiance arriving from direction w (any length, not zero).
+  Color radiance(const Vec3& w) const;
+  // The map coordinates (u, v) ∈ [0, 1]² of direction w, and back (the mapping above).
+  Point2 mapCoordinates(const Vec3& w) const;
+  Vec3 direction(Point2 uv) const;
+
  private:
-  Color radiance_;
+  Color constant_;
+  std::shared_ptr<const Texture> map_;
+  float scale_;
+  float cosRotation_, sinRotation_;
+  EnvironmentSampling sampling_;
+  std::optional<Distribution2D> distribution_;  // a map under importance sampling
+  Color meanRadiance_;                          // over the sphere of directions
   float sceneRadius_;
 };
 

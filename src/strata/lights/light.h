@@ -14,9 +14,10 @@
 // - bounds(): where the light is, which way it faces and its power, for the light BVH
 //   (lights/light_bounds.h); none for infinite lights.
 //
-// Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite). Each is
-// χ²-tested in light_test.cpp. Adding one: its file, a line in RenderScene where the scene's
-// lights are made, its test.
+// Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite),
+// punctual_light.h (delta). Each sampled one is χ²-tested in light_test.cpp (delta lights against
+// their closed form). Adding one: its file, a line in RenderScene where the scene's lights are
+// made, its test.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +27,7 @@
 #include "strata/geometry/interaction.h"
 #include "strata/geometry/ray.h"
 #include "strata/lights/light_bounds.h"
+#include "strata/materials/textured.h"
 
 namespace strata {
 
@@ -39,16 +41,18 @@ struct LightSampleContext {
 };
 
 struct LightLiSample {
-  Color L;        // radiance arriving at ctx.p from the light along wi
-  Vec3 wi;        // unit direction from ctx.p towards the light
-  float pdf;      // solid-angle density of wi
-  Vec3 pLight;    // the point on the light (area lights); the shadow ray ends there
-  bool infinite;  // an infinite light: the shadow ray is unbounded
+  Color L;             // radiance arriving at ctx.p from the light along wi
+  Vec3 wi;             // unit direction from ctx.p towards the light
+  float pdf;           // solid-angle density of wi
+  Vec3 pLight;         // the point on the light (area lights); the shadow ray ends there
+  bool infinite;       // an infinite light: the shadow ray is unbounded
+  bool delta = false;  // a punctual light: pdf is the delta's weight 1, MIS weight 1
 };
 
 class Light {
  public:
-  enum class Type { Area, Infinite };
+  // Delta: punctual lights (punctual_light.h), which only NEE can find.
+  enum class Type { Area, Infinite, Delta };
 
   Light(Type type, uint32_t index) : type_(type), index_(index) {}
   virtual ~Light() = default;
@@ -71,13 +75,21 @@ class Light {
 
 // An emissive surface: a one-sided Lambertian emitter whose radiance is its material's emission
 // (the side the geometric normal faces; nothing behind).
+// With an emission texture (or an alpha mask) the radiance varies over the surface: `textures`
+// are the scene's, which the material refers to (materials/textured.h).
 class AreaLight : public Light {
  public:
-  AreaLight(const Material& material, uint32_t index)
-      : Light(Type::Area, index), material_(&material) {}
+  AreaLight(const Material& material, uint32_t index, TextureList textures = {})
+      : Light(Type::Area, index), material_(&material), textures_(textures) {}
+  // The untextured emission (the material's factor).
   const Color& emission() const { return material_->emission; }
+  Color emission(Point2 uv) const { return emissionAt(*material_, textures_, uv); }
+  bool textured() const {
+    return material_->textures.emission != MaterialTextures::kNone ||
+           material_->textures.alphaCutoff >= 0;
+  }
   Color L(const SurfaceInteraction& hit, const Vec3& w) const override {
-    return dot(hit.ng, w) > 0 ? emission() : Color(0.0f);
+    return dot(hit.ng, w) > 0 ? emission(hit.uv) : Color(0.0f);
   }
 
  protected:
@@ -89,6 +101,7 @@ class AreaLight : public Light {
 
  private:
   const Material* material_;
+  TextureList textures_;
 };
 
 }  // namespace strata

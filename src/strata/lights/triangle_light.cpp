@@ -58,14 +58,34 @@ std::optional<Vec3d> sampleSphericalTriangle(const Vec3d& a, const Vec3d& b, con
 }  // namespace
 
 TriangleLight::TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2,
-                             const Material& material, TriangleSampling mode, uint32_t index)
-    : AreaLight(material, index),
+                             const Material& material, TriangleSampling mode, uint32_t index,
+                             TextureList textures, const Uvs& uvs)
+    : AreaLight(material, index, textures),
       p0_(p0),
       p1_(p1),
       p2_(p2),
       n_(normalize(cross(p1 - p0, p2 - p0))),
       area_(0.5f * length(cross(p1 - p0, p2 - p0))),
-      mode_(mode) {}
+      uvs_(uvs),
+      meanEmission_(emission()),
+      mode_(mode) {
+  if (!textured()) return;
+  // The mean over the triangle: the centroids of the n² sub-triangles of a regular subdivision
+  // (upright and inverted ones alike, each of area A/n²).
+  constexpr int n = 16;
+  Color sum(0.0f);
+  auto at = [&](float b1, float b2) {
+    const float b0 = 1 - b1 - b2;
+    return emission({uvs[0].x * b0 + uvs[1].x * b1 + uvs[2].x * b2,
+                     uvs[0].y * b0 + uvs[1].y * b1 + uvs[2].y * b2});
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      sum += at((i + 1.0f / 3) / n, (j + 1.0f / 3) / n);
+      if (i + j + 1 < n) sum += at((i + 2.0f / 3) / n, (j + 2.0f / 3) / n);
+    }
+  meanEmission_ = max(sum / float(n * n), emission() * 1e-4f);
+}
 
 // Whether `ref` is on the emitting side of the triangle's plane (strictly).
 bool TriangleLight::inFront(const Vec3& ref) const {
@@ -103,7 +123,7 @@ std::optional<LightLiSample> TriangleLight::finish(const Vec3& ref, const Vec3& 
   const float distance = length(d);
   if (!(distance > 0) || !(pdf > 0) || !std::isfinite(pdf)) return std::nullopt;
   // Only reached with ref in front of the plane (sampleLi checks), so the emitting side is seen.
-  return LightLiSample{emission(), d / distance, pdf, p, false};
+  return LightLiSample{emissionAtPoint(p), d / distance, pdf, p, false};
 }
 
 std::optional<LightLiSample> TriangleLight::sampleArea(const Vec3& ref, Point2 u) const {
@@ -154,6 +174,17 @@ float TriangleLight::pdfLi(const LightSampleContext& ctx, const Vec3&, const Vec
     if (omega > 0) return float(1.0 / omega);
   }
   return areaToSolidAngle(ctx.p, pLight, n_, area_, true);
+}
+
+Color TriangleLight::emissionAtPoint(const Vec3& p) const {
+  if (!textured()) return emission();
+  // Barycentrics of p from the sub-triangle areas (p lies on the triangle).
+  const Vec3 e1 = p1_ - p0_, e2 = p2_ - p0_, d = p - p0_;
+  const float whole = dot(cross(e1, e2), n_);
+  const float b1 = dot(cross(d, e2), n_) / whole, b2 = dot(cross(e1, d), n_) / whole;
+  const float b0 = 1 - b1 - b2;
+  return emission({uvs_[0].x * b0 + uvs_[1].x * b1 + uvs_[2].x * b2,
+                   uvs_[0].y * b0 + uvs_[1].y * b1 + uvs_[2].y * b2});
 }
 
 }  // namespace strata

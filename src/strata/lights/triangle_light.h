@@ -5,10 +5,18 @@
 // triangles") samples the solid angle the triangle subtends uniformly, removing the 1/d² variance
 // near large lights. Seen from behind or edge-on, sampleLi gives nullopt and pdfLi 0.
 //
+// A textured emitter (materials/textured.h) is still sampled uniformly (by area or solid angle,
+// not by its texture); the radiance of each sample is looked up at its uv, and the power the
+// light array and BVH weigh it by is the texture's mean over the triangle (a 16 × 16 grid of
+// sub-triangle centroids), floored at 1e-4 of the untextured power: selection must never give a
+// light that emits somewhere probability 0.
+//
 // pdfLi does not trust a normal from outside: the triangle's normal is
 // normalize(cross(p1 − p0, p2 − p0)), bit for bit what SurfaceInteraction::ng is, so pdfLi
 // evaluates exactly the expression sampleLi evaluated for the same point.
 #pragma once
+
+#include <array>
 
 #include "strata/lights/light.h"
 #include "strata/render/settings.h"
@@ -17,13 +25,17 @@ namespace strata {
 
 class TriangleLight : public AreaLight {
  public:
+  using Uvs = std::array<Point2, 3>;
+  // The corners' texture coordinates, as SurfaceInteraction interpolates them.
+  static constexpr Uvs kDefaultUvs = {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
   TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Material& material,
-                TriangleSampling mode, uint32_t index = 0);
+                TriangleSampling mode, uint32_t index = 0, TextureList textures = {},
+                const Uvs& uvs = kDefaultUvs);
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
-  // Φ = π · A · Le (per channel): a one-sided Lambertian emitter.
-  Color power() const override { return emission() * (kPi * area_); }
+  // Φ = π · A · Le (per channel): a one-sided Lambertian emitter; Le the mean over the triangle.
+  Color power() const override { return meanEmission_ * (kPi * area_); }
   // The triangle, its normal (a cone of angle 0), Lambertian emission.
   std::optional<LightBounds> bounds() const override {
     LightBounds b;
@@ -45,8 +57,12 @@ class TriangleLight : public AreaLight {
   std::optional<LightLiSample> sampleArea(const Vec3& ref, Point2 u) const;
   std::optional<LightLiSample> sampleSpherical(const Vec3& ref, Point2 u, double omega) const;
 
+  Color emissionAtPoint(const Vec3& p) const;
+
   Vec3 p0_, p1_, p2_, n_;
   float area_;
+  Uvs uvs_;
+  Color meanEmission_;
   TriangleSampling mode_;
 };
 

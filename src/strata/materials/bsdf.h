@@ -12,25 +12,30 @@ namespace strata {
 
 class Bsdf {
  public:
-  Bsdf(const Material& material, bool entering) : material_(&material), entering_(entering) {}
+  // `kind`: the material's scattering parameters at the point (textures applied:
+  // materials/textured.h).
+  Bsdf(const MaterialKind& kind, bool entering) : kind_(kind), entering_(entering) {}
+  // An untextured material's BSDF.
+  Bsdf(const Material& material, bool entering) : Bsdf(material.kind, entering) {}
 
   Color eval(const Vec3& wo, const Vec3& wi) const {
-    return std::visit([&](const auto& k) { return k.eval(wo, wi, entering_); }, material_->kind);
+    return std::visit([&](const auto& k) { return k.eval(wo, wi, entering_); }, kind_);
   }
   float pdf(const Vec3& wo, const Vec3& wi) const {
-    return std::visit([&](const auto& k) { return k.pdf(wo, wi, entering_); }, material_->kind);
+    return std::visit([&](const auto& k) { return k.pdf(wo, wi, entering_); }, kind_);
   }
   // u picks the direction, uLobe the lobe (reflection or refraction of a dielectric).
   std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe) const {
     // The frame faces wo, so wo.z ≤ 0 only at (or rounding past) the horizon: nothing to scatter.
     if (wo.z <= 0) return std::nullopt;
-    return std::visit([&](const auto& k) { return k.sample(wo, u, uLobe, entering_); },
-                      material_->kind);
+    return std::visit([&](const auto& k) { return k.sample(wo, u, uLobe, entering_); }, kind_);
   }
-  bool isSpecular() const { return material_->isSpecular(); }
+  bool isSpecular() const {
+    return std::visit([](const auto& k) { return k.kSpecular; }, kind_);
+  }
 
  private:
-  const Material* material_;  // a pointer, so a Bsdf (and a path vertex) can be reassigned
+  MaterialKind kind_;  // a copy (a few floats), so a Bsdf (and a path vertex) can be reassigned
   bool entering_;
 };
 

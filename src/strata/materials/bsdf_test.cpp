@@ -1,7 +1,8 @@
 // Every check here compares against a number derived from a stated false-alarm rate or from float
 // rounding, so a wrong BSDF fails: χ² of sample() against pdf() (and of the visible-normal sampler
 // against D_wo), sample weights against eval·cos/pdf, dielectric lobe frequencies against Fresnel,
-// the laws of reflection and refraction, and white-furnace energy balances.
+// the laws of reflection and refraction, and white-furnace energy balances (for glTF's
+// metallic-roughness kind also the bound ρ ≤ 1, which glTF's own fresnel_mix breaks).
 #include "strata/materials/bsdf.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "strata/core/random.h"
+#include "strata/sampling/warps.h"
 #include "tests/support/chi2.h"
 #include "tests/support/stats.h"
 
@@ -29,10 +31,26 @@ using test::chi2TestDirections;
 constexpr double kAlpha = 0.01;
 constexpr std::array<float, 4> kRoughness{0.05f, 0.2f, 0.5f, 1.0f};
 constexpr std::array<float, 4> kThetaDeg{0.0f, 30.0f, 60.0f, 85.0f};
+
+// glTF metallic-roughness parameter sets: each lobe alone, both mixed, narrow and wide lobes.
+struct MetallicRoughnessCase {
+  const char* name;
+  Color baseColor;
+  float metallic, roughness;
+};
+const std::array<MetallicRoughnessCase, 4> kMetallicRoughness{{
+    {"rough_dielectric", {0.8f, 0.3f, 0.2f}, 0.0f, 0.7f},
+    {"glossy_dielectric", {0.2f, 0.4f, 0.8f}, 0.0f, 0.3f},
+    {"smooth_metal", {0.95f, 0.64f, 0.54f}, 1.0f, 0.2f},
+    {"half_metal", {0.5f, 0.7f, 0.9f}, 0.5f, 0.5f},
+}};
+
 // Šidák over the χ² cases of this file that must pass (diffuse, then the glossy BSDF and the
-// visible-normal sampler on the roughness × angle grid), so together they raise a false alarm 1 %
-// of the time. The rejection tests must fail at the same per-case level.
-constexpr int kChi2Cases = 1 + 2 * int(kRoughness.size() * kThetaDeg.size());
+// visible-normal sampler on the roughness × angle grid, then metallic-roughness on its cases ×
+// angles), so together they raise a false alarm 1 % of the time. The rejection tests must fail at
+// the same per-case level.
+constexpr int kChi2Cases = 1 + 2 * int(kRoughness.size() * kThetaDeg.size()) +
+                           int(kMetallicRoughness.size() * kThetaDeg.size());
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 // Two computations of one float expression along different paths agree to a few ulps; 1e-4 leaves
 // room for the ≈10 roundings in each without hiding any modelling error.
@@ -69,10 +87,41 @@ Material dielectric(float ior) {
   return m;
 }
 
+Material metallicRoughness(Color baseColor, float metallic, float roughness) {
+  Material m;
+  m.kind = MetallicRoughnessMaterial{baseColor, metallic, roughness};
+  return m;
+}
+
+Material metallicRoughness(const MetallicRoughnessCase& c) {
+  return metallicRoughness(c.baseColor, c.metallic, c.roughness);
+}
+
+std::string describe(const Material& material) {
+  std::string d(material.kindName());
+  if (const auto* g = material.as<GlossyMaterial>())
+    d += ", roughness " + std::to_string(g->roughness);
+  if (const auto* mr = material.as<MetallicRoughnessMaterial>())
+    d += ", metallic " + std::to_string(mr->metallic) + ", roughness " +
+         std::to_string(mr->roughness);
+  return d;
+}
+
 std::optional<Vec3> sampledDirection(const Bsdf& bsdf, const Vec3& wo, Point2 u) {
   const std::optional<BsdfSample> s = bsdf.sample(wo, u, 0.5f);
   if (!s) return std::nullopt;
   return s->wi;
+}
+
+// For kinds with several lobes: the χ² helper hands out two uniform numbers per sample, and the
+// lobe takes a third from a stream of its own (the helper calls `sample` sequentially).
+std::function<std::optional<Vec3>(Point2)> sampledDirectionWithLobe(const Bsdf& bsdf,
+                                                                    const Vec3& wo) {
+  return [&bsdf, wo, lobes = RandomStream(31, 0, 0)](Point2 u) mutable -> std::optional<Vec3> {
+    const std::optional<BsdfSample> s = bsdf.sample(wo, u, lobes.get1D());
+    if (!s) return std::nullopt;
+    return s->wi;
+  };
 }
 
 // The shared χ² helper bins in (cos θ, φ) about its +z axis, where bins are thin rings: a lobe of
@@ -218,6 +267,67 @@ TEST(Bsdf, Chi2RejectsA10PercentRoughnessErrorOfANarrowLobe) {
   EXPECT_FALSE(r.passes(kCaseAlpha)) << r.describe();
 }
 
+using MetallicRoughnessGridCase = std::tuple<MetallicRoughnessCase, float>;  // θo in degrees
+
+std::string metallicRoughnessCaseName(
+    const testing::TestParamInfo<MetallicRoughnessGridCase>& info) {
+  return std::string(std::get<0>(info.param).name) + "_theta" +
+         std::to_string(int(std::get<1>(info.param)));
+}
+
+class MetallicRoughnessChi2 : public testing::TestWithParam<MetallicRoughnessGridCase> {};
+
+// Both lobes at once: the lobe choice, the visible-normal and the cosine sampler against the
+// mixture pdf p_s pdf_ggx + (1 − p_s) cos θi / π.
+TEST_P(MetallicRoughnessChi2, SampleMatchesPdf) {
+  const auto [parameters, thetaDeg] = GetParam();
+  const Material material = metallicRoughness(parameters);
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(thetaDeg);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo),
+                                         [&](const Vec3& wi) { return bsdf.pdf(wo, wi); });
+  RecordProperty("chi2", r.describe());
+  RecordProperty("specular_probability",
+                 std::to_string(material.as<MetallicRoughnessMaterial>()->specularProbability(wo)));
+  EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+  EXPECT_LE(r.pdfIntegral, 1.0 + 1e-3) << r.describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Bsdf, MetallicRoughnessChi2,
+                         testing::Combine(testing::ValuesIn(kMetallicRoughness),
+                                          testing::ValuesIn(kThetaDeg)),
+                         metallicRoughnessCaseName);
+
+// The mistakes a one-sample mixture typically makes, on the rough dielectric (p_s at its floor
+// 0.1, far from ½) and the half metal: the χ² must reject them at the level the cases above pass.
+TEST(Bsdf, Chi2RejectsAMetallicRoughnessPdfThatForgetsTheLobeProbability) {
+  // ½ pdf_ggx + ½ pdf_cos: normalised, but not the density the lobe choice makes.
+  const MetallicRoughnessMaterial kind{{0.8f, 0.3f, 0.2f}, 0.0f, 0.7f};
+  Material material;
+  material.kind = kind;
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(30);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo), [&](const Vec3& wi) {
+    return 0.5 * kind.specularLobe().pdf(wo, wi, true) + 0.5 * pdfCosineHemisphere(wi);
+  });
+  RecordProperty("chi2", r.describe());
+  EXPECT_FALSE(r.passes(kCaseAlpha)) << r.describe();
+}
+
+TEST(Bsdf, Chi2RejectsAMetallicRoughnessPdfOfOneLobeAlone) {
+  // The chosen lobe's own pdf, as a MIS weight computed from the specular sample alone would use.
+  const MetallicRoughnessMaterial kind{{0.5f, 0.7f, 0.9f}, 0.5f, 0.5f};
+  Material material;
+  material.kind = kind;
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(30);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo), [&](const Vec3& wi) {
+    return double(kind.specularLobe().pdf(wo, wi, true));
+  });
+  RecordProperty("chi2", r.describe());
+  EXPECT_FALSE(r.passes(kCaseAlpha)) << r.describe();
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sample weights and pdfs agree with eval() and pdf(): the pdf exactly (it is the same density),
 // the weight to rounding (it is computed in closed form, not as the quotient)
@@ -226,15 +336,16 @@ TEST(Bsdf, SampleWeightIsEvalCosOverPdf) {
   const Color tint(0.9f, 0.5f, 0.2f);
   std::vector<Material> materials{diffuse(tint)};
   for (float roughness : kRoughness) materials.push_back(glossy(roughness, tint));
+  for (const MetallicRoughnessCase& c : kMetallicRoughness)
+    materials.push_back(metallicRoughness(c));
+  materials.push_back(metallicRoughness(tint, 0.0f, 0.0f));  // α at its floor: a mirror-like lobe
   std::vector<float> angles(kThetaDeg.begin(), kThetaDeg.end());
   angles.push_back(89.9f);
   constexpr int n = 20'000;
   for (const Material& material : materials) {
     const Bsdf bsdf(material, true);
     for (float thetaDeg : angles) {
-      const GlossyMaterial* g = material.as<GlossyMaterial>();
-      SCOPED_TRACE(std::string(material.kindName()) + ", roughness " +
-                   std::to_string(g ? g->roughness : 0.0f) + ", theta " + std::to_string(thetaDeg));
+      SCOPED_TRACE(describe(material) + ", theta " + std::to_string(thetaDeg));
       const Vec3 wo = direction(thetaDeg);
       int accepted = 0, mismatches = 0;
       std::string first;
@@ -289,9 +400,43 @@ TEST(Bsdf, GlossyStaysFiniteAtGrazingAnglesAndZeroRoughness) {
   }
 }
 
+TEST(Bsdf, MetallicRoughnessStaysFiniteAndBoundedAtGrazingAnglesAndZeroRoughness) {
+  const Color tint(0.9f, 0.5f, 0.2f);
+  for (float metallic : {0.0f, 0.5f, 1.0f})
+    for (float roughness : {0.0f, 0.05f, 0.5f, 1.0f}) {
+      const MetallicRoughnessMaterial kind{tint, metallic, roughness};
+      Material material;
+      material.kind = kind;
+      const Bsdf bsdf(material, true);
+      for (float cosTheta : {1.0f, 1e-2f, 1e-4f, 1e-6f}) {
+        SCOPED_TRACE(describe(material) + ", cos " + std::to_string(cosTheta));
+        const float sinTheta = std::sqrt(1 - cosTheta * cosTheta);
+        const Vec3 wo(sinTheta * 0.6f, sinTheta * 0.8f, cosTheta);
+        // weight = f cos / (p_s pdf_ggx + (1 − p_s) pdf_cos) ≤ F G2/G1 / p_s + T_o T_i c / (1 −
+        // p_s) (each part of f over its own part of the pdf), with F, G2/G1, the transmittances T
+        // and the diffuse colour c all ≤ 1.
+        const float ps = kind.specularProbability(wo);
+        const float bound =
+            (1 / ps + (isBlack(kind.diffuseColor()) ? 0 : 1 / (1 - ps))) * (1 + kRoundingTolerance);
+        int bad = 0;
+        for (int k = 0; k < 10'000; ++k) {
+          RandomStream sampler(11, 0, k);
+          const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
+          if (!s) continue;
+          const Color f = bsdf.eval(wo, s->wi);
+          bad += !(isFinite(s->weight) && isFinite(f) && std::isfinite(s->pdf) && s->pdf > 0 &&
+                   s->weight.x >= 0 && s->weight.z >= 0 && maxComponent(s->weight) <= bound);
+        }
+        EXPECT_EQ(bad, 0);
+      }
+      EXPECT_FALSE(bsdf.sample({1, 0, 0}, {0.3f, 0.6f}, 0.5f)) << "wo on the horizon";
+    }
+}
+
 TEST(Bsdf, NonDeltaLobesVanishOffTheReflectionSide) {
   const Vec3 up = direction(30), down = direction(120);
-  for (const Material& material : {diffuse(Color(0.5f)), glossy(0.3f)}) {
+  for (const Material& material :
+       {diffuse(Color(0.5f)), glossy(0.3f), metallicRoughness(Color(0.5f), 0.5f, 0.5f)}) {
     const Bsdf bsdf(material, true);
     for (const auto& [wo, wi] : {std::pair{up, down}, std::pair{down, up}, std::pair{down, down}}) {
       EXPECT_TRUE(isBlack(bsdf.eval(wo, wi)));
@@ -495,13 +640,14 @@ struct Albedo {
   MeanEstimate bySampling, byUniform;
 };
 
+// The lobe is picked by a fifth random number, after the four the directions use.
 Albedo estimateAlbedo(const Bsdf& bsdf, const Vec3& wo, int n) {
   Albedo a;
   for (int k = 0; k < n; ++k) {
     RandomStream sampler(23, 0, k);
-    const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), 0.5f);
+    const Point2 uSample = sampler.get2D(), u = sampler.get2D();
+    const std::optional<BsdfSample> s = bsdf.sample(wo, uSample, sampler.get1D());
     a.bySampling.add(s ? s->weight.x : 0.0);
-    const Point2 u = sampler.get2D();
     const double z = u.x, r = std::sqrt(1 - z * z), phi = 2 * M_PI * u.y;
     const Vec3 wi(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
     a.byUniform.add(bsdf.eval(wo, wi).x * wi.z * 2 * M_PI);
@@ -557,6 +703,153 @@ TEST(Bsdf, GlossyAlbedoAtUnitRoughnessAndNormalIncidenceIsOneMinusLn2) {
   const double expected = 1 - std::log(2.0), z = test::zThreshold(kAlpha, 2);
   EXPECT_NEAR(a.bySampling.mean, expected, z * a.bySampling.standardError());
   EXPECT_NEAR(a.byUniform.mean, expected, z * a.byUniform.standardError());
+}
+
+// glTF metallic-roughness with a white base, so every channel is the worst case: the albedo is
+// linear in the base colour (metallic_roughness.h).
+constexpr std::array<float, 3> kFurnaceMetallic{0.0f, 0.5f, 1.0f};
+constexpr std::array<float, 5> kFurnaceRoughness{0.01f, 0.05f, 0.2f, 0.5f, 1.0f};
+constexpr std::array<float, 5> kFurnaceThetaDeg{0.0f, 30.0f, 60.0f, 85.0f, 89.5f};
+using MetallicRoughnessFurnaceCase = std::tuple<float, float, float>;  // metallic, roughness, θo
+
+std::string metallicRoughnessFurnaceName(
+    const testing::TestParamInfo<MetallicRoughnessFurnaceCase>& info) {
+  const auto [metallic, roughness, thetaDeg] = info.param;
+  std::string name = "metallic" + std::to_string(metallic).substr(0, 3) + "_roughness" +
+                     std::to_string(roughness).substr(0, 4) + "_theta" +
+                     std::to_string(thetaDeg).substr(0, 4);
+  std::replace(name.begin(), name.end(), '.', '_');
+  return name;
+}
+
+class MetallicRoughnessFurnace : public testing::TestWithParam<MetallicRoughnessFurnaceCase> {};
+
+TEST_P(MetallicRoughnessFurnace, AlbedoIsAtMostOne) {
+  const auto [metallic, roughness, thetaDeg] = GetParam();
+  const Material material = metallicRoughness(Color(1.0f), metallic, roughness);
+  const Bsdf bsdf(material, true);
+  const Albedo a = estimateAlbedo(bsdf, direction(thetaDeg), 200'000);
+  const int cases =
+      int(kFurnaceMetallic.size() * kFurnaceRoughness.size() * kFurnaceThetaDeg.size());
+  const double z = test::zThreshold(kAlpha, 2 * cases);
+  RecordProperty("albedo", std::to_string(a.bySampling.mean));
+  EXPECT_LE(a.bySampling.mean, 1.0 + z * a.bySampling.standardError());
+  // Where both lobes are wide (α ≥ 0.25) the uniform estimator is reliable, and it does not use
+  // sample() or pdf(): agreement says the one-sample mixture's weights are unbiased.
+  if (roughness >= 0.5f) {
+    const double se = std::hypot(a.bySampling.standardError(), a.byUniform.standardError());
+    EXPECT_NEAR(a.bySampling.mean, a.byUniform.mean, z * se);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bsdf, MetallicRoughnessFurnace,
+                         testing::Combine(testing::ValuesIn(kFurnaceMetallic),
+                                          testing::ValuesIn(kFurnaceRoughness),
+                                          testing::ValuesIn(kFurnaceThetaDeg)),
+                         metallicRoughnessFurnaceName);
+
+TEST(Bsdf, MetallicRoughnessWhiteMetalFurnaceIsOneAsAlphaGoesToZero) {
+  // F = 1 and no diffuse lobe: ρ = E[G2/G1], whose Smith loss at α = roughness² = 1e-4 is below
+  // Λ ≈ α² tan²θ / 4 = 3e-7 at 85°: the mean must be 1 to its standard error plus the rounding of
+  // the weight. (With α = roughness, the loss at 85° would be 3e-3.)
+  const Material material = metallicRoughness(Color(1.0f), 1.0f, 0.01f);
+  const Bsdf bsdf(material, true);
+  const double z = test::zThreshold(kAlpha, int(kThetaDeg.size()));
+  for (float thetaDeg : kThetaDeg) {
+    const Albedo a = estimateAlbedo(bsdf, direction(thetaDeg), 200'000);
+    EXPECT_NEAR(a.bySampling.mean, 1.0, z * a.bySampling.standardError() + kRoundingTolerance)
+        << thetaDeg;
+  }
+}
+
+TEST(Bsdf, MetallicRoughnessWhiteDielectricAlbedoAsAlphaGoesToZeroIsInClosedForm) {
+  // At α → 0 the specular lobe is a mirror reflecting F(cos θo), and the diffuse albedo is
+  // (1 − F(cos θo)) (1 − F̄) with F̄ = 2∫ F(μ) μ dμ = F0 + (1 − F0)/21 (F0 = 0.04, Schlick): the
+  // constants of the model, checked absolutely.
+  const Material material = metallicRoughness(Color(1.0f), 0.0f, 0.01f);
+  const Bsdf bsdf(material, true);
+  const std::array<double, 3> angles{0, 60, 85};
+  const double z = test::zThreshold(kAlpha, int(angles.size()));
+  const double f0 = 0.04, fBar = f0 + (1 - f0) / 21;
+  for (double thetaDeg : angles) {
+    const double cosTheta = std::cos(thetaDeg * M_PI / 180);
+    const double f = f0 + (1 - f0) * std::pow(1 - cosTheta, 5);
+    const Albedo a = estimateAlbedo(bsdf, direction(thetaDeg), 200'000);
+    EXPECT_NEAR(a.bySampling.mean, f + (1 - f) * (1 - fBar), z * a.bySampling.standardError())
+        << thetaDeg;
+  }
+}
+
+TEST(Bsdf, MetallicRoughnessFurnaceRejectsGltfFresnelMix) {
+  // glTF's fresnel_mix weighs the diffuse by 1 − F(wo·h) per direction pair (Appendix B). At
+  // grazing wo its albedo exceeds 1 (metallic_roughness.h), and the furnace bound above must say
+  // so: E[f_gltf cos θi / pdf] with this kind's own sampler, whose pdf covers every direction.
+  const MetallicRoughnessMaterial kind{Color(1.0f), 0.0f, 0.05f};
+  Material material;
+  material.kind = kind;
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(85);
+  MeanEstimate gltf;
+  for (int k = 0; k < 200'000; ++k) {
+    RandomStream sampler(37, 0, k);
+    const std::optional<BsdfSample> s = bsdf.sample(wo, sampler.get2D(), sampler.get1D());
+    if (!s) {
+      gltf.add(0);
+      continue;
+    }
+    const Color fresnel = schlickFresnel(kind.specularF0(), dot(wo, normalize(wo + s->wi)));
+    const Color f = fresnel * kind.specularLobe().eval(wo, s->wi, true) +
+                    (Color(1.0f) - fresnel) * kind.diffuseColor() * kInvPi;
+    gltf.add(f.x * s->wi.z / s->pdf);
+  }
+  const int cases =
+      int(kFurnaceMetallic.size() * kFurnaceRoughness.size() * kFurnaceThetaDeg.size());
+  const double z = test::zThreshold(kAlpha, 2 * cases);
+  RecordProperty("albedo", std::to_string(gltf.mean));
+  EXPECT_GT(gltf.mean, 1.0 + z * gltf.standardError());
+}
+
+TEST(Bsdf, MetallicRoughnessWhiteMetalIsTheGlossyLobeWithAlphaRoughnessSquared) {
+  // F0 = base = 1 makes Schlick exactly 1, and metallic 1 leaves no diffuse lobe to choose.
+  for (float roughness : {0.0f, 0.1f, 0.5f, 1.0f}) {
+    const MetallicRoughnessMaterial kind{Color(1.0f), 1.0f, roughness};
+    const GlossyMaterial lobe{Color(1.0f), std::max(roughness * roughness, kMinGgxAlpha)};
+    for (int k = 0; k < 1000; ++k) {
+      RandomStream sampler(41, 0, k);
+      const Point2 u = sampler.get2D(), v = sampler.get2D();
+      const Vec3 wo = direction(89.5 * u.x, 2 * M_PI * u.y),
+                 wi = direction(89.5 * v.x, 2 * M_PI * v.y);
+      ASSERT_EQ(kind.specularProbability(wo), 1.0f) << k;
+      ASSERT_EQ(kind.eval(wo, wi, true), lobe.eval(wo, wi, true)) << k;
+      ASSERT_EQ(kind.pdf(wo, wi, true), lobe.pdf(wo, wi, true)) << k;
+    }
+  }
+}
+
+TEST(Bsdf, MetallicRoughnessReadsGltfFieldsAndRanges) {
+  // glTF's factors: base colour, metallic and perceptual roughness, each in [0, 1].
+  struct Recorder : MaterialReader {
+    mutable std::vector<std::tuple<std::string, double, double>> calls;
+    Color color(std::string_view field, float min, float max) const override {
+      calls.emplace_back(field, min, max);
+      return {0.1f, 0.2f, 0.3f};
+    }
+    float number(std::string_view field, double min, double max) const override {
+      calls.emplace_back(field, min, max);
+      return field == "metallic" ? 0.4f : 0.5f;
+    }
+  } reader;
+  const MetallicRoughnessMaterial kind = MetallicRoughnessMaterial::read(reader);
+  EXPECT_EQ(kind.baseColor, Color(0.1f, 0.2f, 0.3f));
+  EXPECT_EQ(kind.metallic, 0.4f);
+  EXPECT_EQ(kind.roughness, 0.5f);
+  using Call = std::tuple<std::string, double, double>;
+  EXPECT_EQ(reader.calls,
+            (std::vector<Call>{{"base_color", 0, 1}, {"metallic", 0, 1}, {"roughness", 0, 1}}));
+  for (const auto& [field, min, max] : reader.calls)
+    EXPECT_NE(std::find(kind.kFields.begin(), kind.kFields.end(), std::string_view(field)),
+              kind.kFields.end())
+        << field;
 }
 
 TEST(Bsdf, DielectricFurnaceConservesEnergy) {

@@ -6,11 +6,6 @@
 namespace strata {
 namespace {
 
-// Roughness 0 would make D a delta that eval() cannot represent. At α = 1e-4 the surface is a
-// mirror for every practical purpose, yet α² = 1e-8 and the squared denominators of D (≥ 1e-16)
-// stay far above the float underflow limit, so D, pdf and weight remain finite.
-constexpr float kMinAlpha = 1e-4f;
-
 // |cos θ| (1 + 2Λ(w)) for GGX, where Λ(w) = (√(1 + α² tan²θ) − 1) / 2 (Heitz 2014,
 // "Understanding the Masking-Shadowing Function", eq. 72). Expressed without tan θ, so it stays
 // finite at the horizon; every Smith term below is a ratio of these roots and the cosines, which
@@ -25,7 +20,7 @@ Color GlossyMaterial::eval(const Vec3& wo, const Vec3& wi, bool) const {
   if (wo.z <= 0 || wi.z <= 0) return Color(0.0f);
   // f = R D G2 / (4 cos θo cos θi) with the height-correlated Smith G2 = 1 / (1 + Λo + Λi)
   // (Heitz 2014, eq. 99) = 2 cos θo cos θi / (root_o cos θi + root_i cos θo): the cosines cancel.
-  const float alpha = std::max(roughness, kMinAlpha);
+  const float alpha = std::max(roughness, kMinGgxAlpha);
   const Vec3 m = normalize(wo + wi);
   const float denominator = 2.0f * (smithRoot(wo, alpha) * wi.z + smithRoot(wi, alpha) * wo.z);
   return reflectance * (ggxD(m, alpha) / denominator);
@@ -35,12 +30,12 @@ float GlossyMaterial::pdf(const Vec3& wo, const Vec3& wi, bool) const {
   if (wo.z <= 0 || wi.z <= 0) return 0.0f;
   // Visible normals mapped through the reflection Jacobian dω_m/dω_i = 1 / (4 wo·m):
   // D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cos θo) = D(m) / (2 (cos θo + root_o)).
-  const float alpha = std::max(roughness, kMinAlpha);
+  const float alpha = std::max(roughness, kMinGgxAlpha);
   return ggxD(normalize(wo + wi), alpha) / (2.0f * (wo.z + smithRoot(wo, alpha)));
 }
 
 std::optional<BsdfSample> GlossyMaterial::sample(const Vec3& wo, Point2 u, float, bool) const {
-  const float alpha = std::max(roughness, kMinAlpha);
+  const float alpha = std::max(roughness, kMinGgxAlpha);
   const Vec3 wi = reflect(wo, sampleGgxVisibleNormal(wo, alpha, u));
   if (wi.z <= 0) return std::nullopt;
   // f cos θi / pdf = R G2 / G1(wo) = R cos θi (cos θo + root_o) / (root_o cos θi + root_i cos θo).

@@ -10,6 +10,12 @@
 
 namespace strata {
 
+// Roughness 0 would make D a delta that eval() cannot represent. At α = 1e-4 the surface is a
+// mirror for every practical purpose, yet α² = 1e-8 and the squared denominators of D (≥ 1e-16)
+// stay far above the float underflow limit, so D, pdf and weight remain finite. Every GGX lobe
+// clamps its α to this.
+constexpr float kMinGgxAlpha = 1e-4f;
+
 // GGX distribution with isotropic α, in the local frame.
 float ggxD(const Vec3& m, float alpha);
 float ggxSmithG1(const Vec3& w, float alpha);

@@ -15,18 +15,19 @@
 #include "strata/materials/dielectric.h"
 #include "strata/materials/diffuse.h"
 #include "strata/materials/glossy.h"
+#include "strata/materials/metallic_roughness.h"
 #include "strata/materials/mirror.h"
 
 namespace strata {
 
-using MaterialKind =
-    std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial, GlossyMaterial>;
+using MaterialKind = std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial,
+                                  GlossyMaterial, MetallicRoughnessMaterial>;
 
 // The image textures a material's parameters are multiplied by, as indices into Scene::textures
 // (kNone: untextured); glTF's metallic-roughness conventions (materials/textured.h applies them).
 struct MaterialTextures {
   static constexpr int kNone = -1;
-  int baseColor = kNone;          // × base colour / albedo / reflectance (sRGB-decoded), alpha × α
+  int baseColor = kNone;  // × base colour / albedo / reflectance (sRGB-decoded), alpha × α
   int metallicRoughness = kNone;  // B × metallic, G × roughness
   int normal = kNone;             // tangent-space normal map
   int emission = kNone;           // × emission (sRGB-decoded)

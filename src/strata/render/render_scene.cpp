@@ -6,6 +6,7 @@
 #include "strata/lights/environment_light.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/lights/moving_light.h"
+#include "strata/lights/punctual_light.h"
 #include "strata/lights/sphere_light.h"
 #include "strata/lights/triangle_light.h"
 
@@ -56,10 +57,13 @@ RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<
   for (size_t i = 0; i < mesh.size(); ++i) {
     const Material& m = scene_.materials[mesh.materialIds[i]];
     if (!m.isEmissive()) continue;
-    triangleLights_[i] =
-        add(std::make_unique<TriangleLight>(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2),
-                                            m, settings_.triangleSampling, lights_.size()),
-            mesh.motion(i));
+    TriangleLight::Uvs uvs = TriangleLight::kDefaultUvs;
+    if (mesh.hasUvs(i))
+      for (int k = 0; k < 3; ++k) uvs[k] = mesh.uvs[mesh.uvIndices[i][k]];
+    triangleLights_[i] = add(std::make_unique<TriangleLight>(
+                                 mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2), m,
+                                 settings_.triangleSampling, lights_.size(), scene_.textures, uvs),
+                             mesh.motion(i));
   }
   for (size_t i = 0; i < scene_.spheres.size(); ++i) {
     const Sphere& s = scene_.spheres[i];
@@ -68,9 +72,14 @@ RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<
     sphereLights_[i] =
         add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()), s.motion);
   }
-  if (scene_.environment && !isBlack(scene_.environment->radiance))
-    add(std::make_unique<EnvironmentLight>(scene_.environment->radiance, boundingRadius(scene_),
-                                           lights_.size()));
+  if (scene_.environment && emitsLight(*scene_.environment))
+    add(std::make_unique<EnvironmentLight>(*scene_.environment, boundingRadius(scene_),
+                                           settings_.envSampling, lights_.size()));
+  if (!scene_.punctualLights.empty()) {
+    const float radius = boundingRadius(scene_);
+    for (const PunctualLightDesc& desc : scene_.punctualLights)
+      add(std::make_unique<PunctualLight>(desc, radius, lights_.size()));
+  }
   for (const Light* light : lightList_)
     if (light->type() == Light::Type::Infinite) infiniteLights_.push_back(light);
 

@@ -107,6 +107,7 @@ TEST(Resume, FingerprintCoversEverySettingButSpp) {
       {"ris_candidates", [](Settings& s) { s.risCandidates += 1; }},
       {"ris_weight", [](Settings& s) { s.risWeight = RisWeight::Slide; }},
       {"triangle_sampling", [](Settings& s) { s.triangleSampling = TriangleSampling::Spherical; }},
+      {"env_sampling", [](Settings& s) { s.envSampling = EnvironmentSampling::Uniform; }},
       {"rr", [](Settings& s) { s.russianRoulette = !s.russianRoulette; }},
   };
   std::vector<std::string> listed, described;

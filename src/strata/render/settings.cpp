@@ -20,17 +20,18 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
       {"ris_candidates", int64_t(s.risCandidates)},
       {"ris_weight", str(nameOf(kRisWeightNames, s.risWeight))},
       {"triangle_sampling", str(nameOf(kTriangleSamplingNames, s.triangleSampling))},
+      {"env_sampling", str(nameOf(kEnvironmentSamplingNames, s.envSampling))},
       {"rr", s.russianRoulette},
   };
 }
 
 std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   std::vector<IneffectiveSetting> none;
-  // Light selection, triangle sampling and the MIS heuristic only act on NEE's shadow rays and on
-  // the weights of the light hits NEE competes with.
+  // Light selection, triangle and environment sampling and the MIS heuristic only act on NEE's
+  // shadow rays and on the weights of the light hits NEE competes with.
   constexpr std::string_view kWithoutNee = "without next event estimation";
   if (!s.nee)
-    for (std::string_view name : {"mis", "light_select", "triangle_sampling"})
+    for (std::string_view name : {"mis", "light_select", "triangle_sampling", "env_sampling"})
       none.push_back({name, kWithoutNee});
   if (!s.nee || s.lightSelect != kRisLightSelect)
     for (std::string_view name : {"ris_source", "ris_candidates", "ris_weight"})

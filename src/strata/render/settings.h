@@ -42,12 +42,20 @@ enum class TriangleSampling {
   Spherical,  // uniform in the subtended solid angle (Arvo 1995)
 };
 
+// How next event estimation samples the environment (lights/environment_light.h).
+enum class EnvironmentSampling {
+  Uniform,     // uniform over the sphere, pdf 1/(4π): no importance sampling
+  Importance,  // a map: ∝ luminance · sin θ over its texels; a constant sky: cosine about n
+};
+
 inline constexpr std::pair<std::string_view, DirectionSampling> kDirectionSamplingNames[] = {
     {"uniform", DirectionSampling::Uniform}, {"bsdf", DirectionSampling::Bsdf}};
 inline constexpr std::pair<std::string_view, MisMode> kMisModeNames[] = {
     {"none", MisMode::None}, {"balance", MisMode::Balance}, {"power", MisMode::Power}};
 inline constexpr std::pair<std::string_view, TriangleSampling> kTriangleSamplingNames[] = {
     {"area", TriangleSampling::Area}, {"spherical", TriangleSampling::Spherical}};
+inline constexpr std::pair<std::string_view, EnvironmentSampling> kEnvironmentSamplingNames[] = {
+    {"uniform", EnvironmentSampling::Uniform}, {"importance", EnvironmentSampling::Importance}};
 inline constexpr std::pair<std::string_view, RisWeight> kRisWeightNames[] = {
     {"talbot", RisWeight::Talbot},
     {"slide", RisWeight::Slide},
@@ -86,6 +94,7 @@ struct Settings {
   int risCandidates = 8;              // RIS's M
   RisWeight risWeight = RisWeight::Talbot;
   TriangleSampling triangleSampling = TriangleSampling::Area;
+  EnvironmentSampling envSampling = EnvironmentSampling::Importance;
   bool russianRoulette = true;  // unbiased throughput-based termination after 3 bounces
 };
 

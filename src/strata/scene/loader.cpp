@@ -1,8 +1,11 @@
 #include "strata/scene/loader.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -12,10 +15,12 @@
 #include "strata/samplers/registry.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/camera.h"
+#include "strata/scene/gltf_scene.h"
 #include "strata/scene/json_reader.h"
 #include "strata/scene/many_lights.h"
 #include "strata/scene/obj_mesh.h"
 #include "strata/scene/printable.h"
+#include "strata/textures/texture.h"
 
 namespace strata {
 
@@ -110,10 +115,64 @@ void parseRender(const JsonNode& node, Settings& settings) {
   }
 }
 
-EnvironmentDesc parseEnvironment(const JsonNode& node) {
-  node.allowOnly({"radiance"});
+// The map of "environment": {"file": …}, read relative to the scene file and decoded (EXR, Radiance
+// .hdr, or PNG/JPEG taken as sRGB); every texel must be a radiance: finite and ≥ 0.
+std::shared_ptr<const Texture> readEnvironmentMap(const FileSource& files,
+                                                  const std::string& scenePath,
+                                                  const JsonNode& file) {
+  const std::string relative = file.string();
+  if (relative.empty()) file.fail("must name a file");
+  const std::string mapPath = resolveRelative(scenePath, relative);
+  TextureImage image;
+  try {
+    const std::string bytes = files.read(mapPath);
+    image = decodeTexture({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()},
+                          mapPath, /*srgb=*/true);
+  } catch (const InputError& e) {
+    file.fail(std::string("cannot read the map: ") + e.what());
+  }
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Color& c = image.texels[size_t(y) * image.width + x].rgb;
+      if (!(isFinite(c) && minComponent(c) >= 0 && maxComponent(c) <= kHuge))
+        file.fail(mapPath + ": texel (" + std::to_string(x) + ", " + std::to_string(y) + ") is (" +
+                  std::to_string(c.x) + ", " + std::to_string(c.y) + ", " + std::to_string(c.z) +
+                  "): a radiance must be finite, >= 0 and at most 1e30");
+    }
+  // u repeats around the sphere; v stops at the poles.
+  return std::make_shared<const Texture>(std::move(image), TextureWrap::Repeat,
+                                         TextureWrap::ClampToEdge);
+}
+
+// Either a constant sky {"radiance": [r, g, b]} or a map {"file", "scale"?, "rotation_degrees"?}.
+EnvironmentDesc parseEnvironment(const FileSource& files, const std::string& scenePath,
+                                 const JsonNode& node) {
   EnvironmentDesc environment;
-  environment.radiance = node.at("radiance").vec3(0.0f, kHuge);
+  if (node.has("radiance") && node.has("file"))
+    node.fail("give either \"radiance\" (a constant sky) or \"file\" (a map), not both");
+  if (node.has("radiance")) {
+    node.allowOnly({"radiance"});
+    environment.radiance = node.at("radiance").vec3(0.0f, kHuge);
+    return environment;
+  }
+  node.allowOnly({"file", "scale", "rotation_degrees"});
+  if (!node.has("file"))
+    node.fail("needs \"radiance\" [r, g, b] (a constant sky) or \"file\" (an equirectangular map)");
+  environment.map = readEnvironmentMap(files, scenePath, node.at("file"));
+  if (auto scale = node.find("scale")) {
+    environment.scale = float(scale->number(0, kHuge));
+    float brightest = 0;
+    for (int y = 0; y < environment.map->height(); ++y)
+      for (int x = 0; x < environment.map->width(); ++x)
+        brightest = std::max(brightest, maxComponent(environment.map->texel(x, y).rgb));
+    if (double(brightest) * environment.scale > kHuge)
+      scale->fail("times the map's brightest texel exceeds the radiance limit 1e30");
+  }
+  // Any finite angle; kept as its remainder of a full turn, which a float holds exactly enough.
+  if (auto rotation = node.find("rotation_degrees"))
+    environment.rotationDegrees = float(std::fmod(
+        rotation->number(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()),
+        360.0));
   return environment;
 }
 
@@ -194,12 +253,32 @@ void parseSphere(const JsonNode& node, size_t sceneMaterialCount, Scene& scene) 
   scene.spheres.push_back(sphere);
 }
 
+// {"type": "gltf", "file": F}: the glTF's meshes, materials, textures and punctual lights; its
+// first camera is kept in case the scene file gives none.
+void parseGltfShape(const FileSource& files, const std::string& scenePath, const JsonNode& node,
+                    Scene& scene, std::optional<GltfCamera>& camera) {
+  node.allowOnly({"type", "file"});
+  const JsonNode file = node.at("file");
+  if (file.string().empty()) file.fail("must name a file");
+  const std::string path = resolveRelative(scenePath, file.string());
+  std::string content;
+  try {
+    content = files.read(path);
+  } catch (const InputError& e) {
+    file.fail(std::string("cannot read the glTF file: ") + e.what());
+  }
+  const std::optional<GltfCamera> found = appendGltf(files, path, content, scene);
+  if (!camera) camera = found;
+}
+
 void parseShape(const FileSource& files, const std::string& scenePath, const JsonNode& node,
-                size_t sceneMaterialCount, Scene& scene) {
+                size_t sceneMaterialCount, Scene& scene, std::optional<GltfCamera>& gltfCamera) {
   const JsonNode type = node.at("type");
   const std::string t = type.string();
   if (t == "sphere") return parseSphere(node, sceneMaterialCount, scene);
-  if (t != "obj") type.fail("unknown shape type \"" + t + "\" (expected \"obj\" or \"sphere\")");
+  if (t == "gltf") return parseGltfShape(files, scenePath, node, scene, gltfCamera);
+  if (t != "obj")
+    type.fail("unknown shape type \"" + t + "\" (expected \"obj\", \"gltf\" or \"sphere\")");
   node.allowOnly({"type", "file", "material", "motion"});
   const Vec3 motion = parseMotion(node);
 
@@ -241,19 +320,65 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
 
   Scene scene;
   scene.name = path;
-  scene.camera = parseCamera(root.at("camera"));
+  if (root.has("camera")) scene.camera = parseCamera(root.at("camera"));
   parseFilm(root.at("film"), scene.settings);
   parseRender(root.at("render"), scene.settings);
   scene.samplerGiven = root.at("render").has("sampler");
   if (auto environment = root.find("environment"))
-    scene.environment = parseEnvironment(*environment);
+    scene.environment = parseEnvironment(files, path, *environment);
   if (auto materials = root.find("materials"))
     for (const auto& [name, node] : materials->members())
       scene.materials.push_back(parseMaterial(name, node));
   const size_t sceneMaterialCount = scene.materials.size();
+  std::optional<GltfCamera> gltfCamera;
   if (auto shapes = root.find("shapes"))
     for (const JsonNode& shape : shapes->elements())
-      parseShape(files, path, shape, sceneMaterialCount, scene);
+      parseShape(files, path, shape, sceneMaterialCount, scene, gltfCamera);
+  if (!root.has("camera")) {
+    if (!gltfCamera) root.at("camera");  // fails: "missing camera" (no glTF gave one)
+    scene.camera = gltfCamera->camera;
+  }
+  return scene;
+}
+
+bool isGltfPath(const std::string& path) {
+  auto endsWith = [&](std::string_view ext) {
+    return path.size() >= ext.size() &&
+           std::equal(ext.rbegin(), ext.rend(), path.rbegin(),
+                      [](char a, char b) { return a == std::tolower((unsigned char)b); });
+  };
+  return endsWith(".gltf") || endsWith(".glb");
+}
+
+// A glTF file given as the scene: its first camera (or one framing its bounds from +z), a film
+// 512 pixels wide at the camera's aspect ratio, the default render settings, and — when the file
+// has no light at all — a white sky of radiance 1, so that something is seen (with a warning).
+Scene loadGltfAsScene(const FileSource& files, const std::string& path) {
+  Scene scene;
+  scene.name = path;
+  const std::optional<GltfCamera> camera = appendGltf(files, path, files.read(path), scene);
+  if (camera) {
+    scene.camera = camera->camera;
+  } else {
+    Vec3 lo(std::numeric_limits<float>::infinity()), hi(-lo);
+    for (const Vec3& p : scene.mesh.positions) lo = min(lo, p), hi = max(hi, p);
+    if (!(lo.x <= hi.x)) lo = hi = Vec3(0.0f);
+    const Vec3 center = (lo + hi) * 0.5f;
+    const float radius = std::max(0.5f * length(hi - lo), 1e-3f);
+    scene.camera.fovYDegrees = 40;
+    scene.camera.lookAt = center;
+    scene.camera.position = center + Vec3(0, 0, radius / std::tan(20 * kPi / 180) * 1.1f);
+    scene.warnings.push_back(path + ": no camera: looking at the model from +z");
+  }
+  const float aspect = camera && camera->aspect > 0 ? camera->aspect : 1.0f;
+  scene.settings.width = 512;
+  scene.settings.height = std::clamp(int(std::lround(512 / aspect)), 1, kMaxFilmSide);
+  bool lit = !scene.punctualLights.empty();
+  for (const Material& m : scene.materials) lit |= m.isEmissive();
+  if (!lit) {
+    scene.environment = EnvironmentDesc{};
+    scene.warnings.push_back(path + ": no lights: lit by a white sky of radiance 1");
+  }
   return scene;
 }
 
@@ -288,7 +413,8 @@ class HashingFileSource : public FileSource {
 Scene loadScene(const FileSource& files, const std::string& path) {
   try {
     const HashingFileSource hashing(files);
-    Scene scene = loadSceneUnchecked(hashing, path);
+    Scene scene =
+        isGltfPath(path) ? loadGltfAsScene(hashing, path) : loadSceneUnchecked(hashing, path);
     scene.contentHash = hashing.hash;
     return scene;
   } catch (const InputError& e) {

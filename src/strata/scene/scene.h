@@ -131,6 +131,8 @@ struct Scene {
   // scenes of one study copy the scene.
   std::vector<std::shared_ptr<const Texture>> textures;
   size_t skippedDegenerateTriangles = 0;  // zero-area or non-finite faces left out at load time
+  std::vector<std::string> warnings;      // what the loader read differently from the file's
+                                          // intent ("FILE: PLACE: what"); the CLI prints them
 };
 
 }  // namespace strata

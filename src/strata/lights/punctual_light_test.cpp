@@ -1,0 +1,139 @@
+// Punctual lights against their closed forms. A Lambertian plane of albedo ρ lit by a point light
+// of intensity I at distance d reflects L = ρ/π · I cos θ / d²; a spot scales that by its angular
+// attenuation, a directional light of irradiance E gives ρ/π · E cos θ. With one light NEE's
+// estimate at a point has no variance at all, so the check is to float precision; with several,
+// light selection adds variance and the mean is z-tested against the sum. The deliberately wrong
+// twin: a light array that overstates its pick probabilities by 2 %, which the same z-test must
+// reject.
+#include "strata/lights/punctual_light.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "strata/lights/light_samplers.h"
+#include "tests/support/render.h"
+#include "tests/support/stats.h"
+#include "tests/support/wrong_light_samplers.h"
+
+namespace strata {
+namespace {
+
+constexpr float kAlbedo = 0.5f;
+const Vec3 kPoint(0.3f, 0.0f, -0.2f);  // the point on the floor the 1×1 camera looks at
+
+// A 20 × 20 floor at y = 0 facing +y, its material diffuse, and a 1-pixel camera 1 unit above
+// kPoint looking straight down through a 1e-4° field of view (every ray lands on kPoint).
+Scene floorScene(std::vector<PunctualLightDesc> lights) {
+  Scene scene;
+  scene.name = "punctual-test";
+  Material floor;
+  floor.name = "floor";
+  floor.kind = DiffuseMaterial{Color(kAlbedo)};
+  scene.materials.push_back(floor);
+  scene.mesh.positions = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
+  scene.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  scene.mesh.materialIds = {0, 0};
+  scene.camera = {kPoint + Vec3(0, 1, 0), kPoint, Vec3(0, 0, 1), 1e-4f};
+  scene.settings.width = scene.settings.height = 1;
+  scene.settings.maxDepth = 1;
+  scene.punctualLights = std::move(lights);
+  return scene;
+}
+
+// ρ/π · (the light's irradiance at kPoint on the +y floor), per the formulas above.
+double expectedRadiance(const PunctualLightDesc& light) {
+  const Vec3 n(0, 1, 0);
+  if (light.kind == PunctualLightDesc::Kind::Directional)
+    return kAlbedo / M_PI * light.intensity.x * std::max(0.0f, dot(n, -light.direction));
+  const Vec3 d = light.position - kPoint;
+  const double d2 = dot(d, d), cosTheta = dot(n, d) / std::sqrt(d2);
+  const PunctualLight pl(light, 1.0f);
+  const double attenuation = pl.attenuation(dot(-normalize(d), light.direction));
+  return kAlbedo / M_PI * light.intensity.x * attenuation * std::max(0.0, cosTheta) / d2;
+}
+
+PunctualLightDesc point(Vec3 p, float intensity) {
+  return {PunctualLightDesc::Kind::Point, p, Vec3(0, 0, -1), Color(intensity)};
+}
+PunctualLightDesc spot(Vec3 p, Vec3 dir, float intensity, float inner, float outer) {
+  return {PunctualLightDesc::Kind::Spot, p, normalize(dir), Color(intensity), inner, outer};
+}
+PunctualLightDesc directional(Vec3 dir, float irradiance) {
+  return {PunctualLightDesc::Kind::Directional, Vec3(0.0f), normalize(dir), Color(irradiance)};
+}
+
+TEST(PunctualLight, EachKindGivesItsClosedFormUnderNeeAndMis) {
+  // A spot whose axis misses kPoint by an angle on its ramp (between the cones), to test the
+  // attenuation, not just its plateau.
+  const Vec3 spotPos(0.3f, 2.0f, -0.2f);
+  const PunctualLightDesc cases[] = {point({1.0f, 2.0f, 0.5f}, 7.0f),
+                                     spot(spotPos, Vec3(0.35f, -2.0f, 0.0f), 5.0f, 0.1f, 0.3f),
+                                     directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
+  for (const PunctualLightDesc& light : cases) {
+    const double expected = expectedRadiance(light);
+    ASSERT_GT(expected, 0);
+    for (const char* preset : {"nee", "mis"}) {
+      const Scene scene = floorScene({light});
+      const auto r = test::renderScene(scene, test::presetSettings(scene, preset), 64);
+      // One light, one direction: every sample is the same number up to float rounding of the
+      // ~10 operations between hit point and estimate (a few ulp each).
+      EXPECT_NEAR(r.film.at(0, 0).mean[0], expected, 1e-5 * expected)
+          << preset << " kind " << int(light.kind);
+    }
+  }
+}
+
+TEST(PunctualLight, TheSpotIsDarkPastItsOuterConeAndFullWithinItsInnerOne) {
+  const PunctualLight s(spot({0, 0, 0}, {0, 0, -1}, 1.0f, 0.2f, 0.4f), 1.0f);
+  EXPECT_EQ(s.attenuation(1.0f), 1.0f);
+  EXPECT_EQ(s.attenuation(std::cos(0.19f)), 1.0f);
+  EXPECT_EQ(s.attenuation(std::cos(0.41f)), 0.0f);
+  const float mid = s.attenuation(std::cos(0.3f));
+  EXPECT_GT(mid, 0.0f);
+  EXPECT_LT(mid, 1.0f);
+}
+
+// The spot's power is the integral of its attenuation over the sphere: against a midpoint rule in
+// cos θ with n = 200 000 cells, whose error is below (1 − cos outer) h² max|t''| / 24 with
+// t'' = 2 / width² for the squared ramp — far below the 1e-6 relative tolerance, which is float's.
+TEST(PunctualLight, SpotPowerIsTheIntegralOfItsAttenuation) {
+  for (auto [inner, outer] : {std::pair{0.0f, 0.5f}, {0.3f, 0.31f}, {0.7f, 1.5f}}) {
+    const PunctualLight s(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer), 1.0f);
+    const int n = 200'000;
+    const double lo = std::cos(double(outer)), h = (1 - lo) / n;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) sum += s.attenuation(float(lo + (i + 0.5) * h));
+    const double integral = 2 * M_PI * sum * h;
+    EXPECT_NEAR(s.power().x, integral, 2e-6 * integral + 1e-6) << inner << " " << outer;
+  }
+}
+
+// Several lights: each light selector picks among them (delta lights in the light array and the
+// BVH), so the estimate varies; its mean must match the sum of the closed forms (z on the film's
+// variance, Šidák over the selectors and the twin), and the overstating twin must be rejected.
+TEST(PunctualLight, SelectionAmongSeveralIsUnbiasedAndAnOverstatedPmfIsRejected) {
+  const std::vector<PunctualLightDesc> lights = {
+      point({1.0f, 2.0f, 0.5f}, 7.0f), point({-3.0f, 1.0f, 0.0f}, 30.0f),
+      spot({0.3f, 2.0f, -0.2f}, {0.35f, -2.0f, 0.0f}, 5.0f, 0.1f, 0.3f),
+      directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
+  double expected = 0;
+  for (const PunctualLightDesc& l : lights) expected += expectedRadiance(l);
+  const auto& selectors = lightSamplerInfos();
+  const double z = test::zThreshold(test::sidakAlpha(1e-3, int(selectors.size()) + 1));
+  const Scene scene = floorScene(lights);
+  auto zOf = [&](const std::string& selector, const RenderScene::LightSamplerFactory& factory) {
+    Settings settings = test::presetSettings(scene, "mis");
+    settings.lightSelect = selector;
+    const PixelStats p = test::renderScene(scene, settings, 200'000, 0, 3, factory).film.at(0, 0);
+    const double se = std::sqrt(p.varianceOfMean(0));
+    EXPECT_GT(se, 0) << selector;
+    return (p.mean[0] - expected) / se;
+  };
+  for (const LightSamplerInfo& info : selectors)
+    EXPECT_LT(std::fabs(zOf(std::string(info.name), {})), z) << info.name;
+  EXPECT_GT(std::fabs(zOf("power", test::make<test::OverstatedLightArray>())), z);
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,60 @@
+#include "strata/materials/textured.h"
+
+#include <cmath>
+
+namespace strata {
+
+namespace {
+const Texture* find(TextureList textures, int index) {
+  return index >= 0 && size_t(index) < textures.size() ? textures[size_t(index)].get() : nullptr;
+}
+Rgba lookup(TextureList textures, int index, Point2 uv) {
+  const Texture* t = find(textures, index);
+  return t ? t->lookup(uv) : Rgba{};
+}
+}  // namespace
+
+MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv) {
+  const MaterialTextures& maps = material.textures;
+  if (maps.baseColor == MaterialTextures::kNone &&
+      maps.metallicRoughness == MaterialTextures::kNone)
+    return material.kind;
+  const Color base = lookup(textures, maps.baseColor, uv).rgb;
+  MaterialKind kind = material.kind;
+  if (auto* d = std::get_if<DiffuseMaterial>(&kind)) d->albedo = d->albedo * base;
+  if (auto* g = std::get_if<GlossyMaterial>(&kind)) g->reflectance = g->reflectance * base;
+  if (auto* m = std::get_if<MetallicRoughnessMaterial>(&kind)) {
+    m->baseColor = m->baseColor * base;
+    const Color mr = lookup(textures, maps.metallicRoughness, uv).rgb;
+    m->metallic *= mr.z;
+    m->roughness *= mr.y;
+  }
+  return kind;
+}
+
+Color emissionAt(const Material& material, TextureList textures, Point2 uv) {
+  if (!alphaKeeps(material, textures, uv)) return Color(0.0f);
+  if (material.textures.emission == MaterialTextures::kNone) return material.emission;
+  return material.emission * lookup(textures, material.textures.emission, uv).rgb;
+}
+
+bool alphaKeeps(const Material& material, TextureList textures, Point2 uv) {
+  const MaterialTextures& maps = material.textures;
+  if (maps.alphaCutoff < 0) return true;
+  return maps.alpha * lookup(textures, maps.baseColor, uv).a >= maps.alphaCutoff;
+}
+
+Vec3 tangentSpaceNormal(const Material& material, TextureList textures, Point2 uv) {
+  const Texture* map = find(textures, material.textures.normal);
+  if (!map) return {0, 0, 1};
+  // glTF §3.9.3: the texel maps [0, 1] to [−1, 1]; x and y are scaled, then the vector is
+  // normalised. A map that points below the surface (z ≤ 0 after scaling) is kept at the horizon
+  // by the caller's orthonormalisation; a zero vector falls back to the unperturbed normal.
+  const Color c = map->lookup(uv).rgb;
+  const float s = material.textures.normalScale;
+  const Vec3 n((2 * c.x - 1) * s, (2 * c.y - 1) * s, 2 * c.z - 1);
+  const float len = length(n);
+  return len > 0 && std::isfinite(len) ? n / len : Vec3(0, 0, 1);
+}
+
+}  // namespace strata

@@ -1,0 +1,29 @@
+// A material's textures applied at a surface point, with glTF 2.0's conventions (§3.9, metallic-
+// roughness): factor × texture, base colour and emission sRGB-decoded at load time (the textures
+// hold linear values), metallic in the blue and roughness in the green channel, α from the base
+// colour's alpha. Materials without textures pass through unchanged.
+#pragma once
+
+#include <memory>
+#include <span>
+
+#include "strata/core/vec.h"
+#include "strata/materials/material.h"
+#include "strata/textures/texture.h"
+
+namespace strata {
+
+using TextureList = std::span<const std::shared_ptr<const Texture>>;
+
+// The material's scattering parameters at uv: the base colour texture scales a diffuse albedo, a
+// glossy reflectance and a metallic-roughness base colour; the metallic-roughness texture scales
+// metallic and roughness. Dielectrics and mirrors take no texture.
+MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv);
+// Emitted radiance at uv: emission × the emission texture (0 where the alpha mask cuts out).
+Color emissionAt(const Material& material, TextureList textures, Point2 uv);
+// Whether the alpha mask keeps the surface at uv (always, for an opaque material).
+bool alphaKeeps(const Material& material, TextureList textures, Point2 uv);
+// The normal map's tangent-space normal at uv (x, y scaled by normalScale; unit length), or +z.
+Vec3 tangentSpaceNormal(const Material& material, TextureList textures, Point2 uv);
+
+}  // namespace strata

@@ -1,0 +1,634 @@
+// tinygltf behind one file. tinygltf parses the JSON (or GLB container) and reads buffers and
+// images through our FileSource; every index and byte range it hands back is checked here before
+// use, since tinygltf validates structure, not ranges.
+#include "strata/scene/gltf_scene.h"
+
+#include <tiny_gltf.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+namespace {
+
+constexpr double kHugeValue = 1e30;  // bound of factors and intensities, as scene.json's
+
+// ---- Reading files through the FileSource -------------------------------------------------------
+
+bool fileExists(const std::string&, void*) { return true; }  // ReadWholeFile reports a missing one
+std::string expandFilePath(const std::string& path, void*) { return path; }
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* user) {
+  try {
+    const std::string content = static_cast<const FileSource*>(user)->read(path);
+    out->assign(content.begin(), content.end());
+    return true;
+  } catch (const InputError& e) {
+    *err += e.what();
+    return false;
+  }
+}
+bool writeWholeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+  return false;
+}
+// Images stay encoded until we know whether they hold colour (sRGB) or data.
+bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                 const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+// ---- Transforms ---------------------------------------------------------------------------------
+
+// Column-major 4 × 4, as glTF stores it.
+struct Mat4 {
+  std::array<double, 16> m{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  double at(int row, int col) const { return m[size_t(col * 4 + row)]; }
+  Mat4 operator*(const Mat4& o) const {
+    Mat4 r;
+    for (int row = 0; row < 4; ++row)
+      for (int col = 0; col < 4; ++col) {
+        double s = 0;
+        for (int k = 0; k < 4; ++k) s += at(row, k) * o.at(k, col);
+        r.m[size_t(col * 4 + row)] = s;
+      }
+    return r;
+  }
+  Vec3 point(const Vec3& p) const {
+    return {float(at(0, 0) * p.x + at(0, 1) * p.y + at(0, 2) * p.z + at(0, 3)),
+            float(at(1, 0) * p.x + at(1, 1) * p.y + at(1, 2) * p.z + at(1, 3)),
+            float(at(2, 0) * p.x + at(2, 1) * p.y + at(2, 2) * p.z + at(2, 3))};
+  }
+  Vec3 vector(const Vec3& v) const {
+    return {float(at(0, 0) * v.x + at(0, 1) * v.y + at(0, 2) * v.z),
+            float(at(1, 0) * v.x + at(1, 1) * v.y + at(1, 2) * v.z),
+            float(at(2, 0) * v.x + at(2, 1) * v.y + at(2, 2) * v.z)};
+  }
+  double determinant3() const {
+    return at(0, 0) * (at(1, 1) * at(2, 2) - at(1, 2) * at(2, 1)) -
+           at(0, 1) * (at(1, 0) * at(2, 2) - at(1, 2) * at(2, 0)) +
+           at(0, 2) * (at(1, 0) * at(2, 1) - at(1, 1) * at(2, 0));
+  }
+  // Normals transform by the inverse transpose: the cofactor matrix, up to a positive factor
+  // when the determinant is positive (its sign is applied by the caller's orientation rule).
+  Vec3 normal(const Vec3& n) const {
+    auto c = [&](int r, int col) {
+      const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (col + 1) % 3, c2 = (col + 2) % 3;
+      return at(r1, c1) * at(r2, c2) - at(r1, c2) * at(r2, c1);
+    };
+    const double sign = determinant3() < 0 ? -1 : 1;
+    return Vec3(float(sign * (c(0, 0) * n.x + c(0, 1) * n.y + c(0, 2) * n.z)),
+                float(sign * (c(1, 0) * n.x + c(1, 1) * n.y + c(1, 2) * n.z)),
+                float(sign * (c(2, 0) * n.x + c(2, 1) * n.y + c(2, 2) * n.z)));
+  }
+};
+
+// ---- The loader ---------------------------------------------------------------------------------
+
+class GltfReader {
+ public:
+  GltfReader(const tinygltf::Model& model, const std::string& path, Scene& scene)
+      : model_(model), path_(path), scene_(scene) {}
+
+  std::optional<GltfCamera> run() {
+    std::vector<int> roots;
+    if (!model_.scenes.empty()) {
+      const int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+      if (size_t(s) >= model_.scenes.size()) fail("scene", "default scene index out of range");
+      roots = model_.scenes[size_t(s)].nodes;
+    } else {
+      // No scenes: every node that is nobody's child is a root.
+      std::vector<bool> isChild(model_.nodes.size(), false);
+      for (const tinygltf::Node& n : model_.nodes)
+        for (int c : n.children)
+          if (c >= 0 && size_t(c) < isChild.size()) isChild[size_t(c)] = true;
+      for (size_t i = 0; i < isChild.size(); ++i)
+        if (!isChild[i]) roots.push_back(int(i));
+    }
+    for (int root : roots) visit(root, Mat4{}, "scenes.nodes");
+    return camera_;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& place, const std::string& message) const {
+    throw InputError(path_, place, message);
+  }
+  static std::string at(const char* what, size_t i) {
+    return std::string(what) + "[" + std::to_string(i) + "]";
+  }
+  size_t checkIndex(int index, size_t count, const std::string& place, const char* what) const {
+    if (index < 0 || size_t(index) >= count)
+      fail(place, std::string("refers to ") + what + " " + std::to_string(index) + ", but there " +
+                      (count == 1 ? "is 1" : "are " + std::to_string(count)));
+    return size_t(index);
+  }
+
+  Mat4 localTransform(const tinygltf::Node& node, const std::string& place) const {
+    auto finite = [&](const std::vector<double>& v, const char* field, size_t size) {
+      if (!v.empty() && v.size() != size)
+        fail(place + "." + field, "must have " + std::to_string(size) + " numbers");
+      for (double x : v)
+        if (!std::isfinite(x) || std::fabs(x) > kMaxCoordinate)
+          fail(place + "." + field, "must be finite numbers within ±1e17");
+    };
+    finite(node.matrix, "matrix", 16);
+    finite(node.translation, "translation", 3);
+    finite(node.rotation, "rotation", 4);
+    finite(node.scale, "scale", 3);
+    Mat4 m;
+    if (!node.matrix.empty()) {
+      std::copy(node.matrix.begin(), node.matrix.end(), m.m.begin());
+      return m;
+    }
+    // T · R · S (glTF §3.5.3), R from the unit quaternion (x, y, z, w).
+    double x = 0, y = 0, z = 0, w = 1;
+    if (!node.rotation.empty()) {
+      x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+      const double len = std::sqrt(x * x + y * y + z * z + w * w);
+      if (!(len > 0)) fail(place + ".rotation", "must be a unit quaternion, not zero");
+      x /= len, y /= len, z /= len, w /= len;
+    }
+    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    const double s[3] = {node.scale.empty() ? 1 : node.scale[0],
+                         node.scale.empty() ? 1 : node.scale[1],
+                         node.scale.empty() ? 1 : node.scale[2]};
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col) m.m[size_t(col * 4 + row)] = r[row][col] * s[col];
+    for (int row = 0; row < 3; ++row)
+      m.m[size_t(12 + row)] = node.translation.empty() ? 0 : node.translation[size_t(row)];
+    return m;
+  }
+
+  void visit(int index, const Mat4& parent, const std::string& from) {
+    const size_t n = checkIndex(index, model_.nodes.size(), from, "node");
+    const std::string place = at("nodes", n);
+    // A node reachable twice on one path is a cycle (glTF requires a forest).
+    if (!onPath_.insert(n).second) fail(place, "is its own ancestor (the node graph has a cycle)");
+    const tinygltf::Node& node = model_.nodes[n];
+    const Mat4 world = parent * localTransform(node, place);
+    if (node.mesh >= 0 || node.mesh < -1) addMesh(node.mesh, world, place + ".mesh");
+    if (node.camera != -1) addCamera(node.camera, world, place + ".camera");
+    if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end())
+      addLight(it->second, world, place + ".extensions.KHR_lights_punctual");
+    for (size_t c = 0; c < node.children.size(); ++c)
+      visit(node.children[c], world, place + "." + at("children", c));
+    onPath_.erase(n);
+  }
+
+  // ---- Accessors --------------------------------------------------------------------------------
+
+  // The accessor's elements as doubles, `components` per element (checked against its type).
+  // Normalised integer types map to [0, 1] (unsigned) as glTF §3.11 defines.
+  std::vector<double> readAccessor(int index, const std::string& place, int components,
+                                   bool allowIntegers) const {
+    const size_t a = checkIndex(index, model_.accessors.size(), place, "accessor");
+    const std::string where = at("accessors", a);
+    const tinygltf::Accessor& acc = model_.accessors[a];
+    if (acc.sparse.isSparse) fail(where, "sparse accessors are not supported");
+    if (tinygltf::GetNumComponentsInType(uint32_t(acc.type)) != components)
+      fail(where, "has type " + std::to_string(acc.type) + " where " + place + " needs " +
+                      std::to_string(components) + " components");
+    const int componentBytes = tinygltf::GetComponentSizeInBytes(uint32_t(acc.componentType));
+    if (componentBytes <= 0) fail(where, "unknown componentType");
+    const bool isFloat = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    if (!isFloat && !allowIntegers) fail(where, "must hold floats here (" + place + ")");
+    std::vector<double> out;
+    if (acc.count == 0) return out;
+    const size_t view = checkIndex(acc.bufferView, model_.bufferViews.size(), where, "bufferView");
+    const tinygltf::BufferView& bv = model_.bufferViews[view];
+    const size_t buffer =
+        checkIndex(bv.buffer, model_.buffers.size(), at("bufferViews", view), "buffer");
+    const size_t bufferSize = model_.buffers[buffer].data.size();
+    const size_t elementBytes = size_t(componentBytes) * size_t(components);
+    const size_t stride = bv.byteStride ? bv.byteStride : elementBytes;
+    // All in unsigned arithmetic with overflow guarded: count and offsets come from the file.
+    if (stride < elementBytes)
+      fail(at("bufferViews", view), "byteStride is below the element size");
+    if (bv.byteOffset > bufferSize || bv.byteLength > bufferSize - bv.byteOffset)
+      fail(at("bufferViews", view),
+           "lies beyond its buffer (" + std::to_string(bufferSize) + " bytes: truncated .bin?)");
+    if (acc.count > (size_t(1) << 31) / std::max<size_t>(1, size_t(components)))
+      fail(where, "count " + std::to_string(acc.count) + " is beyond the limit");
+    const size_t span = (acc.count - 1) * stride + elementBytes;
+    if (acc.byteOffset > bv.byteLength || span > bv.byteLength - acc.byteOffset)
+      fail(where, "reads beyond its bufferView");
+    const unsigned char* base = model_.buffers[buffer].data.data() + bv.byteOffset + acc.byteOffset;
+    out.resize(acc.count * size_t(components));
+    for (size_t i = 0; i < acc.count; ++i)
+      for (int c = 0; c < components; ++c) {
+        const unsigned char* p = base + i * stride + size_t(c * componentBytes);
+        double v = 0;
+        switch (acc.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p, 4);
+            v = f;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            v = acc.normalized ? *p / 255.0 : *p;
+            break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t s;
+            std::memcpy(&s, p, 2);
+            v = acc.normalized ? s / 65535.0 : s;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t u;
+            std::memcpy(&u, p, 4);
+            v = u;
+            break;
+          }
+          default:
+            fail(where, "componentType " + std::to_string(acc.componentType) +
+                            " is not allowed here (" + place + ")");
+        }
+        if (!std::isfinite(v)) fail(where, "element " + std::to_string(i) + " is not finite");
+        out[i * size_t(components) + size_t(c)] = v;
+      }
+    return out;
+  }
+
+  // ---- Meshes -----------------------------------------------------------------------------------
+
+  void addMesh(int index, const Mat4& world, const std::string& place) {
+    const size_t m = checkIndex(index, model_.meshes.size(), place, "mesh");
+    const tinygltf::Mesh& mesh = model_.meshes[m];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p)
+      addPrimitive(mesh.primitives[p], world, at("meshes", m) + "." + at("primitives", p));
+  }
+
+  void addPrimitive(const tinygltf::Primitive& prim, const Mat4& world, const std::string& place) {
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        prim.mode != TINYGLTF_MODE_TRIANGLE_FAN && prim.mode != -1) {
+      warn(place + ": mode " + std::to_string(prim.mode) + " (points or lines) skipped");
+      return;
+    }
+    auto attribute = [&](const char* name) {
+      auto it = prim.attributes.find(name);
+      return it == prim.attributes.end() ? -1 : it->second;
+    };
+    if (attribute("POSITION") < 0) fail(place, "has no POSITION attribute");
+    const std::vector<double> positions =
+        readAccessor(attribute("POSITION"), place + ".attributes.POSITION", 3, false);
+    const size_t vertexCount = positions.size() / 3;
+    auto optional = [&](const char* name, int components, bool integers) {
+      std::vector<double> v;
+      if (attribute(name) < 0) return v;
+      v = readAccessor(attribute(name), place + ".attributes." + name, components, integers);
+      if (v.size() / size_t(components) != vertexCount)
+        fail(place + ".attributes." + name, "has " + std::to_string(v.size() / components) +
+                                                " elements for " + std::to_string(vertexCount) +
+                                                " positions");
+      return v;
+    };
+    const std::vector<double> normals = optional("NORMAL", 3, false);
+    const std::vector<double> uvs = optional("TEXCOORD_0", 2, true);
+    const std::vector<double> tangents = optional("TANGENT", 4, false);
+
+    std::vector<uint32_t> indices;
+    if (prim.indices >= 0) {
+      for (double i : readAccessor(prim.indices, place + ".indices", 1, true)) {
+        if (i >= double(vertexCount))
+          fail(place + ".indices", "index " + std::to_string(uint64_t(i)) + " is beyond the " +
+                                       std::to_string(vertexCount) + " vertices");
+        indices.push_back(uint32_t(i));
+      }
+    } else {
+      for (size_t i = 0; i < vertexCount; ++i) indices.push_back(uint32_t(i));
+    }
+
+    // The triangles of the topology (glTF §3.7.2.1).
+    std::vector<std::array<uint32_t, 3>> triangles;
+    if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      for (size_t i = 2; i < indices.size(); ++i)
+        triangles.push_back(i % 2 == 0 ? std::array{indices[i - 2], indices[i - 1], indices[i]}
+                                       : std::array{indices[i - 1], indices[i - 2], indices[i]});
+    } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+      for (size_t i = 2; i < indices.size(); ++i)
+        triangles.push_back({indices[0], indices[i - 1], indices[i]});
+    } else {
+      if (indices.size() % 3 != 0)
+        fail(place, std::to_string(indices.size()) + " indices do not make whole triangles");
+      for (size_t i = 0; i + 2 < indices.size(); i += 3)
+        triangles.push_back({indices[i], indices[i + 1], indices[i + 2]});
+    }
+
+    const uint32_t material = materialFor(prim.material, place + ".material");
+    TriangleMesh& out = scene_.mesh;
+    const uint32_t first = uint32_t(out.positions.size());
+    for (size_t v = 0; v < vertexCount; ++v) {
+      const Vec3 p = world.point(
+          Vec3(float(positions[3 * v]), float(positions[3 * v + 1]), float(positions[3 * v + 2])));
+      out.positions.push_back(p);
+    }
+    const bool mirrored = world.determinant3() < 0;  // flips the winding (glTF §3.7.4)
+    const uint32_t firstNormal = uint32_t(out.normals.size());
+    for (size_t v = 0; v < normals.size() / 3; ++v) {
+      const Vec3 n = world.normal(
+          Vec3(float(normals[3 * v]), float(normals[3 * v + 1]), float(normals[3 * v + 2])));
+      const float len = length(n);
+      out.normals.push_back(len > 0 && std::isfinite(len) ? n / len : Vec3(0.0f));
+    }
+    const uint32_t firstUv = uint32_t(out.uvs.size());
+    for (size_t v = 0; v < uvs.size() / 2; ++v)
+      out.uvs.push_back({float(uvs[2 * v]), float(uvs[2 * v + 1])});
+    const uint32_t firstTangent = uint32_t(out.tangents.size());
+    for (size_t v = 0; v < tangents.size() / 4; ++v) {
+      const Vec3 t = world.vector(
+          Vec3(float(tangents[4 * v]), float(tangents[4 * v + 1]), float(tangents[4 * v + 2])));
+      // A mirroring transform flips the bitangent too.
+      const float w = float(tangents[4 * v + 3]) * (mirrored ? -1.0f : 1.0f);
+      out.tangents.push_back({t.x, t.y, t.z, w < 0 ? -1.0f : 1.0f});
+    }
+
+    constexpr auto kNone = TriangleMesh::kNone;
+    auto ensure = [&](std::vector<TriangleMesh::Corners>& list, bool has) {
+      if (has && list.size() < out.triangles.size())
+        list.resize(out.triangles.size(), {kNone, kNone, kNone});
+    };
+    ensure(out.normalIndices, !normals.empty());
+    ensure(out.uvIndices, !uvs.empty());
+    ensure(out.tangentIndices, !tangents.empty());
+    for (std::array<uint32_t, 3> t : triangles) {
+      if (mirrored) std::swap(t[1], t[2]);
+      const Vec3 a = out.positions[first + t[0]], b = out.positions[first + t[1]],
+                 c = out.positions[first + t[2]];
+      const bool usable = isFinite(a) && isFinite(b) && isFinite(c) &&
+                          maxComponent(max(abs(a), max(abs(b), abs(c)))) <= kMaxCoordinate &&
+                          length(cross(b - a, c - a)) > 0;
+      if (!usable) {
+        ++scene_.skippedDegenerateTriangles;
+        continue;
+      }
+      out.triangles.push_back({first + t[0], first + t[1], first + t[2]});
+      out.materialIds.push_back(material);
+      auto corners = [&](uint32_t base) -> TriangleMesh::Corners {
+        return {base + t[0], base + t[1], base + t[2]};
+      };
+      const TriangleMesh::Corners none = {kNone, kNone, kNone};
+      if (!out.normalIndices.empty())
+        out.normalIndices.push_back(normals.empty() ? none : corners(firstNormal));
+      if (!out.uvIndices.empty()) out.uvIndices.push_back(uvs.empty() ? none : corners(firstUv));
+      if (!out.tangentIndices.empty())
+        out.tangentIndices.push_back(tangents.empty() ? none : corners(firstTangent));
+    }
+  }
+
+  // ---- Materials and textures -------------------------------------------------------------------
+
+  void warn(const std::string& message) {
+    if (warned_.insert(message).second) scene_.warnings.push_back(path_ + ": " + message);
+  }
+
+  static double extensionNumber(const tinygltf::ExtensionMap& ext, const char* name,
+                                const char* key, double fallback) {
+    auto it = ext.find(name);
+    if (it == ext.end() || !it->second.Has(key)) return fallback;
+    const tinygltf::Value& v = it->second.Get(key);
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+  }
+
+  double checked(double v, double lo, double hi, const std::string& place) const {
+    if (!(v >= lo && v <= hi))
+      fail(place, "is " + std::to_string(v) + ", outside [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "]");
+    return v;
+  }
+
+  // glTF's default material (§3.9.6) for primitives without one: white, metallic 1, roughness 1.
+  uint32_t materialFor(int index, const std::string& place) {
+    if (index == -1)
+      index = int(model_.materials.size());  // the default, cached past the end
+    else
+      checkIndex(index, model_.materials.size(), place, "material");
+    if (auto it = materials_.find(index); it != materials_.end()) return it->second;
+    Material m =
+        size_t(index) < model_.materials.size()
+            ? convertMaterial(model_.materials[size_t(index)], at("materials", size_t(index)))
+            : Material{"gltf-default", MetallicRoughnessMaterial{}, Color(0.0f), {}};
+    scene_.materials.push_back(std::move(m));
+    return materials_[index] = uint32_t(scene_.materials.size() - 1);
+  }
+
+  Material convertMaterial(const tinygltf::Material& g, const std::string& place) {
+    Material m;
+    m.name = g.name.empty() ? place : g.name;
+    const tinygltf::PbrMetallicRoughness& pbr = g.pbrMetallicRoughness;
+    std::array<double, 4> base = {1, 1, 1, 1};
+    if (!pbr.baseColorFactor.empty()) {
+      if (pbr.baseColorFactor.size() != 4)
+        fail(place + ".pbrMetallicRoughness.baseColorFactor", "must have 4 numbers");
+      for (int c = 0; c < 4; ++c)
+        base[size_t(c)] = checked(pbr.baseColorFactor[size_t(c)], 0, 1,
+                                  place + ".pbrMetallicRoughness.baseColorFactor");
+    }
+    MetallicRoughnessMaterial mr;
+    mr.baseColor = Color(float(base[0]), float(base[1]), float(base[2]));
+    mr.metallic =
+        float(checked(pbr.metallicFactor, 0, 1, place + ".pbrMetallicRoughness.metallicFactor"));
+    mr.roughness =
+        float(checked(pbr.roughnessFactor, 0, 1, place + ".pbrMetallicRoughness.roughnessFactor"));
+    const double transmission =
+        extensionNumber(g.extensions, "KHR_materials_transmission", "transmissionFactor", 0);
+    if (transmission > 0) {
+      const double ior = extensionNumber(g.extensions, "KHR_materials_ior", "ior", 1.5);
+      m.kind =
+          DielectricMaterial{float(checked(ior, 1, 4, place + ".extensions.KHR_materials_ior"))};
+      if (transmission < 1)
+        warn(place + ": transmissionFactor " + std::to_string(transmission) +
+             " rendered as fully transmissive glass");
+    } else if (mr.metallic == 0 &&
+               extensionNumber(g.extensions, "KHR_materials_specular", "specularFactor", 1) == 0) {
+      // A dielectric without its specular layer is exactly Lambertian (how strata's own diffuse
+      // materials are written as glTF: scripts/make-gltf-scenes.py).
+      m.kind = DiffuseMaterial{mr.baseColor};
+    } else {
+      m.kind = mr;
+    }
+    MaterialTextures& maps = m.textures;
+    maps.alpha = float(base[3]);
+    maps.baseColor =
+        textureFor(pbr.baseColorTexture, true, place + ".pbrMetallicRoughness.baseColorTexture");
+    maps.metallicRoughness = textureFor(pbr.metallicRoughnessTexture, false,
+                                        place + ".pbrMetallicRoughness.metallicRoughnessTexture");
+    if (g.normalTexture.index >= 0) {
+      tinygltf::TextureInfo info;
+      info.index = g.normalTexture.index;
+      info.texCoord = g.normalTexture.texCoord;
+      maps.normal = textureFor(info, false, place + ".normalTexture");
+      maps.normalScale = float(
+          checked(g.normalTexture.scale, -kHugeValue, kHugeValue, place + ".normalTexture.scale"));
+    }
+    maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture");
+    if (!g.emissiveFactor.empty()) {
+      if (g.emissiveFactor.size() != 3) fail(place + ".emissiveFactor", "must have 3 numbers");
+      const double strength = checked(
+          extensionNumber(g.extensions, "KHR_materials_emissive_strength", "emissiveStrength", 1),
+          0, kHugeValue, place + ".extensions.KHR_materials_emissive_strength");
+      auto factor = [&](int c) {
+        return float(checked(g.emissiveFactor[size_t(c)], 0, 1, place + ".emissiveFactor") *
+                     strength);
+      };
+      m.emission = Color(factor(0), factor(1), factor(2));
+    }
+    if (g.alphaMode == "MASK" || g.alphaMode == "BLEND") {
+      maps.alphaCutoff = float(checked(g.alphaMode == "MASK" ? g.alphaCutoff : 0.5, 0, kHugeValue,
+                                       place + ".alphaCutoff"));
+      if (g.alphaMode == "BLEND") warn(place + ": alphaMode BLEND rendered as MASK at 0.5");
+    } else if (g.alphaMode != "OPAQUE") {
+      fail(place + ".alphaMode", "must be OPAQUE, MASK or BLEND");
+    }
+    return m;
+  }
+
+  static TextureWrap wrapOf(int mode) {
+    switch (mode) {
+      case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+        return TextureWrap::ClampToEdge;
+      case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+        return TextureWrap::MirroredRepeat;
+      default:
+        return TextureWrap::Repeat;
+    }
+  }
+
+  // The scene texture for a glTF texture reference, decoded once per (image, colour, wrap modes).
+  int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place) {
+    if (info.index < 0) return MaterialTextures::kNone;
+    if (info.texCoord != 0)
+      warn(place + ": texCoord " + std::to_string(info.texCoord) +
+           " read as TEXCOORD_0 (only the first set is loaded)");
+    const size_t t = checkIndex(info.index, model_.textures.size(), place + ".index", "texture");
+    const tinygltf::Texture& texture = model_.textures[t];
+    const size_t image =
+        checkIndex(texture.source, model_.images.size(), at("textures", t) + ".source", "image");
+    TextureWrap wrapS = TextureWrap::Repeat, wrapT = TextureWrap::Repeat;
+    if (texture.sampler >= 0) {
+      const size_t s = checkIndex(texture.sampler, model_.samplers.size(),
+                                  at("textures", t) + ".sampler", "sampler");
+      wrapS = wrapOf(model_.samplers[s].wrapS);
+      wrapT = wrapOf(model_.samplers[s].wrapT);
+    }
+    const auto key = std::make_tuple(image, colour, wrapS, wrapT);
+    if (auto it = textures_.find(key); it != textures_.end()) return it->second;
+    const tinygltf::Image& img = model_.images[image];
+    const std::string name =
+        path_ + ": " + at("images", image) + (img.uri.empty() ? "" : " (" + img.uri + ")");
+    // tinygltf only warns about an image it cannot read, and leaves it empty.
+    if (img.image.empty()) throw InputError(name, "", "missing or unreadable image file");
+    TextureImage decoded = decodeTexture(img.image, name, colour);
+    scene_.textures.push_back(std::make_shared<const Texture>(std::move(decoded), wrapS, wrapT));
+    return textures_[key] = int(scene_.textures.size() - 1);
+  }
+
+  // ---- Cameras and lights -----------------------------------------------------------------------
+
+  void addCamera(int index, const Mat4& world, const std::string& place) {
+    const size_t c = checkIndex(index, model_.cameras.size(), place, "camera");
+    const tinygltf::Camera& cam = model_.cameras[c];
+    if (camera_ || cam.type != "perspective") return;
+    const std::string where = at("cameras", c) + ".perspective";
+    const double yfov = checked(cam.perspective.yfov, 1e-5, M_PI - 1e-5, where + ".yfov");
+    GltfCamera out;
+    out.camera.position = world.point(Vec3(0.0f));
+    const Vec3 forward = world.vector(Vec3(0, 0, -1)), up = world.vector(Vec3(0, 1, 0));
+    if (!(length(forward) > 0) || !(length(cross(forward, up)) > 0))
+      fail(place, "the camera's transform is degenerate");
+    out.camera.lookAt = out.camera.position + normalize(forward);
+    out.camera.up = normalize(up);
+    out.camera.fovYDegrees = float(yfov * 180 / M_PI);
+    if (cam.perspective.aspectRatio > 0)
+      out.aspect = float(checked(cam.perspective.aspectRatio, 1e-3, 1e3, where + ".aspectRatio"));
+    camera_ = out;
+  }
+
+  void addLight(const tinygltf::Value& ext, const Mat4& world, const std::string& place) {
+    if (!ext.Has("light") || !ext.Get("light").IsInt()) fail(place, "needs \"light\": an index");
+    const size_t l = checkIndex(ext.Get("light").GetNumberAsInt(), model_.lights.size(),
+                                place + ".light", "light");
+    const tinygltf::Light& light = model_.lights[l];
+    const std::string where = "extensions.KHR_lights_punctual." + at("lights", l);
+    PunctualLightDesc desc;
+    if (light.type == "point")
+      desc.kind = PunctualLightDesc::Kind::Point;
+    else if (light.type == "spot")
+      desc.kind = PunctualLightDesc::Kind::Spot;
+    else if (light.type == "directional")
+      desc.kind = PunctualLightDesc::Kind::Directional;
+    else
+      fail(where + ".type", "must be point, spot or directional");
+    Color color(1.0f);
+    if (!light.color.empty()) {
+      if (light.color.size() != 3) fail(where + ".color", "must have 3 numbers");
+      auto channel = [&](int c) {
+        return float(checked(light.color[size_t(c)], 0, 1, where + ".color"));
+      };
+      color = Color(channel(0), channel(1), channel(2));
+    }
+    desc.intensity = color * float(checked(light.intensity, 0, kHugeValue, where + ".intensity"));
+    desc.position = world.point(Vec3(0.0f));
+    const Vec3 d = world.vector(Vec3(0, 0, -1));
+    if (!(length(d) > 0) || !isFinite(d)) fail(place, "the light's transform is degenerate");
+    desc.direction = normalize(d);
+    if (desc.kind == PunctualLightDesc::Kind::Spot) {
+      desc.outerConeRadians =
+          float(checked(light.spot.outerConeAngle, 1e-6, M_PI / 2, where + ".spot.outerConeAngle"));
+      desc.innerConeRadians = float(checked(light.spot.innerConeAngle, 0, desc.outerConeRadians,
+                                            where + ".spot.innerConeAngle"));
+    }
+    scene_.punctualLights.push_back(desc);
+  }
+
+  const tinygltf::Model& model_;
+  std::string path_;
+  Scene& scene_;
+  std::optional<GltfCamera> camera_;
+  std::set<size_t> onPath_;
+  std::map<int, uint32_t> materials_;
+  std::map<std::tuple<size_t, bool, TextureWrap, TextureWrap>, int> textures_;
+  std::set<std::string> warned_;
+};
+
+}  // namespace
+
+std::optional<GltfCamera> appendGltf(const FileSource& files, const std::string& path,
+                                     const std::string& content, Scene& scene) {
+  tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile,
+                         const_cast<FileSource*>(&files)});
+  loader.SetImageLoader(&keepEncoded, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const size_t slash = path.find_last_of('/');
+  const std::string baseDir = slash == std::string::npos ? "" : path.substr(0, slash);
+  if (content.size() > std::numeric_limits<unsigned int>::max())
+    throw InputError(path, "", "file too large");
+  const bool binary = content.size() >= 4 && content.compare(0, 4, "glTF") == 0;
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                           reinterpret_cast<const unsigned char*>(content.data()),
+                                           unsigned(content.size()), baseDir)
+             : loader.LoadASCIIFromString(&model, &err, &warn, content.data(),
+                                          unsigned(content.size()), baseDir);
+  if (!ok) {
+    // tinygltf's messages end in newlines and may hold several lines: the first says what.
+    std::string first = err.substr(0, err.find('\n'));
+    throw InputError(path, "", first.empty() ? "not a valid glTF file" : first);
+  }
+  return GltfReader(model, path, scene).run();
+}
+
+}  // namespace strata

@@ -1,0 +1,238 @@
+// glTF loading: the Cornell box as glTF renders to the OBJ's image (block z-test), .glb and .gltf
+// give the same scene, transforms, cameras and punctual lights land where glTF says, and the
+// features textures drive — alpha masks, normal maps, emission textures — do what glTF means.
+#include "strata/scene/gltf_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "strata/geometry/accel.h"
+#include "strata/geometry/interaction.h"
+#include "strata/lab/statistics.h"
+#include "strata/lights/triangle_light.h"
+#include "strata/scene/loader.h"
+#include "tests/support/render.h"
+#include "tests/support/stats.h"
+
+namespace strata {
+namespace {
+
+// Both Cornell boxes under `mis` (independent samples, other seeds), 16 × 16 pixels in 4 × 4
+// blocks: every block mean must agree within the Šidák threshold of α = 0.01 over all blocks,
+// and a glTF whose light is 2 % dimmer must be rejected by the same test.
+TEST(Gltf, TheCornellBoxAsGltfRendersTheObjImage) {
+  Scene obj = loadSceneByPathOrName("cornell-box");
+  Scene gltf = loadSceneByPathOrName("cornell-box-gltf");
+  ASSERT_EQ(obj.mesh.size(), gltf.mesh.size());
+  for (size_t i = 0; i < obj.mesh.size(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(obj.mesh.vertex(i, k), gltf.mesh.vertex(i, k)) << i;
+  for (Scene* s : {&obj, &gltf}) {
+    s->settings.width = s->settings.height = 16;
+    s->settings.maxDepth = 6;
+  }
+  const int spp = 2048, block = 4;
+  const Film reference = test::renderScene(obj, test::presetSettings(obj, "mis"), spp, 0, 1).film;
+  auto worst = [&](const Scene& scene) {
+    const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), spp, 0, 2).film;
+    const BlockZTest z = blockZTest(film, reference, block);
+    return std::pair{std::fabs(z.worstZ), z.comparisons};
+  };
+  const auto [honest, comparisons] = worst(gltf);
+  const double threshold = test::zThreshold(0.01, 2 * comparisons);
+  EXPECT_LT(honest, threshold);
+  Scene dimmer = gltf;
+  for (Material& m : dimmer.materials) m.emission = m.emission * 0.98f;
+  EXPECT_GT(worst(dimmer).first, threshold);
+}
+
+// The same room as .gltf (external .bin and PNGs) and as one .glb renders bit for bit alike.
+TEST(Gltf, GlbAndGltfGiveTheSameScene) {
+  Scene a = loadSceneByPathOrName("textured-room");
+  Scene b = loadSceneByPathOrName("textured-room-glb");
+  ASSERT_EQ(a.mesh.size(), b.mesh.size());
+  ASSERT_EQ(a.textures.size(), b.textures.size());
+  ASSERT_EQ(a.materials.size(), b.materials.size());
+  EXPECT_GE(a.textures.size(), 5u);
+  for (size_t t = 0; t < a.textures.size(); ++t)
+    for (int y = 0; y < a.textures[t]->height(); ++y)
+      for (int x = 0; x < a.textures[t]->width(); ++x)
+        ASSERT_EQ(a.textures[t]->texel(x, y).rgb, b.textures[t]->texel(x, y).rgb);
+  for (Scene* s : {&a, &b}) s->settings.width = s->settings.height = 8;
+  const Film fa = test::renderScene(a, test::presetSettings(a, "mis"), 4).film;
+  const Film fb = test::renderScene(b, test::presetSettings(b, "mis"), 4).film;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(fa.at(x, y).mean[c], fb.at(x, y).mean[c]);
+}
+
+// A minimal glTF written by the test: one triangle under a node with translation, rotation and
+// scale; a camera node; a point and a spot light (KHR_lights_punctual) under rotated nodes.
+std::string writeTinyGltf(const std::string& extraNodeFields = "") {
+  const std::string dir = test::makeTempDir();
+  const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::string bin(reinterpret_cast<const char*>(tri), sizeof tri);
+  test::writeFile(dir + "/tri.bin", bin);
+  // Rotation: 90° about +y, quaternion (0, sin 45°, 0, cos 45°).
+  const std::string q = "[0, 0.70710678, 0, 0.70710678]";
+  test::writeFile(dir + "/tiny.gltf",
+                  R"({
+ "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1, 2, 3]}],
+ "extensionsUsed": ["KHR_lights_punctual"],
+ "extensions": {"KHR_lights_punctual": {"lights": [
+   {"type": "point", "color": [1, 0.5, 0.25], "intensity": 8},
+   {"type": "spot", "intensity": 3, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}}]}},
+ "nodes": [
+   {"mesh": 0, "translation": [10, 0, 0], "rotation": )" +
+                      q + R"(, "scale": [2, 2, 2])" + extraNodeFields + R"(},
+   {"camera": 0, "translation": [0, 1, 5]},
+   {"translation": [0, 3, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+   {"translation": [1, 2, 3], "rotation": )" +
+                      q + R"(, "extensions": {"KHR_lights_punctual": {"light": 1}}}],
+ "cameras": [{"type": "perspective", "perspective": {"yfov": 0.5, "aspectRatio": 2, "znear": 0.1}}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+ "buffers": [{"uri": "tri.bin", "byteLength": 36}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]
+})");
+  return dir + "/tiny.gltf";
+}
+
+void expectNear(const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 1e-5f) << k;
+}
+
+TEST(Gltf, TransformsCamerasAndPunctualLightsLandWhereGltfSays) {
+  const Scene scene = loadSceneByPathOrName(writeTinyGltf());
+  ASSERT_EQ(scene.mesh.size(), 1u);
+  // T · R · S: (1, 0, 0) scaled to (2, 0, 0), turned about +y to (0, 0, −2), moved by +10 x.
+  expectNear(scene.mesh.vertex(0, 0), {10, 0, 0});
+  expectNear(scene.mesh.vertex(0, 1), {10, 0, -2});
+  expectNear(scene.mesh.vertex(0, 2), {10, 2, 0});
+  // The camera looks down its −z from (0, 1, 5); the film takes its aspect ratio.
+  expectNear(scene.camera.position, {0, 1, 5});
+  expectNear(normalize(scene.camera.lookAt - scene.camera.position), {0, 0, -1});
+  EXPECT_NEAR(scene.camera.fovYDegrees, 0.5 * 180 / M_PI, 1e-4);
+  EXPECT_EQ(scene.settings.width, 2 * scene.settings.height);
+  ASSERT_EQ(scene.punctualLights.size(), 2u);
+  const PunctualLightDesc& point = scene.punctualLights[0];
+  EXPECT_EQ(point.kind, PunctualLightDesc::Kind::Point);
+  expectNear(point.position, {0, 3, 0});
+  expectNear(point.intensity, {8, 4, 2});
+  const PunctualLightDesc& spot = scene.punctualLights[1];
+  EXPECT_EQ(spot.kind, PunctualLightDesc::Kind::Spot);
+  expectNear(spot.position, {1, 2, 3});
+  expectNear(spot.direction, {-1, 0, 0});  // −z turned 90° about +y
+  EXPECT_FLOAT_EQ(spot.innerConeRadians, 0.2f);
+  EXPECT_FLOAT_EQ(spot.outerConeRadians, 0.5f);
+  EXPECT_TRUE(scene.warnings.empty());
+}
+
+TEST(Gltf, AMirroringTransformKeepsTheFrontFaceWhereTheFileMeantIt) {
+  // Without the flip, the triangle's normal is +z (counter-clockwise in the file); mirrored in x
+  // by the node it must still face +z, so glTF reverses the winding (§3.7.4).
+  const Scene plain = loadSceneByPathOrName(writeTinyGltf());
+  const Scene mirrored =
+      loadSceneByPathOrName(writeTinyGltf(R"(, "matrix": [-1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])"));
+  auto normalOf = [](const Scene& s) {
+    return normalize(cross(s.mesh.vertex(0, 1) - s.mesh.vertex(0, 0),
+                           s.mesh.vertex(0, 2) - s.mesh.vertex(0, 0)));
+  };
+  EXPECT_GT(normalOf(plain).x, 0.99f);  // the TRS node turns +z to +x
+  // The matrix replaces TRS (glTF allows one or the other; strata takes the matrix).
+  EXPECT_GT(normalOf(mirrored).z, 0.99f);
+}
+
+// One quad, its material's base colour alpha 0 on the left half of a 2 × 1 texture and 1 on the
+// right, cut at 0.5: a ray at the left half passes, at the right half it stops — for both
+// queries. A normal map of one texel tilts the shading normal towards +tangent.
+Scene maskedQuad(float alphaCutoff, Color normalTexel) {
+  Scene scene;
+  Material m;
+  m.name = "masked";
+  m.kind = DiffuseMaterial{Color(0.5f)};
+  m.textures.alphaCutoff = alphaCutoff;
+  m.textures.baseColor = 0;
+  m.textures.normal = 1;
+  scene.textures.push_back(std::make_shared<const Texture>(
+      TextureImage{2, 1, {Rgba{Color(1.0f), 0.0f}, Rgba{Color(1.0f), 1.0f}}},
+      TextureWrap::ClampToEdge, TextureWrap::ClampToEdge));
+  scene.textures.push_back(std::make_shared<const Texture>(Texture::constant({normalTexel, 1})));
+  scene.materials.push_back(m);
+  scene.mesh.positions = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+  scene.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  scene.mesh.materialIds = {0, 0};
+  scene.mesh.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};  // glTF: v runs down the image
+  scene.mesh.uvIndices = {{0, 1, 2}, {0, 2, 3}};
+  return scene;
+}
+
+TEST(Gltf, AlphaMaskCutsOutWhereAlphaIsBelowTheCutoff) {
+  const Scene scene = maskedQuad(0.5f, Color(0.5f, 0.5f, 1.0f));
+  const Accel accel(scene);
+  auto ray = [](float x) { return Ray{Vec3(x, 1.0f, 1.0f), Vec3(0, 0, -1)}; };
+  Hit hit;
+  EXPECT_FALSE(accel.intersect(ray(0.3f), hit));  // u ≈ 0.15: alpha 0
+  EXPECT_FALSE(accel.occluded(ray(0.3f)));
+  EXPECT_TRUE(accel.intersect(ray(1.7f), hit));  // u ≈ 0.85: alpha 1
+  EXPECT_TRUE(accel.occluded(ray(1.7f)));
+  // Opaque (no cutoff): both halves stop the ray.
+  const Scene opaque = maskedQuad(-1, Color(0.5f, 0.5f, 1.0f));
+  EXPECT_TRUE(Accel(opaque).intersect(ray(0.3f), hit));
+}
+
+TEST(Gltf, NormalMapTiltsTheShadingNormalInTheTangentFrame) {
+  // Texel (1, 0.5, 0.5) encodes (1, 0, 0): the normal lies along +T = ∂p/∂u = +x; a flat texel
+  // (0.5, 0.5, 1) leaves it at +z. (0.5, 1, 0.5) is +B, which glTF puts towards −∂p/∂v: v runs
+  // down the image here (uv (0, 0) at the top), so −∂p/∂v is +y.
+  const Ray ray{Vec3(1.5f, 1.0f, 1.0f), Vec3(0, 0, -1)};
+  for (auto [texel, expected] :
+       {std::pair{Color(0.5f, 0.5f, 1.0f), Vec3(0, 0, 1)},
+        {Color(0.5f + 0.5f * 0.6f, 0.5f, 0.5f + 0.5f * 0.8f), Vec3(0.6f, 0, 0.8f)},
+        {Color(0.5f, 0.5f + 0.5f * 0.6f, 0.5f + 0.5f * 0.8f), Vec3(0, 0.6f, 0.8f)}}) {
+    const Scene scene = maskedQuad(-1, texel);
+    const Accel accel(scene);
+    Hit hit;
+    ASSERT_TRUE(accel.intersect(ray, hit));
+    const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], expected[k], 1e-2f) << k;
+  }
+}
+
+// An emission texture: the light's radiance is looked up at each sample's uv, and its power is
+// π · A · (the texture's mean over the triangle) — for a 2 × 1 texture of 0 and 4 split at u = ½
+// on a right triangle with uv = its corner positions, the mean is the area-weighted split.
+TEST(Gltf, EmissionTexturesAreLookedUpPerSampleAndWeighPowerByTheirMean) {
+  Material m;
+  m.emission = Color(1.0f);
+  m.textures.emission = 0;
+  std::vector<std::shared_ptr<const Texture>> textures = {std::make_shared<const Texture>(
+      TextureImage{2, 1, {Rgba{Color(0.0f), 1}, Rgba{Color(4.0f), 1}}}, TextureWrap::ClampToEdge,
+      TextureWrap::ClampToEdge)};
+  const TriangleLight::Uvs uvs = {Point2{0, 0}, Point2{1, 0}, Point2{0, 1}};
+  const TriangleLight light({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, m, TriangleSampling::Area, 0, textures,
+                            uvs);
+  // Bilinear between texel centres u = ¼ (0) and ¾ (4): 0 for u ≤ ¼, 4 for u ≥ ¾, linear between.
+  // Over the triangle (density 2(1 − u) in u), the mean is ∫ t(u) 2(1 − u) du.
+  double mean = 0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double u = (i + 0.5) / n;
+    const double t = std::clamp((u - 0.25) / 0.5, 0.0, 1.0) * 4;
+    mean += t * 2 * (1 - u) / n;
+  }
+  // The 16 × 16 centroid rule integrates a piecewise-linear t with an error of order h² = 1/256
+  // of its second differences; against a quarter of that and the float rounding it must agree.
+  EXPECT_NEAR(light.power().x / (kPi * 0.5), mean, 4.0 / 256);
+  const LightSampleContext ctx{Vec3(0.8f, 0.1f, 1.0f), Vec3(0, 0, -1)};
+  for (float u : {0.05f, 0.5f, 0.95f}) {
+    const auto s = light.sampleLi(ctx, {u, 0.3f});
+    ASSERT_TRUE(s);
+    const Point2 uv{s->pLight.x, s->pLight.y};
+    EXPECT_NEAR(s->L.x, textures[0]->lookup(uv).rgb.x, 1e-4f);
+  }
+}
+
+}  // namespace
+}  // namespace strata
