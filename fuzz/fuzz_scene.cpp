@@ -13,8 +13,9 @@
 //   newmtl red / Kd …                                                     → mesh.mtl
 //
 // Part 1 is scene.json (the file loaded). Part 2, when present, is served for mesh.obj and for
-// any other path ending in ".obj"; part 3 likewise for ".mtl" (so the built-in scenes, whose
-// meshes have other names, are seeds as they are). Separators after the second belong to the
+// any other path ending in ".obj", ".gltf" or ".glb"; part 3 likewise for ".mtl", ".bin", ".png"
+// and ".hdr" (so the built-in scenes, whose meshes have other names, are seeds as they are, and
+// a glTF's buffer or image is part 3). Separators after the second belong to the
 // MTL. A file whose part is absent does not exist ("no such file"); a path ending in "/" or "."
 // is a directory. Seeds: scripts/fuzz-smoke.sh assembles them from scenes/ and tests/corpus*.
 #include <cmath>
@@ -52,8 +53,9 @@ class MemoryFileSource : public strata::FileSource {
              normal.compare(normal.size() - suffix.size(), suffix.size(), suffix) == 0;
     };
     if (normal == "scene.json") return scene;
-    if (endsWith(".obj") && obj) return *obj;
-    if (endsWith(".mtl") && mtl) return *mtl;
+    if ((endsWith(".obj") || endsWith(".gltf") || endsWith(".glb")) && obj) return *obj;
+    if ((endsWith(".mtl") || endsWith(".bin") || endsWith(".png") || endsWith(".hdr")) && mtl)
+      return *mtl;
     throw InputError(path, "", "no such file");
   }
 };
@@ -115,7 +117,26 @@ void checkScene(const strata::Scene& scene) {
     }
     if (const auto* d = m.as<strata::DielectricMaterial>())
       check(d->ior >= 1 && d->ior <= 4, "ior");
+    if (const auto* p = m.as<strata::MetallicRoughnessMaterial>()) {
+      check(unit(p->baseColor), "base colour");
+      check(p->metallic >= 0 && p->metallic <= 1, "metallic");
+      check(p->roughness >= 0 && p->roughness <= 1, "roughness");
+    }
     check(finite(m.emission) && strata::minComponent(m.emission) >= 0, "emission");
+    const strata::MaterialTextures& t = m.textures;
+    for (int index : {t.baseColor, t.metallicRoughness, t.normal, t.emission})
+      check(index == strata::MaterialTextures::kNone ||
+                (index >= 0 && size_t(index) < scene.textures.size()),
+            "texture index");
+    check(std::isfinite(t.normalScale) && std::isfinite(t.alphaCutoff), "texture factors");
+  }
+  for (const auto& texture : scene.textures)
+    check(texture && texture->width() > 0 && texture->height() > 0, "texture size");
+  for (const strata::PunctualLightDesc& light : scene.punctualLights) {
+    check(inRange(light.position), "light position");
+    check(finite(light.direction) && std::abs(strata::length(light.direction) - 1) < 1e-3f,
+          "light direction");
+    check(finite(light.intensity) && strata::minComponent(light.intensity) >= 0, "intensity");
   }
   const strata::TriangleMesh& mesh = scene.mesh;
   check(mesh.materialIds.size() == mesh.triangles.size(), "one material per triangle");

@@ -25,8 +25,8 @@ CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_BU
   >/dev/null
 cmake --build "$build" -j "${JOBS:-2}" --target fuzz_scene >/dev/null
 
-# Seeds in the harness's format (fuzz/fuzz_scene.cpp): scene.json, then "----", the first OBJ of
-# the folder, "----", its first MTL.
+# Seeds in the harness's format (fuzz/fuzz_scene.cpp): scene.json, then "----", the first OBJ
+# (or glTF/GLB) of the folder, "----", its first MTL (or glTF .bin).
 seeds="$build/seeds"
 rm -rf "$seeds"
 mkdir -p "$seeds" "$build/fuzz-corpus" "$build/findings"
@@ -34,8 +34,10 @@ n=0
 for dir in scenes/*/ tests/corpus/*/ tests/corpus-valid/*/; do
   scene="${dir}scene.json"
   [ -f "$scene" ] || continue  # a case whose scene.json is a directory has nothing to seed
-  obj=$(find "$dir" -maxdepth 2 -type f -name '*.obj' | LC_ALL=C sort | sed -n 1p)
-  mtl=$(find "$dir" -maxdepth 2 -type f -name '*.mtl' | LC_ALL=C sort | sed -n 1p)
+  obj=$(find "$dir" -maxdepth 2 -type f \( -name '*.obj' -o -name '*.gltf' -o -name '*.glb' \) |
+    LC_ALL=C sort | sed -n 1p)
+  mtl=$(find "$dir" -maxdepth 2 -type f \( -name '*.mtl' -o -name '*.bin' \) | LC_ALL=C sort |
+    sed -n 1p)
   n=$((n + 1))
   {
     cat "$scene"

@@ -19,8 +19,9 @@
 // - importance, with a map: a piecewise-constant distribution over texels ∝ luminance · sin θ of
 //   the row centre (sampling/distribution2d.h; PBR 3rd ed. §14.2.4, pbrt-v3 InfiniteAreaLight). A
 //   point (u, v) of density p(u, v) is direction d with dω = 2π² sin θ du dv, so
-//   pdf_ω = p(u, v) / (2π² sin θ). Texels of zero luminance have density 0: sampleLi never returns
-//   them, pdfLi is 0 there, and the path's own escape counts them (emissionWeight gives 1).
+//   pdf_ω = p(u, v) / (2π² sin θ). Black texels (zero luminance, texels being ≥ 0) have density
+//   0: sampleLi never returns them and pdfLi is 0 there. They send no light, so NEE misses
+//   nothing (and where NEE's density is 0, emissionWeight counts a path's own escape in full).
 // - importance, constant sky: cosine-weighted about the context's shading normal, pdf cos θ / π
 //   on that hemisphere — for a constant Le this is the exact importance of Le · cos θ (a diffuse
 //   surface's estimate then has no variance), and a reflecting BSDF scatters only into that

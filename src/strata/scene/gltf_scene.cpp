@@ -544,6 +544,9 @@ class GltfReader {
     const double yfov = checked(cam.perspective.yfov, 1e-5, M_PI - 1e-5, where + ".yfov");
     GltfCamera out;
     out.camera.position = world.point(Vec3(0.0f));
+    if (!isFinite(out.camera.position) ||
+        maxComponent(abs(out.camera.position)) > float(kMaxCoordinate))
+      fail(place, "the camera's position is beyond ±1e17");
     const Vec3 forward = world.vector(Vec3(0, 0, -1)), up = world.vector(Vec3(0, 1, 0));
     if (!(length(forward) > 0) || !(length(cross(forward, up)) > 0))
       fail(place, "the camera's transform is degenerate");
@@ -580,6 +583,8 @@ class GltfReader {
     }
     desc.intensity = color * float(checked(light.intensity, 0, kHugeValue, where + ".intensity"));
     desc.position = world.point(Vec3(0.0f));
+    if (!isFinite(desc.position) || maxComponent(abs(desc.position)) > float(kMaxCoordinate))
+      fail(place, "the light's position is beyond ±1e17");
     const Vec3 d = world.vector(Vec3(0, 0, -1));
     if (!(length(d) > 0) || !isFinite(d)) fail(place, "the light's transform is degenerate");
     desc.direction = normalize(d);

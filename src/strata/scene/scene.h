@@ -97,7 +97,9 @@ struct Sphere {
 // constant `radiance`; with one, radiance(ω) = scale · map(ω), the map equirectangular (lat-long)
 // and turned by `rotationDegrees` about +y (lights/environment_light.h has the mapping).
 struct EnvironmentDesc {
-  Color radiance{1.0f};
+  explicit EnvironmentDesc(const Color& radiance = Color(1.0f)) : radiance(radiance) {}
+
+  Color radiance;
   std::shared_ptr<const Texture> map;
   float scale = 1;
   float rotationDegrees = 0;
