@@ -19,6 +19,10 @@
 namespace strata {
 namespace {
 
+void expectNear(const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 1e-5f) << k;
+}
+
 // Both Cornell boxes under `mis` (independent samples, other seeds), 16 × 16 pixels in 4 × 4
 // blocks: every block mean must agree within the Šidák threshold of α = 0.01 over all blocks,
 // and a glTF whose light is 2 % dimmer must be rejected by the same test.
@@ -67,6 +71,23 @@ TEST(Gltf, GlbAndGltfGiveTheSameScene) {
       for (int c = 0; c < 3; ++c) ASSERT_EQ(fa.at(x, y).mean[c], fb.at(x, y).mean[c]);
 }
 
+// A .glb given as the scene: its own camera, a film 512 wide at its aspect ratio, its emissive
+// panel as the light (no white-sky fallback, no warning).
+TEST(Gltf, AGlbFileIsAScene) {
+  const Scene scene = loadSceneByPathOrName(std::string(STRATA_SOURCE_DIR) +
+                                            "/scenes/textured-room-glb/textured-room.glb");
+  EXPECT_EQ(scene.settings.width, 512);
+  EXPECT_EQ(scene.settings.height, 512);
+  EXPECT_FALSE(scene.environment);
+  EXPECT_TRUE(scene.warnings.empty());
+  expectNear(scene.camera.position, {0.0f, 1.1f, 4.2f});
+  const test::CliResult r = test::runStrata(
+      {"render", std::string(STRATA_SOURCE_DIR) + "/scenes/textured-room-glb/textured-room.glb",
+       "--spp", "1", "--width", "8", "--height", "8", "--quiet", "-o",
+       test::makeTempDir() + "/room.exr"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 // A minimal glTF written by the test: one triangle under a node with translation, rotation and
 // scale; a camera node; a point and a spot light (KHR_lights_punctual) under rotated nodes.
 std::string writeTinyGltf(const std::string& extraNodeFields = "") {
@@ -97,10 +118,6 @@ std::string writeTinyGltf(const std::string& extraNodeFields = "") {
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]
 })");
   return dir + "/tiny.gltf";
-}
-
-void expectNear(const Vec3& a, const Vec3& b) {
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 1e-5f) << k;
 }
 
 TEST(Gltf, TransformsCamerasAndPunctualLightsLandWhereGltfSays) {
