@@ -10,12 +10,6 @@
 
 namespace strata::test {
 
-EnvironmentDesc constantSky(const Color& radiance) {
-  EnvironmentDesc sky;
-  sky.radiance = radiance;
-  return sky;
-}
-
 EnvironmentDesc mapSky(std::shared_ptr<const Texture> map, float scale, float rotation) {
   EnvironmentDesc sky;
   sky.map = std::move(map);

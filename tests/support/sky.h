@@ -14,8 +14,7 @@
 
 namespace strata::test {
 
-// A constant sky, and a map (its scale and rotation in degrees about +y).
-EnvironmentDesc constantSky(const Color& radiance);
+// A sky of a map, its scale and its rotation in degrees about +y.
 EnvironmentDesc mapSky(std::shared_ptr<const Texture> map, float scale = 1, float rotation = 0);
 
 // No geometry yet: one diffuse material "white" (id 0) of `albedo`, an 8 × 8 film, the sky.

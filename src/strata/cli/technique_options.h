@@ -1,6 +1,7 @@
 // The switches that make a technique — preset, sampler, NEE, MIS, light selection, RIS,
-// directions, triangle and environment sampling, Russian roulette, max depth — shared by `strata render` and by
-// the lab's `--vary` (`strata verify`), so a variant is written exactly as a render's flags.
+// directions, triangle and environment sampling, Russian roulette, max depth — shared by
+// `strata render` and by the lab's `--vary` (`strata verify`), so a variant is written exactly as
+// a render's flags.
 #pragma once
 
 #include <CLI/CLI.hpp>

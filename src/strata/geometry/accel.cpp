@@ -17,21 +17,17 @@ namespace strata {
 struct AlphaMask {
   std::vector<Material> materials;
   std::vector<std::shared_ptr<const Texture>> textures;
-  std::vector<uint32_t> materialIds;
-  std::vector<Point2> uvs;
-  std::vector<TriangleMesh::Corners> uvIndices;
+  TriangleMesh uvMesh;  // materialIds, uvs and uvIndices of the scene's mesh (nothing else)
 
   bool keeps(uint32_t tri, float b1, float b2) const {
-    const Material& m = materials[materialIds[tri]];
+    const Material& m = materials[uvMesh.materialIds[tri]];
     if (m.textures.alphaCutoff < 0) return true;
-    Point2 uv{0, 0};
-    if (!uvIndices.empty() && uvIndices[tri][0] != TriangleMesh::kNone) {
-      const auto& c = uvIndices[tri];
-      const float b0 = 1 - b1 - b2;
-      uv = {uvs[c[0]].x * b0 + uvs[c[1]].x * b1 + uvs[c[2]].x * b2,
-            uvs[c[0]].y * b0 + uvs[c[1]].y * b1 + uvs[c[2]].y * b2};
-    }
-    return alphaKeeps(m, textures, uv);
+    // The uv SurfaceInteraction gives the same point (its defaults too, without mesh uvs).
+    const std::array<Point2, 3> c = uvMesh.cornerUvs(tri);
+    const float b0 = 1 - b1 - b2;
+    return alphaKeeps(
+        m, textures,
+        {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2});
   }
 };
 
@@ -127,8 +123,11 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     for (size_t i = 0; i < mesh.size(); ++i)
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
     if (anyAlphaMask(scene)) {
-      impl_->alphaMask.reset(new AlphaMask{scene.materials, scene.textures, mesh.materialIds,
-                                           mesh.uvs, mesh.uvIndices});
+      TriangleMesh uvMesh;
+      uvMesh.materialIds = mesh.materialIds;
+      uvMesh.uvs = mesh.uvs;
+      uvMesh.uvIndices = mesh.uvIndices;
+      impl_->alphaMask.reset(new AlphaMask{scene.materials, scene.textures, std::move(uvMesh)});
       rtcSetGeometryUserData(geometry, impl_->alphaMask.get());
       rtcSetGeometryIntersectFilterFunction(geometry, alphaTestFilter);
       rtcSetGeometryOccludedFilterFunction(geometry, alphaTestFilter);

@@ -54,10 +54,7 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
     if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
   }
 
-  // Texture coordinates of the corners; without them pbrt's default (0,0), (1,0), (1,1).
-  Point2 uv[3] = {{0, 0}, {1, 0}, {1, 1}};
-  if (mesh.hasUvs(tri))
-    for (int k = 0; k < 3; ++k) uv[k] = mesh.uvs[mesh.uvIndices[tri][k]];
+  const std::array<Point2, 3> uv = mesh.cornerUvs(tri);
   s.uv = {uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
   // ∂p/∂u from the two edges and their uv differences (pbrt-v4 §6.5.3).
   const float du02 = uv[0].x - uv[2].x, du12 = uv[1].x - uv[2].x;

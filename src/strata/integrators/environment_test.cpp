@@ -26,7 +26,7 @@ namespace {
 constexpr double kAlpha = 0.01;
 const Color kSky(0.5f, 1.0f, 2.0f);
 constexpr float kAlbedo = 0.6f;
-const EnvironmentDesc kConstantSky = test::constantSky(kSky);
+const EnvironmentDesc kConstantSky(kSky);
 
 Scene planeScene(std::optional<float> tilt) {
   return test::skyPlaneScene(kConstantSky, kAlbedo, tilt);

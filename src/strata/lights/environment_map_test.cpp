@@ -293,7 +293,7 @@ TEST(EnvironmentMap, PowerIsThatOfTheSphereMean) {
   for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(half.power()[c], float(sphere * 3 * L[c] / 2));
   const EnvironmentLight constant(test::mapSky(makeMap(5, 3, [&](int, int) { return L; })),
                                   kRadius);
-  const EnvironmentLight sky(test::constantSky(L), kRadius);
+  const EnvironmentLight sky(EnvironmentDesc(L), kRadius);
   for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(constant.power()[c], sky.power()[c]);
 }
 
@@ -304,7 +304,7 @@ TEST(EnvironmentMap, EmitsLightUnlessBlackOrScaledToZero) {
   EXPECT_FALSE(emitsLight(test::mapSky(black)));
   EXPECT_TRUE(emitsLight(test::mapSky(dot)));
   EXPECT_FALSE(emitsLight(test::mapSky(dot, 0)));
-  EXPECT_FALSE(emitsLight(test::constantSky(Color(0.0f))));
+  EXPECT_FALSE(emitsLight(EnvironmentDesc(Color(0.0f))));
 }
 
 // ---- renders against closed forms ---------------------------------------------------------------

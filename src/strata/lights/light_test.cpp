@@ -31,7 +31,6 @@
 #include "strata/scene/loader.h"
 #include "tests/support/chi2.h"
 #include "tests/support/render.h"
-#include "tests/support/sky.h"
 #include "tests/support/stats.h"
 
 namespace strata {
@@ -548,7 +547,7 @@ const LightSampleContext kSkyContext{{0.2f, -0.4f, 1.3f}, normalize(Vec3(0.3f, -
 const Color kSky{0.5f, 1.0f, 2.0f};
 
 TEST(LightChi2, EnvironmentIsCosineWeightedAboutTheShadingNormal) {
-  const EnvironmentLight env(test::constantSky(kSky), 3.0f);
+  const EnvironmentLight env(EnvironmentDesc(kSky), 3.0f);
   const Chi2Options o = coarseBins();
   Silhouette horizon;
   horizon.cone = true;
@@ -939,7 +938,7 @@ TEST(LightSolidAngle, MeanInversePdfIsTheSubtendedSolidAngle) {
 // E[1/pdf] is no test here: for cosine sampling 1/pdf = π/cos θ has infinite variance. The
 // distribution itself is LightChi2.EnvironmentIsCosineWeightedAboutTheShadingNormal.
 TEST(EnvironmentLight, SampledPdfIsPdfLiAndNothingComesFromBelow) {
-  const EnvironmentLight env(test::constantSky(kSky), 3.0f);
+  const EnvironmentLight env(EnvironmentDesc(kSky), 3.0f);
   const LightSampleContext& ctx = kSkyContext;
   // pdfLi recomputes cos θ from the world direction sampleLi rotated out of its local frame: the
   // two cosines differ by the rounding of a rotation and a dot product of unit vectors, a few ulp
@@ -970,7 +969,7 @@ TEST(EnvironmentLight, SampledPdfIsPdfLiAndNothingComesFromBelow) {
 
 TEST(EnvironmentLight, RadianceAndPower) {
   constexpr float kRadius = 3.0f;
-  const EnvironmentLight env(test::constantSky(kSky), kRadius, EnvironmentSampling::Importance, 7);
+  const EnvironmentLight env(EnvironmentDesc(kSky), kRadius, EnvironmentSampling::Importance, 7);
   EXPECT_EQ(env.type(), Light::Type::Infinite);
   EXPECT_EQ(env.index(), 7u);
   EXPECT_EQ(env.Le(Ray{Vec3(0.0f), Vec3(0, 0, 1)}), kSky);

@@ -8,9 +8,10 @@ namespace {
 const Texture* find(TextureList textures, int index) {
   return index >= 0 && size_t(index) < textures.size() ? textures[size_t(index)].get() : nullptr;
 }
+// A slot without a texture multiplies by 1: the factor alone.
 Rgba lookup(TextureList textures, int index, Point2 uv) {
   const Texture* t = find(textures, index);
-  return t ? t->lookup(uv) : Rgba{};
+  return t ? t->lookup(uv) : Rgba{Color(1.0f), 1.0f};
 }
 }  // namespace
 

@@ -57,9 +57,7 @@ RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<
   for (size_t i = 0; i < mesh.size(); ++i) {
     const Material& m = scene_.materials[mesh.materialIds[i]];
     if (!m.isEmissive()) continue;
-    TriangleLight::Uvs uvs = TriangleLight::kDefaultUvs;
-    if (mesh.hasUvs(i))
-      for (int k = 0; k < 3; ++k) uvs[k] = mesh.uvs[mesh.uvIndices[i][k]];
+    const TriangleLight::Uvs uvs = mesh.cornerUvs(i);
     triangleLights_[i] = add(std::make_unique<TriangleLight>(
                                  mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2), m,
                                  settings_.triangleSampling, lights_.size(), scene_.textures, uvs),

@@ -5,6 +5,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include <tuple>
 
 #include "strata/core/error.h"
+#include "strata/scene/json_reader.h"
 
 namespace strata {
 
@@ -39,13 +41,24 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
 bool writeWholeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
   return false;
 }
-// Images stay encoded until we know whether they hold colour (sRGB) or data.
+// Images stay encoded until we know whether they hold colour (sRGB) or data. An image in a buffer
+// view is not copied here: tinygltf 2.7 hands over the view's range unchecked against its buffer,
+// so textureFor slices it itself, checked.
 bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                  const unsigned char* bytes, int size, void*) {
-  image->image.assign(bytes, bytes + size);
+  if (image->bufferView < 0) image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
 }
+
+// glTF extensions strata reads; a file that requires another cannot be rendered as meant.
+constexpr const char* kSupportedExtensions[] = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
+    "KHR_materials_ior", "KHR_materials_specular"};
+// Node trees deeper than this are refused (the traversal recurses once per level).
+constexpr int kMaxNodeDepth = 256;
+// All textures of one glTF together: 2^28 texels = 4 GiB of float RGBA.
+constexpr int64_t kMaxSceneTexels = int64_t(1) << 28;
 
 // ---- Transforms ---------------------------------------------------------------------------------
 
@@ -100,6 +113,15 @@ class GltfReader {
       : model_(model), path_(path), scene_(scene) {}
 
   std::optional<GltfCamera> run() {
+    for (const std::string& required : model_.extensionsRequired)
+      if (std::find_if(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
+                       [&](const char* e) { return required == e; }) ==
+          std::end(kSupportedExtensions))
+        fail("extensionsRequired", "needs " + required + ", which strata does not read");
+    for (const std::string& used : model_.extensionsUsed)
+      if (std::find_if(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
+                       [&](const char* e) { return used == e; }) == std::end(kSupportedExtensions))
+        warn("extension " + used + " is ignored");
     std::vector<int> roots;
     if (!model_.scenes.empty()) {
       const int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
@@ -114,7 +136,7 @@ class GltfReader {
       for (size_t i = 0; i < isChild.size(); ++i)
         if (!isChild[i]) roots.push_back(int(i));
     }
-    for (int root : roots) visit(root, Mat4{}, "scenes.nodes");
+    for (int root : roots) visit(root, Mat4{}, "scenes.nodes", 0);
     return camera_;
   }
 
@@ -170,11 +192,15 @@ class GltfReader {
     return m;
   }
 
-  void visit(int index, const Mat4& parent, const std::string& from) {
+  void visit(int index, const Mat4& parent, const std::string& from, int depth) {
     const size_t n = checkIndex(index, model_.nodes.size(), from, "node");
     const std::string place = at("nodes", n);
-    // A node reachable twice on one path is a cycle (glTF requires a forest).
-    if (!onPath_.insert(n).second) fail(place, "is its own ancestor (the node graph has a cycle)");
+    // glTF's nodes form a forest: a node reached twice has two parents or is in a cycle (and
+    // would multiply the work exponentially with each level of shared children).
+    if (!visited_.insert(n).second)
+      fail(place, "is reached twice (a node has one parent at most, and no cycles)");
+    if (depth > kMaxNodeDepth)
+      fail(place, "is nested deeper than " + std::to_string(kMaxNodeDepth) + " nodes");
     const tinygltf::Node& node = model_.nodes[n];
     const Mat4 world = parent * localTransform(node, place);
     if (node.mesh >= 0 || node.mesh < -1) addMesh(node.mesh, world, place + ".mesh");
@@ -182,16 +208,16 @@ class GltfReader {
     if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end())
       addLight(it->second, world, place + ".extensions.KHR_lights_punctual");
     for (size_t c = 0; c < node.children.size(); ++c)
-      visit(node.children[c], world, place + "." + at("children", c));
-    onPath_.erase(n);
+      visit(node.children[c], world, place + "." + at("children", c), depth + 1);
   }
 
   // ---- Accessors --------------------------------------------------------------------------------
 
   // The accessor's elements as doubles, `components` per element (checked against its type).
   // Normalised integer types map to [0, 1] (unsigned) as glTF §3.11 defines.
+  enum class Allowed { Floats, FloatsOrNormalised, Indices };
   std::vector<double> readAccessor(int index, const std::string& place, int components,
-                                   bool allowIntegers) const {
+                                   Allowed allowed) const {
     const size_t a = checkIndex(index, model_.accessors.size(), place, "accessor");
     const std::string where = at("accessors", a);
     const tinygltf::Accessor& acc = model_.accessors[a];
@@ -202,7 +228,20 @@ class GltfReader {
     const int componentBytes = tinygltf::GetComponentSizeInBytes(uint32_t(acc.componentType));
     if (componentBytes <= 0) fail(where, "unknown componentType");
     const bool isFloat = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-    if (!isFloat && !allowIntegers) fail(where, "must hold floats here (" + place + ")");
+    const bool isUnsigned = acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                            acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
+                            acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    // glTF §3.7.2.1: indices are unsigned integers (not normalised); attributes are floats, or
+    // normalised unsigned bytes and shorts where the spec allows them (TEXCOORD_0).
+    const bool ok =
+        allowed == Allowed::Indices ? isUnsigned && !acc.normalized
+        : allowed == Allowed::Floats
+            ? isFloat
+            : isFloat || (acc.normalized &&
+                          acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && isUnsigned);
+    if (!ok)
+      fail(where, std::string("has componentType ") + std::to_string(acc.componentType) +
+                      (acc.normalized ? " (normalized)" : "") + ", not allowed for " + place);
     std::vector<double> out;
     if (acc.count == 0) return out;
     const size_t view = checkIndex(acc.bufferView, model_.bufferViews.size(), where, "bufferView");
@@ -282,25 +321,25 @@ class GltfReader {
     };
     if (attribute("POSITION") < 0) fail(place, "has no POSITION attribute");
     const std::vector<double> positions =
-        readAccessor(attribute("POSITION"), place + ".attributes.POSITION", 3, false);
+        readAccessor(attribute("POSITION"), place + ".attributes.POSITION", 3, Allowed::Floats);
     const size_t vertexCount = positions.size() / 3;
-    auto optional = [&](const char* name, int components, bool integers) {
+    auto optional = [&](const char* name, int components, Allowed allowed) {
       std::vector<double> v;
       if (attribute(name) < 0) return v;
-      v = readAccessor(attribute(name), place + ".attributes." + name, components, integers);
+      v = readAccessor(attribute(name), place + ".attributes." + name, components, allowed);
       if (v.size() / size_t(components) != vertexCount)
         fail(place + ".attributes." + name, "has " + std::to_string(v.size() / components) +
                                                 " elements for " + std::to_string(vertexCount) +
                                                 " positions");
       return v;
     };
-    const std::vector<double> normals = optional("NORMAL", 3, false);
-    const std::vector<double> uvs = optional("TEXCOORD_0", 2, true);
-    const std::vector<double> tangents = optional("TANGENT", 4, false);
+    const std::vector<double> normals = optional("NORMAL", 3, Allowed::Floats);
+    const std::vector<double> uvs = optional("TEXCOORD_0", 2, Allowed::FloatsOrNormalised);
+    std::vector<double> tangents = optional("TANGENT", 4, Allowed::Floats);
 
     std::vector<uint32_t> indices;
     if (prim.indices >= 0) {
-      for (double i : readAccessor(prim.indices, place + ".indices", 1, true)) {
+      for (double i : readAccessor(prim.indices, place + ".indices", 1, Allowed::Indices)) {
         if (i >= double(vertexCount))
           fail(place + ".indices", "index " + std::to_string(uint64_t(i)) + " is beyond the " +
                                        std::to_string(vertexCount) + " vertices");
@@ -345,18 +384,25 @@ class GltfReader {
     const uint32_t firstUv = uint32_t(out.uvs.size());
     for (size_t v = 0; v < uvs.size() / 2; ++v)
       out.uvs.push_back({float(uvs[2 * v]), float(uvs[2 * v + 1])});
-    const uint32_t firstTangent = uint32_t(out.tangents.size());
+    std::vector<std::array<float, 4>> worldTangents;
     for (size_t v = 0; v < tangents.size() / 4; ++v) {
       const Vec3 t = world.vector(
           Vec3(float(tangents[4 * v]), float(tangents[4 * v + 1]), float(tangents[4 * v + 2])));
       // A mirroring transform flips the bitangent too.
       const float w = float(tangents[4 * v + 3]) * (mirrored ? -1.0f : 1.0f);
-      out.tangents.push_back({t.x, t.y, t.z, w < 0 ? -1.0f : 1.0f});
+      worldTangents.push_back({t.x, t.y, t.z, w < 0 ? -1.0f : 1.0f});
+      // Tangents a transform blew up are no tangent frame: the primitive falls back to ∂p/∂u.
+      if (!isFinite(t)) tangents.clear();
     }
+    const uint32_t firstTangent = uint32_t(out.tangents.size());
+    if (!tangents.empty())
+      out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
 
     constexpr auto kNone = TriangleMesh::kNone;
+    // A corner list is empty until some triangle has the attribute, then one entry per triangle
+    // (earlier shapes' triangles, OBJ or glTF, get kNone).
     auto ensure = [&](std::vector<TriangleMesh::Corners>& list, bool has) {
-      if (has && list.size() < out.triangles.size())
+      if ((has || !list.empty()) && list.size() < out.triangles.size())
         list.resize(out.triangles.size(), {kNone, kNone, kNone});
     };
     ensure(out.normalIndices, !normals.empty());
@@ -472,7 +518,7 @@ class GltfReader {
       maps.normalScale = float(
           checked(g.normalTexture.scale, -kHugeValue, kHugeValue, place + ".normalTexture.scale"));
     }
-    maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture");
+    maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture", false);
     if (!g.emissiveFactor.empty()) {
       if (g.emissiveFactor.size() != 3) fail(place + ".emissiveFactor", "must have 3 numbers");
       const double strength = checked(
@@ -506,8 +552,13 @@ class GltfReader {
   }
 
   // The scene texture for a glTF texture reference, decoded once per (image, colour, wrap modes).
-  int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place) {
+  // `bounded`: the texture scales a reflectance or a factor in [0, 1] (everything but emission):
+  // its texels are clamped to 1 (HDR or EXR data could hold more).
+  int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place,
+                 bool bounded = true) {
     if (info.index < 0) return MaterialTextures::kNone;
+    if (info.extensions.count("KHR_texture_transform"))
+      warn(place + ": KHR_texture_transform is ignored");
     if (info.texCoord != 0)
       warn(place + ": texCoord " + std::to_string(info.texCoord) +
            " read as TEXCOORD_0 (only the first set is loaded)");
@@ -522,14 +573,42 @@ class GltfReader {
       wrapS = wrapOf(model_.samplers[s].wrapS);
       wrapT = wrapOf(model_.samplers[s].wrapT);
     }
-    const auto key = std::make_tuple(image, colour, wrapS, wrapT);
+    const auto key = std::make_tuple(image, colour, wrapS, wrapT, bounded);
     if (auto it = textures_.find(key); it != textures_.end()) return it->second;
     const tinygltf::Image& img = model_.images[image];
     const std::string name =
         path_ + ": " + at("images", image) + (img.uri.empty() ? "" : " (" + img.uri + ")");
-    // tinygltf only warns about an image it cannot read, and leaves it empty.
-    if (img.image.empty()) throw InputError(name, "", "missing or unreadable image file");
-    TextureImage decoded = decodeTexture(img.image, name, colour);
+    std::span<const unsigned char> bytes = img.image;
+    if (img.bufferView >= 0) {
+      const size_t v = checkIndex(img.bufferView, model_.bufferViews.size(),
+                                  at("images", image) + ".bufferView", "bufferView");
+      const tinygltf::BufferView& bv = model_.bufferViews[v];
+      const size_t b = checkIndex(bv.buffer, model_.buffers.size(), at("bufferViews", v), "buffer");
+      const std::vector<unsigned char>& data = model_.buffers[b].data;
+      if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+        fail(at("bufferViews", v),
+             "lies beyond its buffer (" + std::to_string(data.size()) + " bytes: truncated .bin?)");
+      bytes = std::span<const unsigned char>(data).subspan(bv.byteOffset, bv.byteLength);
+    }
+    // tinygltf only warns about an image file it cannot read, and leaves it empty.
+    if (bytes.empty()) throw InputError(name, "", "missing or unreadable image file");
+    TextureImage decoded = decodeTexture(bytes, name, colour);
+    texels_ += int64_t(decoded.width) * decoded.height;
+    if (texels_ > kMaxSceneTexels)
+      throw InputError(
+          name, "",
+          "the glTF's textures exceed " + std::to_string(kMaxSceneTexels) + " texels together");
+    for (size_t i = 0; i < decoded.texels.size(); ++i) {
+      Rgba& t = decoded.texels[i];
+      if (!(isFinite(t.rgb) && std::isfinite(t.a) && minComponent(t.rgb) >= 0 && t.a >= 0 &&
+            maxComponent(t.rgb) <= kHugeValue))
+        throw InputError(name, "",
+                         "texel (" + std::to_string(i % size_t(decoded.width)) + ", " +
+                             std::to_string(i / size_t(decoded.width)) +
+                             ") is negative, not finite or beyond 1e30");
+      if (bounded) t.rgb = min(t.rgb, Color(1.0f));
+      t.a = std::min(t.a, 1.0f);
+    }
     scene_.textures.push_back(std::make_shared<const Texture>(std::move(decoded), wrapS, wrapT));
     return textures_[key] = int(scene_.textures.size() - 1);
   }
@@ -601,9 +680,10 @@ class GltfReader {
   std::string path_;
   Scene& scene_;
   std::optional<GltfCamera> camera_;
-  std::set<size_t> onPath_;
+  std::set<size_t> visited_;
+  int64_t texels_ = 0;
   std::map<int, uint32_t> materials_;
-  std::map<std::tuple<size_t, bool, TextureWrap, TextureWrap>, int> textures_;
+  std::map<std::tuple<size_t, bool, TextureWrap, TextureWrap, bool>, int> textures_;
   std::set<std::string> warned_;
 };
 
@@ -618,16 +698,27 @@ std::optional<GltfCamera> appendGltf(const FileSource& files, const std::string&
   tinygltf::Model model;
   std::string err, warn;
   const size_t slash = path.find_last_of('/');
-  const std::string baseDir = slash == std::string::npos ? "" : path.substr(0, slash);
+  const std::string baseDir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
   if (content.size() > std::numeric_limits<unsigned int>::max())
     throw InputError(path, "", "file too large");
   const bool binary = content.size() >= 4 && content.compare(0, 4, "glTF") == 0;
-  const bool ok =
-      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                           reinterpret_cast<const unsigned char*>(content.data()),
-                                           unsigned(content.size()), baseDir)
-             : loader.LoadASCIIFromString(&model, &err, &warn, content.data(),
-                                          unsigned(content.size()), baseDir);
+  // tinygltf's JSON parser recurses once per nesting level: deep input is refused first. In a GLB
+  // the JSON is the first chunk (header 12 bytes, chunk header 8).
+  if (!binary) {
+    checkJsonNesting(content, path);
+  } else if (content.size() >= 20) {
+    uint32_t jsonLength;
+    std::memcpy(&jsonLength, content.data() + 12, 4);
+    checkJsonNesting(std::string_view(content).substr(20, jsonLength), path);
+  }
+  // tinygltf 2.7 reads the BIN chunk's 8-byte header without checking it lies within the file:
+  // the bytes it is given are padded with zeros, and it is told the true length.
+  std::vector<unsigned char> padded(content.begin(), content.end());
+  padded.resize(content.size() + 16, 0);
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, padded.data(),
+                                                       unsigned(content.size()), baseDir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, content.data(),
+                                                      unsigned(content.size()), baseDir);
   if (!ok) {
     // tinygltf's messages end in newlines and may hold several lines: the first says what.
     std::string first = err.substr(0, err.find('\n'));

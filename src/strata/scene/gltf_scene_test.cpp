@@ -12,6 +12,7 @@
 #include "strata/geometry/interaction.h"
 #include "strata/lab/statistics.h"
 #include "strata/lights/triangle_light.h"
+#include "strata/materials/textured.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
@@ -215,6 +216,27 @@ TEST(Gltf, NormalMapTiltsTheShadingNormalInTheTangentFrame) {
     const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], expected[k], 1e-2f) << k;
   }
+}
+
+// Each texture scales its own parameters and nothing else: a material with only a base colour
+// texture keeps its metallic and roughness factors (a missing texture multiplies by 1).
+TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
+  Material m;
+  m.kind = MetallicRoughnessMaterial{Color(0.5f), 0.25f, 0.8f};
+  m.textures.baseColor = 0;
+  const std::vector<std::shared_ptr<const Texture>> textures = {
+      std::make_shared<const Texture>(Texture::constant({Color(0.5f, 1.0f, 0.0f), 1}))};
+  const auto base = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, {0.3f, 0.7f}));
+  EXPECT_EQ(base.baseColor, Color(0.25f, 0.5f, 0.0f));
+  EXPECT_EQ(base.metallic, 0.25f);
+  EXPECT_EQ(base.roughness, 0.8f);
+  m.textures.baseColor = MaterialTextures::kNone;
+  m.textures.metallicRoughness = 0;  // B × metallic, G × roughness
+  const auto mr = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, {0.3f, 0.7f}));
+  EXPECT_EQ(mr.baseColor, Color(0.5f));
+  EXPECT_EQ(mr.metallic, 0.0f);
+  EXPECT_EQ(mr.roughness, 0.8f);
+  EXPECT_EQ(emissionAt(m, textures, {0, 0}), m.emission);  // no emission texture: the factor
 }
 
 // An emission texture: the light's radiance is looked up at each sample's uv, and its power is

@@ -28,10 +28,11 @@ std::string typeName(const ordered_json& j) {
                           : "null";
 }
 
+}  // namespace
+
 // Deep nesting is never meaningful in a scene file; refusing it early keeps hostile input from
 // exhausting the stack in the recursive parser.
-constexpr int kMaxNesting = 64;
-void checkNesting(const std::string& text, const std::string& file) {
+void checkJsonNesting(const std::string_view text, const std::string& file) {
   int depth = 0, line = 1;
   bool inString = false, escaped = false;
   for (char c : text) {
@@ -46,15 +47,14 @@ void checkNesting(const std::string& text, const std::string& file) {
     } else if (c == '"') {
       inString = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > kMaxNesting)
+      if (++depth > kMaxJsonNesting)
         throw InputError(file, "line " + std::to_string(line),
-                         "JSON nested deeper than " + std::to_string(kMaxNesting) + " levels");
+                         "JSON nested deeper than " + std::to_string(kMaxJsonNesting) + " levels");
     } else if (c == ']' || c == '}') {
       --depth;
     }
   }
 }
-}  // namespace
 
 JsonNode::JsonNode(std::shared_ptr<const Document> doc, const void* value, std::string path)
     : doc_(std::move(doc)), value_(value), path_(std::move(path)) {}
@@ -99,7 +99,7 @@ std::string jsonErrorMessage(const std::string& what) {
 }  // namespace
 
 JsonNode JsonNode::parse(const std::string& text, const std::string& file) {
-  checkNesting(text, file);
+  checkJsonNesting(text, file);
   auto doc = std::make_shared<Document>();
   doc->file = file;
   RecordingDomParser parser(doc->root);

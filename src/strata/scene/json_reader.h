@@ -8,11 +8,17 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "strata/core/vec.h"
 
 namespace strata {
+
+// Refuses JSON nested deeper than kMaxJsonNesting levels (InputError naming the line): recursive
+// parsers — ours and tinygltf's — would exhaust the stack on hostile input.
+inline constexpr int kMaxJsonNesting = 64;
+void checkJsonNesting(std::string_view text, const std::string& file);
 
 class JsonNode {
  public:

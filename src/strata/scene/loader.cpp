@@ -269,6 +269,8 @@ void parseGltfShape(const FileSource& files, const std::string& scenePath, const
   }
   const std::optional<GltfCamera> found = appendGltf(files, path, content, scene);
   if (!camera) camera = found;
+  // Earlier shapes moved: this one stands still (one motion per position).
+  if (scene.mesh.moves()) scene.mesh.motions.resize(scene.mesh.positions.size(), Vec3(0.0f));
 }
 
 void parseShape(const FileSource& files, const std::string& scenePath, const JsonNode& node,

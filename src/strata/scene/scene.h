@@ -79,7 +79,13 @@ struct TriangleMesh {
   }
   bool hasUvs(size_t tri) const { return !uvIndices.empty() && uvIndices[tri][0] != kNone; }
   bool hasTangents(size_t tri) const {
-    return !tangentIndices.empty() && tangentIndices[tri][0] != kNone;
+    return tri < tangentIndices.size() && tangentIndices[tri][0] != kNone;
+  }
+  // The corners' texture coordinates: the mesh's, or pbrt's default (0,0), (1,0), (1,1).
+  std::array<Point2, 3> cornerUvs(size_t tri) const {
+    if (!hasUvs(tri)) return {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
+    const Corners& c = uvIndices[tri];
+    return {uvs[c[0]], uvs[c[1]], uvs[c[2]]};
   }
 };
 
