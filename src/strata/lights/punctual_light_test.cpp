@@ -13,6 +13,7 @@
 
 #include "strata/lights/light_samplers.h"
 #include "tests/support/render.h"
+#include "tests/support/sky.h"
 #include "tests/support/stats.h"
 #include "tests/support/wrong_light_samplers.h"
 
@@ -22,18 +23,12 @@ namespace {
 constexpr float kAlbedo = 0.5f;
 const Vec3 kPoint(0.3f, 0.0f, -0.2f);  // the point on the floor the 1×1 camera looks at
 
-// A 20 × 20 floor at y = 0 facing +y, its material diffuse, and a 1-pixel camera 1 unit above
-// kPoint looking straight down through a 1e-4° field of view (every ray lands on kPoint).
+// The sky tests' 20 × 20 floor at y = 0 facing +y (tests/support/sky.h) without the sky, and a
+// 1-pixel camera 1 unit above kPoint looking straight down through a 1e-4° field of view (every
+// ray lands on kPoint).
 Scene floorScene(std::vector<PunctualLightDesc> lights) {
-  Scene scene;
-  scene.name = "punctual-test";
-  Material floor;
-  floor.name = "floor";
-  floor.kind = DiffuseMaterial{Color(kAlbedo)};
-  scene.materials.push_back(floor);
-  scene.mesh.positions = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
-  scene.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
-  scene.mesh.materialIds = {0, 0};
+  Scene scene = test::skyPlaneScene(EnvironmentDesc(Color(0.0f)), kAlbedo);
+  scene.environment.reset();
   scene.camera = {kPoint + Vec3(0, 1, 0), kPoint, Vec3(0, 0, 1), 1e-4f};
   scene.settings.width = scene.settings.height = 1;
   scene.settings.maxDepth = 1;

@@ -670,22 +670,27 @@ TEST(Bsdf, DiffuseFurnaceIsOne) {
 
 class GlossyFurnace : public testing::TestWithParam<GridCase> {};
 
-TEST_P(GlossyFurnace, AlbedoIsAtMostOne) {
-  const auto [roughness, thetaDeg] = GetParam();
-  const Material material = glossy(roughness);
+// The furnace bound at θo, one of `cases` parameter sets (Šidák over them): single-scattering
+// microfacets lose the energy of multiple bounces, so ρ ≤ 1. The uniform estimator's variance
+// explodes for narrow lobes (a few huge terms) and its standard error is then unreliable; where
+// the lobes are wide it is compared with the sampled one — and as it uses neither sample() nor
+// pdf(), agreement says the sampled weights are unbiased.
+void expectAlbedoAtMostOne(const Material& material, float thetaDeg, int cases, bool wideLobes) {
   const Bsdf bsdf(material, true);
   const Albedo a = estimateAlbedo(bsdf, direction(thetaDeg), 200'000);
-  const int cases = int(kRoughness.size() * kThetaDeg.size());
   const double z = test::zThreshold(kAlpha, 2 * cases);
-  RecordProperty("albedo", std::to_string(a.bySampling.mean));
-  // Single-scattering microfacets lose the energy of multiple bounces: ρ ≤ 1.
+  testing::Test::RecordProperty("albedo", std::to_string(a.bySampling.mean));
   EXPECT_LE(a.bySampling.mean, 1.0 + z * a.bySampling.standardError());
-  // The uniform estimator's variance explodes for narrow lobes (a few huge terms) and its
-  // standard error is then unreliable; compare the two estimators where the lobe is wide.
-  if (roughness >= 0.2f) {
+  if (wideLobes) {
     const double se = std::hypot(a.bySampling.standardError(), a.byUniform.standardError());
     EXPECT_NEAR(a.bySampling.mean, a.byUniform.mean, z * se);
   }
+}
+
+TEST_P(GlossyFurnace, AlbedoIsAtMostOne) {
+  const auto [roughness, thetaDeg] = GetParam();
+  expectAlbedoAtMostOne(glossy(roughness), thetaDeg, int(kRoughness.size() * kThetaDeg.size()),
+                        roughness >= 0.2f);
 }
 
 INSTANTIATE_TEST_SUITE_P(Bsdf, GlossyFurnace,
@@ -726,20 +731,11 @@ class MetallicRoughnessFurnace : public testing::TestWithParam<MetallicRoughness
 
 TEST_P(MetallicRoughnessFurnace, AlbedoIsAtMostOne) {
   const auto [metallic, roughness, thetaDeg] = GetParam();
-  const Material material = metallicRoughness(Color(1.0f), metallic, roughness);
-  const Bsdf bsdf(material, true);
-  const Albedo a = estimateAlbedo(bsdf, direction(thetaDeg), 200'000);
-  const int cases =
-      int(kFurnaceMetallic.size() * kFurnaceRoughness.size() * kFurnaceThetaDeg.size());
-  const double z = test::zThreshold(kAlpha, 2 * cases);
-  RecordProperty("albedo", std::to_string(a.bySampling.mean));
-  EXPECT_LE(a.bySampling.mean, 1.0 + z * a.bySampling.standardError());
-  // Where both lobes are wide (α ≥ 0.25) the uniform estimator is reliable, and it does not use
-  // sample() or pdf(): agreement says the one-sample mixture's weights are unbiased.
-  if (roughness >= 0.5f) {
-    const double se = std::hypot(a.bySampling.standardError(), a.byUniform.standardError());
-    EXPECT_NEAR(a.bySampling.mean, a.byUniform.mean, z * se);
-  }
+  // Both lobes are wide where α = roughness² ≥ 0.25.
+  expectAlbedoAtMostOne(
+      metallicRoughness(Color(1.0f), metallic, roughness), thetaDeg,
+      int(kFurnaceMetallic.size() * kFurnaceRoughness.size() * kFurnaceThetaDeg.size()),
+      roughness >= 0.5f);
 }
 
 INSTANTIATE_TEST_SUITE_P(Bsdf, MetallicRoughnessFurnace,
