@@ -23,11 +23,7 @@ struct AlphaMask {
     const Material& m = materials[uvMesh.materialIds[tri]];
     if (m.textures.alphaCutoff < 0) return true;
     // The uv SurfaceInteraction gives the same point (its defaults too, without mesh uvs).
-    const std::array<Point2, 3> c = uvMesh.cornerUvs(tri);
-    const float b0 = 1 - b1 - b2;
-    return alphaKeeps(
-        m, textures,
-        {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2});
+    return alphaKeeps(m, textures, interpolateUv(uvMesh.cornerUvs(tri), b1, b2));
   }
 };
 

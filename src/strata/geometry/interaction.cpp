@@ -54,8 +54,8 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
     if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
   }
 
-  const std::array<Point2, 3> uv = mesh.cornerUvs(tri);
-  s.uv = {uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
+  const CornerUvs uv = mesh.cornerUvs(tri);
+  s.uv = interpolateUv(uv, b1, b2);
   // ∂p/∂u from the two edges and their uv differences (pbrt-v4 §6.5.3).
   const float du02 = uv[0].x - uv[2].x, du12 = uv[1].x - uv[2].x;
   const float dv02 = uv[0].y - uv[2].y, dv12 = uv[1].y - uv[2].y;

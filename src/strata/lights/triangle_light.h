@@ -25,12 +25,11 @@ namespace strata {
 
 class TriangleLight : public AreaLight {
  public:
-  using Uvs = std::array<Point2, 3>;
   // The corners' texture coordinates, as SurfaceInteraction interpolates them.
-  static constexpr Uvs kDefaultUvs = {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
+  using Uvs = CornerUvs;
   TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Material& material,
                 TriangleSampling mode, uint32_t index = 0, TextureList textures = {},
-                const Uvs& uvs = kDefaultUvs);
+                const Uvs& uvs = kDefaultCornerUvs);
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;

@@ -384,19 +384,22 @@ class GltfReader {
     const uint32_t firstUv = uint32_t(out.uvs.size());
     for (size_t v = 0; v < uvs.size() / 2; ++v)
       out.uvs.push_back({float(uvs[2 * v]), float(uvs[2 * v + 1])});
+    // Tangents a transform blew up are no tangent frame: the primitive falls back to ∂p/∂u.
     std::vector<std::array<float, 4>> worldTangents;
     for (size_t v = 0; v < tangents.size() / 4; ++v) {
       const Vec3 t = world.vector(
           Vec3(float(tangents[4 * v]), float(tangents[4 * v + 1]), float(tangents[4 * v + 2])));
+      if (!isFinite(t)) {
+        worldTangents.clear();
+        break;
+      }
       // A mirroring transform flips the bitangent too.
       const float w = float(tangents[4 * v + 3]) * (mirrored ? -1.0f : 1.0f);
       worldTangents.push_back({t.x, t.y, t.z, w < 0 ? -1.0f : 1.0f});
-      // Tangents a transform blew up are no tangent frame: the primitive falls back to ∂p/∂u.
-      if (!isFinite(t)) tangents.clear();
     }
+    if (worldTangents.empty()) tangents.clear();
     const uint32_t firstTangent = uint32_t(out.tangents.size());
-    if (!tangents.empty())
-      out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
+    out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
 
     constexpr auto kNone = TriangleMesh::kNone;
     // A corner list is empty until some triangle has the attribute, then one entry per triangle

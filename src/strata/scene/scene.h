@@ -44,6 +44,16 @@ struct CameraDesc {
   float shutterOpen = 0, shutterClose = 1;  // 0 ≤ open ≤ close ≤ 1
 };
 
+// A triangle's corner texture coordinates; without the mesh's own, pbrt's default.
+using CornerUvs = std::array<Point2, 3>;
+inline constexpr CornerUvs kDefaultCornerUvs = {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
+// The uv at barycentrics (b1, b2) of corners 1 and 2: what SurfaceInteraction, the alpha test and
+// textured lights all evaluate, so they agree to the bit.
+inline Point2 interpolateUv(const CornerUvs& c, float b1, float b2) {
+  const float b0 = 1.0f - b1 - b2;
+  return {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2};
+}
+
 // All triangles of all meshes in one indexed list; one material per triangle. Per-corner normals
 // and texture coordinates are optional and indexed separately (as in OBJ): a triangle's entry in
 // normalIndices / uvIndices is kNone when its face gave none.
@@ -81,9 +91,8 @@ struct TriangleMesh {
   bool hasTangents(size_t tri) const {
     return tri < tangentIndices.size() && tangentIndices[tri][0] != kNone;
   }
-  // The corners' texture coordinates: the mesh's, or pbrt's default (0,0), (1,0), (1,1).
-  std::array<Point2, 3> cornerUvs(size_t tri) const {
-    if (!hasUvs(tri)) return {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
+  CornerUvs cornerUvs(size_t tri) const {
+    if (!hasUvs(tri)) return kDefaultCornerUvs;
     const Corners& c = uvIndices[tri];
     return {uvs[c[0]], uvs[c[1]], uvs[c[2]]};
   }
