@@ -16,8 +16,6 @@
 // evaluates exactly the expression sampleLi evaluated for the same point.
 #pragma once
 
-#include <array>
-
 #include "strata/lights/light.h"
 #include "strata/render/settings.h"
 
