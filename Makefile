@@ -22,7 +22,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	@$(BUILD)/bench/strata_bench
+	@$(BUILD)/bench/strata_bench --benchmark_repetitions=5 $(BENCH_ARGS)
 
 # The four presets on the Cornell box and veach-mis with `strata study`: out/study/*/report.md.
 study: build

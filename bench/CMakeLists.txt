@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 find_package(fmt REQUIRED)
 add_executable(strata_bench bench_rays.cpp)
-target_link_libraries(strata_bench PRIVATE strata_lib benchmark::benchmark)
+target_link_libraries(strata_bench PRIVATE strata_lib benchmark::benchmark fmt::fmt)
 
 # The estimator study behind the README's tables and images (`make study`).
 add_executable(strata_study study_estimators.cpp)

@@ -1,12 +1,19 @@
-// Micro-benchmarks, single-threaded (Google Benchmark; built by `make`, run by `make bench`).
-// Raw Embree ray casting on the Cornell box — primary, diffuse-bounce and shadow rays, from
-// pre-generated ray lists so only the ray query is timed — and one pass of the reference and mis
-// presets, so the integrator's rate can be read as a fraction of the raw ray rates; the cost
+// Micro-benchmarks (Google Benchmark; built by `make`, run by `make bench`), single-threaded
+// unless an argument says otherwise. Raw Embree ray casting on the Cornell box — primary,
+// diffuse-bounce and shadow rays, from pre-generated ray lists so only the ray query is timed —
+// and one pass of the reference and mis presets, so the integrator's rate can be read as a
+// fraction of the raw ray rates (the table of throughput_table.h); the mis pass and a trivially
+// parallel ray loop on 1 and 2 threads, for the thread scaling; the cost
 // of a random number drawn directly and through a virtual call; and the cost of one light pick
 // among N = 1k … 64k triangle lights (many-lights), per selector, at shading points spread
 // through the room.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <atomic>
+#include <iostream>
 #include <vector>
 
 #include "strata/core/random.h"
@@ -20,6 +27,7 @@
 #include "strata/sampling/warps.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
+#include "throughput_table.h"
 
 namespace strata {
 namespace {
@@ -66,8 +74,7 @@ void runIntersect(benchmark::State& state, const std::vector<Ray>& rays) {
     for (const Ray& ray : rays) hits += accel.intersect(ray, hit);
   }
   benchmark::DoNotOptimize(hits);
-  state.counters["rays/s"] =
-      benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["rays"] = double(rays.size());
 }
 
 void BM_EmbreePrimaryRays(benchmark::State& state) { runIntersect(state, raySets().primary); }
@@ -79,20 +86,20 @@ void BM_EmbreeShadowRays(benchmark::State& state) {
   for (auto _ : state)
     for (const Ray& ray : sets.shadow) blocked += sets.accel.occluded(ray);
   benchmark::DoNotOptimize(blocked);
-  state.counters["rays/s"] = benchmark::Counter(double(sets.shadow.size()) * state.iterations(),
-                                                benchmark::Counter::kIsRate);
+  state.counters["rays"] = double(sets.shadow.size());
 }
 
-// One 1-spp pass of a preset over a 256² film, one thread, through the same RenderScene and
-// render() as the CLI.
-void runPass(benchmark::State& state, const char* preset) {
+// One 1-spp pass of a preset over a 256² film on `threads` threads, through the same RenderScene
+// and render() as the CLI. The counters are per pass: ray queries by kind (one primary per
+// sample; NEE's shadow rays; the rest are bounces) and samples.
+void runPass(benchmark::State& state, const char* preset, int threads) {
   const RaySets& sets = raySets();
   Settings settings = withPreset(sets.scene.settings, preset);
   settings.width = settings.height = kSize;
   settings.spp = 1;
   RenderControl control;
-  control.threads = 1;
-  uint64_t rays = 0, samples = 0;
+  control.threads = threads;
+  uint64_t rays = 0, shadowRays = 0, samples = 0;
   for (auto _ : state) {
     state.PauseTiming();
     const RenderScene scene(sets.scene, settings);
@@ -100,15 +107,51 @@ void runPass(benchmark::State& state, const char* preset) {
     state.ResumeTiming();
     const RenderStats stats = render(scene, film, control);
     rays += stats.rays;
+    shadowRays += stats.shadowRays;
     samples += stats.samples;
     settings.seed++;
   }
-  state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
-  state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
+  const auto perPass = benchmark::Counter::kAvgIterations;
+  state.counters["rays"] = benchmark::Counter(double(rays), perPass);
+  state.counters["primary"] = benchmark::Counter(double(samples), perPass);
+  state.counters["shadow"] = benchmark::Counter(double(shadowRays), perPass);
+  state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
-void BM_ReferencePass(benchmark::State& state) { runPass(state, "reference"); }
-void BM_MisPass(benchmark::State& state) { runPass(state, "mis"); }
+void BM_ReferencePass(benchmark::State& state) { runPass(state, "reference", 1); }
+void BM_MisPass(benchmark::State& state) { runPass(state, "mis", int(state.range(0))); }
+
+// The trivially parallel loop the thread scaling is judged against: as many diffuse-bounce ray
+// queries as one mis pass makes, in independent chunks, on `threads` threads — no shared state,
+// no film, no sampling, so its speed-up is what the machine itself gives.
+void BM_ParallelBounceRays(benchmark::State& state) {
+  const RaySets& sets = raySets();
+  const int threads = int(state.range(0));
+  static const uint64_t misRays = [] {
+    Settings settings = withPreset(raySets().scene.settings, "mis");
+    settings.width = settings.height = kSize;
+    settings.spp = 1;
+    Film film(kSize, kSize);
+    return render(RenderScene(raySets().scene, settings), film, RenderControl{}).rays;
+  }();
+  constexpr size_t kChunk = 1024;
+  const size_t chunks = (misRays + kChunk - 1) / kChunk;
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
+  tbb::task_arena arena(threads);
+  std::atomic<size_t> hits{0};
+  for (auto _ : state)
+    arena.execute([&] {
+      tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
+        size_t found = 0;
+        Hit hit;
+        for (size_t k = chunk * kChunk; k < (chunk + 1) * kChunk; ++k)
+          found += sets.accel.intersect(sets.bounce[k % sets.bounce.size()], hit);
+        hits += found;
+      });
+    });
+  benchmark::DoNotOptimize(hits.load());
+  state.counters["rays"] = double(chunks * kChunk);
+}
 
 // What the sampler seam saves: a random number straight from the sampler type (as the integrator,
 // instantiated per sampler type, draws them) against one through a virtual call per number (what
@@ -170,11 +213,14 @@ void BM_LightPick(benchmark::State& state) {
       double(picks) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_EmbreeDiffuseBounceRays)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_EmbreeShadowRays)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReferencePass)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MisPass)->Unit(benchmark::kMillisecond);
+// Wall-clock time throughout: the throughput table divides counts by it, and multi-threaded cases
+// have no meaningful CPU time.
+BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreeDiffuseBounceRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreeShadowRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReferencePass)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MisPass)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParallelBounceRays)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SamplerDirect);
 BENCHMARK(BM_SamplerVirtual);
 BENCHMARK(BM_LightPick)->ArgsProduct({{1024, 4096, 16384, 65536}, {0, 1}});
@@ -182,4 +228,11 @@ BENCHMARK(BM_LightPick)->ArgsProduct({{1024, 4096, 16384, 65536}, {0, 1}});
 }  // namespace
 }  // namespace strata
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  strata::ThroughputTable table;
+  benchmark::RunSpecifiedBenchmarks(&table);
+  table.print(std::cout);
+  benchmark::Shutdown();
+}

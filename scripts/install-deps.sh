@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages strata builds with, only those that are missing.
+# Installs the Debian 12 packages strata builds with, only those that are missing, and any more
+# named as arguments (`install-deps.sh blender` for bench/cycles-vs-strata.sh).
 # Idempotent: a second run does nothing. Uses sudo when not root. Non-interactive (CI has no stdin).
 set -euo pipefail
 
@@ -20,6 +21,7 @@ packages=(
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
   python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
+  "$@"
 )
 
 missing=()

@@ -166,6 +166,7 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
   j["threads"] = stats.threads;
   j["samples"] = stats.samples;
   j["rays"] = stats.rays;
+  j["shadow_rays"] = stats.shadowRays;
   j["render_seconds"] = stats.seconds;
   j["last_pass_start_seconds"] = stats.lastPassStartSeconds;
   j["total_seconds"] = totalSeconds;

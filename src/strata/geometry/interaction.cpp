@@ -19,9 +19,6 @@ constexpr float gamma(int n) {
 constexpr float kTriangleErrorScale = 4.0f * gamma(7);
 constexpr float kSphereErrorScale = 4.0f * gamma(5);
 
-// Any unit vector perpendicular to n (where the parameterisation gives no tangent).
-Vec3 someTangent(const Vec3& n) { return Frame(n).s; }
-
 void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInteraction& s) {
   // Re-project o + t·d onto the sphere: removes the error of t along the radius (pbrt-v4 §6.8.5).
   const Vec3 center = sphere.centerAt(ray.time);
@@ -29,61 +26,31 @@ void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInt
   s.p = center + radial * sphere.radius;
   s.pError = (abs(s.p) + abs(center)) * kSphereErrorScale;
   s.ng = s.ns = radial;
-  // u = φ / 2π around +z, v = θ / π from +z; ∂p/∂u = 2π r (−sin φ sin θ, cos φ sin θ, 0).
+  // u = φ / 2π around +z, v = θ / π from +z.
   const float phi = std::atan2(radial.y, radial.x);
   s.uv = {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi),
           std::acos(std::clamp(radial.z, -1.0f, 1.0f)) / kPi};
-  s.dpdu = Vec3(-radial.y, radial.x, 0) * (2 * kPi * sphere.radius);
-  if (!(length(s.dpdu) > 0)) s.dpdu = someTangent(radial);
 }
 
-void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit, float time,
-                         const Material& material, TextureList textures, SurfaceInteraction& s) {
-  const Vec3 p0 = mesh.vertexAt(tri, 0, time), p1 = mesh.vertexAt(tri, 1, time),
-             p2 = mesh.vertexAt(tri, 2, time);
-  const float b0 = 1.0f - hit.u - hit.v, b1 = hit.u, b2 = hit.v;
-  s.p = p0 * b0 + p1 * b1 + p2 * b2;
-  s.pError = (abs(p0 * b0) + abs(p1 * b1) + abs(p2 * b2)) * kTriangleErrorScale;
-  s.ng = normalize(cross(p1 - p0, p2 - p0));
-
-  s.ns = s.ng;
-  if (mesh.hasNormals(tri)) {
-    const auto& ni = mesh.normalIndices[tri];
-    const Vec3 n = mesh.normals[ni[0]] * b0 + mesh.normals[ni[1]] * b1 + mesh.normals[ni[2]] * b2;
-    const float len = length(n);
-    if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
-  }
-
-  const CornerUvs uv = mesh.cornerUvs(tri);
-  s.uv = interpolateUv(uv, b1, b2);
-  // ∂p/∂u from the two edges and their uv differences (pbrt-v4 §6.5.3).
-  const float du02 = uv[0].x - uv[2].x, du12 = uv[1].x - uv[2].x;
-  const float dv02 = uv[0].y - uv[2].y, dv12 = uv[1].y - uv[2].y;
-  const float determinant = du02 * dv12 - dv02 * du12;
-  const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;
-  s.dpdu = determinant != 0 ? (dp02 * dv12 - dp12 * dv02) / determinant : Vec3(0.0f);
-  if (!(length(s.dpdu) > 0) || !isFinite(s.dpdu)) s.dpdu = someTangent(s.ng);
-
-  // The normal map turns ns within the tangent frame (T, B, ns) of glTF §3.7.2.1: T the mesh's
-  // tangent (interpolated) or else ∂p/∂u, made orthogonal to ns; B = cross(ns, T) · w. Without
-  // mesh tangents w makes B point towards −∂p/∂v: glTF's v runs down the image, and a normal
-  // map's +y is up (glTF §3.9.3), as in the tangents Blender's exporter writes.
-  const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
-  if (mapped == Vec3(0, 0, 1)) return;
-  Vec3 tangent = s.dpdu;
+// The normal map turns ns within the tangent frame (T, B, ns) of glTF §3.7.2.1: T the mesh's
+// tangent (interpolated) or else ∂p/∂u, made orthogonal to ns; B = cross(ns, T) · w. Without
+// mesh tangents w makes B point towards −∂p/∂v: glTF's v runs down the image, and a normal
+// map's +y is up (glTF §3.9.3), as in the tangents Blender's exporter writes.
+void applyNormalMap(const TriangleMesh& mesh, uint32_t tri, const std::array<Vec3, 3>& p,
+                    const float (&b)[3], const Vec3& mapped, SurfaceInteraction& s) {
+  const TriangleTangents uvTangents = triangleTangents(p, mesh.cornerUvs(tri));
+  Vec3 tangent = uvTangents.dpdu;
   float handedness = 1;
   if (mesh.hasTangents(tri)) {
     const auto& ti = mesh.tangentIndices[tri];
-    const float bs[3] = {b0, b1, b2};
     tangent = Vec3(0.0f);
     for (int k = 0; k < 3; ++k) {
       const auto& t = mesh.tangents[ti[k]];
-      tangent += Vec3(t[0], t[1], t[2]) * bs[k];
+      tangent += Vec3(t[0], t[1], t[2]) * b[k];
     }
     handedness = mesh.tangents[ti[0]][3] < 0 ? -1.0f : 1.0f;
-  } else if (determinant != 0) {
-    const Vec3 dpdv = (dp12 * du02 - dp02 * du12) / determinant;
-    handedness = dot(cross(s.ns, s.dpdu), dpdv) > 0 ? -1.0f : 1.0f;
+  } else if (uvTangents.fromUvs) {
+    handedness = dot(cross(s.ns, uvTangents.dpdu), uvTangents.dpdv) > 0 ? -1.0f : 1.0f;
   }
   const Vec3 t = tangent - s.ns * dot(s.ns, tangent);
   if (!(length(t) > 0) || !isFinite(t)) return;
@@ -94,7 +61,54 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
   if (isFinite(n) && dot(n, s.ng) > 0) s.ns = n;
 }
 
+// Everything the integrator reads of every hit, and no more: the normal map's tangent frame is
+// only built where a material has one.
+void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit, float time,
+                         const Material& material, TextureList textures, SurfaceInteraction& s) {
+  const TriangleMesh::Corners& c = mesh.triangles[tri];
+  std::array<Vec3, 3> p = {mesh.positions[c[0]], mesh.positions[c[1]], mesh.positions[c[2]]};
+  if (mesh.moves())
+    for (Vec3& corner : p) corner = corner + mesh.motions[c[0]] * time;
+  const float b[3] = {1.0f - hit.u - hit.v, hit.u, hit.v};
+  s.p = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
+  s.pError = (abs(p[0] * b[0]) + abs(p[1] * b[1]) + abs(p[2] * b[2])) * kTriangleErrorScale;
+  s.ng = normalize(cross(p[1] - p[0], p[2] - p[0]));
+
+  s.ns = s.ng;
+  if (mesh.hasNormals(tri)) {
+    const auto& ni = mesh.normalIndices[tri];
+    const Vec3 n =
+        mesh.normals[ni[0]] * b[0] + mesh.normals[ni[1]] * b[1] + mesh.normals[ni[2]] * b[2];
+    const float len = length(n);
+    if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
+  }
+  s.uv = interpolateUv(mesh.cornerUvs(tri), b[1], b[2]);
+
+  if (material.textures.normal == MaterialTextures::kNone) return;
+  const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
+  if (mapped != Vec3(0, 0, 1)) applyNormalMap(mesh, tri, p, b, mapped, s);
+}
+
 }  // namespace
+
+TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs& uv) {
+  // From the two edges and their uv differences (pbrt-v4 §6.5.3).
+  const float du02 = uv[0].x - uv[2].x, du12 = uv[1].x - uv[2].x;
+  const float dv02 = uv[0].y - uv[2].y, dv12 = uv[1].y - uv[2].y;
+  const float determinant = du02 * dv12 - dv02 * du12;
+  const Vec3 dp02 = p[0] - p[2], dp12 = p[1] - p[2];
+  TriangleTangents t;
+  if (determinant != 0) {
+    t.dpdu = (dp02 * dv12 - dp12 * dv02) / determinant;
+    t.dpdv = (dp12 * du02 - dp02 * du12) / determinant;
+  }
+  t.fromUvs = determinant != 0;
+  if (!(length(t.dpdu) > 0) || !isFinite(t.dpdu)) {
+    const Vec3 ng = normalize(cross(p[1] - p[0], p[2] - p[0]));
+    t.dpdu = Frame(ng).s;  // any unit vector in the plane
+  }
+  return t;
+}
 
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfaceInteraction s;

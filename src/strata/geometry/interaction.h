@@ -28,7 +28,6 @@ struct SurfaceInteraction {
   Vec3 ng;      // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
   Vec3 ns;      // unit shading normal: interpolated vertex normals, on ng's side; ng without them
   Point2 uv;    // surface parameters: the mesh's texture coordinates, else (b1 + b2, b2)
-  Vec3 dpdu;    // ∂p/∂u (not normalised; tangent to the surface)
   float time = 0;
   bool frontFace;  // the ray arrived on the ng side, where emitters emit
   const Material* material = nullptr;
@@ -37,6 +36,15 @@ struct SurfaceInteraction {
   // Origin for a ray leaving this point in direction w.
   Vec3 spawnOrigin(const Vec3& w) const { return offsetRayOrigin(p, pError, ng, w); }
 };
+
+// ∂p/∂u and ∂p/∂v of the triangle with corners p and corner uvs uv (not normalised; the normal
+// map's tangent frame where the mesh gives no tangents). Where the uvs are degenerate (`fromUvs`
+// false) dpdv is 0 and dpdu some unit vector in the triangle's plane.
+struct TriangleTangents {
+  Vec3 dpdu{0.0f}, dpdv{0.0f};
+  bool fromUvs = false;
+};
+TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs& uv);
 
 // The interaction at `hit`, with its material; the area light is the render scene's to add.
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit);

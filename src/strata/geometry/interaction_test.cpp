@@ -1,5 +1,6 @@
-// Surface interactions: interpolated shading normals and texture coordinates, ∂p/∂u, and the
-// geometric normal's orientation (the emitting side) left alone by shading normals.
+// Surface interactions: interpolated shading normals and texture coordinates, a triangle's ∂p/∂u
+// and ∂p/∂v, and the geometric normal's orientation (the emitting side) left alone by shading
+// normals.
 #include "strata/geometry/interaction.h"
 
 #include <gtest/gtest.h>
@@ -37,9 +38,22 @@ TEST(Interaction, InterpolatesNormalsAndUvs) {
   EXPECT_NEAR(length(s.ns - n), 0, 1e-6);
   EXPECT_FLOAT_EQ(s.uv.x, 1.0f);  // 4 · 0.25
   EXPECT_FLOAT_EQ(s.uv.y, 0.25f);
-  // u runs along p0 → p1 at 4 uv units per 2 length units: ∂p/∂u = (0.5, 0, 0).
-  EXPECT_NEAR(length(s.dpdu - Vec3(0.5f, 0, 0)), 0, 1e-6);
   EXPECT_EQ(s.material, &scene.materials[0]);
+}
+
+TEST(Interaction, TangentsFromUvs) {
+  const std::array<Vec3, 3> p = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
+  // u runs along p0 → p1 at 4 uv units per 2 length units, v along p0 → p2 at 1 per 2.
+  const TriangleTangents t = triangleTangents(p, {Point2{0, 0}, Point2{4, 0}, Point2{0, 1}});
+  EXPECT_TRUE(t.fromUvs);
+  EXPECT_NEAR(length(t.dpdu - Vec3(0.5f, 0, 0)), 0, 1e-6);
+  EXPECT_NEAR(length(t.dpdv - Vec3(0, 2, 0)), 0, 1e-6);
+  // Degenerate uvs: some unit vector in the plane, no ∂p/∂v.
+  const TriangleTangents flat = triangleTangents(p, {Point2{1, 1}, Point2{1, 1}, Point2{1, 1}});
+  EXPECT_FALSE(flat.fromUvs);
+  EXPECT_NEAR(length(flat.dpdu), 1, 1e-6);
+  EXPECT_NEAR(flat.dpdu.z, 0, 1e-6);
+  EXPECT_EQ(flat.dpdv, Vec3(0.0f));
 }
 
 TEST(Interaction, ShadingNormalsAreTurnedToTheGeometricSide) {
@@ -62,7 +76,6 @@ TEST(Interaction, WithoutVertexDataShadingIsFlatAndUvIsBarycentric) {
   EXPECT_EQ(s.ns, s.ng);
   EXPECT_FLOAT_EQ(s.uv.x, 0.75f);  // b1 + b2 (pbrt's default parameterisation)
   EXPECT_FLOAT_EQ(s.uv.y, 0.5f);
-  EXPECT_NEAR(dot(s.dpdu, s.ng), 0, 1e-6);
 }
 
 TEST(Interaction, SphereParameterisation) {
@@ -73,9 +86,8 @@ TEST(Interaction, SphereParameterisation) {
   const float t = 4 - std::sqrt(2.0f);
   const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, Hit{t, Shape::Sphere, 0, 0, 0});
   EXPECT_NEAR(length(s.p - Vec3(1, 2, 3)), 2, 1e-5);
-  EXPECT_NEAR(dot(s.dpdu, s.ng), 0, 1e-5);  // tangent
-  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);         // φ = 90°: the +y side
-  EXPECT_NEAR(s.uv.y, 0.25f, 1e-5);         // θ = 45° from +z
+  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);  // φ = 90°: the +y side
+  EXPECT_NEAR(s.uv.y, 0.25f, 1e-5);  // θ = 45° from +z
 }
 
 }  // namespace

@@ -30,14 +30,16 @@ GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec
 }  // namespace
 
 // What the integrator remembers of a path vertex: where, which BSDF, and how the ray that leaves
-// it was sampled (needed to weight the emission that ray finds).
+// it was sampled (needed to weight the emission that ray finds). `hit` stays where radiance()
+// intersected it; the light BVH's glossy lobe is only worked out where NEE will use it.
 struct PathIntegrator::Vertex {
-  Vertex(const SurfaceInteraction& hit, const Vec3& woWorld, TextureList textures)
+  Vertex(const SurfaceInteraction& hit, const Vec3& woWorld, TextureList textures, bool nee)
       : hit(hit),
         frame(hit.frontFace ? hit.ns : -hit.ns),
         bsdf(scatteringAt(*hit.material, textures, hit.uv), hit.frontFace),
         wo(frame.toLocal(woWorld)),
-        ctx{hit.p, frame.n, hit.time, glossyLobeOf(*hit.material, woWorld, frame.n)} {}
+        ctx{hit.p, frame.n, hit.time,
+            nee ? glossyLobeOf(*hit.material, woWorld, frame.n) : GlossyLobe{}} {}
 
   // The light-leak rule of geometry/interaction.h: local direction wi (world wiWorld) counts only
   // if the geometric surface agrees with the shading frame about the side it leaves on.
@@ -46,7 +48,7 @@ struct PathIntegrator::Vertex {
     return (wi.z > 0) == arrivingSide;
   }
 
-  SurfaceInteraction hit;
+  const SurfaceInteraction& hit;
   Frame frame;  // shading frame, its normal on the side the path arrived from
   Bsdf bsdf;
   Vec3 wo;  // local, towards the previous vertex
@@ -129,6 +131,7 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 
   if (!ls->infinite) shadow.tMax = length(ls->pLight - origin) * (1 - kShadowEpsilon);
   shadow.time = v.hit.time;
   ++counters.rays;
+  ++counters.shadowRays;
   if (scene_.occluded(shadow)) return Color(0.0f);
 
   // A delta light's direction has density 0 under the BSDF: NEE is its only strategy.
@@ -147,7 +150,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
   // Π η² over the refractions so far: throughput · etaScale is the throughput without the 1/η²
   // radiance compression, which Russian roulette must not mistake for lost energy (pbrt-v4).
   float etaScale = 1.0f;
-  // Two vertex slots used in turn (no copy per bounce); `previous` is null at the camera.
+  // Two hit and vertex slots used in turn (no copy per bounce); `previous` is null at the camera.
+  SurfaceInteraction hits[2];
   std::optional<Vertex> slots[2];
   const Vertex* previous = nullptr;
   auto addEmission = [&](const Light& light, const Color& Le, const Vec3& pLight,
@@ -160,7 +164,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     }
   };
   for (int depth = 0;; ++depth) {
-    SurfaceInteraction hit;
+    SurfaceInteraction& hit = hits[depth & 1];
     ++counters.rays;
     const bool found = scene_.intersect(ray, hit);
 
@@ -184,7 +188,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     if (depth == settings_.maxDepth) break;
 
     const dims::Bounce dim = dims::bounce(depth);
-    Vertex& v = slots[depth & 1].emplace(hit, -ray.direction, scene_.scene().textures);
+    Vertex& v =
+        slots[depth & 1].emplace(hit, -ray.direction, scene_.scene().textures, settings_.nee);
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {

@@ -36,7 +36,8 @@ struct TraceVertex {
 
 // Per-thread counters, summed by the renderer.
 struct PathCounters {
-  uint64_t rays = 0;  // every ray query, shadow rays included
+  uint64_t rays = 0;        // every ray query, shadow rays included
+  uint64_t shadowRays = 0;  // of those, NEE's occlusion queries
 };
 
 class PathIntegrator {

@@ -34,7 +34,7 @@ struct FirstDropped {
 };
 
 struct PassCounters {
-  std::atomic<uint64_t> rays{0}, samples{0}, dropped{0};
+  std::atomic<uint64_t> rays{0}, shadowRays{0}, samples{0}, dropped{0};
   FirstDropped firstDropped;
 };
 
@@ -44,25 +44,28 @@ void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t targe
                 PassCounters& pass, RenderProgress* progress) {
   PathCounters counters;
   uint64_t samples = 0, dropped = 0;
+  // One sink for the whole tile (a std::function per pixel cost a heap allocation per pixel).
+  PixelStats* pixel = nullptr;
+  uint64_t pixelIndex = 0;
+  const std::function<void(uint64_t, const Color&)> sink = [&](uint64_t index, const Color& L) {
+    ++samples;
+    // A NaN or negative sample would poison the pixel for good: drop and count it.
+    if (!isFinite(L) || minComponent(L) < 0) {
+      ++pixel->dropped;
+      ++dropped;
+      pass.firstDropped.record(pixelIndex, index);
+      return;
+    }
+    pixel->add(L);
+  };
   for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
     for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-      const uint64_t pixelIndex = uint64_t(y) * width + x;
-      PixelStats& pixel = film.at(x, y);
-      integrator.samplePixel(sampler, {x, y}, pixel.nextSample(), target, counters,
-                             [&](uint64_t index, const Color& L) {
-                               ++samples;
-                               // A NaN or negative sample would poison the pixel for good: drop
-                               // and count it.
-                               if (!isFinite(L) || minComponent(L) < 0) {
-                                 ++pixel.dropped;
-                                 ++dropped;
-                                 pass.firstDropped.record(pixelIndex, index);
-                                 return;
-                               }
-                               pixel.add(L);
-                             });
+      pixelIndex = uint64_t(y) * width + x;
+      pixel = &film.at(x, y);
+      integrator.samplePixel(sampler, {x, y}, pixel->nextSample(), target, counters, sink);
     }
   pass.rays += counters.rays;
+  pass.shadowRays += counters.shadowRays;
   pass.samples += samples;
   pass.dropped += dropped;
   if (progress) progress->samplesDone += samples;
@@ -125,6 +128,7 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
   stats.sppMax = static_cast<int>(film.maxSamples());
   stats.samples = counters.samples;
   stats.rays = counters.rays;
+  stats.shadowRays = counters.shadowRays;
   stats.droppedSamples = counters.dropped;
   if (stats.droppedSamples > 0) {
     const uint64_t key = counters.firstDropped.key.load();

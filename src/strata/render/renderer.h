@@ -37,10 +37,11 @@ struct RenderProgress {
 };
 
 struct RenderStats {
-  int spp = 0;           // samples every pixel has (the film's minimum)
-  int sppMax = 0;        // the most any pixel has (more than spp only after an interrupted pass)
-  uint64_t samples = 0;  // samples taken in this run
-  uint64_t rays = 0;
+  int spp = 0;              // samples every pixel has (the film's minimum)
+  int sppMax = 0;           // the most any pixel has (more than spp only after an interrupted pass)
+  uint64_t samples = 0;     // samples taken in this run
+  uint64_t rays = 0;        // ray queries: one primary per sample, bounces and shadow rays
+  uint64_t shadowRays = 0;  // of those, NEE's occlusion queries
   double seconds = 0;
   double lastPassStartSeconds = 0;  // when the last pass began (≤ the time budget, if any)
   int threads = 0;

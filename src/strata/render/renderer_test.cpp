@@ -53,9 +53,20 @@ TEST(Renderer, CountsSamplesAndRays) {
   const auto r = test::renderScene(scene, settings, 5);
   EXPECT_EQ(r.stats.spp, 5);
   EXPECT_EQ(r.stats.samples, 32u * 32u * 5u);
-  // In a closed box every path takes exactly max_depth + 1 ray queries.
+  // In a closed box every path takes exactly max_depth + 1 ray queries, none of them shadow rays.
   EXPECT_EQ(r.stats.rays, r.stats.samples * 4);
+  EXPECT_EQ(r.stats.shadowRays, 0u);
   EXPECT_EQ(r.film.at(3, 4).count, 5u);
+
+  // With NEE (and no roulette) the same paths plus one shadow ray at most per vertex below
+  // max_depth: the count the bench splits its ray mix by.
+  settings = test::presetSettings(scene, "nee");
+  settings.maxDepth = 3;
+  settings.russianRoulette = false;
+  const auto nee = test::renderScene(scene, settings, 5);
+  EXPECT_GT(nee.stats.shadowRays, 0u);
+  EXPECT_LE(nee.stats.shadowRays, nee.stats.samples * 3);
+  EXPECT_EQ(nee.stats.rays, nee.stats.samples * 4 + nee.stats.shadowRays);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ ReplicatedRender renderReplicates(const RenderScene& scene, int replicates,
     }
     out.stats.samples += stats.samples;
     out.stats.rays += stats.rays;
+    out.stats.shadowRays += stats.shadowRays;
     out.stats.seconds += stats.seconds;
     out.stats.threads = stats.threads;
     out.stats.droppedSamples += stats.droppedSamples;

@@ -41,12 +41,13 @@ constexpr uint32_t permutationElement(uint32_t i, uint32_t n, uint32_t seed) {
   return (i + seed) % n;
 }
 
+// Bits within each byte swapped in three steps, then the bytes by one bswap (std::byteswap is
+// C++23): the Sobol samplers reverse three words per 2-D sample.
 constexpr uint32_t reverseBits(uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
   x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-  return (x >> 16) | (x << 16);
+  return __builtin_bswap32(x);
 }
 
 // The Laine–Karras-style hash of Burley 2020 ("Practical Hash-based Owen Scrambling", its

@@ -42,6 +42,16 @@ std::vector<S> samplesOfPixel(const SamplerConfig& config, Point2i pixel, int co
   return out;
 }
 
+TEST(Permutation, ReverseBits) {
+  static_assert(reverseBits(1) == 0x80000000u && reverseBits(0x80000000u) == 1);
+  static_assert(reverseBits(0x12345678u) == 0x1e6a2c48u);
+  for (uint32_t x : {0u, 1u, 0xdeadbeefu, 0xffffffffu, 0x00f0f00fu}) {
+    uint32_t byBit = 0;
+    for (int k = 0; k < 32; ++k) byBit |= (x >> k & 1u) << (31 - k);
+    EXPECT_EQ(reverseBits(x), byBit) << x;
+  }
+}
+
 TEST(Permutation, IsABijectionForEverySizeAndSeed) {
   for (uint32_t n : {1u, 2u, 3u, 16u, 17u, 1000u, 4096u})
     for (uint32_t seed : {0u, 1u, 0xdeadbeefu}) {
