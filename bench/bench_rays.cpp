@@ -118,7 +118,8 @@ void runPass(benchmark::State& state, const char* preset, int threads) {
   state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
-void BM_ReferencePass(benchmark::State& state) { runPass(state, "reference", 1); }
+// BM_PresetPass/<preset>: 1 thread. BM_MisPass/<threads>: the thread scaling's pass.
+void BM_PresetPass(benchmark::State& state, const char* preset) { runPass(state, preset, 1); }
 void BM_MisPass(benchmark::State& state) { runPass(state, "mis", int(state.range(0))); }
 
 // The trivially parallel loop the thread scaling is judged against: as many diffuse-bounce ray
@@ -218,7 +219,11 @@ void BM_LightPick(benchmark::State& state) {
 BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmbreeDiffuseBounceRays)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmbreeShadowRays)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ReferencePass)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PresetPass, reference, "reference")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_PresetPass, bsdf, "bsdf")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PresetPass, nee, "nee")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MisPass)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParallelBounceRays)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SamplerDirect);

@@ -51,9 +51,12 @@ class ThroughputTable : public benchmark::ConsoleReporter {
                          r * 1e-6, rate(pass, "samples") * 1e-6, limit * 1e-6, limitLabel,
                          r / limit);
     };
-    row("`reference` pass", "BM_ReferencePass", bounce, "diffuse bounces");
-    row("`reference` pass", "BM_ReferencePass",
-        mixLimit("BM_ReferencePass", primary, bounce, shadow), "its mix of ray kinds");
+    const std::string reference = "BM_PresetPass/reference";
+    row("`reference` pass", reference, bounce, "diffuse bounces");
+    for (const std::string& pass :
+         {reference, std::string("BM_PresetPass/bsdf"), std::string("BM_PresetPass/nee")})
+      row("`" + pass.substr(pass.find('/') + 1) + "` pass", pass,
+          mixLimit(pass, primary, bounce, shadow), "its mix of ray kinds");
     row("`mis` pass", "BM_MisPass/1", mixLimit("BM_MisPass/1", primary, bounce, shadow),
         "its mix of ray kinds");
 
