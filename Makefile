@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench study study-presets study-samplers study-lights gallery clean format
+.PHONY: run test build deps bench bench-cycles study study-presets study-samplers study-lights gallery clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -23,6 +23,10 @@ test: build
 
 bench: build
 	@$(BUILD)/bench/strata_bench --benchmark_repetitions=5 $(BENCH_ARGS)
+
+# strata against Blender Cycles 3.4 on the Cornell box at equal settings (installs blender).
+bench-cycles: build
+	@BUILD=$(BUILD) bash bench/cycles-vs-strata.sh
 
 # The four presets on the Cornell box and veach-mis with `strata study`: out/study/*/report.md.
 study: build

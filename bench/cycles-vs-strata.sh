@@ -39,5 +39,5 @@ echo "| renderer | wall time (median of $runs) | M samples/s |"
 echo "|---|---|---|"
 printf '| strata `mis` | %.2f s | %.2f |\n' "$s" "$(calc "$samples / $s / 1e6")"
 printf '| Cycles 3.4 | %.2f s | %.2f |\n' "$c" "$(calc "$samples / $c / 1e6")"
-printf '\nstrata takes %.2f samples for each of Cycles'"'"'s (%s², %s spp, 2 threads).\n' \
+printf '\nstrata: %.2f× the samples per second of Cycles (%s², %s spp, 2 threads).\n' \
   "$(calc "$c / $s")" "$size" "$spp"

@@ -407,5 +407,5 @@ os.makedirs(os.path.dirname(out_path), exist_ok=True)
 
 t0 = time.time()
 bpy.ops.render.render(write_still=True)
-print("[cornell_box] rendered %dx%d at %d spp in %.1f s -> %s"
+print("[cornell_box] rendered %dx%d at %d spp in %.3f s -> %s"
       % (size, size, spp, time.time() - t0, out_path))
