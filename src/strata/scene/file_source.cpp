@@ -25,10 +25,16 @@ std::string DiskFileSource::read(const std::string& path) const {
                          std::to_string(kMaxInputFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
-  std::ostringstream content;
-  content << in.rdbuf();
+  // One read into a string of the file's size: streaming into an std::ostringstream grew its
+  // buffer by doubling and copied the result once more (a 36 MB OBJ: 79 MB at the peak).
+  std::string content(ec ? 0 : size, '\0');
+  in.read(content.data(), std::streamsize(content.size()));
+  content.resize(size_t(in.gcount()));  // it may have shrunk since file_size
+  std::ostringstream rest;  // and grown: what lies beyond (all of it when the size was unknown)
+  rest << in.rdbuf();
+  content += rest.str();
   if (in.bad()) throw InputError(path, "", "cannot read the file");
-  return content.str();
+  return content;
 }
 
 std::string EmbeddedFileSource::read(const std::string& path) const {
