@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "strata/core/error.h"
 #include "tests/support/render.h"
 
@@ -160,8 +162,8 @@ TEST(Loader, NormalsAndTextureCoordinates) {
       std::string::npos);
 }
 
-// Statements reach tinyobjloader in batches (obj_mesh.cpp); errors still name their own line, and
-// the first error in the file is the one reported, whichever check finds it.
+// Statements reach tinyobjloader in runs of many (obj_mesh.cpp); errors still name their own line,
+// and the first error in the file is the one reported, whichever check finds it.
 TEST(Loader, BatchedStatementsKeepTheirLineNumbers) {
   const std::string dir = test::makeTempDir();
   auto error = [&](const std::string& obj) { return objSceneError(dir, obj); };
@@ -182,6 +184,78 @@ TEST(Loader, BatchedStatementsKeepTheirLineNumbers) {
   // And a checked error before a batched one is reported as itself.
   EXPECT_NE(error(big + "vn nan 0 1\nf 1 2 60001\n").find("line 90001: normal (vn) must be finite"),
             std::string::npos);
+}
+
+// An OBJ of several chunks (obj_mesh.cpp parses chunks of about 1 MiB in parallel, then replays
+// them in order): the mesh comes out in file order, with relative indices, usemtl and per-corner
+// normals and uvs carried across chunk boundaries; and the first error in the file is reported
+// even when a later chunk's check found its own first.
+TEST(Loader, ChunksParsedInParallelGiveTheMeshInFileOrder) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/m.mtl", "newmtl b\nKd 0.5 0.5 0.5\n");
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40},
+    "film": {"width": 8, "height": 8}, "render": {"spp": 1, "max_depth": 1},
+    "materials": {"a": {"type": "diffuse", "albedo": [0.9, 0.8, 0.7]}},
+    "shapes": [{"type": "obj", "file": "m.obj"}]})");
+  // A strip of quads, each after its two new vertices and named by negative indices; a usemtl
+  // every 1000 quads; every third quad with a normal and uv at each corner. About 5 MB.
+  const int quads = 120000;
+  std::string obj = "mtllib m.mtl\nvn 0 0 1\nvt 0.5 0.5\nv 0 0 0\nv 0 1 0\n";
+  for (int i = 1; i <= quads; ++i) {
+    obj += "v " + std::to_string(i) + " 0 0\nv " + std::to_string(i) + " 1 0\n";
+    if ((i - 1) % 1000 == 0) obj += (i - 1) % 2000 == 0 ? "usemtl a\n" : "usemtl b\n";
+    obj += i % 3 == 0 ? "f -4/1/1 -2/1/1 -1/1/1 -3/1/1\n" : "f -4 -2 -1 -3\n";
+  }
+  ASSERT_GT(obj.size(), size_t(4) << 20);  // five chunks at least
+  test::writeFile(dir + "/m.obj", obj);
+  const Scene scene = loadSceneByPathOrName(dir + "/s.json");
+  const TriangleMesh& mesh = scene.mesh;
+  ASSERT_EQ(mesh.size(), size_t(2 * quads));
+  ASSERT_EQ(mesh.normalIndices.size(), mesh.size());
+  ASSERT_EQ(mesh.uvIndices.size(), mesh.size());
+  const uint32_t a = mesh.materialIds[0], b = mesh.materialIds[2000];
+  EXPECT_EQ(scene.materials[a].name, "a");
+  EXPECT_EQ(scene.materials[b].name, "b");
+  int wrong = 0;
+  for (uint32_t i = 1; i <= uint32_t(quads); ++i) {
+    const size_t t = 2 * (i - 1);  // the quad's fan: (2i-2, 2i, 2i+1) and (2i-2, 2i+1, 2i-1)
+    const bool corners = i % 3 == 0;
+    const TriangleMesh::Corners none = {TriangleMesh::kNone, TriangleMesh::kNone,
+                                        TriangleMesh::kNone};
+    const TriangleMesh::Corners given = corners ? TriangleMesh::Corners{0, 0, 0} : none;
+    wrong += mesh.triangles[t] != TriangleMesh::Corners{2 * i - 2, 2 * i, 2 * i + 1} ||
+             mesh.triangles[t + 1] != TriangleMesh::Corners{2 * i - 2, 2 * i + 1, 2 * i - 1} ||
+             mesh.materialIds[t] != ((i - 1) / 1000 % 2 == 0 ? a : b) ||
+             mesh.materialIds[t + 1] != mesh.materialIds[t] || mesh.normalIndices[t] != given ||
+             mesh.uvIndices[t + 1] != given;
+  }
+  EXPECT_EQ(wrong, 0);
+
+  auto error = [&](const std::string& text) {
+    test::writeFile(dir + "/m.obj", text);
+    try {
+      loadSceneByPathOrName(dir + "/s.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const int lines = int(std::count(obj.begin(), obj.end(), '\n'));
+  EXPECT_NE(error(obj + "f 1 2 999999\n")
+                .find("m.obj: line " + std::to_string(lines + 1) + ": vertex index 999999"),
+            std::string::npos);
+  // An index error of the first chunk, found by the replay, before a check error of the last.
+  const size_t at = obj.find("usemtl a\n") + 9;
+  const std::string early = obj.substr(0, at) + "f 1 2 999999\n" + obj.substr(at) + "vn nan 0 1\n";
+  const std::string earlyLine = std::to_string(std::count(obj.begin(), obj.begin() + at, '\n') + 1);
+  EXPECT_NE(error(early).find("m.obj: line " + earlyLine + ": vertex index 999999 is out of range"),
+            std::string::npos)
+      << error(early);
+  // A check error of the first chunk before an index error of the last.
+  const std::string check = "vn nan 0 1\n" + obj + "f 1 2 999999\n";
+  EXPECT_NE(error(check).find("m.obj: line 1: normal (vn) must be finite"), std::string::npos)
+      << error(check);
 }
 
 TEST(Loader, DegenerateTrianglesAreSkippedAndCounted) {

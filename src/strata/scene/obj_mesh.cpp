@@ -1,16 +1,30 @@
-// tinyobjloader behind one file. We drive its callback API one line at a time: that keeps the OBJ
-// line number for every message, and gives us the usemtl *name* even when no MTL defines it
-// (scene.json materials are looked up by that name first).
+// tinyobjloader behind one file. We drive its callback API, which gives us the usemtl *name* even
+// when no MTL defines it (scene.json materials are looked up by that name first), and keep the OBJ
+// line number of every statement for its messages.
+//
+// An OBJ is read in two steps. Its text is cut into chunks of whole lines, which are checked and
+// parsed by tinyobjloader in parallel (TBB) into records of what each statement says
+// (ParsedChunk). One ObjState then replays the records in file order, statement by statement:
+// it resolves indices and materials, reads MTL files, skips degenerate faces. So every error is
+// found at the same statement, with the same line number, as in a single pass over the file, and
+// the mesh comes out in file order whatever the number of threads.
 #include "strata/scene/obj_mesh.h"
 
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <istream>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
+#include <streambuf>
 #include <string_view>
 #include <vector>
 
@@ -76,32 +90,53 @@ void checkMtlMaterial(const Material& m, const std::string& mtlPath) {
 // only the statements strata uses are passed on (groups, texture maps… are ignored anyway), and
 // their numbers are checked first.
 
-// Lines as tinyobjloader splits them: at '\n', '\r' and "\r\n".
-std::vector<std::string_view> statementLines(std::string_view text) {
-  std::vector<std::string_view> lines;
+bool isSpace(char c) { return c == ' ' || c == '\t'; }  // tinyobjloader's IS_SPACE
+
+// Calls f(statement, line) for each statement of OBJ or MTL text in order, until f returns false.
+// Lines end at '\n' (as std::getline splits them: the line numbers of messages); tinyobjloader
+// also ends a statement at '\r', so a lone '\r' and "\r\n" end statements within one line. Returns
+// the number of lines ended ('\n' seen), counting from line 1.
+template <class F>
+int forEachStatement(std::string_view text, F&& f) {
+  int line = 1;
   size_t start = 0;
-  for (size_t i = 0; i <= text.size(); ++i)
-    if (i == text.size() || text[i] == '\n' || text[i] == '\r') {
-      lines.push_back(text.substr(start, i - start));
-      start = i + 1;
-    }
-  return lines;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\n' && text[i] != '\r') continue;
+    if (!f(text.substr(start, i - start), line)) return line - 1;
+    line += text[i] == '\n';
+    start = i + 1;
+  }
+  if (start < text.size()) f(text.substr(start), line);
+  return line - 1;
 }
 
-// The words of a line, split at spaces and tabs (tinyobjloader's IS_SPACE); the first is the
-// statement keyword, which tinyobjloader only recognises when a space or tab follows it.
-std::vector<std::string_view> wordsOf(std::string_view line) {
-  std::vector<std::string_view> words;
-  for (size_t i = 0; i < line.size();) {
-    i = line.find_first_not_of(" \t", i);
-    if (i == std::string_view::npos) break;
-    const size_t end = std::min(line.find_first_of(" \t", i), line.size());
-    words.push_back(line.substr(i, end - i));
-    i = end;
+// The words of a statement, split at spaces and tabs, one at a time (no allocation: an OBJ of a
+// million faces has a million statements).
+class Words {
+ public:
+  explicit Words(std::string_view statement) : rest_(statement) {}
+  // The next word; empty when none is left.
+  std::string_view next() {
+    size_t begin = 0;
+    while (begin < rest_.size() && isSpace(rest_[begin])) ++begin;
+    size_t end = begin;
+    while (end < rest_.size() && !isSpace(rest_[end])) ++end;
+    const std::string_view word = rest_.substr(begin, end - begin);
+    rest_.remove_prefix(end);
+    return word;
   }
-  if (!words.empty() && words[0].data() + words[0].size() == line.data() + line.size())
-    words[0] = {};  // a keyword with nothing after it is no statement
-  return words;
+  // What follows the words read so far (spaces included).
+  std::string_view rest() const { return rest_; }
+
+ private:
+  std::string_view rest_;
+};
+
+// A statement's keyword: its first word, `first`, when a space or tab follows it (`after` is what
+// follows): tinyobjloader only recognises a keyword so, and one with nothing after it is no
+// statement (empty).
+std::string_view keywordOf(std::string_view first, const Words& after) {
+  return after.rest().empty() ? std::string_view() : first;
 }
 
 std::string shown(std::string_view word) {
@@ -111,9 +146,10 @@ std::string shown(std::string_view word) {
 // An exponent with more than 9 significant digits is where tinyobjloader's parser overflows; any
 // such number is 0, inf or NaN as a float anyway.
 bool exponentTooLong(std::string_view word) {
-  const size_t e = word.find_first_of("eE");
-  if (e == std::string_view::npos) return false;
-  size_t i = e + 1;
+  size_t i = 0;
+  while (i < word.size() && word[i] != 'e' && word[i] != 'E') ++i;
+  if (i == word.size()) return false;
+  ++i;
   if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
   while (i < word.size() && word[i] == '0') ++i;
   size_t digits = 0;
@@ -130,30 +166,24 @@ bool isMtlStatementUsed(std::string_view keyword) {
 // The MTL text as LoadMtl gets it: used statements only, their numbers checked.
 std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
   std::string kept, material;
-  int line = 0;
-  size_t lineStart = 0;
-  for (size_t lineEnd = 0; lineStart <= content.size(); lineStart = lineEnd + 1) {
-    lineEnd = std::min(content.find('\n', lineStart), content.size());
-    ++line;
-    for (std::string_view statement :
-         statementLines(content.substr(lineStart, lineEnd - lineStart))) {
-      const std::vector<std::string_view> words = wordsOf(statement);
-      if (words.empty() || !isMtlStatementUsed(words[0])) continue;
-      if (words[0] == "newmtl") {
-        material = std::string(statement.substr(statement.find("newmtl") + 7));
-        material.erase(material.find_last_not_of(" \t") + 1);
-      } else {
-        for (size_t k = 1; k < words.size(); ++k)
-          if (exponentTooLong(words[k]))
-            throw InputError(
-                mtlPath,
-                (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
-                    std::to_string(line),
-                "number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
-      }
-      kept.append(statement).push_back('\n');
+  forEachStatement(content, [&](std::string_view statement, int line) {
+    Words words(statement);
+    const std::string_view keyword = keywordOf(words.next(), words);
+    if (!isMtlStatementUsed(keyword)) return true;
+    if (keyword == "newmtl") {
+      material = std::string(statement.substr(statement.find("newmtl") + 7));
+      material.erase(material.find_last_not_of(" \t") + 1);
+    } else {
+      for (std::string_view word = words.next(); !word.empty(); word = words.next())
+        if (exponentTooLong(word))
+          throw InputError(mtlPath,
+                           (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
+                               std::to_string(line),
+                           "number '" + shown(word) + "' has an exponent of more than 9 digits");
     }
-  }
+    kept.append(statement).push_back('\n');
+    return true;
+  });
   return kept;
 }
 
@@ -191,19 +221,260 @@ class MtlReader : public tinyobj::MaterialReader {
   const int& line_;
 };
 
+// A problem with the statement being checked, found before its line number is known (chunks of
+// the OBJ are checked in parallel); the replay of the chunk names the line.
+struct StatementError {
+  std::string message;
+};
+
+// Face indices (each part of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
+void checkFaceIndices(Words words) {
+  static constexpr const char* kPart[3] = {"vertex", "texture coordinate", "normal"};
+  for (std::string_view word = words.next(); !word.empty(); word = words.next()) {
+    size_t at = 0;
+    for (int part = 0; part < 3; ++part) {
+      size_t end = at;
+      while (end < word.size() && word[end] != '/') ++end;
+      const std::string_view index = word.substr(at, end - at);
+      size_t k = index.empty() || (index[0] != '+' && index[0] != '-') ? 0 : 1;  // as atoi
+      long long value = 0;
+      for (; k < index.size() && index[k] >= '0' && index[k] <= '9'; ++k) {
+        value = value * 10 + (index[k] - '0');
+        if (value > std::numeric_limits<int>::max())
+          throw StatementError{std::string(kPart[part]) + " index " + shown(index) +
+                               " is out of range"};
+      }
+      if (end == word.size()) break;
+      at = end + 1;
+    }
+  }
+}
+
+// The numbers of v, vn and vt. None may have an exponent tinyobjloader cannot read; vn takes
+// exactly 3, vt 1 to 3, and each must be a finite float as a whole word (tinyobjloader would read
+// "nan", "abc" or "1x" as 0, and fill missing ones with 0).
+void checkNumbers(std::string_view keyword, const Words& numbers) {
+  Words words = numbers;
+  size_t count = 0;
+  for (std::string_view word = words.next(); !word.empty(); word = words.next(), ++count)
+    if (exponentTooLong(word))
+      throw StatementError{"number '" + shown(word) + "' has an exponent of more than 9 digits"};
+  if (keyword == "v") return;
+  const bool normal = keyword == "vn";
+  const std::string what = normal ? "normal (vn)" : "texture coordinate (vt)";
+  if (normal ? count != 3 : (count < 1 || count > 3))
+    throw StatementError{what + (normal ? " needs 3 numbers" : " needs 1 to 3 numbers") + ", got " +
+                         std::to_string(count)};
+  words = numbers;
+  for (std::string_view word = words.next(); !word.empty(); word = words.next()) {
+    const std::string text(word);
+    char* end = nullptr;
+    const float value = std::strtof(text.c_str(), &end);
+    if (end != text.c_str() + text.size() || !std::isfinite(value))
+      throw StatementError{what + " must be finite numbers, got '" + shown(word) + "'"};
+  }
+}
+
+// A read-only stream over text where it lies (std::istringstream would copy it).
+class TextStreamBuf : public std::streambuf {
+ public:
+  explicit TextStreamBuf(std::string_view text) {
+    char* begin = const_cast<char*>(text.data());  // a get area takes char*; it is only read
+    setg(begin, begin, begin + text.size());
+  }
+};
+
+// What the replay does for one statement of a chunk.
+enum class Op : uint8_t { Vertex, Normal, Uv, Face, Tinyobj };
+
+// A piece of the OBJ (whole lines), checked and parsed by tinyobjloader: what its statements say,
+// in file order, for the replay (ObjState) to resolve. Positions are as read; normals already
+// scaled to unit length; face corners are the raw OBJ indices (0 where a face gives no normal or
+// uv, as tinyobjloader reports it).
+struct ParsedChunk {
+  int lines = 0;                // lines ended in the chunk ('\n')
+  std::vector<Op> ops;          // one per statement the replay acts on
+  std::vector<int> opLines;     // the line of each, counted from the chunk's first (1)
+  std::vector<Vec3> positions;  // of the Vertex ops, in order; likewise
+  std::vector<Vec3> normals;
+  std::vector<Point2> uvs;
+  std::vector<uint32_t> faceSizes;                  // corners of each face
+  std::vector<int> faceVertices;                    // the corners of every face, one after another
+  std::vector<int> faceNormals, faceUvs;            // likewise, or empty while no face gave any
+  std::vector<std::string_view> tinyobjStatements;  // usemtl and mtllib, for the replay to parse
+  std::array<size_t, 4> geometryOps{};              // Vertex, Normal, Uv and Face ops so far
+  // The first failed check; the chunk was read up to that statement.
+  std::optional<StatementError> error;
+  int errorLine = 0;
+
+  void addOp(Op op, int line) {
+    ops.push_back(op);
+    opLines.push_back(line);
+    if (op != Op::Tinyobj) ++geometryOps[size_t(op)];
+  }
+  // Whether tinyobjloader made exactly one callback for each geometry op: the replay takes each
+  // op's data in turn, so one statement without (or with two) would shift all that follows.
+  bool callbacksMatchOps() const {
+    return positions.size() == geometryOps[size_t(Op::Vertex)] &&
+           normals.size() == geometryOps[size_t(Op::Normal)] &&
+           uvs.size() == geometryOps[size_t(Op::Uv)] &&
+           faceSizes.size() == geometryOps[size_t(Op::Face)];
+  }
+
+  void addFace(const tinyobj::index_t* indices, int count) {
+    faceSizes.push_back(static_cast<uint32_t>(count));
+    auto append = [&](int tinyobj::index_t::*member, std::vector<int>& list) {
+      bool any = false;
+      for (int k = 0; k < count; ++k) any |= indices[k].*member != 0;
+      if (!any && list.empty()) return;
+      list.resize(faceVertices.size(), 0);  // the earlier faces gave none
+      for (int k = 0; k < count; ++k) list.push_back(indices[k].*member);
+    };
+    append(&tinyobj::index_t::normal_index, faceNormals);
+    append(&tinyobj::index_t::texcoord_index, faceUvs);
+    for (int k = 0; k < count; ++k) faceVertices.push_back(indices[k].vertex_index);
+  }
+};
+
+tinyobj::callback_t chunkCallbacks() {
+  tinyobj::callback_t cb;
+  cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
+                    tinyobj::real_t) {
+    static_cast<ParsedChunk*>(user)->positions.push_back({x, y, z});
+  };
+  cb.normal_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
+    // Finite (checkNumbers saw the line); scaled by its largest component first, so that the
+    // length of a normal near FLT_MAX cannot overflow. A zero normal is kept as it is: the faces
+    // using it shade flat where it dominates.
+    const Vec3 n{x, y, z};
+    const float largest = maxComponent(abs(n));
+    static_cast<ParsedChunk*>(user)->normals.push_back(largest > 0 ? normalize(n / largest) : n);
+  };
+  cb.texcoord_cb = [](void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
+    static_cast<ParsedChunk*>(user)->uvs.push_back({u, v});
+  };
+  cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
+    static_cast<ParsedChunk*>(user)->addFace(indices, count);
+  };
+  return cb;
+}
+
+// Checks the statements of `text` and has tinyobjloader parse the geometry ones (v, vt, vn, f,
+// each of which makes exactly one callback), consecutive ones in one call on the text as it lies:
+// a call per statement cost more than the parse itself. Blank lines and comments may lie within
+// such a run (tinyobjloader skips them); any other statement ends it, and is left out.
+ParsedChunk parseChunk(std::string_view text) {
+  const tinyobj::callback_t callbacks = chunkCallbacks();
+  ParsedChunk chunk;
+  const char* runBegin = text.data();
+  size_t runOps = 0;  // ops before the run
+  // Parses the run up to `end`. Should tinyobjloader fail, the run's ops are dropped and the
+  // failure is the chunk's error, at the run's first statement.
+  auto parseRun = [&](const char* end) {
+    if (chunk.ops.size() > runOps) {
+      TextStreamBuf buffer(std::string_view(runBegin, end - runBegin));
+      std::istream in(&buffer);
+      std::string warn, err;
+      if (!tinyobj::LoadObjWithCallback(in, callbacks, &chunk, nullptr, &warn, &err)) {
+        chunk.error = StatementError{err.empty() ? "cannot parse this line" : err};
+        chunk.errorLine = chunk.opLines[runOps];
+        chunk.ops.resize(runOps);
+        chunk.opLines.resize(runOps);
+        return false;
+      }
+      if (!chunk.callbacksMatchOps())
+        throw std::logic_error(
+            "obj_mesh.cpp: tinyobjloader's callbacks do not match the statements");
+    }
+    runOps = chunk.ops.size();
+    return true;
+  };
+  chunk.lines = forEachStatement(text, [&](std::string_view statement, int line) {
+    Words words(statement);
+    const std::string_view first = words.next();
+    if (first.empty() || first[0] == '#') return true;  // blank or a comment: stays in the run
+    const std::string_view keyword = keywordOf(first, words);
+    const bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" ||
+                          (keyword == "f" && !Words(words).next().empty());
+    if (geometry) {
+      try {
+        if (keyword == "f")
+          checkFaceIndices(words);
+        else
+          checkNumbers(keyword, words);
+      } catch (StatementError& e) {
+        if (!parseRun(statement.data())) return false;
+        chunk.error = std::move(e);
+        chunk.errorLine = line;
+        return false;
+      }
+      chunk.addOp(keyword == "v"    ? Op::Vertex
+                  : keyword == "vn" ? Op::Normal
+                  : keyword == "vt" ? Op::Uv
+                                    : Op::Face,
+                  line);
+      return true;
+    }
+    // Not in a run: not read by strata (never reaches tinyobjloader), or usemtl / mtllib, which
+    // the replay passes on by itself, in order (they name materials and read files).
+    if (!parseRun(statement.data())) return false;
+    runBegin = statement.data() + statement.size();
+    if (keyword == "usemtl" || keyword == "mtllib") {
+      chunk.addOp(Op::Tinyobj, line);
+      chunk.tinyobjStatements.push_back(statement);
+      runOps = chunk.ops.size();
+    }
+    return true;
+  });
+  if (!chunk.error) parseRun(text.data() + text.size());
+  return chunk;
+}
+
+// The text cut into chunks of whole lines of about kChunkBytes each (a line is never cut).
+constexpr size_t kChunkBytes = size_t(1) << 20;
+std::vector<std::string_view> chunksOf(std::string_view text) {
+  std::vector<std::string_view> chunks;
+  while (!text.empty()) {
+    const size_t newline = text.size() <= kChunkBytes ? text.npos : text.find('\n', kChunkBytes);
+    const size_t end = newline == text.npos ? text.size() : newline + 1;
+    chunks.push_back(text.substr(0, end));
+    text.remove_prefix(end);
+  }
+  return chunks;
+}
+
+// The lines of a chunk that start with "v " and with "f ": the vertices and (at least) the
+// triangles of a plain OBJ, for reserving the mesh.
+struct PlainCounts {
+  size_t vertices = 0, faces = 0;
+};
+PlainCounts plainCounts(std::string_view text) {
+  PlainCounts counts;
+  for (size_t at = 0; at + 1 < text.size();) {
+    counts.vertices += text[at] == 'v' && text[at + 1] == ' ';
+    counts.faces += text[at] == 'f' && text[at + 1] == ' ';
+    const size_t newline = text.find('\n', at);
+    if (newline == text.npos) break;
+    at = newline + 1;
+  }
+  return counts;
+}
+
 // Records the corner indices of fan triangle (0, k, k + 1), mesh triangle `triangle`, in `list`
 // (normalIndices or uvIndices): empty while no triangle has any, then one entry per triangle.
-void addCorners(std::vector<TriangleMesh::Corners>& list,
-                const std::optional<std::vector<uint32_t>>& corners, uint32_t first, int k,
-                size_t triangle) {
+// `corners`: the face's resolved indices, or null when it gave none.
+void addCorners(std::vector<TriangleMesh::Corners>& list, const uint32_t* corners, uint32_t first,
+                int k, size_t triangle) {
   if (!corners && list.empty()) return;
   constexpr uint32_t kNone = TriangleMesh::kNone;
   list.resize(triangle, {kNone, kNone, kNone});  // the triangles before the first that had them
   TriangleMesh::Corners entry{kNone, kNone, kNone};
-  if (corners) entry = {first + (*corners)[0], first + (*corners)[k], first + (*corners)[k + 1]};
+  if (corners) entry = {first + corners[0], first + corners[k], first + corners[k + 1]};
   list.push_back(entry);
 }
 
+// The replay: the statements of the parsed chunks, in file order, resolved into the scene's mesh
+// (indices, materials, degenerate faces), each error naming the statement's line.
 struct ObjState {
   ObjState(const std::string& path_, std::optional<uint32_t> overrideMaterial_,
            const ObjMaterialResolver& resolver_, Scene& scene_)
@@ -222,13 +493,8 @@ struct ObjState {
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
   const std::map<std::string, std::string>* mtlPathOf = nullptr;
   std::optional<uint32_t> current;  // material of the faces that follow
-  // While a batch of statements is parsed, their line numbers in order: each statement of a
-  // batch makes exactly one callback, which takes the next one (so errors name the right line).
-  const std::vector<int>* batchLines = nullptr;
-  size_t batchCursor = 0;
-  void nextStatement() {
-    if (batchLines) line = (*batchLines)[batchCursor++];
-  }
+  // The resolved corners of the face being added, kept to spare three allocations per face.
+  std::vector<uint32_t> faceVertices, faceNormals, faceUvs;
 
   [[noreturn]] void fail(const std::string& message) const {
     throw InputError(path, "line " + std::to_string(line), message);
@@ -252,21 +518,21 @@ struct ObjState {
            std::to_string(n) + " " + what.many + " defined so far)");
     return static_cast<uint32_t>(i);
   }
-  uint32_t resolveIndex(int raw) const { return resolveIndex(raw, vertexCount(), kVertices); }
 
-  // Per-corner normal or uv indices of a face: all of its corners, or none (tinyobjloader reports
-  // an absent index as 0). A face giving them for only some corners is refused.
-  std::optional<std::vector<uint32_t>> cornerIndices(const tinyobj::index_t* indices, int count,
-                                                     int tinyobj::index_t::*member, long long n,
-                                                     List what) const {
+  // Per-corner normal or uv indices of a face (`raw`, null when no face so far gave any): all of
+  // its corners, resolved into `out`, or none (false). A face giving them for only some corners
+  // is refused.
+  bool cornerIndices(const int* raw, int count, long long n, List what,
+                     std::vector<uint32_t>& out) const {
+    if (!raw) return false;
     int given = 0;
-    for (int k = 0; k < count; ++k) given += indices[k].*member != 0;
-    if (given == 0) return std::nullopt;
+    for (int k = 0; k < count; ++k) given += raw[k] != 0;
+    if (given == 0) return false;
     if (given != count)
       fail(std::string("a face gives ") + what.many + " for only some of its corners");
-    std::vector<uint32_t> out(count);
-    for (int k = 0; k < count; ++k) out[k] = resolveIndex(indices[k].*member, n, what);
-    return out;
+    out.resize(count);
+    for (int k = 0; k < count; ++k) out[k] = resolveIndex(raw[k], n, what);
+    return true;
   }
 
   uint32_t useMaterial(const std::string& name) {
@@ -283,19 +549,28 @@ struct ObjState {
     return resolved[name] = *id;
   }
 
-  void addFace(const tinyobj::index_t* indices, int count) {
+  void addVertex(const Vec3& p) {
+    scene.mesh.positions.push_back(p);
+    // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
+    // a non-finite one (its faces are skipped and counted).
+    finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
+  }
+
+  // A face's corners as raw OBJ indices; `normals` and `uvs` are null when no face so far gave
+  // any, and 0 at corners without.
+  void addFace(const int* vertices, const int* normals, const int* uvs, int count) {
     if (count < 3) fail("a face needs at least 3 vertices");
     const std::optional<uint32_t> material = overrideMaterial ? overrideMaterial : current;
     if (!material)
       fail("face without a material (no usemtl before it, no \"material\" in the scene)");
-    std::vector<uint32_t> v(count);
-    for (int k = 0; k < count; ++k) v[k] = resolveIndex(indices[k].vertex_index);
-    const auto vn =
-        cornerIndices(indices, count, &tinyobj::index_t::normal_index, normalCount, kNormals);
-    const auto vt = cornerIndices(indices, count, &tinyobj::index_t::texcoord_index, uvCount, kUvs);
+    faceVertices.resize(count);
+    for (int k = 0; k < count; ++k)
+      faceVertices[k] = resolveIndex(vertices[k], vertexCount(), kVertices);
+    const bool vn = cornerIndices(normals, count, normalCount, kNormals, faceNormals);
+    const bool vt = cornerIndices(uvs, count, uvCount, kUvs, faceUvs);
     TriangleMesh& mesh = scene.mesh;
     for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
-      const uint32_t a = v[0], b = v[k], c = v[k + 1];
+      const uint32_t a = faceVertices[0], b = faceVertices[k], c = faceVertices[k + 1];
       if (!finiteVertex[a] || !finiteVertex[b] || !finiteVertex[c]) {
         ++scene.skippedDegenerateTriangles;
         continue;
@@ -309,50 +584,51 @@ struct ObjState {
       }
       mesh.triangles.push_back({firstVertex + a, firstVertex + b, firstVertex + c});
       mesh.materialIds.push_back(*material);
-      addCorners(mesh.normalIndices, vn, firstNormal, k, mesh.triangles.size() - 1);
-      addCorners(mesh.uvIndices, vt, firstUv, k, mesh.triangles.size() - 1);
+      addCorners(mesh.normalIndices, vn ? faceNormals.data() : nullptr, firstNormal, k,
+                 mesh.triangles.size() - 1);
+      addCorners(mesh.uvIndices, vt ? faceUvs.data() : nullptr, firstUv, k,
+                 mesh.triangles.size() - 1);
+    }
+  }
+
+  // The chunk's statements in order, its lines counted from `lineBase` + 1; `parseAlone` gets its
+  // usemtl and mtllib statements. At its end, the failed check that stopped it, if any.
+  template <class ParseAlone>
+  void replay(const ParsedChunk& chunk, int lineBase, const ParseAlone& parseAlone) {
+    size_t vertex = 0, normal = 0, uv = 0, face = 0, corner = 0, statement = 0;
+    for (size_t i = 0; i < chunk.ops.size(); ++i) {
+      line = lineBase + chunk.opLines[i];
+      switch (chunk.ops[i]) {
+        case Op::Vertex:
+          addVertex(chunk.positions[vertex++]);
+          break;
+        case Op::Normal:
+          scene.mesh.normals.push_back(chunk.normals[normal++]);
+          ++normalCount;
+          break;
+        case Op::Uv:
+          scene.mesh.uvs.push_back(chunk.uvs[uv++]);
+          ++uvCount;
+          break;
+        case Op::Face: {
+          const uint32_t count = chunk.faceSizes[face++];
+          addFace(&chunk.faceVertices[corner],
+                  chunk.faceNormals.empty() ? nullptr : &chunk.faceNormals[corner],
+                  chunk.faceUvs.empty() ? nullptr : &chunk.faceUvs[corner], int(count));
+          corner += count;
+          break;
+        }
+        case Op::Tinyobj:
+          parseAlone(chunk.tinyobjStatements[statement++]);
+          break;
+      }
+    }
+    if (chunk.error) {
+      line = lineBase + chunk.errorLine;
+      fail(chunk.error->message);
     }
   }
 };
-
-// Face indices (each part of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
-void checkFaceIndices(const std::vector<std::string_view>& words, const ObjState& state) {
-  static constexpr const char* kPart[3] = {"vertex", "texture coordinate", "normal"};
-  for (size_t w = 1; w < words.size(); ++w) {
-    std::string_view rest = words[w];
-    for (int part = 0; part < 3; ++part) {
-      const size_t slash = rest.find('/');
-      const std::string_view index = rest.substr(0, slash);
-      size_t k = index.empty() || (index[0] != '+' && index[0] != '-') ? 0 : 1;  // as atoi
-      long long value = 0;
-      for (; k < index.size() && index[k] >= '0' && index[k] <= '9'; ++k) {
-        value = value * 10 + (index[k] - '0');
-        if (value > std::numeric_limits<int>::max())
-          state.fail(std::string(kPart[part]) + " index " + shown(index) + " is out of range");
-      }
-      if (slash == std::string_view::npos) break;
-      rest = rest.substr(slash + 1);
-    }
-  }
-}
-
-// vn takes exactly 3 numbers, vt 1 to 3; each must be a finite float as a whole word
-// (tinyobjloader would read "nan", "abc" or "1x" as 0, and fill missing ones with 0).
-void checkNumbers(const std::vector<std::string_view>& words, const ObjState& state) {
-  const bool normal = words[0] == "vn";
-  const std::string what = normal ? "normal (vn)" : "texture coordinate (vt)";
-  const size_t count = words.size() - 1;
-  if (normal ? count != 3 : (count < 1 || count > 3))
-    state.fail(what + (normal ? " needs 3 numbers" : " needs 1 to 3 numbers") + ", got " +
-               std::to_string(count));
-  for (size_t k = 1; k < words.size(); ++k) {
-    const std::string word(words[k]);
-    char* end = nullptr;
-    const float value = std::strtof(word.c_str(), &end);
-    if (end != word.c_str() + word.size() || !std::isfinite(value))
-      state.fail(what + " must be finite numbers, got '" + shown(words[k]) + "'");
-  }
-}
 
 }  // namespace
 
@@ -366,54 +642,20 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   state.firstVertex = static_cast<uint32_t>(scene.mesh.positions.size());
   state.firstNormal = static_cast<uint32_t>(scene.mesh.normals.size());
   state.firstUv = static_cast<uint32_t>(scene.mesh.uvs.size());
+  const std::vector<std::string_view> chunks = chunksOf(content);
   // Room for the vertices and (at least) the triangles up front: growing vectors of a million
   // entries by doubling copied them a dozen times and touched twice the memory.
+  std::vector<PlainCounts> counts(chunks.size());
+  tbb::parallel_for(size_t(0), chunks.size(),
+                    [&](size_t i) { counts[i] = plainCounts(chunks[i]); });
   size_t vertices = 0, faces = 0;
-  for (size_t at = 0; at < content.size();) {
-    vertices += content.compare(at, 2, "v ") == 0;
-    faces += content.compare(at, 2, "f ") == 0;
-    const size_t newline = content.find('\n', at);
-    if (newline == std::string::npos) break;
-    at = newline + 1;
-  }
+  for (const PlainCounts& c : counts) vertices += c.vertices, faces += c.faces;
   scene.mesh.positions.reserve(scene.mesh.positions.size() + vertices);
   state.finiteVertex.reserve(vertices);
   scene.mesh.triangles.reserve(scene.mesh.triangles.size() + faces);
   scene.mesh.materialIds.reserve(scene.mesh.materialIds.size() + faces);
 
   tinyobj::callback_t cb;
-  cb.vertex_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z,
-                    tinyobj::real_t) {
-    auto& s = *static_cast<ObjState*>(user);
-    s.nextStatement();
-    const Vec3 p{x, y, z};
-    s.scene.mesh.positions.push_back(p);
-    // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
-    // a non-finite one (its faces are skipped and counted).
-    s.finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
-  };
-  cb.normal_cb = [](void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
-    auto& s = *static_cast<ObjState*>(user);
-    s.nextStatement();
-    // Finite (checkNumbers saw the line); scaled by its largest component first, so that the
-    // length of a normal near FLT_MAX cannot overflow. A zero normal is kept as it is: the faces
-    // using it shade flat where it dominates.
-    const Vec3 n{x, y, z};
-    const float largest = maxComponent(abs(n));
-    s.scene.mesh.normals.push_back(largest > 0 ? normalize(n / largest) : n);
-    ++s.normalCount;
-  };
-  cb.texcoord_cb = [](void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
-    auto& s = *static_cast<ObjState*>(user);
-    s.nextStatement();
-    s.scene.mesh.uvs.push_back({u, v});
-    ++s.uvCount;
-  };
-  cb.index_cb = [](void* user, tinyobj::index_t* indices, int count) {
-    auto& s = *static_cast<ObjState*>(user);
-    s.nextStatement();
-    s.addFace(indices, count);
-  };
   cb.usemtl_cb = [](void* user, const char* name, int) {
     auto& s = *static_cast<ObjState*>(user);
     s.current = s.useMaterial(name);
@@ -422,71 +664,33 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     auto& s = *static_cast<ObjState*>(user);
     for (int i = 0; i < count; ++i) s.mtlMaterials.emplace(materials[i].name, materials[i]);
   };
-
   MtlReader mtlReader(files, path, state.line);
   state.mtlPathOf = &mtlReader.mtlPathOf;
-  // Statements go to tinyobjloader in batches (v, vt, vn and f, each of which makes exactly one
-  // callback) and one by one (usemtl, mtllib, and a face without indices, which makes none): one
-  // call per statement cost more than the parse itself (1M triangles: 2.3 s → see README).
-  std::istringstream statementStream;
-  std::string batch;
-  std::vector<int> batchLines;
-  auto parse = [&](const std::string& text, const std::vector<int>* lines) {
-    state.batchLines = lines;
-    state.batchCursor = 0;
-    statementStream.clear();
-    statementStream.str(text);
+  auto parseAlone = [&](std::string_view statement) {
+    TextStreamBuf buffer(statement);
+    std::istream in(&buffer);
     std::string warn, err;
-    const bool ok =
-        tinyobj::LoadObjWithCallback(statementStream, cb, &state, &mtlReader, &warn, &err);
-    state.batchLines = nullptr;
-    if (!ok) state.fail(err.empty() ? "cannot parse this line" : err);
+    if (!tinyobj::LoadObjWithCallback(in, cb, &state, &mtlReader, &warn, &err))
+      state.fail(err.empty() ? "cannot parse this line" : err);
   };
-  auto flush = [&] {
-    if (batch.empty()) return;
-    const int current = state.line;
-    parse(batch, &batchLines);
-    state.line = current;
-    batch.clear();
-    batchLines.clear();
-  };
-  const std::string_view text(content);
-  for (size_t start = 0; start < text.size();) {  // lines as std::getline splits them, uncopied
-    const size_t end = std::min(text.find('\n', start), text.size());
-    const std::string_view line = text.substr(start, end - start);
-    start = end + 1;
-    ++state.line;
-    for (std::string_view statement : statementLines(line)) {
-      const std::vector<std::string_view> words = wordsOf(statement);
-      if (words.empty()) continue;
-      const std::string_view keyword = words[0];
-      const bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "f";
-      if (!geometry && keyword != "usemtl" && keyword != "mtllib")
-        continue;  // not read by strata: never reaches tinyobjloader
-      try {  // the checks see the line first; an error in an earlier, batched line comes first
-        if (keyword == "v" || keyword == "vn" || keyword == "vt") {
-          for (size_t k = 1; k < words.size(); ++k)
-            if (exponentTooLong(words[k]))
-              state.fail("number '" + shown(words[k]) + "' has an exponent of more than 9 digits");
-          if (keyword != "v") checkNumbers(words, state);
-        } else if (keyword == "f") {
-          checkFaceIndices(words, state);
-        }
-      } catch (const InputError&) {
-        flush();
-        throw;
-      }
-      if (geometry && words.size() > 1) {
-        batch.append(statement).push_back('\n');
-        batchLines.push_back(state.line);
-        if (batch.size() > (1 << 20)) flush();
-      } else {
-        flush();
-        parse(std::string(statement), nullptr);
-      }
-    }
-  }
-  flush();
+  // Chunks are parsed in parallel and replayed in order as they come, a few in flight at a time:
+  // so the replay overlaps the parse, and only those few chunks' records take memory at once.
+  size_t next = 0;
+  int lineBase = 0;
+  tbb::parallel_pipeline(
+      2 * size_t(tbb::info::default_concurrency()),
+      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                     [&](tbb::flow_control& control) {
+                                       if (next == chunks.size()) control.stop();
+                                       return next++;
+                                     }) &
+          tbb::make_filter<size_t, ParsedChunk>(tbb::filter_mode::parallel,
+                                                [&](size_t i) { return parseChunk(chunks[i]); }) &
+          tbb::make_filter<ParsedChunk, void>(tbb::filter_mode::serial_in_order,
+                                              [&](const ParsedChunk& chunk) {
+                                                state.replay(chunk, lineBase, parseAlone);
+                                                lineBase += chunk.lines;
+                                              }));
 }
 
 }  // namespace strata
