@@ -6,31 +6,15 @@
 #include <array>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "strata/materials/textured.h"
 
 namespace strata {
 
-// What the alpha test needs, copied from the scene (the accel may outlive the scene it was built
-// from: render scenes of one study share it). Only built when some material has an alpha mask.
-struct AlphaMask {
-  std::vector<Material> materials;
-  std::vector<std::shared_ptr<const Texture>> textures;
-  TriangleMesh uvMesh;  // materialIds, uvs and uvIndices of the scene's mesh (nothing else)
-
-  bool keeps(uint32_t tri, float b1, float b2) const {
-    const Material& m = materials[uvMesh.materialIds[tri]];
-    if (m.textures.alphaCutoff < 0) return true;
-    // The uv SurfaceInteraction gives the same point (its defaults too, without mesh uvs).
-    return alphaKeeps(m, textures, interpolateUv(uvMesh.cornerUvs(tri), b1, b2));
-  }
-};
-
 struct Accel::Impl {
+  std::shared_ptr<const Scene> source;  // whose buffers Embree reads, and the alpha test
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::unique_ptr<AlphaMask> alphaMask;
 };
 
 namespace {
@@ -78,14 +62,23 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
   return rh;
 }
 
+// Whether the alpha mask of triangle `tri`'s material keeps the point at barycentrics (b1, b2),
+// read at the uv SurfaceInteraction gives that point (its defaults too, without mesh uvs).
+bool alphaTestKeeps(const Scene& scene, uint32_t tri, float b1, float b2) {
+  const Material& m = scene.materials[scene.mesh.materialIds[tri]];
+  if (m.textures.alphaCutoff < 0) return true;
+  return alphaKeeps(m, scene.textures, interpolateUv(scene.mesh.cornerUvs(tri), b1, b2));
+}
+
 // Embree's filter callback for both queries: a candidate hit where the alpha mask cuts the surface
 // out is rejected, and the ray goes on to the next one (glTF alpha mode MASK).
 void alphaTestFilter(const RTCFilterFunctionNArguments* args) {
-  const auto* mask = static_cast<const AlphaMask*>(args->geometryUserPtr);
+  const auto* scene = static_cast<const Scene*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
     const uint32_t tri = RTCHitN_primID(args->hit, args->N, i);
-    if (!mask->keeps(tri, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)))
+    if (!alphaTestKeeps(*scene, tri, RTCHitN_u(args->hit, args->N, i),
+                        RTCHitN_v(args->hit, args->N, i)))
       args->valid[i] = 0;
   }
 }
@@ -98,33 +91,39 @@ bool anyAlphaMask(const Scene& scene) {
 
 }  // namespace
 
-Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+Accel::Accel(const Scene& scene) : Accel(std::make_shared<const Scene>(scene)) {}
+
+Accel::Accel(std::shared_ptr<const Scene> source) : impl_(std::make_unique<Impl>()) {
+  impl_->source = std::move(source);
+  const Scene& scene = *impl_->source;
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("cannot create the Embree device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
-  // Only moving geometry gets two time steps: static scenes keep the faster one-step BVH.
   const TriangleMesh& mesh = scene.mesh;
   if (mesh.size() > 0) {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    setTimeSteps<3>(geometry, mesh.moves() ? 2 : 1, RTC_FORMAT_FLOAT3, mesh.positions.size(),
-                    [&](unsigned step, size_t i) {
-                      const Vec3 p =
-                          step == 0 ? mesh.positions[i] : mesh.positions[i] + mesh.motions[i];
-                      return std::array<float, 3>{p.x, p.y, p.z};
-                    });
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.size()));
-    for (size_t i = 0; i < mesh.size(); ++i)
-      for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+    // Embree reads the positions and triangles where they lie (copies took 12 bytes a vertex and
+    // 12 a triangle). The positions end in the padding Embree needs (PaddedAllocator, scene.h).
+    static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(TriangleMesh::Corners) == 12);
+    if (mesh.moves()) {
+      // Two time steps (positions at time 0 and 1, which Embree interpolates at each ray's
+      // time); only moving geometry gets them: static scenes keep the faster one-step BVH.
+      setTimeSteps<3>(
+          geometry, 2, RTC_FORMAT_FLOAT3, mesh.positions.size(), [&](unsigned step, size_t i) {
+            const Vec3 p = step == 0 ? mesh.positions[i] : mesh.positions[i] + mesh.motions[i];
+            return std::array<float, 3>{p.x, p.y, p.z};
+          });
+    } else {
+      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                 mesh.positions.data(), 0, sizeof(Vec3), mesh.positions.size());
+    }
+    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               mesh.triangles.data(), 0, sizeof(TriangleMesh::Corners),
+                               mesh.size());
     if (anyAlphaMask(scene)) {
-      TriangleMesh uvMesh;
-      uvMesh.materialIds = mesh.materialIds;
-      uvMesh.uvs = mesh.uvs;
-      uvMesh.uvIndices = mesh.uvIndices;
-      impl_->alphaMask.reset(new AlphaMask{scene.materials, scene.textures, std::move(uvMesh)});
-      rtcSetGeometryUserData(geometry, impl_->alphaMask.get());
+      rtcSetGeometryUserData(geometry, const_cast<Scene*>(&scene));  // only read, by the filter
       rtcSetGeometryIntersectFilterFunction(geometry, alphaTestFilter);
       rtcSetGeometryOccludedFilterFunction(geometry, alphaTestFilter);
     }

@@ -20,6 +20,10 @@ struct Hit {
 
 class Accel {
  public:
+  // Embree reads the scene's vertices and triangles where they lie, so the accel keeps the scene
+  // alive (render scenes of one study share it).
+  explicit Accel(std::shared_ptr<const Scene> scene);
+  // The same on a copy of `scene`, for callers whose scene may not outlive the accel.
   explicit Accel(const Scene& scene);
   ~Accel();
   Accel(const Accel&) = delete;

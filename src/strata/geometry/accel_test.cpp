@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "strata/core/random.h"
 #include "strata/geometry/interaction.h"
+#include "strata/render/render_scene.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
@@ -64,6 +67,33 @@ INSTANTIATE_TEST_SUITE_P(Scales, SelfIntersection, testing::Values(1e-3f, 1.0f, 
                            return "scale" +
                                   std::to_string(static_cast<int>(std::log10(info.param)) + 3);
                          });
+
+// Embree reads the scene's vertices and triangles where they lie, so the accel keeps them alive:
+// it outlives the scene it was built from, and a render scene made from another (the techniques
+// of a study share one accel) outlives that one. A read of freed memory here is what ASan finds.
+TEST(AccelOwnership, OutlivesTheSceneItWasBuiltFrom) {
+  const Ray ahead{Vec3(278, 273, -800), Vec3(0, 0, 1)};  // from the Cornell box's camera
+  Hit expected;
+  ASSERT_TRUE(Accel(loadSceneByPathOrName("cornell-box")).intersect(ahead, expected));
+
+  std::unique_ptr<Accel> accel;
+  {
+    const Scene scene = loadSceneByPathOrName("cornell-box");
+    accel = std::make_unique<Accel>(scene);
+  }
+  Hit hit;
+  ASSERT_TRUE(accel->intersect(ahead, hit));
+  EXPECT_EQ(hit.index, expected.index);
+  EXPECT_EQ(hit.t, expected.t);
+
+  const Settings settings;
+  auto base = std::make_unique<RenderScene>(loadSceneByPathOrName("cornell-box"), settings);
+  const RenderScene derived(*base, settings);
+  base.reset();
+  SurfaceInteraction s;
+  ASSERT_TRUE(derived.intersect(ahead, s));
+  EXPECT_LT(length(s.p - (ahead.origin + ahead.direction * expected.t)), 1e-2f);
+}
 
 }  // namespace
 }  // namespace strata

@@ -34,48 +34,51 @@ float boundingRadius(const Scene& scene) {
 
 RenderScene::RenderScene(Scene scene, const Settings& settings,
                          const LightSamplerFactory& lightSampler)
-    : RenderScene(std::move(scene), settings, nullptr, lightSampler) {}
+    : RenderScene(std::make_shared<const Scene>(std::move(scene)), settings, nullptr,
+                  lightSampler) {}
 
 RenderScene::RenderScene(const RenderScene& base, const Settings& settings)
     : RenderScene(base.scene_, settings, base.accel_, {}) {}
 
-RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<const Accel> accel,
+RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& settings,
+                         std::shared_ptr<const Accel> accel,
                          const LightSamplerFactory& lightSampler)
-    : scene_(std::move(scene)),
+    : scene_(std::move(shared)),
       settings_(settings),
-      camera_(scene_.camera, settings.width, settings.height),
+      camera_(scene_->camera, settings.width, settings.height),
       accel_(accel ? std::move(accel) : std::make_shared<const Accel>(scene_)),
-      triangleLights_(scene_.mesh.size(), nullptr),
-      sphereLights_(scene_.spheres.size(), nullptr) {
+      triangleLights_(scene_->mesh.size(), nullptr),
+      sphereLights_(scene_->spheres.size(), nullptr) {
+  const Scene& scene = *scene_;
   auto add = [&](std::unique_ptr<Light> light, const Vec3& motion = Vec3(0.0f)) -> const Light* {
     if (motion != Vec3(0.0f)) light = std::make_unique<MovingLight>(std::move(light), motion);
     lights_.push_back(std::move(light));
     lightList_.push_back(lights_.back().get());
     return lights_.back().get();
   };
-  const TriangleMesh& mesh = scene_.mesh;
+  const TriangleMesh& mesh = scene.mesh;
   for (size_t i = 0; i < mesh.size(); ++i) {
-    const Material& m = scene_.materials[mesh.materialIds[i]];
+    const Material& m = scene.materials[mesh.materialIds[i]];
     if (!m.isEmissive()) continue;
     const TriangleLight::Uvs uvs = mesh.cornerUvs(i);
     triangleLights_[i] = add(std::make_unique<TriangleLight>(
                                  mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2), m,
-                                 settings_.triangleSampling, lights_.size(), scene_.textures, uvs),
+                                 settings_.triangleSampling, lights_.size(), scene.textures, uvs),
                              mesh.motion(i));
   }
-  for (size_t i = 0; i < scene_.spheres.size(); ++i) {
-    const Sphere& s = scene_.spheres[i];
-    const Material& m = scene_.materials[s.materialId];
+  for (size_t i = 0; i < scene.spheres.size(); ++i) {
+    const Sphere& s = scene.spheres[i];
+    const Material& m = scene.materials[s.materialId];
     if (!m.isEmissive()) continue;
     sphereLights_[i] =
         add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()), s.motion);
   }
-  if (scene_.environment && emitsLight(*scene_.environment))
-    add(std::make_unique<EnvironmentLight>(*scene_.environment, boundingRadius(scene_),
+  if (scene.environment && emitsLight(*scene.environment))
+    add(std::make_unique<EnvironmentLight>(*scene.environment, boundingRadius(scene),
                                            settings_.envSampling, lights_.size()));
-  if (!scene_.punctualLights.empty()) {
-    const float radius = boundingRadius(scene_);
-    for (const PunctualLightDesc& desc : scene_.punctualLights)
+  if (!scene.punctualLights.empty()) {
+    const float radius = boundingRadius(scene);
+    for (const PunctualLightDesc& desc : scene.punctualLights)
       add(std::make_unique<PunctualLight>(desc, radius, lights_.size()));
   }
   for (const Light* light : lightList_)
@@ -97,7 +100,7 @@ RenderScene::RenderScene(Scene scene, const Settings& settings, std::shared_ptr<
 bool RenderScene::intersect(const Ray& ray, SurfaceInteraction& hit) const {
   Hit h;
   if (!accel_->intersect(ray, h)) return false;
-  hit = makeSurfaceInteraction(scene_, ray, h);
+  hit = makeSurfaceInteraction(*scene_, ray, h);
   hit.areaLight = h.shape == Shape::Sphere ? sphereLights_[h.index] : triangleLights_[h.index];
   return true;
 }

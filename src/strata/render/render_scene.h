@@ -33,13 +33,13 @@ class RenderScene {
   using LightSamplerFactory = std::function<std::unique_ptr<LightSampler>(LightList)>;
   RenderScene(Scene scene, const Settings& settings, const LightSamplerFactory& lightSampler = {});
   // The same scene and ray-query structure under other settings (another technique of a study,
-  // another seed or spp): the lights and the light sampler follow `settings`, the Embree scene is
-  // shared, not rebuilt (it owns copies of the geometry, and depends on no setting).
+  // another seed or spp): the lights and the light sampler follow `settings`; the scene and the
+  // Embree scene are shared, not copied or rebuilt (they depend on no setting).
   RenderScene(const RenderScene& base, const Settings& settings);
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
 
-  const Scene& scene() const { return scene_; }
+  const Scene& scene() const { return *scene_; }
   const Settings& settings() const { return settings_; }
   const Camera& camera() const { return camera_; }
 
@@ -53,10 +53,10 @@ class RenderScene {
   const LightSampler& lightSampler() const { return *lightSampler_; }
 
  private:
-  RenderScene(Scene scene, const Settings& settings, std::shared_ptr<const Accel> accel,
-              const LightSamplerFactory& lightSampler);
+  RenderScene(std::shared_ptr<const Scene> scene, const Settings& settings,
+              std::shared_ptr<const Accel> accel, const LightSamplerFactory& lightSampler);
 
-  Scene scene_;
+  std::shared_ptr<const Scene> scene_;  // shared with the accel, which reads its buffers
   Settings settings_;
   Camera camera_;
   std::shared_ptr<const Accel> accel_;

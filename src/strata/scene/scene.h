@@ -3,7 +3,9 @@
 // from it (the ray-query structure, the lights).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -54,6 +56,26 @@ inline Point2 interpolateUv(const CornerUvs& c, float b1, float b2) {
   return {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2};
 }
 
+// Storage for vectors whose blocks are each followed by kPadding readable (zeroed) bytes: Embree
+// reads a mesh's positions where they lie (geometry/accel.cpp) and loads 16 bytes at the last
+// vertex, 4 beyond it.
+template <class T>
+struct PaddedAllocator {
+  using value_type = T;
+  static constexpr size_t kPadding = 16;
+
+  PaddedAllocator() = default;
+  template <class U>
+  PaddedAllocator(const PaddedAllocator<U>&) {}
+  T* allocate(size_t n) {
+    char* block = static_cast<char*>(::operator new(n * sizeof(T) + kPadding));
+    std::fill(block + n * sizeof(T), block + n * sizeof(T) + kPadding, char(0));
+    return reinterpret_cast<T*>(block);
+  }
+  void deallocate(T* p, size_t) { ::operator delete(p); }
+  friend bool operator==(const PaddedAllocator&, const PaddedAllocator&) { return true; }
+};
+
 // All triangles of all meshes in one indexed list; one material per triangle. Per-corner normals
 // and texture coordinates are optional and indexed separately (as in OBJ): a triangle's entry in
 // normalIndices / uvIndices is kNone when its face gave none.
@@ -61,7 +83,7 @@ struct TriangleMesh {
   static constexpr uint32_t kNone = UINT32_MAX;
   using Corners = std::array<uint32_t, 3>;
 
-  std::vector<Vec3> positions;
+  std::vector<Vec3, PaddedAllocator<Vec3>> positions;  // padded: Embree shares them
   std::vector<Corners> triangles;
   std::vector<uint32_t> materialIds;
   std::vector<Vec3> normals;  // unit length (zero where the file gave a zero normal)
