@@ -17,8 +17,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <istream>
 #include <limits>
 #include <map>
@@ -306,6 +308,9 @@ struct ParsedChunk {
   // The first failed check; the chunk was read up to that statement.
   std::optional<StatementError> error;
   int errorLine = 0;
+  // What else parsing it threw (out of memory; callbacks not matching the ops), for the replay
+  // to rethrow in its turn.
+  std::exception_ptr failure;
 
   void addOp(Op op, int line) {
     ops.push_back(op);
@@ -595,6 +600,7 @@ struct ObjState {
   // usemtl and mtllib statements. At its end, the failed check that stopped it, if any.
   template <class ParseAlone>
   void replay(const ParsedChunk& chunk, int lineBase, const ParseAlone& parseAlone) {
+    if (chunk.failure) std::rethrow_exception(chunk.failure);
     size_t vertex = 0, normal = 0, uv = 0, face = 0, corner = 0, statement = 0;
     for (size_t i = 0; i < chunk.ops.size(); ++i) {
       line = lineBase + chunk.opLines[i];
@@ -675,22 +681,41 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   };
   // Chunks are parsed in parallel and replayed in order as they come, a few in flight at a time:
   // so the replay overlaps the parse, and only those few chunks' records take memory at once.
+  // No exception leaves a stage (TBB would not destroy the chunks in flight): the first one, in
+  // file order, stops the input and is rethrown once the pipeline has drained.
   size_t next = 0;
   int lineBase = 0;
+  std::atomic<bool> failed = false;
+  std::exception_ptr failure;
+  auto take = [&](tbb::flow_control& control) {
+    if (next == chunks.size() || failed) control.stop();
+    return next++;
+  };
+  auto parse = [&](size_t i) {
+    ParsedChunk chunk;
+    try {
+      chunk = parseChunk(chunks[i]);
+    } catch (...) {
+      chunk.failure = std::current_exception();
+    }
+    return chunk;
+  };
+  auto replay = [&](const ParsedChunk& chunk) {
+    if (failed) return;
+    try {
+      state.replay(chunk, lineBase, parseAlone);
+      lineBase += chunk.lines;
+    } catch (...) {
+      failure = std::current_exception();
+      failed = true;
+    }
+  };
   tbb::parallel_pipeline(
       2 * size_t(tbb::info::default_concurrency()),
-      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& control) {
-                                       if (next == chunks.size()) control.stop();
-                                       return next++;
-                                     }) &
-          tbb::make_filter<size_t, ParsedChunk>(tbb::filter_mode::parallel,
-                                                [&](size_t i) { return parseChunk(chunks[i]); }) &
-          tbb::make_filter<ParsedChunk, void>(tbb::filter_mode::serial_in_order,
-                                              [&](const ParsedChunk& chunk) {
-                                                state.replay(chunk, lineBase, parseAlone);
-                                                lineBase += chunk.lines;
-                                              }));
+      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order, take) &
+          tbb::make_filter<size_t, ParsedChunk>(tbb::filter_mode::parallel, parse) &
+          tbb::make_filter<ParsedChunk, void>(tbb::filter_mode::serial_in_order, replay));
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace strata
