@@ -230,9 +230,11 @@ struct StatementError {
 };
 
 // Face indices (each part of v, v/vt, v//vn, v/vt/vn) that atoi would not read as they are.
-void checkFaceIndices(Words words) {
+// Returns the number of corners (words).
+size_t checkFaceIndices(Words words) {
   static constexpr const char* kPart[3] = {"vertex", "texture coordinate", "normal"};
-  for (std::string_view word = words.next(); !word.empty(); word = words.next()) {
+  size_t corners = 0;
+  for (std::string_view word = words.next(); !word.empty(); word = words.next(), ++corners) {
     size_t at = 0;
     for (int part = 0; part < 3; ++part) {
       size_t end = at;
@@ -250,18 +252,26 @@ void checkFaceIndices(Words words) {
       at = end + 1;
     }
   }
+  return corners;
 }
 
 // The numbers of v, vn and vt. None may have an exponent tinyobjloader cannot read; vn takes
 // exactly 3, vt 1 to 3, and each must be a finite float as a whole word (tinyobjloader would read
 // "nan", "abc" or "1x" as 0, and fill missing ones with 0).
 void checkNumbers(std::string_view keyword, const Words& numbers) {
+  // Most statements have no exponent at all: one look at their characters spares the word by
+  // word one.
+  const std::string_view text = numbers.rest();
+  if (std::any_of(text.begin(), text.end(), [](char c) { return c == 'e' || c == 'E'; })) {
+    Words words = numbers;
+    for (std::string_view word = words.next(); !word.empty(); word = words.next())
+      if (exponentTooLong(word))
+        throw StatementError{"number '" + shown(word) + "' has an exponent of more than 9 digits"};
+  }
+  if (keyword == "v") return;
   Words words = numbers;
   size_t count = 0;
-  for (std::string_view word = words.next(); !word.empty(); word = words.next(), ++count)
-    if (exponentTooLong(word))
-      throw StatementError{"number '" + shown(word) + "' has an exponent of more than 9 digits"};
-  if (keyword == "v") return;
+  while (!words.next().empty()) ++count;
   const bool normal = keyword == "vn";
   const std::string what = normal ? "normal (vn)" : "texture coordinate (vt)";
   if (normal ? count != 3 : (count < 1 || count > 3))
@@ -399,12 +409,11 @@ ParsedChunk parseChunk(std::string_view text) {
     const std::string_view first = words.next();
     if (first.empty() || first[0] == '#') return true;  // blank or a comment: stays in the run
     const std::string_view keyword = keywordOf(first, words);
-    const bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" ||
-                          (keyword == "f" && !Words(words).next().empty());
+    bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "f";
     if (geometry) {
       try {
         if (keyword == "f")
-          checkFaceIndices(words);
+          geometry = checkFaceIndices(words) > 0;  // a face of no corners makes no callback
         else
           checkNumbers(keyword, words);
       } catch (StatementError& e) {
@@ -413,6 +422,8 @@ ParsedChunk parseChunk(std::string_view text) {
         chunk.errorLine = line;
         return false;
       }
+    }
+    if (geometry) {
       chunk.addOp(keyword == "v"    ? Op::Vertex
                   : keyword == "vn" ? Op::Normal
                   : keyword == "vt" ? Op::Uv
