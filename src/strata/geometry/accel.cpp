@@ -27,6 +27,19 @@ void throwOnEmbreeError(RTCDevice device, const char* what) {
 
 constexpr unsigned kTriangleGeometry = 0, kSphereGeometry = 1;
 
+// From this many triangles on, the BVH's leaves index the (shared) vertices, Embree's
+// bvh8.triangle4i, instead of holding copies of them (bvh8.triangle4, its default): 20 instead of
+// 44 bytes a triangle, and a faster build, for rays about 20 % slower on the 1M-triangle grid (35 %
+// on the Cornell box; README, "Loading a large mesh"). Below it the copies cost 11 MB at most.
+constexpr size_t kIndexedLeavesFrom = size_t(1) << 18;
+
+// Embree's default device, or for a large mesh the one with indexed leaves (BVH8 needs AVX; a
+// CPU without it keeps the default).
+RTCDevice newDevice(const Scene& scene) {
+  const bool indexed = scene.mesh.size() >= kIndexedLeavesFrom && __builtin_cpu_supports("avx");
+  return rtcNewDevice(indexed ? "tri_accel=bvh8.triangle4i" : nullptr);
+}
+
 // The vertex buffers of `steps` time steps (1: static; 2: positions at time 0 and 1, which Embree
 // interpolates at each ray's time), element i of step s being element(s, i), N floats.
 template <int N, class Element>
@@ -96,7 +109,7 @@ Accel::Accel(const Scene& scene) : Accel(std::make_shared<const Scene>(scene)) {
 Accel::Accel(std::shared_ptr<const Scene> source) : impl_(std::make_unique<Impl>()) {
   impl_->source = std::move(source);
   const Scene& scene = *impl_->source;
-  impl_->device = rtcNewDevice(nullptr);
+  impl_->device = newDevice(scene);
   if (!impl_->device) throw std::runtime_error("cannot create the Embree device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
