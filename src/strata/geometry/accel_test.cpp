@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "strata/core/random.h"
@@ -71,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(Scales, SelfIntersection, testing::Values(1e-3f, 1.0f, 
 // Embree reads the scene's vertices and triangles where they lie, so the accel keeps them alive:
 // it outlives the scene it was built from, and a render scene made from another (the techniques
 // of a study share one accel) outlives that one. A read of freed memory here is what ASan finds.
-TEST(AccelOwnership, OutlivesTheSceneItWasBuiltFrom) {
+TEST(Accel, OutlivesTheSceneItWasBuiltFrom) {
   const Ray ahead{Vec3(278, 273, -800), Vec3(0, 0, 1)};  // from the Cornell box's camera
   Hit expected;
   ASSERT_TRUE(Accel(loadSceneByPathOrName("cornell-box")).intersect(ahead, expected));
@@ -93,6 +95,38 @@ TEST(AccelOwnership, OutlivesTheSceneItWasBuiltFrom) {
   SurfaceInteraction s;
   ASSERT_TRUE(derived.intersect(ahead, s));
   EXPECT_LT(length(s.p - (ahead.origin + ahead.direction * expected.t)), 1e-2f);
+}
+
+// A mesh of 2^18 triangles and more gets Embree's indexed leaves (accel.cpp): rays straight down
+// onto a grid of unit quads, each cut into (a, b, c) and (a, c, d), hit the triangle under them.
+TEST(Accel, LargeMeshWithIndexedLeavesHitsTheTriangleUnderTheRay) {
+  const uint32_t n = 363;  // 2 * 363^2 = 263538 triangles
+  auto scene = std::make_shared<Scene>();
+  scene->materials.push_back(Material{});
+  TriangleMesh& mesh = scene->mesh;
+  for (uint32_t j = 0; j <= n; ++j)
+    for (uint32_t i = 0; i <= n; ++i) mesh.positions.push_back(Vec3(float(i), float(j), 0));
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      mesh.triangles.push_back({a, b, c});
+      mesh.triangles.push_back({a, c, d});
+    }
+  mesh.materialIds.assign(mesh.triangles.size(), 0);
+  ASSERT_GE(mesh.size(), size_t(1) << 18);
+  const Accel accel{std::shared_ptr<const Scene>(scene)};
+  int wrong = 0;
+  for (int k = 0; k < 4096; ++k) {
+    RandomStream random(5, k, 0);
+    const Point2 at = random.get2D(), in = random.get2D();
+    const uint32_t i = std::min(uint32_t(at.x * n), n - 1), j = std::min(uint32_t(at.y * n), n - 1);
+    const bool upper = in.y > in.x;  // above the quad's diagonal: triangle (a, c, d)
+    Hit hit;
+    const Ray down{Vec3(i + in.x, j + in.y, 1), Vec3(0, 0, -1)};
+    wrong += !accel.intersect(down, hit) || hit.index != 2 * (j * n + i) + upper ||
+             std::abs(hit.t - 1) > 1e-6f;
+  }
+  EXPECT_EQ(wrong, 0);
 }
 
 }  // namespace
