@@ -374,13 +374,37 @@ tinyobj::callback_t chunkCallbacks() {
   return cb;
 }
 
+// The lines of a chunk that start with "v " and with "f ": the vertices and (at least) the
+// triangles of a plain OBJ, for reserving the mesh and the chunk's records.
+struct PlainCounts {
+  size_t vertices = 0, faces = 0;
+};
+PlainCounts plainCounts(std::string_view text) {
+  PlainCounts counts;
+  for (size_t at = 0; at + 1 < text.size();) {
+    counts.vertices += text[at] == 'v' && text[at + 1] == ' ';
+    counts.faces += text[at] == 'f' && text[at + 1] == ' ';
+    const size_t newline = text.find('\n', at);
+    if (newline == text.npos) break;
+    at = newline + 1;
+  }
+  return counts;
+}
+
 // Checks the statements of `text` and has tinyobjloader parse the geometry ones (v, vt, vn, f,
 // each of which makes exactly one callback), consecutive ones in one call on the text as it lies:
 // a call per statement cost more than the parse itself. Blank lines and comments may lie within
 // such a run (tinyobjloader skips them); any other statement ends it, and is left out.
-ParsedChunk parseChunk(std::string_view text) {
+ParsedChunk parseChunk(std::string_view text, const PlainCounts& counts) {
   const tinyobj::callback_t callbacks = chunkCallbacks();
   ParsedChunk chunk;
+  // Room for the records of a plain OBJ (triangles, vertices without normals or uvs): vectors
+  // grown by doubling were copied and faulted in again and again.
+  chunk.ops.reserve(counts.vertices + counts.faces);
+  chunk.opLines.reserve(counts.vertices + counts.faces);
+  chunk.positions.reserve(counts.vertices);
+  chunk.faceSizes.reserve(counts.faces);
+  chunk.faceVertices.reserve(3 * counts.faces);
   const char* runBegin = text.data();
   size_t runOps = 0;  // ops before the run
   // Parses the run up to `end`. Should tinyobjloader fail, the run's ops are dropped and the
@@ -457,23 +481,6 @@ std::vector<std::string_view> chunksOf(std::string_view text) {
     text.remove_prefix(end);
   }
   return chunks;
-}
-
-// The lines of a chunk that start with "v " and with "f ": the vertices and (at least) the
-// triangles of a plain OBJ, for reserving the mesh.
-struct PlainCounts {
-  size_t vertices = 0, faces = 0;
-};
-PlainCounts plainCounts(std::string_view text) {
-  PlainCounts counts;
-  for (size_t at = 0; at + 1 < text.size();) {
-    counts.vertices += text[at] == 'v' && text[at + 1] == ' ';
-    counts.faces += text[at] == 'f' && text[at + 1] == ' ';
-    const size_t newline = text.find('\n', at);
-    if (newline == text.npos) break;
-    at = newline + 1;
-  }
-  return counts;
 }
 
 // Records the corner indices of fan triangle (0, k, k + 1), mesh triangle `triangle`, in `list`
@@ -705,7 +712,7 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   auto parse = [&](size_t i) {
     ParsedChunk chunk;
     try {
-      chunk = parseChunk(chunks[i]);
+      chunk = parseChunk(chunks[i], counts[i]);
     } catch (...) {
       chunk.failure = std::current_exception();
     }
