@@ -223,6 +223,31 @@ class MtlReader : public tinyobj::MaterialReader {
   const int& line_;
 };
 
+// What the replay does for one statement of a chunk: the statements strata reads.
+enum class Op : uint8_t { Vertex, Normal, Uv, Face, Tinyobj };
+
+// The op of a statement by its keyword: v, vn, vt and f, which tinyobjloader parses in runs, and
+// usemtl and mtllib (Tinyobj), which it gets one by one; none for the others. Compared character
+// by character, as it runs once per statement.
+std::optional<Op> opOf(std::string_view keyword) {
+  switch (keyword.size()) {
+    case 1:
+      if (keyword[0] == 'v') return Op::Vertex;
+      if (keyword[0] == 'f') return Op::Face;
+      return std::nullopt;
+    case 2:
+      if (keyword[0] != 'v') return std::nullopt;
+      if (keyword[1] == 'n') return Op::Normal;
+      if (keyword[1] == 't') return Op::Uv;
+      return std::nullopt;
+    case 6:
+      if (keyword == "usemtl" || keyword == "mtllib") return Op::Tinyobj;
+      return std::nullopt;
+    default:
+      return std::nullopt;
+  }
+}
+
 // A problem with the statement being checked, found before its line number is known (chunks of
 // the OBJ are checked in parallel); the replay of the chunk names the line.
 struct StatementError {
@@ -258,7 +283,7 @@ size_t checkFaceIndices(Words words) {
 // The numbers of v, vn and vt. None may have an exponent tinyobjloader cannot read; vn takes
 // exactly 3, vt 1 to 3, and each must be a finite float as a whole word (tinyobjloader would read
 // "nan", "abc" or "1x" as 0, and fill missing ones with 0).
-void checkNumbers(std::string_view keyword, const Words& numbers) {
+void checkNumbers(Op op, const Words& numbers) {
   // Most statements have no exponent at all: one look at their characters spares the word by
   // word one.
   const std::string_view text = numbers.rest();
@@ -268,11 +293,11 @@ void checkNumbers(std::string_view keyword, const Words& numbers) {
       if (exponentTooLong(word))
         throw StatementError{"number '" + shown(word) + "' has an exponent of more than 9 digits"};
   }
-  if (keyword == "v") return;
+  if (op == Op::Vertex) return;
   Words words = numbers;
   size_t count = 0;
   while (!words.next().empty()) ++count;
-  const bool normal = keyword == "vn";
+  const bool normal = op == Op::Normal;
   const std::string what = normal ? "normal (vn)" : "texture coordinate (vt)";
   if (normal ? count != 3 : (count < 1 || count > 3))
     throw StatementError{what + (normal ? " needs 3 numbers" : " needs 1 to 3 numbers") + ", got " +
@@ -295,9 +320,6 @@ class TextStreamBuf : public std::streambuf {
     setg(begin, begin, begin + text.size());
   }
 };
-
-// What the replay does for one statement of a chunk.
-enum class Op : uint8_t { Vertex, Normal, Uv, Face, Tinyobj };
 
 // A piece of the OBJ (whole lines), checked and parsed by tinyobjloader: what its statements say,
 // in file order, for the replay (ObjState) to resolve. Positions are as read; normals already
@@ -432,14 +454,14 @@ ParsedChunk parseChunk(std::string_view text, const PlainCounts& counts) {
     Words words(statement);
     const std::string_view first = words.next();
     if (first.empty() || first[0] == '#') return true;  // blank or a comment: stays in the run
-    const std::string_view keyword = keywordOf(first, words);
-    bool geometry = keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "f";
+    const std::optional<Op> op = opOf(keywordOf(first, words));
+    bool geometry = op && *op != Op::Tinyobj;
     if (geometry) {
       try {
-        if (keyword == "f")
+        if (*op == Op::Face)
           geometry = checkFaceIndices(words) > 0;  // a face of no corners makes no callback
         else
-          checkNumbers(keyword, words);
+          checkNumbers(*op, words);
       } catch (StatementError& e) {
         if (!parseRun(statement.data())) return false;
         chunk.error = std::move(e);
@@ -448,18 +470,14 @@ ParsedChunk parseChunk(std::string_view text, const PlainCounts& counts) {
       }
     }
     if (geometry) {
-      chunk.addOp(keyword == "v"    ? Op::Vertex
-                  : keyword == "vn" ? Op::Normal
-                  : keyword == "vt" ? Op::Uv
-                                    : Op::Face,
-                  line);
+      chunk.addOp(*op, line);
       return true;
     }
     // Not in a run: not read by strata (never reaches tinyobjloader), or usemtl / mtllib, which
     // the replay passes on by itself, in order (they name materials and read files).
     if (!parseRun(statement.data())) return false;
     runBegin = statement.data() + statement.size();
-    if (keyword == "usemtl" || keyword == "mtllib") {
+    if (op == Op::Tinyobj) {
       chunk.addOp(Op::Tinyobj, line);
       chunk.tinyobjStatements.push_back(statement);
       runOps = chunk.ops.size();
