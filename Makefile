@@ -46,6 +46,12 @@ study-lights: build
 	@mkdir -p out/lights && $(BUILD)/bench/strata_study_lights out/lights | tee out/lights/lights.md
 	@/usr/bin/python3 scripts/plot-lights.py out/lights/veach.csv docs/images/veach-plates-selectors.png
 
+# Issue 12's load benchmark: generated OBJs of 1M and 10M triangles, process start to the first
+# sample (median of 5) and resident bytes a triangle (bench/load-bench.sh; about 2 minutes).
+.PHONY: bench-load
+bench-load: build
+	@BUILD=$(BUILD) bash bench/load-bench.sh
+
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')
 
