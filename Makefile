@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
 
-.PHONY: run test build deps bench bench-cycles study study-presets study-samplers study-lights gallery clean format
+.PHONY: run test build deps bench bench-cycles bench-load study study-presets study-samplers study-lights gallery clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -52,7 +52,6 @@ study-lights: build
 
 # Issue 12's load benchmark: generated OBJs of 1M and 10M triangles, process start to the first
 # sample (median of 5) and resident bytes a triangle (bench/load-bench.sh; about 2 minutes).
-.PHONY: bench-load
 bench-load: build
 	@BUILD=$(BUILD) bash bench/load-bench.sh
 
