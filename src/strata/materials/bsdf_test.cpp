@@ -212,7 +212,9 @@ double visibleNormalPdf(const Vec3& wo, const Vec3& m, float alpha) {
 class VisibleNormalChi2 : public testing::TestWithParam<GridCase> {};
 
 TEST_P(VisibleNormalChi2, SampleMatchesDwo) {
-  const auto [alpha, thetaDeg] = GetParam();
+  // Variables, not a structured binding: the lambdas capture alpha (clang 14 cannot capture one).
+  const float alpha = std::get<0>(GetParam());
+  const float thetaDeg = std::get<1>(GetParam());
   const Vec3 wo = direction(thetaDeg);
   const auto r = chi2WithNormalOnEquator(
       [&](Point2 u) { return std::optional(sampleGgxVisibleNormal(wo, alpha, u)); },
