@@ -12,6 +12,7 @@ endif()
 option(STRATA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STRATA_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(STRATA_BUILD_FUZZ "Build the libFuzzer scene-loader harness (clang; see fuzz/)" OFF)
+option(STRATA_UNITY_LIB "Compile strata_lib as a unity build (scripts/sanitizer-tests.sh)" OFF)
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
 find_package(embree 3 REQUIRED)
@@ -39,6 +40,10 @@ list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp)$")
 
 add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
 set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
+# A unity build compiles the headers the CLI files share (CLI11, nlohmann/json: most of the
+# library's compile time) once per batch of files rather than once per file. Off by default: it
+# hides a missing include and recompiles a whole batch for one edited file.
+set_target_properties(strata_lib PROPERTIES UNITY_BUILD ${STRATA_UNITY_LIB})
 target_include_directories(strata_lib PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_compile_options(strata_lib PUBLIC -Wall -Wextra)
 target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}"

@@ -19,7 +19,7 @@ namespace strata {
 
 namespace {
 
-struct Technique {
+struct VerifiedTechnique {
   std::string label;  // its flags, as typed
   Settings settings;
   int replicates;
@@ -83,7 +83,7 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
 
 int verifyCommand(const VerifyArgs& args) {
   const Scene scene = loadSceneByPathOrName(args.lab.scene);
-  std::vector<Technique> techniques;
+  std::vector<VerifiedTechnique> techniques;
   for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
     Settings s = v.settings;
     s.seed = args.seed;
@@ -110,7 +110,7 @@ int verifyCommand(const VerifyArgs& args) {
   std::map<int, Film> references;  // by max depth: a technique is compared with its own depth
   bool allPass = true;
   for (size_t i = 0; i < techniques.size(); ++i) {
-    const Technique& t = techniques[i];
+    const VerifiedTechnique& t = techniques[i];
     const auto start = std::chrono::steady_clock::now();
     auto found = references.find(t.settings.maxDepth);
     if (found == references.end()) {
