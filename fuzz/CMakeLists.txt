@@ -6,9 +6,17 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STRATA_BUILD_FUZZ needs clang for libFuzzer: configure with CXX=clang++")
 endif()
 
-# Coverage feedback from the code under test, not only from the harness. The rest of strata_lib
-# gets it too, which is harmless in a build dedicated to fuzzing.
-target_compile_options(strata_lib PRIVATE -fsanitize=fuzzer-no-link)
+# Coverage feedback from the code under test, not only from the harness: libFuzzer's
+# instrumentation for the library files the loader runs (measured with -print_coverage=1): scene/,
+# textures/, the image decoders, the sampler registry's checks. Not for the rest of strata_lib,
+# which loadScene never reaches: the renderer's loops run about a fifth slower instrumented, and
+# they are what the unit tests spend their time in when a build has both (scripts/sanitizer-tests.sh
+# in CI). The per-file option keeps these files out of a unity build (STRATA_UNITY_LIB).
+set(STRATA_FUZZED_SOURCES ${STRATA_SOURCES})
+list(FILTER STRATA_FUZZED_SOURCES INCLUDE REGEX
+     "/(scene|textures)/[^/]*\\.cpp$|/image/(exr|stb_codecs)\\.cpp$|/samplers/registry\\.cpp$")
+set_source_files_properties(${STRATA_FUZZED_SOURCES} DIRECTORY "${CMAKE_SOURCE_DIR}"
+                            PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 
 add_executable(fuzz_scene fuzz_scene.cpp tinyobj_impl.cpp)
 target_link_libraries(fuzz_scene PRIVATE strata_lib tinyobjloader::tinyobjloader)
