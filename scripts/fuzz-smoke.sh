@@ -1,29 +1,23 @@
 #!/usr/bin/env bash
 # Fuzz smoke test of the scene loader: builds fuzz/fuzz_scene (libFuzzer, clang, ASan + UBSan) in
-# build-fuzz/ and runs it for 60 s from seeds assembled here from scenes/, tests/corpus/ and
-# tests/corpus-valid/ (written to build-fuzz/seeds/ on every run; nothing of it is committed).
-# Exit 0: no finding. Non-zero: a finding; the input is in build-fuzz/findings/ and
-#   build-fuzz/fuzz/fuzz_scene build-fuzz/findings/crash-…  reproduces it.
-# Idempotent: configure and build only redo what changed; build-fuzz/fuzz-corpus/ keeps the inputs
+# build-asan/, the sanitizer build it shares with scripts/sanitizer-tests.sh
+# (scripts/sanitizer-build.sh: after that script only the harness is left to build), and runs it
+# for 60 s from seeds assembled here from scenes/, tests/corpus/ and tests/corpus-valid/ (written
+# to build-asan/seeds/ on every run; nothing of it is committed).
+# Exit 0: no finding. Non-zero: a finding; the input is in build-asan/findings/ and
+#   build-asan/fuzz/fuzz_scene build-asan/findings/crash-…  reproduces it.
+# Idempotent: configure and build only redo what changed; build-asan/fuzz-corpus/ keeps the inputs
 # found so far for the next run. Needs clang (scripts/install-deps.sh installs it).
 # Environment: FUZZ_SECONDS (default 60), FUZZ_SEED (default 1: the same mutations in every CI
-# run, so CI stays reproducible), FUZZ_BUILD (default build-fuzz), JOBS (default 2).
+# run, so CI stays reproducible), FUZZ_BUILD (default ASAN_BUILD, else build-asan), JOBS
+# (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${FUZZ_BUILD:-build-fuzz}
+build=${FUZZ_BUILD:-${ASAN_BUILD:-build-asan}}
 seconds=${FUZZ_SECONDS:-60}
 
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz-smoke: clang++ not found: run scripts/install-deps.sh" >&2
-  exit 2
-fi
-
 echo "fuzz-smoke: building $build/fuzz/fuzz_scene"
-CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_BUILD_FUZZ=ON \
-  -DSTRATA_BUILD_TESTS=OFF -DSTRATA_BUILD_BENCH=OFF \
-  -DCMAKE_CXX_FLAGS='-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer' \
-  >/dev/null
-cmake --build "$build" -j "${JOBS:-2}" --target fuzz_scene >/dev/null
+bash scripts/sanitizer-build.sh "$build" fuzz_scene >/dev/null
 
 # Seeds in the harness's format (fuzz/fuzz_scene.cpp): scene.json, then "----", the first OBJ
 # (or glTF/GLB) of the folder, "----", its first MTL (or glTF .bin).

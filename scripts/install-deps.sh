@@ -17,7 +17,7 @@ packages=(
   libfmt-dev           # formatting
   libgtest-dev         # unit tests
   libbenchmark-dev     # micro-benchmarks
-  clang                # scripts/fuzz-smoke.sh: libFuzzer harness (fuzz/)
+  clang                # scripts/sanitizer-build.sh: ASan/UBSan tests, libFuzzer harness (fuzz/)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
   python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# The fast unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (gcc), built in
-# build-asan/ (RelWithDebInfo: optimised, with line numbers in the reports). UBSan aborts on the
-# first error (-fno-sanitize-recover=undefined, halt_on_error=1), so any report fails its test.
+# The fast unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (clang), built in
+# build-asan/ by scripts/sanitizer-build.sh (RelWithDebInfo: optimised, with line numbers in the
+# reports; the same build as scripts/fuzz-smoke.sh's, which then only builds its harness). UBSan
+# aborts on the first error (-fno-sanitize-recover=undefined, halt_on_error=1), so any report
+# fails its test.
 # Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design (Consistency and
 # its WrongLightProbabilities twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
 # moving triangle's χ², `strata verify` on the Cornell box: convergence to references; Signals, TimeBudget: real signals and wall-clock budgets, whose timing
 # ASan distorts) and any other taking more than 10 s under ASan.
-# Idempotent: configure and build only redo what changed. Environment: ASAN_BUILD (default
-# build-asan), JOBS (default 2), ASAN_EXCLUDE.
+# Idempotent: configure and build only redo what changed. Needs clang (scripts/install-deps.sh).
+# Environment: ASAN_BUILD (default build-asan), JOBS (default 2), ASAN_EXCLUDE.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
@@ -15,10 +17,7 @@ jobs=${JOBS:-2}
 exclude=${ASAN_EXCLUDE:-'^(Consistency|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.PassesEvery'}
 
 start=$(date +%s)
-flags='-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_BUILD_TESTS=ON \
-  -DSTRATA_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
-cmake --build "$build" -j "$jobs"
+JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
