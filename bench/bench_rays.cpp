@@ -21,6 +21,7 @@
 #include "strata/geometry/interaction.h"
 #include "strata/image/film.h"
 #include "strata/integrators/presets.h"
+#include "strata/materials/diffuse.h"
 #include "strata/render/render_scene.h"
 #include "strata/render/renderer.h"
 #include "strata/samplers/independent_sampler.h"
@@ -115,6 +116,61 @@ void runPass(benchmark::State& state, const char* preset, int threads) {
   state.counters["rays"] = benchmark::Counter(double(rays), perPass);
   state.counters["primary"] = benchmark::Counter(double(samples), perPass);
   state.counters["shadow"] = benchmark::Counter(double(shadowRays), perPass);
+  state.counters["samples"] = benchmark::Counter(double(samples), perPass);
+}
+
+// The floor a serial, scalar path loop can reach on this machine: the reference estimator (uniform
+// hemisphere directions, emission on hit, no Russian roulette, the same depth limit) written
+// with nothing but the arithmetic it needs — the hit point and geometric normal from the corners,
+// a Lambertian albedo, one hash per 2-D sample, the same robust spawn offset and sincosf — and
+// none of strata's layers (no SurfaceInteraction, material variant, sampler or film). Its ratio
+// to the raw ray rate shows how much of the reference pass's gap is strata's and how much is
+// the per-vertex work any such loop does between two dependent queries.
+void BM_BareReferenceLoop(benchmark::State& state) {
+  const RaySets& sets = raySets();
+  const Scene& scene = sets.scene;
+  const Camera camera(scene.camera, kSize, kSize);
+  const int maxDepth = scene.settings.maxDepth;
+  uint64_t rays = 0, samples = 0, seed = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    ++seed;
+    for (int k = 0; k < kSize * kSize; ++k) {
+      uint64_t dimension = 0;
+      auto next2D = [&] {
+        const uint64_t bits = counterBits(hashCombine(seed, uint64_t(k)), dimension++);
+        return Point2{toUnitFloat(bits), toUnitFloat(bits << 24)};
+      };
+      Ray ray = camera.generateRay({k % kSize, k / kSize}, {next2D(), next2D(), 0});
+      Color throughput(1.0f), estimate(0.0f);
+      for (int depth = 0;; ++depth) {
+        Hit hit;
+        ++rays;
+        if (!sets.accel.intersect(ray, hit) || hit.shape != Shape::Triangle) break;
+        const auto& c = scene.mesh.triangles[hit.index];
+        const Vec3 &p0 = scene.mesh.positions[c[0]], &p1 = scene.mesh.positions[c[1]],
+                   &p2 = scene.mesh.positions[c[2]];
+        const float b0 = 1 - hit.u - hit.v;
+        const Vec3 p = p0 * b0 + p1 * hit.u + p2 * hit.v;
+        const Vec3 pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * 4e-7f;
+        Vec3 n = normalize(cross(p1 - p0, p2 - p0));
+        const Material& m = scene.materials[scene.mesh.materialIds[hit.index]];
+        const bool front = dot(n, ray.direction) < 0;
+        if (front) estimate += throughput * m.emission;
+        if (depth == maxDepth) break;
+        const auto* diffuse = m.as<DiffuseMaterial>();
+        if (!diffuse || !front) break;
+        const Vec3 w = Frame(n).toWorld(sampleUniformHemisphere(next2D()));
+        throughput *= diffuse->albedo * (2 * std::fabs(dot(w, n)));  // f·cos/pdf = ρ/π·cos·2π
+        ray = Ray{offsetRayOrigin(p, pError, n, w), w};
+      }
+      sum += estimate.x;
+      ++samples;
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  const auto perPass = benchmark::Counter::kAvgIterations;
+  state.counters["rays"] = benchmark::Counter(double(rays), perPass);
   state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
@@ -224,6 +280,7 @@ BENCHMARK_CAPTURE(BM_PresetPass, reference, "reference")
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_PresetPass, bsdf, "bsdf")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PresetPass, nee, "nee")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareReferenceLoop)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MisPass)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParallelBounceRays)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SamplerDirect);

@@ -53,6 +53,8 @@ class ThroughputTable : public benchmark::ConsoleReporter {
     };
     const std::string reference = "BM_PresetPass/reference";
     row("`reference` pass", reference, bounce, "diffuse bounces");
+    row("bare reference loop (the floor, bench_rays.cpp)", "BM_BareReferenceLoop", bounce,
+        "diffuse bounces");
     for (const std::string& pass :
          {reference, std::string("BM_PresetPass/bsdf"), std::string("BM_PresetPass/nee")})
       row("`" + pass.substr(pass.find('/') + 1) + "` pass", pass,

@@ -66,13 +66,19 @@ void applyNormalMap(const TriangleMesh& mesh, uint32_t tri, const std::array<Vec
 void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit, float time,
                          const Material& material, TextureList textures, SurfaceInteraction& s) {
   const TriangleMesh::Corners& c = mesh.triangles[tri];
-  std::array<Vec3, 3> p = {mesh.positions[c[0]], mesh.positions[c[1]], mesh.positions[c[2]]};
-  if (mesh.moves())
-    for (Vec3& corner : p) corner = corner + mesh.motions[c[0]] * time;
+  // Three locals, not an array: an array lives on the stack, and reading it back in other widths
+  // than it was written stalls store forwarding (perf: 16 % of this function's time).
+  Vec3 p0 = mesh.positions[c[0]], p1 = mesh.positions[c[1]], p2 = mesh.positions[c[2]];
+  if (mesh.moves()) {
+    const Vec3 shift = mesh.motions[c[0]] * time;
+    p0 = p0 + shift;
+    p1 = p1 + shift;
+    p2 = p2 + shift;
+  }
   const float b[3] = {1.0f - hit.u - hit.v, hit.u, hit.v};
-  s.p = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
-  s.pError = (abs(p[0] * b[0]) + abs(p[1] * b[1]) + abs(p[2] * b[2])) * kTriangleErrorScale;
-  s.ng = normalize(cross(p[1] - p[0], p[2] - p[0]));
+  s.p = p0 * b[0] + p1 * b[1] + p2 * b[2];
+  s.pError = (abs(p0 * b[0]) + abs(p1 * b[1]) + abs(p2 * b[2])) * kTriangleErrorScale;
+  s.ng = normalize(cross(p1 - p0, p2 - p0));
 
   s.ns = s.ng;
   if (mesh.hasNormals(tri)) {
@@ -86,7 +92,7 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
 
   if (material.textures.normal == MaterialTextures::kNone) return;
   const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
-  if (mapped != Vec3(0, 0, 1)) applyNormalMap(mesh, tri, p, b, mapped, s);
+  if (mapped != Vec3(0, 0, 1)) applyNormalMap(mesh, tri, {p0, p1, p2}, b, mapped, s);
 }
 
 }  // namespace
