@@ -2,8 +2,9 @@
 // unless an argument says otherwise. Raw Embree ray casting on the Cornell box — primary,
 // diffuse-bounce and shadow rays, from pre-generated ray lists so only the ray query is timed —
 // and one pass of the reference and mis presets, so the integrator's rate can be read as a
-// fraction of the raw ray rates (the table of throughput_table.h); the mis pass and a trivially
-// parallel ray loop on 1 and 2 threads, for the thread scaling; the cost
+// fraction of the raw ray rates (the table of throughput_table.h), beside a bare loop that shows
+// the floor; the mis pass and a trivially parallel ray loop on 1 and 2 threads, in rounds, for the
+// thread scaling; the cost
 // of a random number drawn directly and through a virtual call; and the cost of one light pick
 // among N = 1k … 64k triangle lights (many-lights), per selector, at shading points spread
 // through the room.
@@ -12,8 +13,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include "strata/core/random.h"
@@ -174,29 +178,36 @@ void BM_BareReferenceLoop(benchmark::State& state) {
   state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
-// BM_PresetPass/<preset>: 1 thread. BM_MisPass/<threads>: the thread scaling's pass.
+// BM_PresetPass/<preset>: one pass on 1 thread.
 void BM_PresetPass(benchmark::State& state, const char* preset) { runPass(state, preset, 1); }
-void BM_MisPass(benchmark::State& state) { runPass(state, "mis", int(state.range(0))); }
 
-// The trivially parallel loop the thread scaling is judged against: as many diffuse-bounce ray
-// queries as one mis pass makes, in independent chunks, on `threads` threads — no shared state,
-// no film, no sampling, so its speed-up is what the machine itself gives.
-void BM_ParallelBounceRays(benchmark::State& state) {
+// The thread scaling: a 1-spp mis pass against a trivially parallel loop — as many diffuse-bounce
+// ray queries as the pass makes, in independent chunks, with no shared state, film or sampling,
+// so its speed-up is what the machine itself gives. This machine's speed drifts by tens of
+// percent within seconds, more than the 5 % being judged, so each iteration is one round that
+// times all four runs back to back, in ABBA order (the pass on 1 and 2 threads, the loop on 2
+// and 1; reversed next round) to cancel a linear drift, and keeps that round's ratio of the two
+// speed-ups. The counters are the medians over the rounds.
+void BM_ThreadScaling(benchmark::State& state) {
   const RaySets& sets = raySets();
-  const int threads = int(state.range(0));
-  static const uint64_t misRays = [] {
-    Settings settings = withPreset(raySets().scene.settings, "mis");
-    settings.width = settings.height = kSize;
-    settings.spp = 1;
-    Film film(kSize, kSize);
-    return render(RenderScene(raySets().scene, settings), film, RenderControl{}).rays;
-  }();
+  Settings settings = withPreset(sets.scene.settings, "mis");
+  settings.width = settings.height = kSize;
+  settings.spp = 1;
+  const RenderScene scene(sets.scene, settings);
+  // A fresh film per pass, made before its clock starts (the first touch of 4 MB is not a pass).
+  std::optional<Film> film;
+  auto pass = [&](int threads) {
+    RenderControl control;
+    control.threads = threads;
+    return render(scene, *film, control).rays;
+  };
   constexpr size_t kChunk = 1024;
-  const size_t chunks = (misRays + kChunk - 1) / kChunk;
-  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
-  tbb::task_arena arena(threads);
-  std::atomic<size_t> hits{0};
-  for (auto _ : state)
+  film.emplace(kSize, kSize);
+  const size_t chunks = (pass(1) + kChunk - 1) / kChunk;
+  auto loop = [&](int threads) {
+    tbb::global_control allow(tbb::global_control::max_allowed_parallelism, threads);
+    tbb::task_arena arena(threads);
+    std::atomic<size_t> hits{0};
     arena.execute([&] {
       tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
         size_t found = 0;
@@ -206,8 +217,44 @@ void BM_ParallelBounceRays(benchmark::State& state) {
         hits += found;
       });
     });
-  benchmark::DoNotOptimize(hits.load());
-  state.counters["rays"] = double(chunks * kChunk);
+    benchmark::DoNotOptimize(hits.load());
+  };
+  // The ABBA order: the pass on 1 and 2 threads, then the loop on 2 and 1.
+  constexpr struct {
+    bool isPass;
+    int threads;
+  } kRuns[4] = {{true, 1}, {true, 2}, {false, 2}, {false, 1}};
+  std::vector<double> pass1, pass2, loop1, loop2, ratio;
+  for (auto _ : state) {
+    const bool reversed = pass1.size() % 2 == 1;
+    double t[4];
+    for (int k = 0; k < 4; ++k) {
+      const int which = reversed ? 3 - k : k;
+      film.emplace(kSize, kSize);
+      const auto start = std::chrono::steady_clock::now();
+      if (kRuns[which].isPass)
+        pass(kRuns[which].threads);
+      else
+        loop(kRuns[which].threads);
+      t[which] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    pass1.push_back(t[0]);
+    pass2.push_back(t[1]);
+    loop2.push_back(t[2]);
+    loop1.push_back(t[3]);
+    ratio.push_back((t[0] / t[1]) / (t[3] / t[2]));
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  state.counters["pass1_ms"] = median(pass1) * 1e3;
+  state.counters["pass2_ms"] = median(pass2) * 1e3;
+  state.counters["loop1_ms"] = median(loop1) * 1e3;
+  state.counters["loop2_ms"] = median(loop2) * 1e3;
+  state.counters["ratio"] = median(ratio);
+  state.counters["ratio_min"] = *std::min_element(ratio.begin(), ratio.end());
+  state.counters["ratio_max"] = *std::max_element(ratio.begin(), ratio.end());
 }
 
 // What the sampler seam saves: a random number straight from the sampler type (as the integrator,
@@ -281,8 +328,8 @@ BENCHMARK_CAPTURE(BM_PresetPass, reference, "reference")
 BENCHMARK_CAPTURE(BM_PresetPass, bsdf, "bsdf")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PresetPass, nee, "nee")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareReferenceLoop)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_MisPass)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ParallelBounceRays)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PresetPass, mis, "mis")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ThreadScaling)->Iterations(21)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SamplerDirect);
 BENCHMARK(BM_SamplerVirtual);
 BENCHMARK(BM_LightPick)->ArgsProduct({{1024, 4096, 16384, 65536}, {0, 1}});

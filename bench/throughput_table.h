@@ -2,7 +2,8 @@
 // Embree queries reach on the same scene in the same run, and the 2-thread speed-up of a pass
 // against that of a trivially parallel loop. A Google Benchmark reporter: it prints the usual
 // console lines and keeps, per benchmark, every repetition's wall time and counters; the table
-// uses their medians (`--benchmark_repetitions=5` in `make bench`).
+// uses their medians (`--benchmark_repetitions=5` in `make bench`). The thread scaling comes from
+// BM_ThreadScaling's per-round medians (bench_rays.cpp says why rounds).
 //
 // The raw limit of a pass is the rate at which its own mix of ray kinds would run as raw queries:
 // n / (n_primary / R_primary + n_bounce / R_bounce + n_shadow / R_shadow), each R measured by the
@@ -59,26 +60,27 @@ class ThroughputTable : public benchmark::ConsoleReporter {
          {reference, std::string("BM_PresetPass/bsdf"), std::string("BM_PresetPass/nee")})
       row("`" + pass.substr(pass.find('/') + 1) + "` pass", pass,
           mixLimit(pass, primary, bounce, shadow), "its mix of ray kinds");
-    row("`mis` pass", "BM_MisPass/1", mixLimit("BM_MisPass/1", primary, bounce, shadow),
+    row("`mis` pass", "BM_PresetPass/mis", mixLimit("BM_PresetPass/mis", primary, bounce, shadow),
         "its mix of ray kinds");
 
-    if (!has("BM_MisPass/1") || !has("BM_MisPass/2") || !has("BM_ParallelBounceRays/1") ||
-        !has("BM_ParallelBounceRays/2"))
-      return;
-    const double pass = median("BM_MisPass/1") / median("BM_MisPass/2");
-    const double loop = median("BM_ParallelBounceRays/1") / median("BM_ParallelBounceRays/2");
-    out << "\n## Thread scaling (wall time per pass, medians)\n\n"
+    const std::string scaling = "BM_ThreadScaling";
+    if (!has(scaling)) return;
+    const double pass = counter(scaling, "pass1_ms") / counter(scaling, "pass2_ms");
+    const double loop = counter(scaling, "loop1_ms") / counter(scaling, "loop2_ms");
+    out << "\n## Thread scaling (wall time per pass; medians over rounds, then repetitions)\n\n"
         << "| case | 1 thread | 2 threads | speed-up |\n|---|---|---|---|\n"
         << fmt::format("| `mis` pass | {:.1f} ms | {:.1f} ms | {:.3f} |\n",
-                       median("BM_MisPass/1") * 1e3, median("BM_MisPass/2") * 1e3, pass)
+                       counter(scaling, "pass1_ms"), counter(scaling, "pass2_ms"), pass)
         << fmt::format(
                "| trivially parallel loop (as many bounce rays) | {:.1f} ms | {:.1f} ms | "
                "{:.3f} |\n",
-               median("BM_ParallelBounceRays/1") * 1e3, median("BM_ParallelBounceRays/2") * 1e3,
-               loop)
+               counter(scaling, "loop1_ms"), counter(scaling, "loop2_ms"), loop)
         << fmt::format(
-               "\nThe pass's speed-up is {:.3f} of the loop's (target: within 5 %, ≥ 0.95).\n",
-               pass / loop);
+               "\nThe pass's speed-up is {:.3f} of the loop's, the median of the rounds' ratios "
+               "(lowest and highest round {:.3f} and {:.3f}, medians over repetitions; target: "
+               "within 5 %, ≥ 0.95).\n",
+               counter(scaling, "ratio"), counter(scaling, "ratio_min"),
+               counter(scaling, "ratio_max"));
   }
 
  private:
