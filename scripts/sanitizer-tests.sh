@@ -4,10 +4,12 @@
 # reports; the same build as scripts/fuzz-smoke.sh's, which then only builds its harness). UBSan
 # aborts on the first error (-fno-sanitize-recover=undefined, halt_on_error=1), so any report
 # fails its test.
-# Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design (Consistency and
+# Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency and
 # its WrongLightProbabilities twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
-# moving triangle's χ², `strata verify` on the Cornell box: convergence to references; Signals, TimeBudget: real signals and wall-clock budgets, whose timing
-# ASan distorts) and any other taking more than 10 s under ASan.
+# moving triangle's χ², `strata verify` on the Cornell box: convergence to references, many
+# millions of samples each) — and Signals and TimeBudget (real signals and wall-clock budgets,
+# whose timing ASan distorts). Every other test runs; the slowest, LightChi2's grazing spherical
+# triangle, takes about 11 s.
 # Idempotent: configure and build only redo what changed. Needs clang (scripts/install-deps.sh).
 # Environment: ASAN_BUILD (default build-asan), JOBS (default 2), ASAN_EXCLUDE.
 set -euo pipefail
