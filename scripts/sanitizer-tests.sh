@@ -6,8 +6,8 @@
 # fails its test.
 # Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency and
 # its WrongLightProbabilities twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
-# moving triangle's χ², `strata verify` on the Cornell box: convergence to references, many
-# millions of samples each) — and Signals and TimeBudget (real signals and wall-clock budgets,
+# moving triangle's χ², `strata verify` on the Cornell box: they converge estimators to
+# references) — and Signals and TimeBudget (real signals and wall-clock budgets,
 # whose timing ASan distorts). Every other test runs; the slowest, LightChi2's grazing spherical
 # triangle, takes about 11 s.
 # Idempotent: configure and build only redo what changed. Needs clang (scripts/install-deps.sh).
