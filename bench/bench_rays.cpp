@@ -156,8 +156,9 @@ void BM_BareReferenceLoop(benchmark::State& state) {
                    &p2 = scene.mesh.positions[c[2]];
         const float b0 = 1 - hit.u - hit.v;
         const Vec3 p = p0 * b0 + p1 * hit.u + p2 * hit.v;
-        const Vec3 pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * 4e-7f;
-        Vec3 n = normalize(cross(p1 - p0, p2 - p0));
+        // interaction.cpp's error bound, 4γ(7) Σ|bᵢ pᵢ|, for the same spawn offset.
+        const Vec3 pError = (abs(p0 * b0) + abs(p1 * hit.u) + abs(p2 * hit.v)) * 1.67e-6f;
+        const Vec3 n = normalize(cross(p1 - p0, p2 - p0));
         const Material& m = scene.materials[scene.mesh.materialIds[hit.index]];
         const bool front = dot(n, ray.direction) < 0;
         if (front) estimate += throughput * m.emission;

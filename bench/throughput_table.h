@@ -58,7 +58,7 @@ class ThroughputTable : public benchmark::ConsoleReporter {
         "diffuse bounces");
     for (const std::string& pass :
          {reference, std::string("BM_PresetPass/bsdf"), std::string("BM_PresetPass/nee")})
-      row("`" + pass.substr(pass.find('/') + 1) + "` pass", pass,
+      row(fmt::format("`{}` pass", pass.substr(pass.find('/') + 1)), pass,
           mixLimit(pass, primary, bounce, shadow), "its mix of ray kinds");
     row("`mis` pass", "BM_PresetPass/mis", mixLimit("BM_PresetPass/mis", primary, bounce, shadow),
         "its mix of ray kinds");
@@ -96,7 +96,6 @@ class ThroughputTable : public benchmark::ConsoleReporter {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   }
   bool has(const std::string& name) const { return samples_.count(name) > 0; }
-  double median(const std::string& name) const { return medianOf(samples_.at(name).seconds); }
   double counter(const std::string& name, const std::string& which) const {
     const auto& counters = samples_.at(name).counters;
     const auto it = counters.find(which);
