@@ -245,15 +245,11 @@ void BM_ThreadScaling(benchmark::State& state) {
     loop1.push_back(t[3]);
     ratio.push_back((t[0] / t[1]) / (t[3] / t[2]));
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
-  state.counters["pass1_ms"] = median(pass1) * 1e3;
-  state.counters["pass2_ms"] = median(pass2) * 1e3;
-  state.counters["loop1_ms"] = median(loop1) * 1e3;
-  state.counters["loop2_ms"] = median(loop2) * 1e3;
-  state.counters["ratio"] = median(ratio);
+  state.counters["pass1_ms"] = medianOf(pass1) * 1e3;
+  state.counters["pass2_ms"] = medianOf(pass2) * 1e3;
+  state.counters["loop1_ms"] = medianOf(loop1) * 1e3;
+  state.counters["loop2_ms"] = medianOf(loop2) * 1e3;
+  state.counters["ratio"] = medianOf(ratio);
   state.counters["ratio_min"] = *std::min_element(ratio.begin(), ratio.end());
   state.counters["ratio_max"] = *std::max_element(ratio.begin(), ratio.end());
 }

@@ -22,6 +22,13 @@
 
 namespace strata {
 
+inline double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 class ThroughputTable : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -89,12 +96,6 @@ class ThroughputTable : public benchmark::ConsoleReporter {
     std::map<std::string, std::vector<double>> counters;
   };
 
-  static double medianOf(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  }
   bool has(const std::string& name) const { return samples_.count(name) > 0; }
   double counter(const std::string& name, const std::string& which) const {
     const auto& counters = samples_.at(name).counters;
