@@ -1,13 +1,11 @@
 // Micro-benchmarks (Google Benchmark; built by `make`, run by `make bench`), single-threaded
-// unless an argument says otherwise. Raw Embree ray casting on the Cornell box — primary,
-// diffuse-bounce and shadow rays, from pre-generated ray lists so only the ray query is timed —
-// and one pass of the reference and mis presets, so the integrator's rate can be read as a
-// fraction of the raw ray rates (the table of throughput_table.h), beside a bare loop that shows
-// the floor; the mis pass and a trivially parallel ray loop on 1 and 2 threads, in rounds, for the
-// thread scaling; the cost
-// of a random number drawn directly and through a virtual call; and the cost of one light pick
-// among N = 1k … 64k triangle lights (many-lights), per selector, at shading points spread
-// through the room.
+// except the thread scaling. Raw Embree ray casting on the Cornell box — primary, diffuse-bounce
+// and shadow rays, from pre-generated ray lists so only the ray query is timed — and one pass of
+// each preset, so the integrator's rate can be read as a fraction of the raw ray rates (the table
+// of throughput_table.h), beside a bare loop that shows the floor; the mis pass and a trivially
+// parallel ray loop on 1 and 2 threads, in rounds, for the thread scaling; the cost of a random
+// number drawn directly and through a virtual call; and the cost of one light pick among N = 1k …
+// 64k triangle lights (many-lights), per selector, at shading points spread through the room.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -16,8 +14,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "strata/core/random.h"
@@ -94,16 +95,16 @@ void BM_EmbreeShadowRays(benchmark::State& state) {
   state.counters["rays"] = double(sets.shadow.size());
 }
 
-// One 1-spp pass of a preset over a 256² film on `threads` threads, through the same RenderScene
-// and render() as the CLI. The counters are per pass: ray queries by kind (one primary per
-// sample; NEE's shadow rays; the rest are bounces) and samples.
-void runPass(benchmark::State& state, const char* preset, int threads) {
+// BM_PresetPass/<preset>: one 1-spp pass of a preset over a 256² film on 1 thread, through the
+// same RenderScene and render() as the CLI. The counters are per pass: ray queries by kind (one
+// primary per sample; NEE's shadow rays; the rest are bounces) and samples.
+void BM_PresetPass(benchmark::State& state, const char* preset) {
   const RaySets& sets = raySets();
   Settings settings = withPreset(sets.scene.settings, preset);
   settings.width = settings.height = kSize;
   settings.spp = 1;
   RenderControl control;
-  control.threads = threads;
+  control.threads = 1;
   uint64_t rays = 0, shadowRays = 0, samples = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -126,8 +127,9 @@ void runPass(benchmark::State& state, const char* preset, int threads) {
 // The floor a serial, scalar path loop can reach on this machine: the reference estimator (uniform
 // hemisphere directions, emission on hit, no Russian roulette, the same depth limit) written
 // with nothing but the arithmetic it needs — the hit point and geometric normal from the corners,
-// a Lambertian albedo, one hash per 2-D sample, the same robust spawn offset and sincosf — and
-// none of strata's layers (no SurfaceInteraction, material variant, sampler or film). Its ratio
+// a Lambertian albedo, one hash per 2-D sample, the same robust spawn offset and sincosf; back
+// faces scatter from the side the path arrived on, as in strata — and none of strata's layers
+// (no SurfaceInteraction, BSDF, sampler or film). Its ratio
 // to the raw ray rate shows how much of the reference pass's gap is strata's and how much is
 // the per-vertex work any such loop does between two dependent queries.
 void BM_BareReferenceLoop(benchmark::State& state) {
@@ -164,12 +166,12 @@ void BM_BareReferenceLoop(benchmark::State& state) {
         if (front) estimate += throughput * m.emission;
         if (depth == maxDepth) break;
         const auto* diffuse = m.as<DiffuseMaterial>();
-        if (!diffuse || !front) break;
-        const Vec3 w = Frame(n).toWorld(sampleUniformHemisphere(next2D()));
+        if (!diffuse) break;
+        const Vec3 w = Frame(front ? n : -n).toWorld(sampleUniformHemisphere(next2D()));
         throughput *= diffuse->albedo * (2 * std::fabs(dot(w, n)));  // f·cos/pdf = ρ/π·cos·2π
         ray = Ray{offsetRayOrigin(p, pError, n, w), w};
       }
-      sum += estimate.x;
+      sum += estimate.x + estimate.y + estimate.z;
       ++samples;
     }
   }
@@ -179,23 +181,21 @@ void BM_BareReferenceLoop(benchmark::State& state) {
   state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
-// BM_PresetPass/<preset>: one pass on 1 thread.
-void BM_PresetPass(benchmark::State& state, const char* preset) { runPass(state, preset, 1); }
-
 // The thread scaling: a 1-spp mis pass against a trivially parallel loop — as many diffuse-bounce
 // ray queries as the pass makes, in independent chunks, with no shared state, film or sampling,
 // so its speed-up is what the machine itself gives. This machine's speed drifts by tens of
 // percent within seconds, more than the 5 % being judged, so each iteration is one round that
-// times all four runs back to back, in ABBA order (the pass on 1 and 2 threads, the loop on 2
-// and 1; reversed next round) to cancel a linear drift, and keeps that round's ratio of the two
-// speed-ups. The counters are the medians over the rounds.
+// times all four runs back to back and keeps that round's ratio of the two speed-ups,
+// (pass₁ · loop₂) / (pass₂ · loop₁). The runs go pass₁, pass₂, loop₁, loop₂ (reversed in every
+// other round): the ratio's numerator runs first and last, its denominator in between, so a
+// linear drift cancels within each round. The counters are the medians over the rounds.
 void BM_ThreadScaling(benchmark::State& state) {
   const RaySets& sets = raySets();
   Settings settings = withPreset(sets.scene.settings, "mis");
   settings.width = settings.height = kSize;
   settings.spp = 1;
   const RenderScene scene(sets.scene, settings);
-  // A fresh film per pass, made before its clock starts (the first touch of 4 MB is not a pass).
+  // A fresh film per pass, made before its clock starts.
   std::optional<Film> film;
   auto pass = [&](int threads) {
     RenderControl control;
@@ -220,18 +220,17 @@ void BM_ThreadScaling(benchmark::State& state) {
     });
     benchmark::DoNotOptimize(hits.load());
   };
-  // The ABBA order: the pass on 1 and 2 threads, then the loop on 2 and 1.
   constexpr struct {
     bool isPass;
     int threads;
-  } kRuns[4] = {{true, 1}, {true, 2}, {false, 2}, {false, 1}};
+  } kRuns[4] = {{true, 1}, {true, 2}, {false, 1}, {false, 2}};
   std::vector<double> pass1, pass2, loop1, loop2, ratio;
   for (auto _ : state) {
     const bool reversed = pass1.size() % 2 == 1;
     double t[4];
     for (int k = 0; k < 4; ++k) {
       const int which = reversed ? 3 - k : k;
-      film.emplace(kSize, kSize);
+      if (kRuns[which].isPass) film.emplace(kSize, kSize);
       const auto start = std::chrono::steady_clock::now();
       if (kRuns[which].isPass)
         pass(kRuns[which].threads);
@@ -241,9 +240,9 @@ void BM_ThreadScaling(benchmark::State& state) {
     }
     pass1.push_back(t[0]);
     pass2.push_back(t[1]);
-    loop2.push_back(t[2]);
-    loop1.push_back(t[3]);
-    ratio.push_back((t[0] / t[1]) / (t[3] / t[2]));
+    loop1.push_back(t[2]);
+    loop2.push_back(t[3]);
+    ratio.push_back((t[0] / t[1]) / (t[2] / t[3]));
   }
   state.counters["pass1_ms"] = medianOf(pass1) * 1e3;
   state.counters["pass2_ms"] = medianOf(pass2) * 1e3;
