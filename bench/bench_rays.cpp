@@ -181,9 +181,10 @@ void BM_BareReferenceLoop(benchmark::State& state) {
   state.counters["samples"] = benchmark::Counter(double(samples), perPass);
 }
 
-// The thread scaling: a 1-spp mis pass against a trivially parallel loop — as many diffuse-bounce
-// ray queries as the pass makes, in independent chunks, with no shared state, film or sampling,
-// so its speed-up is what the machine itself gives. This machine's speed drifts by tens of
+// The thread scaling: a 4-spp mis render (0.3 s on one thread; shorter runs scatter more) against
+// a trivially parallel loop — as many diffuse-bounce ray queries as the render makes, in
+// independent chunks, with no shared state, film or sampling, so its speed-up is what the machine
+// itself gives. This machine's speed drifts by tens of
 // percent within seconds, more than the 5 % being judged, so each iteration is one round that
 // times all four runs back to back and keeps that round's ratio of the two speed-ups,
 // (pass₁ · loop₂) / (pass₂ · loop₁). The runs go pass₁, pass₂, loop₁, loop₂ (reversed in every
@@ -193,9 +194,9 @@ void BM_ThreadScaling(benchmark::State& state) {
   const RaySets& sets = raySets();
   Settings settings = withPreset(sets.scene.settings, "mis");
   settings.width = settings.height = kSize;
-  settings.spp = 1;
+  settings.spp = 4;
   const RenderScene scene(sets.scene, settings);
-  // A fresh film per pass, made before its clock starts.
+  // A fresh film per render, made before its clock starts.
   std::optional<Film> film;
   auto pass = [&](int threads) {
     RenderControl control;

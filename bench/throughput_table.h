@@ -1,5 +1,5 @@
 // The table `make bench` ends with (issue 12): each preset's ray rate as a fraction of what raw
-// Embree queries reach on the same scene in the same run, and the 2-thread speed-up of a pass
+// Embree queries reach on the same scene in the same run, and the 2-thread speed-up of a render
 // against that of a trivially parallel loop. A Google Benchmark reporter: it prints the usual
 // console lines and keeps, per benchmark, every repetition's wall time and counters; the table
 // uses their medians (`--benchmark_repetitions=5` in `make bench`). The thread scaling comes from
@@ -74,16 +74,16 @@ class ThroughputTable : public benchmark::ConsoleReporter {
     if (!has(scaling)) return;
     const double pass = counter(scaling, "pass1_ms") / counter(scaling, "pass2_ms");
     const double loop = counter(scaling, "loop1_ms") / counter(scaling, "loop2_ms");
-    out << "\n## Thread scaling (wall time per pass; medians over rounds, then repetitions)\n\n"
+    out << "\n## Thread scaling (wall time; medians over rounds, then repetitions)\n\n"
         << "| case | 1 thread | 2 threads | speed-up |\n|---|---|---|---|\n"
-        << fmt::format("| `mis` pass | {:.1f} ms | {:.1f} ms | {:.3f} |\n",
+        << fmt::format("| `mis` render, 256², 4 spp | {:.1f} ms | {:.1f} ms | {:.3f} |\n",
                        counter(scaling, "pass1_ms"), counter(scaling, "pass2_ms"), pass)
         << fmt::format(
                "| trivially parallel loop (as many bounce rays) | {:.1f} ms | {:.1f} ms | "
                "{:.3f} |\n",
                counter(scaling, "loop1_ms"), counter(scaling, "loop2_ms"), loop)
         << fmt::format(
-               "\nThe pass's speed-up is {:.3f} of the loop's, the median of the rounds' ratios "
+               "\nThe render's speed-up is {:.3f} of the loop's, the median of the rounds' ratios "
                "(lowest and highest round {:.3f} and {:.3f}, medians over repetitions; target: "
                "within 5 %, ≥ 0.95).\n",
                counter(scaling, "ratio"), counter(scaling, "ratio_min"),
