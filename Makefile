@@ -22,7 +22,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	@$(BUILD)/bench/strata_bench --benchmark_repetitions=5 $(BENCH_ARGS)
+	@$(BUILD)/bench/strata_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true $(BENCH_ARGS)
 
 # strata against Blender Cycles 3.4 on the Cornell box at equal settings (installs blender).
 bench-cycles: build

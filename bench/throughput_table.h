@@ -2,8 +2,9 @@
 // Embree queries reach on the same scene in the same run, and the 2-thread speed-up of a render
 // against that of a trivially parallel loop. A Google Benchmark reporter: it prints the usual
 // console lines and keeps, per benchmark, every repetition's wall time and counters; the table
-// uses their medians (`--benchmark_repetitions=5` in `make bench`). The thread scaling comes from
-// BM_ThreadScaling's per-round medians (bench_rays.cpp says why rounds).
+// uses their medians (`make bench` runs 5 repetitions in random interleaved order, so the machine's
+// drift spreads over every case instead of favouring those run first). The thread scaling comes
+// from BM_ThreadScaling's per-round medians (bench_rays.cpp says why rounds).
 //
 // The raw limit of a pass is the rate at which its own mix of ray kinds would run as raw queries:
 // n / (n_primary / R_primary + n_bounce / R_bounce + n_shadow / R_shadow), each R measured by the
