@@ -129,9 +129,9 @@ void BM_PresetPass(benchmark::State& state, const char* preset) {
 // with nothing but the arithmetic it needs — the hit point and geometric normal from the corners,
 // a Lambertian albedo, one hash per 2-D sample, the same robust spawn offset and sincosf; back
 // faces scatter from the side the path arrived on, as in strata — and none of strata's layers
-// (no SurfaceInteraction, BSDF, sampler or film). Its ratio
-// to the raw ray rate shows how much of the reference pass's gap is strata's and how much is
-// the per-vertex work any such loop does between two dependent queries.
+// (no SurfaceInteraction, BSDF, sampler or film). Its ratio to the raw ray rate shows how much of
+// the reference pass's gap is strata's and how much is the per-vertex work any such loop does
+// between two dependent queries.
 void BM_BareReferenceLoop(benchmark::State& state) {
   const RaySets& sets = raySets();
   const Scene& scene = sets.scene;
@@ -184,12 +184,12 @@ void BM_BareReferenceLoop(benchmark::State& state) {
 // The thread scaling: a 4-spp mis render (0.3 s on one thread; shorter runs scatter more) against
 // a trivially parallel loop — as many diffuse-bounce ray queries as the render makes, in
 // independent chunks, with no shared state, film or sampling, so its speed-up is what the machine
-// itself gives. This machine's speed drifts by tens of
-// percent within seconds, more than the 5 % being judged, so each iteration is one round that
-// times all four runs back to back and keeps that round's ratio of the two speed-ups,
-// (pass₁ · loop₂) / (pass₂ · loop₁). The runs go pass₁, pass₂, loop₁, loop₂ (reversed in every
-// other round): the ratio's numerator runs first and last, its denominator in between, so a
-// linear drift cancels within each round. The counters are the medians over the rounds.
+// itself gives. This machine's speed drifts by tens of percent within seconds, more than the 5 %
+// being judged, so each iteration is one round that times all four runs back to back and keeps
+// that round's ratio of the two speed-ups, (pass₁ · loop₂) / (pass₂ · loop₁). The runs go pass₁,
+// pass₂, loop₁, loop₂ (reversed in every other round): the ratio's numerator runs first and last,
+// its denominator in between, so a linear drift cancels within each round. The counters are the
+// medians over the rounds.
 void BM_ThreadScaling(benchmark::State& state) {
   const RaySets& sets = raySets();
   Settings settings = withPreset(sets.scene.settings, "mis");
