@@ -13,9 +13,9 @@
 
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/render/render_scene.h"
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 #include "strata/scene/loader.h"
 
 using namespace strata;

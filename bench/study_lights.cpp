@@ -25,10 +25,10 @@
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
 #include "strata/image/compare.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/lights/light_bvh.h"
 #include "strata/render/render_scene.h"
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
 

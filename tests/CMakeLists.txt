@@ -19,3 +19,8 @@ add_test(NAME cli.version COMMAND strata --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^strata [0-9]+\\.[0-9]+")
 add_test(NAME cli.bad_input_exits_2
          COMMAND sh -c "$<TARGET_FILE:strata> render does-not-exist.json; test $? -eq 2")
+
+# The house rule of the README's Layout: no include runs from a lower floor to a higher one.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME house.no_include_runs_upward
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-floors.py ${CMAKE_SOURCE_DIR})

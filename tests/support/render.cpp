@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "strata/cli/cli.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 
 namespace strata::test {
 

@@ -8,8 +8,8 @@
 
 #include "strata/image/film.h"
 #include "strata/render/render_scene.h"
-#include "strata/render/renderer.h"
-#include "strata/render/settings.h"
+#include "strata/driver/renderer.h"
+#include "strata/settings/settings.h"
 #include "strata/scene/scene.h"
 
 namespace strata::test {

@@ -10,7 +10,7 @@
 
 #include "strata/cli/progress.h"
 #include "strata/image/image.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 
 namespace strata {
 

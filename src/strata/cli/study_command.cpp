@@ -19,9 +19,9 @@
 #include "strata/core/error.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
-#include "strata/render/checkpoint.h"
+#include "strata/driver/checkpoint.h"
 #include "strata/render/render_scene.h"
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "strata/core/error.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"

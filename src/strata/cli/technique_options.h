@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 #include "strata/scene/scene.h"
 
 namespace strata {

@@ -11,7 +11,7 @@
 #include "strata/core/error.h"
 #include "strata/lab/statistics.h"
 #include "strata/render/render_scene.h"
-#include "strata/render/replicates.h"
+#include "strata/driver/replicates.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
 

@@ -4,7 +4,7 @@
 // spp, another seed) block by block and over the whole image (lab/statistics.h), at a Šidák-
 // corrected threshold for false-alarm rate α over every comparison of the run. Correlated
 // samplers (anything but `independent`) are rendered as K replicates, whose variance is honest
-// (render/replicates.h). Prints PASS/FAIL per technique with its worst block; exit 1 on any FAIL.
+// (driver/replicates.h). Prints PASS/FAIL per technique with its worst block; exit 1 on any FAIL.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "strata/geometry/ray.h"
+#include "strata/core/ray.h"
 #include "strata/scene/scene.h"
 
 namespace strata {

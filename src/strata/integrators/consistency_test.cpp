@@ -14,7 +14,7 @@
 #include <functional>
 #include <string>
 
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"

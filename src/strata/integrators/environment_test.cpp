@@ -15,7 +15,7 @@
 #include <cmath>
 
 #include "strata/integrators/path_integrator.h"
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/sky.h"

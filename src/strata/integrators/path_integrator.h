@@ -1,5 +1,5 @@
 // The one path-tracing code path. Every variance-reduction technique of the lecture is a switch
-// in Settings (render/settings.h); the named presets (presets.cpp) only set switches. With every
+// in Settings (settings/settings.h); the named presets (presets.cpp) only set switches. With every
 // switch off it is the lecture's reference path tracer (slide 11): uniform hemisphere sampling,
 // emission added whenever a path hits an emitter's front face or escapes to the environment,
 // termination on a miss or at max_depth.

@@ -1,7 +1,7 @@
 // Resampled importance sampling of NEE's light sample — the lecture's slides 62–63 and Talbot et
 // al. 2005, "Importance Resampling for Global Illumination".
 //
-// Parameters (render/settings.h): `ris_candidates` M (≥ 1), `ris_source` (the light sampler the
+// Parameters (settings/settings.h): `ris_candidates` M (≥ 1), `ris_source` (the light sampler the
 // candidates come from) and `ris_weight`.
 //
 // M candidates xᵢ = (light, point) are drawn from the source, p_source = pmf(light) · pdf(point)
@@ -35,7 +35,7 @@
 
 #include "strata/core/hash.h"
 #include "strata/lights/light_sampler.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 

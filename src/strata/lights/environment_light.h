@@ -38,7 +38,7 @@
 #include <optional>
 
 #include "strata/lights/light.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 #include "strata/sampling/distribution2d.h"
 #include "strata/scene/scene.h"
 

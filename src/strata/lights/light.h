@@ -25,7 +25,7 @@
 
 #include "strata/core/vec.h"
 #include "strata/geometry/interaction.h"
-#include "strata/geometry/ray.h"
+#include "strata/core/ray.h"
 #include "strata/lights/light_bounds.h"
 #include "strata/materials/textured.h"
 

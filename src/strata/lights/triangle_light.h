@@ -17,7 +17,7 @@
 #pragma once
 
 #include "strata/lights/light.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 

@@ -6,7 +6,7 @@
 //
 // The CLI, the tests and the benchmarks all go from a scene to an image the same way:
 //   RenderScene scene(loadSceneByPathOrName(path), settings);
-//   render(scene, film, control);                           (render/renderer.h)
+//   render(scene, film, control);                           (driver/renderer.h)
 #pragma once
 
 #include <functional>
@@ -18,7 +18,7 @@
 #include "strata/geometry/interaction.h"
 #include "strata/lights/light.h"
 #include "strata/lights/light_sampler.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/scene.h"
 

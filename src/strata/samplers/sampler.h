@@ -54,7 +54,7 @@ constexpr Bounce bounce(int vertex) {
 
 // What a render asks of a sampler type when it makes one: samplers with strata need the spp, and
 // zsobol the resolution. A sampler whose numbers depend on the spp says so (kFixedSpp): a
-// checkpoint then records the spp and refuses a resume with another one (render/checkpoint.h),
+// checkpoint then records the spp and refuses a resume with another one (driver/checkpoint.h),
 // since its samples would differ.
 struct SamplerConfig {
   uint64_t seed = 0;

@@ -12,7 +12,7 @@
 #pragma once
 
 #include "strata/core/vec.h"
-#include "strata/geometry/ray.h"
+#include "strata/core/ray.h"
 #include "strata/samplers/sampler.h"  // CameraSample
 #include "strata/scene/scene.h"
 

@@ -14,7 +14,7 @@
 
 #include "strata/core/vec.h"
 #include "strata/materials/material.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 #include "strata/textures/texture.h"
 
 namespace strata {

@@ -1,5 +1,5 @@
 // Every switch of a render in one struct: film, sampling, and the estimator's techniques. The
-// struct's defaults are the `mis` preset (the CLI's default); presets (integrators/presets.h) only
+// struct's defaults are the `mis` preset (the CLI's default); presets (settings/presets.h) only
 // set switches. describeSettings() is the one serialisation of all of them: EXR metadata, the
 // stats JSON and the checkpoint fingerprint are all made from it, so a new switch added there
 // reaches all three.

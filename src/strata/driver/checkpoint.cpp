@@ -1,4 +1,4 @@
-#include "strata/render/checkpoint.h"
+#include "strata/driver/checkpoint.h"
 
 #include <cstring>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "strata/integrators/presets.h"
+#include "strata/settings/presets.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 

@@ -2,7 +2,7 @@
 // means; replicate 0 is the plain render; and the reason they exist, measured — the film's s²/n
 // matches the true variance of a pixel's mean for independent samples and overstates it for
 // Owen-scrambled Sobol, while the spread over independent replicates is that true variance.
-#include "strata/render/replicates.h"
+#include "strata/driver/replicates.h"
 
 #include <gtest/gtest.h>
 

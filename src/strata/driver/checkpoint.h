@@ -13,7 +13,7 @@
 #include <string>
 
 #include "strata/image/film.h"
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 #include "strata/scene/scene.h"
 
 namespace strata {

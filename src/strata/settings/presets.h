@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "strata/render/settings.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 

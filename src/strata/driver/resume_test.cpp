@@ -16,9 +16,9 @@
 #include "strata/cli/cli.h"
 #include "strata/core/error.h"
 #include "strata/image/image.h"
-#include "strata/integrators/presets.h"
-#include "strata/render/checkpoint.h"
-#include "strata/render/renderer.h"
+#include "strata/settings/presets.h"
+#include "strata/driver/checkpoint.h"
+#include "strata/driver/renderer.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 

@@ -57,7 +57,7 @@ int samplesInPass(int passIndex, int done, int target, int maxPerPass);
 // The sampler the settings name, configured with their spp and resolution and with the seed of
 // `replicate`: replicate 0 is the settings' seed itself, replicate k > 0 a hash of (seed, k) —
 // an independent re-randomisation (new scrambles, permutations and random numbers) of the same
-// estimator (render/replicates.h).
+// estimator (driver/replicates.h).
 AnySampler makeSampler(const Settings& settings, uint32_t replicate = 0);
 
 // Brings `film` (which may hold a resumed render's samples) up to scene.settings().spp, with the

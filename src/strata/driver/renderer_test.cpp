@@ -1,4 +1,4 @@
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "strata/render/replicates.h"
+#include "strata/driver/replicates.h"
 
 #include <algorithm>
 #include <optional>

@@ -12,7 +12,7 @@
 #pragma once
 
 #include "strata/image/film.h"
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 
 namespace strata {
 

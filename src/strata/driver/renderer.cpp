@@ -1,4 +1,4 @@
-#include "strata/render/renderer.h"
+#include "strata/driver/renderer.h"
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>

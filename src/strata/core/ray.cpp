@@ -1,4 +1,4 @@
-#include "strata/geometry/ray.h"
+#include "strata/core/ray.h"
 
 #include <bit>
 #include <cmath>
