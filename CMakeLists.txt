@@ -46,8 +46,11 @@ set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
 set_target_properties(strata_lib PROPERTIES UNITY_BUILD ${STRATA_UNITY_LIB})
 target_include_directories(strata_lib PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_compile_options(strata_lib PUBLIC -Wall -Wextra)
-target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}"
-                                              STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
+# Only the two files that run a script see the source tree's path, so a build in another checkout
+# of the same sources recompiles (and ccache misses) only them.
+set_source_files_properties(src/strata/cli/study_command.cpp src/strata/cli/mc_command.cpp
+  PROPERTIES COMPILE_DEFINITIONS STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
