@@ -28,6 +28,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "strata/core/error.h"
@@ -132,12 +133,22 @@ void checkScene(const strata::Scene& scene) {
   }
   for (const auto& texture : scene.textures)
     check(texture && texture->width() > 0 && texture->height() > 0, "texture size");
-  for (const strata::PunctualLightDesc& light : scene.punctualLights) {
-    check(inRange(light.position), "light position");
-    check(finite(light.direction) && std::abs(strata::length(light.direction) - 1) < 1e-3f,
-          "light direction");
-    check(finite(light.intensity) && strata::minComponent(light.intensity) >= 0, "intensity");
-  }
+  for (const strata::LightDesc& desc : scene.lights)
+    std::visit(
+        [&](const auto& light) {
+          if constexpr (requires { light.emitter; }) {
+            const strata::PunctualEmitter& e = light.emitter;
+            check(inRange(e.position), "light position");
+            check(finite(e.direction) && std::abs(strata::length(e.direction) - 1) < 1e-3f,
+                  "light direction");
+            check(finite(e.intensity) && strata::minComponent(e.intensity) >= 0, "intensity");
+          } else {
+            check(finite(light.radiance) && strata::minComponent(light.radiance) >= 0 &&
+                      std::isfinite(light.scale) && light.scale >= 0,
+                  "sky radiance");
+          }
+        },
+        desc);
   const strata::TriangleMesh& mesh = scene.mesh;
   check(mesh.materialIds.size() == mesh.triangles.size(), "one material per triangle");
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {

@@ -25,7 +25,7 @@ Scene skyScene(const EnvironmentDesc& sky, float albedo) {
   white.name = "white";
   white.kind = DiffuseMaterial{Color(albedo)};
   scene.materials.push_back(white);
-  scene.environment = sky;
+  scene.lights = {sky};
   scene.settings.width = scene.settings.height = 8;
   return scene;
 }

@@ -22,18 +22,18 @@
 #include "strata/cli/verify_command.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
+#include "strata/driver/checkpoint.h"
+#include "strata/driver/renderer.h"
+#include "strata/driver/replicates.h"
 #include "strata/geometry/accel.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/integrators/path_integrator.h"
-#include "strata/settings/presets.h"
 #include "strata/lights/light_samplers.h"
-#include "strata/driver/checkpoint.h"
-#include "strata/driver/renderer.h"
-#include "strata/driver/replicates.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/loader.h"
 #include "strata/scene/printable.h"
+#include "strata/settings/presets.h"
 
 #ifndef STRATA_VERSION
 #define STRATA_VERSION "0.0.0"
@@ -196,11 +196,12 @@ void printWarnings(const Scene& scene, const RenderStats& stats, const RenderArg
   for (const std::string& warning : scene.warnings)
     fmt::print(stderr, "strata: warning: {}\n", warning);
   // Delta lights have no area a path could hit (lights/punctual_light.h).
-  if (!scene.punctualLights.empty() && !scene.settings.nee)
+  const auto deltaLights = std::count_if(scene.lights.begin(), scene.lights.end(), isDelta);
+  if (deltaLights > 0 && !scene.settings.nee)
     fmt::print(stderr,
                "strata: warning: the scene's {} punctual lights are invisible without next event "
                "estimation (integrator {})\n",
-               scene.punctualLights.size(), scene.settings.integrator);
+               deltaLights, scene.settings.integrator);
 }
 
 int renderCommand(RenderArgs& args, const std::chrono::steady_clock::time_point start) {

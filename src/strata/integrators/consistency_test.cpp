@@ -14,8 +14,8 @@
 #include <functional>
 #include <string>
 
-#include "strata/settings/presets.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
 #include "tests/support/wrong_light_samplers.h"
@@ -56,7 +56,7 @@ std::vector<TestScene> testScenes() {
   // The same under a blue sky: the environment light competes with the two area lights in light
   // selection and under MIS.
   Scene sky = glossy;
-  sky.environment = EnvironmentDesc{Color(0.2f, 0.3f, 0.5f)};
+  sky.lights = {EnvironmentDesc{Color(0.2f, 0.3f, 0.5f)}};
   scenes.push_back({"glossy-two-lights-sky", sky, 8192, 1024});
   scenes.push_back(
       {"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});

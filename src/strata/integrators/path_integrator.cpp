@@ -184,7 +184,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
       break;
     }
     if (hit.areaLight)
-      addEmission(*hit.areaLight, hit.areaLight->L(hit, -ray.direction), hit.p, record);
+      addEmission(*hit.areaLight, hit.areaLight->L(hit.ng, hit.uv, -ray.direction), hit.p, record);
     if (depth == settings_.maxDepth) break;
 
     const dims::Bounce dim = dims::bounce(depth);

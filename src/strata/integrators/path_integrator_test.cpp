@@ -93,7 +93,7 @@ TEST(RussianRoulette, RefractionIsNotAnEnergyLoss) {
   glass.kind = DielectricMaterial{1.5f};
   scene.materials.push_back(glass);
   scene.spheres.push_back({{0, 0, 0}, 1, 0});
-  scene.environment = EnvironmentDesc{Color(1.0f)};
+  scene.lights = {EnvironmentDesc{Color(1.0f)}};
   scene.camera = {{0, 0, -3}, {0, 0, 0}, {0, 1, 0}, 30};
   scene.settings.width = scene.settings.height = 9;
   Settings settings = test::presetSettings(scene, "mis");

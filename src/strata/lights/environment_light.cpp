@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "strata/core/error.h"
 #include "strata/sampling/warps.h"
 
 namespace strata {
@@ -49,6 +51,63 @@ bool anyLight(const Texture& map) {
 }
 
 }  // namespace
+
+// Either a constant sky {"radiance"} or a map {"file", "scale"?, "rotation_degrees"?}.
+EnvironmentDesc EnvironmentDesc::read(const ParameterReader& r) {
+  EnvironmentDesc environment;
+  if (r.has("radiance") && r.has("file"))
+    r.fail("", "give either \"radiance\" (a constant sky) or \"file\" (a map), not both");
+  if (r.has("radiance")) {
+    for (const char* mapField : {"scale", "rotation_degrees"})
+      if (r.has(mapField)) r.fail(mapField, "applies to a map (\"file\"), not a constant sky");
+    environment.radiance = r.color("radiance", 0, float(kMaxSceneValue));
+    return environment;
+  }
+  if (!r.has("file"))
+    r.fail("",
+           "needs \"radiance\" [r, g, b] (a constant sky) or \"file\" (an equirectangular map)");
+  TextureImage image;
+  {
+    const NamedFile file = r.file("file", "the map");
+    try {
+      image = decodeTexture(
+          {reinterpret_cast<const unsigned char*>(file.bytes.data()), file.bytes.size()}, file.path,
+          /*srgb=*/true);
+    } catch (const InputError& e) {
+      r.fail("file", std::string("cannot read the map: ") + e.what());
+    }
+    float brightest = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const Color& c = image.texels[size_t(y) * image.width + x].rgb;
+        if (!(isFinite(c) && minComponent(c) >= 0 && maxComponent(c) <= kMaxSceneValue))
+          r.fail("file", file.path + ": texel (" + std::to_string(x) + ", " + std::to_string(y) +
+                             ") is (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                             std::to_string(c.z) +
+                             "): a radiance must be finite, >= 0 and at most 1e30");
+        brightest = std::max(brightest, maxComponent(c));
+      }
+    if (r.has("scale")) {
+      environment.scale = r.number("scale", 0, kMaxSceneValue);
+      if (double(brightest) * environment.scale > kMaxSceneValue)
+        r.fail("scale", "times the map's brightest texel exceeds the radiance limit 1e30");
+    }
+  }
+  // u repeats around the sphere; v stops at the poles.
+  environment.map = std::make_shared<const Texture>(std::move(image), TextureWrap::Repeat,
+                                                    TextureWrap::ClampToEdge);
+  // Any angle a float holds; kept as its remainder of a full turn.
+  if (r.has("rotation_degrees"))
+    environment.rotationDegrees =
+        float(std::fmod(double(r.number("rotation_degrees", -FLT_MAX, FLT_MAX)), 360.0));
+  return environment;
+}
+
+std::unique_ptr<Light> EnvironmentDesc::make(const LightContext& context) const {
+  if (!emitsLight(*this)) return nullptr;
+  return std::make_unique<EnvironmentLight>(*this, context.sceneRadius,
+                                            context.settings.envSampling, context.index);
+}
 
 bool emitsLight(const EnvironmentDesc& sky) {
   if (!sky.map) return !isBlack(sky.radiance);

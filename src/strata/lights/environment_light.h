@@ -1,5 +1,10 @@
-// The environment ("environment" in a scene file): radiance arriving from every direction that
-// escapes the scene — a constant sky, or an equirectangular (lat-long) map.
+// The environment ("environment" in a scene file, or a "lights" entry of that type): radiance
+// arriving from every direction that escapes the scene — a constant sky, or an equirectangular
+// (lat-long) map.
+//   radiance [r, g, b] ≥ 0: a constant sky (nothing else may be given with it), or
+//   file: the map (EXR, Radiance .hdr, or PNG/JPEG taken as sRGB), relative to the scene file;
+//     every texel finite and ≥ 0
+//   scale ≥ 0 (default 1): radiance = scale · texel; rotation_degrees (default 0): see below
 //
 // Mapping (+y up; Blender's equirectangular convention after its z-up → y-up export, and the u of
 // Khronos glTF-Sample-Viewer's panorama shader): for a direction d = (x, y, z),
@@ -34,15 +39,36 @@
 // sky its UniformInfiniteLight::Phi.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
+#include <string_view>
 
+#include "strata/core/parameter_reader.h"
 #include "strata/lights/light.h"
-#include "strata/settings/settings.h"
 #include "strata/sampling/distribution2d.h"
-#include "strata/scene/scene.h"
+#include "strata/settings/settings.h"
+#include "strata/textures/texture.h"
 
 namespace strata {
+
+// Without a map it is the constant `radiance`; with one, radiance(ω) = scale · map(ω).
+struct EnvironmentDesc {
+  static constexpr std::string_view kName = "environment";
+  static constexpr std::array<const char*, 4> kFields = {"radiance", "file", "scale",
+                                                         "rotation_degrees"};
+  static constexpr bool kDelta = false;
+  static EnvironmentDesc read(const ParameterReader& r);
+  // None for a sky that sends no light at all (black, a black map, or scale 0).
+  std::unique_ptr<Light> make(const LightContext& context) const;
+
+  explicit EnvironmentDesc(const Color& radiance = Color(1.0f)) : radiance(radiance) {}
+
+  Color radiance;
+  std::shared_ptr<const Texture> map;
+  float scale = 1;
+  float rotationDegrees = 0;
+};
 
 // Whether the environment sends any light at all (a black sky or map, or scale 0, does not).
 bool emitsLight(const EnvironmentDesc& sky);

@@ -455,14 +455,14 @@ TEST(EnvironmentMapLoader, ReadsAnHdrMapBesideTheScene) {
   test::writeFile(dir + "/scene.json",
                   sceneWith(R"({"file": "maps/sky.hdr", "scale": 2.5, "rotation_degrees": 450})"));
   const Scene scene = loadSceneByPathOrName(dir + "/scene.json");
-  ASSERT_TRUE(scene.environment && scene.environment->map);
-  const Texture& map = *scene.environment->map;
+  ASSERT_TRUE(scene.environment() && scene.environment()->map);
+  const Texture& map = *scene.environment()->map;
   ASSERT_EQ(map.width(), 2);
   ASSERT_EQ(map.height(), 2);
   for (int y = 0; y < 2; ++y)
     for (int x = 0; x < 2; ++x) EXPECT_EQ(map.texel(x, y).rgb, hdrTexel(x, y)) << x << " " << y;
-  EXPECT_EQ(scene.environment->scale, 2.5f);
-  EXPECT_EQ(scene.environment->rotationDegrees, 90.0f);
+  EXPECT_EQ(scene.environment()->scale, 2.5f);
+  EXPECT_EQ(scene.environment()->rotationDegrees, 90.0f);
   // The map is part of the scene's content: another map, another hash (checkpoints refuse it).
   test::writeFile(dir + "/maps/sky.hdr", radianceHdr(2, 2, [](int, int) { return Color(1); }));
   EXPECT_NE(loadSceneByPathOrName(dir + "/scene.json").contentHash, scene.contentHash);
@@ -477,12 +477,12 @@ TEST(EnvironmentMapLoader, ReadsAnExrMap) {
   writeExr(image, dir + "/sky.exr");
   test::writeFile(dir + "/scene.json", sceneWith(R"({"file": "sky.exr"})"));
   const Scene scene = loadSceneByPathOrName(dir + "/scene.json");
-  ASSERT_TRUE(scene.environment && scene.environment->map);
-  const Texture& map = *scene.environment->map;
+  ASSERT_TRUE(scene.environment() && scene.environment()->map);
+  const Texture& map = *scene.environment()->map;
   ASSERT_EQ(map.width(), 3);
   EXPECT_EQ(map.texel(2, 1).rgb, Color(1e4f, 2e4f, 3e4f));
-  EXPECT_EQ(scene.environment->scale, 1.0f);
-  EXPECT_EQ(scene.environment->rotationDegrees, 0.0f);
+  EXPECT_EQ(scene.environment()->scale, 1.0f);
+  EXPECT_EQ(scene.environment()->rotationDegrees, 0.0f);
 }
 
 TEST(EnvironmentMapLoader, BadMapsAndFieldsNameTheFileAndThePlace) {
@@ -505,7 +505,7 @@ TEST(EnvironmentMapLoader, BadMapsAndFieldsNameTheFileAndThePlace) {
       {R"({"radiance": [1, 1, 1], "file": "sky.hdr"})",
        "environment: give either \"radiance\" (a constant sky) or \"file\""},
       {R"({})", "environment: needs \"radiance\""},
-      {R"({"radiance": [1, 1, 1], "scale": 2})", "environment.scale: unknown field"},
+      {R"({"radiance": [1, 1, 1], "scale": 2})", "environment.scale: applies to a map"},
       {R"({"file": "sky.hdr", "radiance_scale": 2})", "environment.radiance_scale: unknown field"},
       {R"({"file": ""})", "environment.file: must name a file"},
       {R"({"file": "none.hdr"})",
@@ -536,9 +536,9 @@ TEST(EnvironmentMapLoader, BadMapsAndFieldsNameTheFileAndThePlace) {
 
 TEST(EnvironmentMapLoader, BuiltinSunSkyHasItsMap) {
   const Scene scene = loadSceneByPathOrName("sun-sky");
-  ASSERT_TRUE(scene.environment && scene.environment->map);
-  EXPECT_EQ(scene.environment->map->width(), 2 * scene.environment->map->height());
-  EXPECT_TRUE(emitsLight(*scene.environment));
+  ASSERT_TRUE(scene.environment() && scene.environment()->map);
+  EXPECT_EQ(scene.environment()->map->width(), 2 * scene.environment()->map->height());
+  EXPECT_TRUE(emitsLight(*scene.environment()));
 }
 
 // The switch is a render flag (and so a --vary axis), and warns when NEE is off.

@@ -7,27 +7,28 @@
 // - pdfLi(ctx, wi, pLight): the density sampleLi gives wi. Area lights take the point pLight the
 //   ray found on them (the integrator knows it from Embree: no second intersection, so the pdf
 //   is evaluated at exactly the point the radiance came from); infinite lights ignore it.
-// - L(hit, w): radiance an area light's surface point sends towards w. Le(ray): radiance an
+// - L(n, uv, w): radiance an area light's surface point (geometric normal n, texture coordinates
+//   uv) sends towards w. Le(ray): radiance an
 //   infinite light sends along a ray that escapes the scene. Both read the emission from its one
 //   source (the emissive material, or the environment), for path hits and NEE alike.
 // - power(): emitted flux Φ, what the light array weighs lights by.
 // - bounds(): where the light is, which way it faces and its power, for the light BVH
 //   (lights/light_bounds.h); none for infinite lights.
 //
-// Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite),
-// punctual_light.h (delta). Each sampled one is χ²-tested in light_test.cpp (delta lights against
-// their closed form). Adding one: its file, a line in RenderScene where the scene's lights are
-// made, its test.
+// Kinds: triangle_light.h, sphere_light.h (area: made from emissive shapes), and the kinds a scene
+// file names, listed in light_kinds.h: environment_light.h (infinite), punctual_light.h (delta).
+// Each sampled one is χ²-tested (delta lights against their closed form). Adding a kind: its file,
+// one entry in light_kinds.h, its test.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 
-#include "strata/core/vec.h"
-#include "strata/geometry/interaction.h"
 #include "strata/core/ray.h"
+#include "strata/core/vec.h"
 #include "strata/lights/light_bounds.h"
 #include "strata/materials/textured.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 
@@ -49,6 +50,13 @@ struct LightLiSample {
   bool delta = false;  // a punctual light: pdf is the delta's weight 1, MIS weight 1
 };
 
+// What a light kind's make() is given besides its own parameters (render/render_scene.cpp).
+struct LightContext {
+  float sceneRadius;  // of a sphere around the whole scene at any time (infinite lights' power)
+  const Settings& settings;
+  uint32_t index;  // the light's position in the render scene's list
+};
+
 class Light {
  public:
   // Delta: punctual lights (punctual_light.h), which only NEE can find.
@@ -63,7 +71,7 @@ class Light {
 
   virtual std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const = 0;
   virtual float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const = 0;
-  virtual Color L(const SurfaceInteraction&, const Vec3&) const { return Color(0.0f); }
+  virtual Color L(const Vec3& /*n*/, Point2 /*uv*/, const Vec3& /*w*/) const { return Color(0.0f); }
   virtual Color Le(const Ray&) const { return Color(0.0f); }
   virtual Color power() const = 0;
   virtual std::optional<LightBounds> bounds() const { return std::nullopt; }
@@ -88,8 +96,8 @@ class AreaLight : public Light {
     return material_->textures.emission != MaterialTextures::kNone ||
            material_->textures.alphaCutoff >= 0;
   }
-  Color L(const SurfaceInteraction& hit, const Vec3& w) const override {
-    return dot(hit.ng, w) > 0 ? emission(hit.uv) : Color(0.0f);
+  Color L(const Vec3& n, Point2 uv, const Vec3& w) const override {
+    return dot(n, w) > 0 ? emission(uv) : Color(0.0f);
   }
 
  protected:

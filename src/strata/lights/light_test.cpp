@@ -720,10 +720,7 @@ void expectSampleConsistent(const LightDesc& l, const Light& light, const Vec3& 
     EXPECT_EQ(s.L, l.emission());
     EXPECT_LT(dot(s.wi, n), 0.0f) << "a sample must see the emitting side";
     // The radiance NEE gets is the one a path hitting that point gets.
-    SurfaceInteraction hit{};
-    hit.p = s.pLight;
-    hit.ng = hit.ns = n;
-    EXPECT_EQ(light.L(hit, -s.wi), s.L);
+    EXPECT_EQ(light.L(n, Point2{0, 0}, -s.wi), s.L);
   } else {
     EXPECT_NEAR(length(s.pLight - l.center), l.radius, 1e-5f * (length(l.center) + l.radius));
     const bool inside = length(ref - l.center) <= l.radius;
@@ -973,9 +970,8 @@ TEST(EnvironmentLight, RadianceAndPower) {
   EXPECT_EQ(env.type(), Light::Type::Infinite);
   EXPECT_EQ(env.index(), 7u);
   EXPECT_EQ(env.Le(Ray{Vec3(0.0f), Vec3(0, 0, 1)}), kSky);
-  SurfaceInteraction hit{};
-  hit.ng = hit.ns = Vec3(0, 0, 1);
-  EXPECT_EQ(env.L(hit, Vec3(0, 0, 1)), Color(0.0f)) << "no surface emits the sky";
+  EXPECT_EQ(env.L(Vec3(0, 0, 1), Point2{0, 0}, Vec3(0, 0, 1)), Color(0.0f))
+      << "no surface emits the sky";
   // Φ = π · 4πR² · Le: a sphere of the scene's bounding radius bathed in Le.
   const double scale = 4 * M_PI * M_PI * kRadius * kRadius;
   EXPECT_FLOAT_EQ(env.power().x, float(scale * kSky.x));
@@ -994,7 +990,7 @@ TEST(RenderSceneLights, OneLightPerEmissivePrimitiveTrianglesFirstThenTheEnviron
   scene.mesh.triangles = {{0, 1, 2}, {0, 1, 2}, {0, 2, 3}, {1, 2, 3}};
   scene.mesh.materialIds = {0, 1, 0, 2};
   scene.spheres = {{{5, 5, 5}, 0.5f, 2}, {{1, 1, 1}, 1.0f, 0}, {{-1, 0, 0}, 2.0f, 1}};
-  scene.environment = EnvironmentDesc{{0.1f, 0.2f, 0.3f}};
+  scene.lights = {EnvironmentDesc{{0.1f, 0.2f, 0.3f}}};
   Settings settings;
   settings.width = settings.height = 8;
   const RenderScene rs(scene, settings);
@@ -1466,7 +1462,7 @@ struct BvhScene {
   BvhScene() : rs(makeScene(), makeSettings()) {}
   static Scene makeScene() {
     Scene scene = loadSceneByPathOrName("many-lights:200");
-    scene.environment = EnvironmentDesc{Color(0.2f)};
+    scene.lights = {EnvironmentDesc{Color(0.2f)}};
     return scene;
   }
   static Settings makeSettings() {

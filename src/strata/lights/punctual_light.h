@@ -1,6 +1,12 @@
-// Punctual lights (glTF KHR_lights_punctual): a point, a spot and a directional light. Each is a
-// delta light: all its light arrives from one direction, so no BSDF-sampled ray can ever hit it
-// and only NEE finds it. Consequences, all in the integrator's NEE
+// Punctual lights: a point, a spot and a directional light (a scene file's "lights" entries of
+// those types, and glTF's KHR_lights_punctual). Parameters:
+//   point:       position [x, y, z], intensity [r, g, b] ≥ 0 (W/sr)
+//   spot:        position, direction [x, y, z] (the way the light travels; any length but 0),
+//                intensity, outer_cone_degrees in (0, 90] (default 45), inner_cone_degrees in
+//                [0, outer] (default 0)
+//   directional: direction, irradiance [r, g, b] ≥ 0 (W/m², on a surface facing the light)
+// Each is a delta light: all its light arrives from one direction, so no BSDF-sampled ray can ever
+// hit it and only NEE finds it. Consequences, all in the integrator's NEE
 // (integrators/path_integrator.cpp):
 // - sampleLi returns the one direction with `delta` set and pdf 1 (the delta distribution's
 //   weight, cancelled by the radiance's own delta: L is the irradiance-carrying I/d² or E);
@@ -19,14 +25,56 @@
 // bounding radius R (pbrt-v4's DistantLight::Phi).
 #pragma once
 
+#include <array>
+#include <memory>
+#include <string_view>
+
+#include "strata/core/parameter_reader.h"
 #include "strata/lights/light.h"
-#include "strata/scene/scene.h"
 
 namespace strata {
 
+// What every punctual light is: the spot's cone makes a point light a spot.
+struct PunctualEmitter {
+  enum class Kind { Point, Spot, Directional };
+  Kind kind = Kind::Point;
+  Vec3 position{0.0f};             // point, spot
+  Vec3 direction{0.0f, 0.0f, -1};  // spot, directional: unit, the way the light travels
+  Color intensity{1.0f};           // I (W/sr) for point and spot, E (W/m²) for directional
+  float innerConeRadians = 0, outerConeRadians = kPi / 4;  // spot: full below inner, 0 past outer
+};
+
+// The scene-file kinds share their emitter and its factory; each reads its own fields.
+template <PunctualEmitter::Kind K>
+struct PunctualLightDesc {
+  static constexpr bool kDelta = true;
+  std::unique_ptr<Light> make(const LightContext& context) const;
+
+  PunctualEmitter emitter{K};
+};
+
+struct PointLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Point> {
+  static constexpr std::string_view kName = "point";
+  static constexpr std::array<const char*, 2> kFields = {"position", "intensity"};
+  static PointLightDesc read(const ParameterReader& r);
+};
+
+struct SpotLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Spot> {
+  static constexpr std::string_view kName = "spot";
+  static constexpr std::array<const char*, 5> kFields = {
+      "position", "direction", "intensity", "outer_cone_degrees", "inner_cone_degrees"};
+  static SpotLightDesc read(const ParameterReader& r);
+};
+
+struct DirectionalLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Directional> {
+  static constexpr std::string_view kName = "directional";
+  static constexpr std::array<const char*, 2> kFields = {"direction", "irradiance"};
+  static DirectionalLightDesc read(const ParameterReader& r);
+};
+
 class PunctualLight : public Light {
  public:
-  PunctualLight(const PunctualLightDesc& desc, float sceneRadius, uint32_t index = 0);
+  PunctualLight(const PunctualEmitter& emitter, float sceneRadius, uint32_t index = 0);
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext&, const Vec3&, const Vec3&) const override { return 0; }
@@ -39,9 +87,14 @@ class PunctualLight : public Light {
   float attenuation(float cosTheta) const;
 
  private:
-  PunctualLightDesc desc_;
+  PunctualEmitter desc_;
   float cosInner_, cosOuter_;
   float sceneRadius_;
 };
+
+template <PunctualEmitter::Kind K>
+std::unique_ptr<Light> PunctualLightDesc<K>::make(const LightContext& context) const {
+  return std::make_unique<PunctualLight>(emitter, context.sceneRadius, context.index);
+}
 
 }  // namespace strata

@@ -10,8 +10,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <variant>
 
 #include "strata/lights/light_samplers.h"
+#include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/sky.h"
 #include "tests/support/stats.h"
@@ -26,20 +29,20 @@ const Vec3 kPoint(0.3f, 0.0f, -0.2f);  // the point on the floor the 1×1 camera
 // The sky tests' 20 × 20 floor at y = 0 facing +y (tests/support/sky.h) without the sky, and a
 // 1-pixel camera 1 unit above kPoint looking straight down through a 1e-4° field of view (every
 // ray lands on kPoint).
-Scene floorScene(std::vector<PunctualLightDesc> lights) {
+Scene floorScene(const std::vector<PunctualEmitter>& lights) {
   Scene scene = test::skyPlaneScene(EnvironmentDesc(Color(0.0f)), kAlbedo);
-  scene.environment.reset();
+  scene.lights.clear();
   scene.camera = {kPoint + Vec3(0, 1, 0), kPoint, Vec3(0, 0, 1), 1e-4f};
   scene.settings.width = scene.settings.height = 1;
   scene.settings.maxDepth = 1;
-  scene.punctualLights = std::move(lights);
+  for (const PunctualEmitter& light : lights) scene.lights.push_back(punctualLightDesc(light));
   return scene;
 }
 
 // ρ/π · (the light's irradiance at kPoint on the +y floor), per the formulas above.
-double expectedRadiance(const PunctualLightDesc& light) {
+double expectedRadiance(const PunctualEmitter& light) {
   const Vec3 n(0, 1, 0);
-  if (light.kind == PunctualLightDesc::Kind::Directional)
+  if (light.kind == PunctualEmitter::Kind::Directional)
     return kAlbedo / M_PI * light.intensity.x * std::max(0.0f, dot(n, -light.direction));
   const Vec3 d = light.position - kPoint;
   const double d2 = dot(d, d), cosTheta = dot(n, d) / std::sqrt(d2);
@@ -48,24 +51,24 @@ double expectedRadiance(const PunctualLightDesc& light) {
   return kAlbedo / M_PI * light.intensity.x * attenuation * std::max(0.0, cosTheta) / d2;
 }
 
-PunctualLightDesc point(Vec3 p, float intensity) {
-  return {PunctualLightDesc::Kind::Point, p, Vec3(0, 0, -1), Color(intensity)};
+PunctualEmitter point(Vec3 p, float intensity) {
+  return {PunctualEmitter::Kind::Point, p, Vec3(0, 0, -1), Color(intensity)};
 }
-PunctualLightDesc spot(Vec3 p, Vec3 dir, float intensity, float inner, float outer) {
-  return {PunctualLightDesc::Kind::Spot, p, normalize(dir), Color(intensity), inner, outer};
+PunctualEmitter spot(Vec3 p, Vec3 dir, float intensity, float inner, float outer) {
+  return {PunctualEmitter::Kind::Spot, p, normalize(dir), Color(intensity), inner, outer};
 }
-PunctualLightDesc directional(Vec3 dir, float irradiance) {
-  return {PunctualLightDesc::Kind::Directional, Vec3(0.0f), normalize(dir), Color(irradiance)};
+PunctualEmitter directional(Vec3 dir, float irradiance) {
+  return {PunctualEmitter::Kind::Directional, Vec3(0.0f), normalize(dir), Color(irradiance)};
 }
 
 TEST(PunctualLight, EachKindGivesItsClosedFormUnderNeeAndMis) {
   // A spot whose axis misses kPoint by an angle on its ramp (between the cones), to test the
   // attenuation, not just its plateau.
   const Vec3 spotPos(0.3f, 2.0f, -0.2f);
-  const PunctualLightDesc cases[] = {point({1.0f, 2.0f, 0.5f}, 7.0f),
-                                     spot(spotPos, Vec3(0.35f, -2.0f, 0.0f), 5.0f, 0.1f, 0.3f),
-                                     directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
-  for (const PunctualLightDesc& light : cases) {
+  const PunctualEmitter cases[] = {point({1.0f, 2.0f, 0.5f}, 7.0f),
+                                   spot(spotPos, Vec3(0.35f, -2.0f, 0.0f), 5.0f, 0.1f, 0.3f),
+                                   directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
+  for (const PunctualEmitter& light : cases) {
     const double expected = expectedRadiance(light);
     ASSERT_GT(expected, 0);
     for (const char* preset : {"nee", "mis"}) {
@@ -76,6 +79,47 @@ TEST(PunctualLight, EachKindGivesItsClosedFormUnderNeeAndMis) {
       EXPECT_NEAR(r.film.at(0, 0).mean[0], expected, 1e-5 * expected)
           << preset << " kind " << int(light.kind);
     }
+  }
+}
+
+// A scene file's "lights" list: each kind read as written (directions normalised, cone angles in
+// degrees), rendering the closed form of the emitter it describes, under nee.
+TEST(PunctualLight, AScenesLightsListReadsEachKind) {
+  const std::string dir = test::makeTempDir();
+  test::writeFile(dir + "/s.json", R"({
+    "camera": {"type": "perspective", "position": [0,1,0], "look_at": [0,0,0], "up": [0,0,1], "fov_y": 1},
+    "film": {"width": 1, "height": 1}, "render": {"spp": 1, "max_depth": 1},
+    "lights": [
+      {"type": "point", "position": [1, 2, 0.5], "intensity": [7, 7, 7]},
+      {"type": "spot", "position": [0.3, 2, -0.2], "direction": [0.7, -4, 0], "intensity": [5, 5, 5],
+       "inner_cone_degrees": 5.729577951, "outer_cone_degrees": 17.18873385},
+      {"type": "directional", "direction": [-0.3, -1, 0.2], "irradiance": [2.5, 2.5, 2.5]}]})");
+  const Scene scene = loadSceneByPathOrName(dir + "/s.json");
+  ASSERT_EQ(scene.lights.size(), 3u);
+  ASSERT_TRUE(std::holds_alternative<PointLightDesc>(scene.lights[0]));
+  ASSERT_TRUE(std::holds_alternative<SpotLightDesc>(scene.lights[1]));
+  ASSERT_TRUE(std::holds_alternative<DirectionalLightDesc>(scene.lights[2]));
+  const PunctualEmitter expected[] = {
+      point({1.0f, 2.0f, 0.5f}, 7.0f),
+      spot({0.3f, 2.0f, -0.2f}, Vec3(0.35f, -2.0f, 0.0f), 5.0f, 0.1f, 0.3f),
+      directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
+  const PunctualEmitter read[] = {std::get<PointLightDesc>(scene.lights[0]).emitter,
+                                  std::get<SpotLightDesc>(scene.lights[1]).emitter,
+                                  std::get<DirectionalLightDesc>(scene.lights[2]).emitter};
+  for (size_t i = 0; i < 3; ++i) {
+    const PunctualEmitter& e = read[i];
+    EXPECT_EQ(int(e.kind), int(expected[i].kind));
+    if (e.kind != PunctualEmitter::Kind::Directional) {
+      EXPECT_EQ(e.position, expected[i].position);
+    }
+    EXPECT_LT(length(e.direction - expected[i].direction), 1e-6f) << i;
+    EXPECT_EQ(e.intensity, expected[i].intensity);
+    EXPECT_NEAR(e.innerConeRadians, expected[i].innerConeRadians, 1e-6f);
+    EXPECT_NEAR(e.outerConeRadians, expected[i].outerConeRadians, 1e-6f);
+    const double closedForm = expectedRadiance(e);
+    const Scene lit = floorScene({e});
+    const auto r = test::renderScene(lit, test::presetSettings(lit, "nee"), 16);
+    EXPECT_NEAR(r.film.at(0, 0).mean[0], closedForm, 1e-5 * closedForm) << i;
   }
 }
 
@@ -108,12 +152,12 @@ TEST(PunctualLight, SpotPowerIsTheIntegralOfItsAttenuation) {
 // BVH), so the estimate varies; its mean must match the sum of the closed forms (z on the film's
 // variance, Šidák over the selectors and the twin), and the overstating twin must be rejected.
 TEST(PunctualLight, SelectionAmongSeveralIsUnbiasedAndAnOverstatedPmfIsRejected) {
-  const std::vector<PunctualLightDesc> lights = {
+  const std::vector<PunctualEmitter> lights = {
       point({1.0f, 2.0f, 0.5f}, 7.0f), point({-3.0f, 1.0f, 0.0f}, 30.0f),
       spot({0.3f, 2.0f, -0.2f}, {0.35f, -2.0f, 0.0f}, 5.0f, 0.1f, 0.3f),
       directional({-0.3f, -1.0f, 0.2f}, 2.5f)};
   double expected = 0;
-  for (const PunctualLightDesc& l : lights) expected += expectedRadiance(l);
+  for (const PunctualEmitter& l : lights) expected += expectedRadiance(l);
   const auto& selectors = lightSamplerInfos();
   const double z = test::zThreshold(test::sidakAlpha(1e-3, int(selectors.size()) + 1));
   const Scene scene = floorScene(lights);

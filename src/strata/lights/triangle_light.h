@@ -18,6 +18,7 @@
 
 #include "strata/lights/light.h"
 #include "strata/settings/settings.h"
+#include "strata/textures/texture.h"
 
 namespace strata {
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -826,15 +827,27 @@ TEST(Bsdf, MetallicRoughnessWhiteMetalIsTheGlossyLobeWithAlphaRoughnessSquared) 
 
 TEST(Bsdf, MetallicRoughnessReadsGltfFieldsAndRanges) {
   // glTF's factors: base colour, metallic and perceptual roughness, each in [0, 1].
-  struct Recorder : MaterialReader {
+  struct Recorder : ParameterReader {
     mutable std::vector<std::tuple<std::string, double, double>> calls;
+    bool has(std::string_view) const override { return true; }
     Color color(std::string_view field, float min, float max) const override {
       calls.emplace_back(field, min, max);
       return {0.1f, 0.2f, 0.3f};
     }
+    Vec3 vector(std::string_view field, double, double) const override {
+      ADD_FAILURE() << "a material reads no vector, asked for " << field;
+      return {};
+    }
     float number(std::string_view field, double min, double max) const override {
       calls.emplace_back(field, min, max);
       return field == "metallic" ? 0.4f : 0.5f;
+    }
+    NamedFile file(std::string_view field, std::string_view) const override {
+      ADD_FAILURE() << "a material reads no file, asked for " << field;
+      return {};
+    }
+    [[noreturn]] void fail(std::string_view field, const std::string& message) const override {
+      throw std::runtime_error(std::string(field) + ": " + message);
     }
   } reader;
   const MetallicRoughnessMaterial kind = MetallicRoughnessMaterial::read(reader);

@@ -18,7 +18,7 @@ struct DielectricMaterial {
   static constexpr std::string_view kName = "dielectric";
   static constexpr std::array<const char*, 1> kFields = {"ior"};
   static constexpr bool kSpecular = true;
-  static DielectricMaterial read(const MaterialReader& r) { return {r.number("ior", 1.0, 4.0)}; }
+  static DielectricMaterial read(const ParameterReader& r) { return {r.number("ior", 1.0, 4.0)}; }
 
   float ior = 1.5f;
 

@@ -62,7 +62,7 @@ struct MetallicRoughnessMaterial {
   static constexpr std::string_view kName = "metallic_roughness";
   static constexpr std::array<const char*, 3> kFields = {"base_color", "metallic", "roughness"};
   static constexpr bool kSpecular = false;
-  static MetallicRoughnessMaterial read(const MaterialReader& r) {
+  static MetallicRoughnessMaterial read(const ParameterReader& r) {
     return {r.color("base_color", 0, 1), r.number("metallic", 0, 1), r.number("roughness", 0, 1)};
   }
 

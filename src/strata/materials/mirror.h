@@ -12,7 +12,7 @@ struct MirrorMaterial {
   static constexpr std::string_view kName = "mirror";
   static constexpr std::array<const char*, 1> kFields = {"reflectance"};
   static constexpr bool kSpecular = true;
-  static MirrorMaterial read(const MaterialReader& r) { return {r.color("reflectance", 0, 1)}; }
+  static MirrorMaterial read(const ParameterReader& r) { return {r.color("reflectance", 0, 1)}; }
 
   Color reflectance{1.0f};
 

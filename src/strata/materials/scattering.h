@@ -1,11 +1,11 @@
-// What every material kind's scattering functions share: the sample they return, and the reader
-// they take their scene-file parameters from.
+// What every material kind's scattering functions share: the sample they return. Kinds read their
+// scene-file parameters through core/parameter_reader.h.
 //
 // Conventions (χ²-tested in bsdf_test.cpp). All directions are unit vectors in the LOCAL shading
 // frame, z = shading normal, which faces the side the path arrives from (two-sided shading); wo
 // points away from the surface. A kind K provides
 // - `K::kName`, `K::kFields` (its scene-file fields besides "type" and "emission"),
-//   `static K read(const MaterialReader&)`, `K::kSpecular` (only delta lobes);
+//   `static K read(const ParameterReader&)`, `K::kSpecular` (only delta lobes);
 // - eval(wo, wi, entering): f(wo, wi) WITHOUT the cosine; 0 for delta lobes;
 // - pdf(wo, wi, entering): the solid-angle density sample() draws wi with; 0 for delta lobes;
 // - sample(wo, u, uLobe, entering): weight = f·|cos θi| / pdf (the throughput factor); for delta
@@ -17,6 +17,7 @@
 #include <optional>
 #include <string_view>
 
+#include "strata/core/parameter_reader.h"
 #include "strata/core/vec.h"
 
 namespace strata {
@@ -27,15 +28,6 @@ struct BsdfSample {
   float pdf;     // solid angle; 0 for a delta lobe
   bool specular;
   float eta = 1;  // relative index of refraction of a transmission (1 for reflection)
-};
-
-// A material kind's parameters from the scene file; each call names its field, and a value out of
-// range is an input error naming the file and the field.
-class MaterialReader {
- public:
-  virtual ~MaterialReader() = default;
-  virtual Color color(std::string_view field, float min, float max) const = 0;
-  virtual float number(std::string_view field, double min, double max) const = 0;
 };
 
 // Mirror reflection of w about the normal m (both pointing away from the surface).

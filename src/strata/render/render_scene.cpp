@@ -3,10 +3,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "strata/lights/environment_light.h"
+#include "strata/lights/light_kinds.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/lights/moving_light.h"
-#include "strata/lights/punctual_light.h"
 #include "strata/lights/sphere_light.h"
 #include "strata/lights/triangle_light.h"
 
@@ -73,13 +72,12 @@ RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& se
     sphereLights_[i] =
         add(std::make_unique<SphereLight>(s.center, s.radius, m, lights_.size()), s.motion);
   }
-  if (scene.environment && emitsLight(*scene.environment))
-    add(std::make_unique<EnvironmentLight>(*scene.environment, boundingRadius(scene),
-                                           settings_.envSampling, lights_.size()));
-  if (!scene.punctualLights.empty()) {
+  if (!scene.lights.empty()) {
     const float radius = boundingRadius(scene);
-    for (const PunctualLightDesc& desc : scene.punctualLights)
-      add(std::make_unique<PunctualLight>(desc, radius, lights_.size()));
+    for (const LightDesc& desc : scene.lights)
+      if (std::unique_ptr<Light> light =
+              makeLight(desc, LightContext{radius, settings_, uint32_t(lights_.size())}))
+        add(std::move(light));
   }
   for (const Light* light : lightList_)
     if (light->type() == Light::Type::Infinite) infiniteLights_.push_back(light);

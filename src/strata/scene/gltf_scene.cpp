@@ -21,8 +21,6 @@ namespace strata {
 
 namespace {
 
-constexpr double kHugeValue = 1e30;  // bound of factors and intensities, as scene.json's
-
 // ---- Reading files through the FileSource -------------------------------------------------------
 
 bool fileExists(const std::string&, void*) { return true; }  // ReadWholeFile reports a missing one
@@ -518,15 +516,15 @@ class GltfReader {
       info.index = g.normalTexture.index;
       info.texCoord = g.normalTexture.texCoord;
       maps.normal = textureFor(info, false, place + ".normalTexture");
-      maps.normalScale = float(
-          checked(g.normalTexture.scale, -kHugeValue, kHugeValue, place + ".normalTexture.scale"));
+      maps.normalScale = float(checked(g.normalTexture.scale, -kMaxSceneValue, kMaxSceneValue,
+                                       place + ".normalTexture.scale"));
     }
     maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture", false);
     if (!g.emissiveFactor.empty()) {
       if (g.emissiveFactor.size() != 3) fail(place + ".emissiveFactor", "must have 3 numbers");
       const double strength = checked(
           extensionNumber(g.extensions, "KHR_materials_emissive_strength", "emissiveStrength", 1),
-          0, kHugeValue, place + ".extensions.KHR_materials_emissive_strength");
+          0, kMaxSceneValue, place + ".extensions.KHR_materials_emissive_strength");
       auto factor = [&](int c) {
         return float(checked(g.emissiveFactor[size_t(c)], 0, 1, place + ".emissiveFactor") *
                      strength);
@@ -534,8 +532,8 @@ class GltfReader {
       m.emission = Color(factor(0), factor(1), factor(2));
     }
     if (g.alphaMode == "MASK" || g.alphaMode == "BLEND") {
-      maps.alphaCutoff = float(checked(g.alphaMode == "MASK" ? g.alphaCutoff : 0.5, 0, kHugeValue,
-                                       place + ".alphaCutoff"));
+      maps.alphaCutoff = float(checked(g.alphaMode == "MASK" ? g.alphaCutoff : 0.5, 0,
+                                       kMaxSceneValue, place + ".alphaCutoff"));
       if (g.alphaMode == "BLEND") warn(place + ": alphaMode BLEND rendered as MASK at 0.5");
     } else if (g.alphaMode != "OPAQUE") {
       fail(place + ".alphaMode", "must be OPAQUE, MASK or BLEND");
@@ -604,7 +602,7 @@ class GltfReader {
     for (size_t i = 0; i < decoded.texels.size(); ++i) {
       Rgba& t = decoded.texels[i];
       if (!(isFinite(t.rgb) && std::isfinite(t.a) && minComponent(t.rgb) >= 0 && t.a >= 0 &&
-            maxComponent(t.rgb) <= kHugeValue))
+            maxComponent(t.rgb) <= kMaxSceneValue))
         throw InputError(name, "",
                          "texel (" + std::to_string(i % size_t(decoded.width)) + ", " +
                              std::to_string(i / size_t(decoded.width)) +
@@ -646,13 +644,13 @@ class GltfReader {
                                 place + ".light", "light");
     const tinygltf::Light& light = model_.lights[l];
     const std::string where = "extensions.KHR_lights_punctual." + at("lights", l);
-    PunctualLightDesc desc;
+    PunctualEmitter e;
     if (light.type == "point")
-      desc.kind = PunctualLightDesc::Kind::Point;
+      e.kind = PunctualEmitter::Kind::Point;
     else if (light.type == "spot")
-      desc.kind = PunctualLightDesc::Kind::Spot;
+      e.kind = PunctualEmitter::Kind::Spot;
     else if (light.type == "directional")
-      desc.kind = PunctualLightDesc::Kind::Directional;
+      e.kind = PunctualEmitter::Kind::Directional;
     else
       fail(where + ".type", "must be point, spot or directional");
     Color color(1.0f);
@@ -663,20 +661,20 @@ class GltfReader {
       };
       color = Color(channel(0), channel(1), channel(2));
     }
-    desc.intensity = color * float(checked(light.intensity, 0, kHugeValue, where + ".intensity"));
-    desc.position = world.point(Vec3(0.0f));
-    if (!isFinite(desc.position) || maxComponent(abs(desc.position)) > float(kMaxCoordinate))
+    e.intensity = color * float(checked(light.intensity, 0, kMaxSceneValue, where + ".intensity"));
+    e.position = world.point(Vec3(0.0f));
+    if (!isFinite(e.position) || maxComponent(abs(e.position)) > float(kMaxCoordinate))
       fail(place, "the light's position is beyond ±1e17");
     const Vec3 d = world.vector(Vec3(0, 0, -1));
     if (!(length(d) > 0) || !isFinite(d)) fail(place, "the light's transform is degenerate");
-    desc.direction = normalize(d);
-    if (desc.kind == PunctualLightDesc::Kind::Spot) {
-      desc.outerConeRadians =
+    e.direction = normalize(d);
+    if (e.kind == PunctualEmitter::Kind::Spot) {
+      e.outerConeRadians =
           float(checked(light.spot.outerConeAngle, 1e-6, M_PI / 2, where + ".spot.outerConeAngle"));
-      desc.innerConeRadians = float(checked(light.spot.innerConeAngle, 0, desc.outerConeRadians,
-                                            where + ".spot.innerConeAngle"));
+      e.innerConeRadians = float(checked(light.spot.innerConeAngle, 0, e.outerConeRadians,
+                                         where + ".spot.innerConeAngle"));
     }
-    scene_.punctualLights.push_back(desc);
+    scene_.lights.push_back(punctualLightDesc(e));
   }
 
   const tinygltf::Model& model_;

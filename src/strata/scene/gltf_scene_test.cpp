@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <variant>
 
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
@@ -79,7 +80,7 @@ TEST(Gltf, AGlbFileIsAScene) {
                                             "/scenes/textured-room-glb/textured-room.glb");
   EXPECT_EQ(scene.settings.width, 512);
   EXPECT_EQ(scene.settings.height, 512);
-  EXPECT_FALSE(scene.environment);
+  EXPECT_FALSE(scene.environment());
   EXPECT_TRUE(scene.warnings.empty());
   expectNear(scene.camera.position, {0.0f, 1.1f, 4.2f});
   const test::CliResult r = test::runStrata(
@@ -133,13 +134,13 @@ TEST(Gltf, TransformsCamerasAndPunctualLightsLandWhereGltfSays) {
   expectNear(normalize(scene.camera.lookAt - scene.camera.position), {0, 0, -1});
   EXPECT_NEAR(scene.camera.fovYDegrees, 0.5 * 180 / M_PI, 1e-4);
   EXPECT_EQ(scene.settings.width, 2 * scene.settings.height);
-  ASSERT_EQ(scene.punctualLights.size(), 2u);
-  const PunctualLightDesc& point = scene.punctualLights[0];
-  EXPECT_EQ(point.kind, PunctualLightDesc::Kind::Point);
+  ASSERT_EQ(scene.lights.size(), 2u);
+  ASSERT_TRUE(std::holds_alternative<PointLightDesc>(scene.lights[0]));
+  const PunctualEmitter& point = std::get<PointLightDesc>(scene.lights[0]).emitter;
   expectNear(point.position, {0, 3, 0});
   expectNear(point.intensity, {8, 4, 2});
-  const PunctualLightDesc& spot = scene.punctualLights[1];
-  EXPECT_EQ(spot.kind, PunctualLightDesc::Kind::Spot);
+  ASSERT_TRUE(std::holds_alternative<SpotLightDesc>(scene.lights[1]));
+  const PunctualEmitter& spot = std::get<SpotLightDesc>(scene.lights[1]).emitter;
   expectNear(spot.position, {1, 2, 3});
   expectNear(spot.direction, {-1, 0, 0});  // −z turned 90° about +y
   EXPECT_FLOAT_EQ(spot.innerConeRadians, 0.2f);

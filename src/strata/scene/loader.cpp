@@ -4,8 +4,10 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <memory>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -25,8 +27,6 @@
 namespace strata {
 
 namespace {
-
-constexpr double kHuge = 1e30;  // bound of directions and radiances (positions: kMaxCoordinate)
 
 CameraPose parsePose(const JsonNode& node) {
   return {node.at("position").vec3(-kMaxCoordinate, kMaxCoordinate),
@@ -115,118 +115,95 @@ void parseRender(const JsonNode& node, Settings& settings) {
   }
 }
 
-// The map of "environment": {"file": …}, read relative to the scene file and decoded (EXR, Radiance
-// .hdr, or PNG/JPEG taken as sRGB); every texel must be a radiance: finite and ≥ 0.
-std::shared_ptr<const Texture> readEnvironmentMap(const FileSource& files,
-                                                  const std::string& scenePath,
-                                                  const JsonNode& file) {
-  const std::string relative = file.string();
-  if (relative.empty()) file.fail("must name a file");
-  const std::string mapPath = resolveRelative(scenePath, relative);
-  TextureImage image;
-  try {
-    const std::string bytes = files.read(mapPath);
-    image = decodeTexture({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()},
-                          mapPath, /*srgb=*/true);
-  } catch (const InputError& e) {
-    file.fail(std::string("cannot read the map: ") + e.what());
-  }
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const Color& c = image.texels[size_t(y) * image.width + x].rgb;
-      if (!(isFinite(c) && minComponent(c) >= 0 && maxComponent(c) <= kHuge))
-        file.fail(mapPath + ": texel (" + std::to_string(x) + ", " + std::to_string(y) + ") is (" +
-                  std::to_string(c.x) + ", " + std::to_string(c.y) + ", " + std::to_string(c.z) +
-                  "): a radiance must be finite, >= 0 and at most 1e30");
-    }
-  // u repeats around the sphere; v stops at the poles.
-  return std::make_shared<const Texture>(std::move(image), TextureWrap::Repeat,
-                                         TextureWrap::ClampToEdge);
-}
-
-// Either a constant sky {"radiance": [r, g, b]} or a map {"file", "scale"?, "rotation_degrees"?}.
-EnvironmentDesc parseEnvironment(const FileSource& files, const std::string& scenePath,
-                                 const JsonNode& node) {
-  EnvironmentDesc environment;
-  if (node.has("radiance") && node.has("file"))
-    node.fail("give either \"radiance\" (a constant sky) or \"file\" (a map), not both");
-  if (node.has("radiance")) {
-    node.allowOnly({"radiance"});
-    environment.radiance = node.at("radiance").vec3(0.0f, kHuge);
-    return environment;
-  }
-  node.allowOnly({"file", "scale", "rotation_degrees"});
-  if (!node.has("file"))
-    node.fail("needs \"radiance\" [r, g, b] (a constant sky) or \"file\" (an equirectangular map)");
-  environment.map = readEnvironmentMap(files, scenePath, node.at("file"));
-  if (auto scale = node.find("scale")) {
-    environment.scale = float(scale->number(0, kHuge));
-    float brightest = 0;
-    for (int y = 0; y < environment.map->height(); ++y)
-      for (int x = 0; x < environment.map->width(); ++x)
-        brightest = std::max(brightest, maxComponent(environment.map->texel(x, y).rgb));
-    if (double(brightest) * environment.scale > kHuge)
-      scale->fail("times the map's brightest texel exceeds the radiance limit 1e30");
-  }
-  // Any finite angle; kept as its remainder of a full turn, which a float holds exactly enough.
-  if (auto rotation = node.find("rotation_degrees"))
-    environment.rotationDegrees = float(std::fmod(
-        rotation->number(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()),
-        360.0));
-  return environment;
-}
-
-// A material kind's parameters, read from its JSON object.
-class JsonMaterialReader : public MaterialReader {
+// A kind's parameters (core/parameter_reader.h), read from its JSON object; files are relative to
+// the scene file.
+class JsonParameterReader : public ParameterReader {
  public:
-  explicit JsonMaterialReader(const JsonNode& node) : node_(node) {}
+  JsonParameterReader(const JsonNode& node, const FileSource& files, const std::string& scenePath)
+      : node_(node), files_(files), scenePath_(scenePath) {}
+  bool has(std::string_view field) const override { return node_.has(std::string(field)); }
   Color color(std::string_view field, float min, float max) const override {
+    return node_.at(std::string(field)).vec3(min, max);
+  }
+  Vec3 vector(std::string_view field, double min, double max) const override {
     return node_.at(std::string(field)).vec3(min, max);
   }
   float number(std::string_view field, double min, double max) const override {
     return static_cast<float>(node_.at(std::string(field)).number(min, max));
   }
+  NamedFile file(std::string_view field, std::string_view what) const override {
+    const JsonNode name = node_.at(std::string(field));
+    if (name.string().empty()) name.fail("must name a file");
+    NamedFile file{resolveRelative(scenePath_, name.string()), {}};
+    try {
+      file.bytes = files_.read(file.path);
+    } catch (const InputError& e) {
+      name.fail("cannot read " + std::string(what) + ": " + e.what());
+    }
+    return file;
+  }
+  [[noreturn]] void fail(std::string_view field, const std::string& message) const override {
+    if (field.empty()) node_.fail(message);
+    node_.at(std::string(field)).fail(message);
+  }
 
  private:
   const JsonNode& node_;
+  const FileSource& files_;
+  const std::string& scenePath_;
 };
 
-// The kind named `type`, read by its own read(): the first alternative of MaterialKind whose
-// kName matches.
-template <size_t I = 0>
-std::optional<MaterialKind> readKind(const std::string& type, const JsonNode& node) {
-  if constexpr (I == std::variant_size_v<MaterialKind>) {
+// The alternative of the kind list `Kinds` (a variant: MaterialKind, LightDesc) whose kName is
+// `type`, read by its own read() from `node`, which may hold its kFields and `extraFields`.
+template <class Kinds, size_t I = 0>
+std::optional<Kinds> readKind(const std::string& type, const JsonNode& node,
+                              const ParameterReader& reader,
+                              std::initializer_list<const char*> extraFields) {
+  if constexpr (I == std::variant_size_v<Kinds>) {
     return std::nullopt;
   } else {
-    using K = std::variant_alternative_t<I, MaterialKind>;
-    if (type != K::kName) return readKind<I + 1>(type, node);
-    std::vector<const char*> allowed = {"type", "emission"};
+    using K = std::variant_alternative_t<I, Kinds>;
+    if (type != K::kName) return readKind<Kinds, I + 1>(type, node, reader, extraFields);
+    std::vector<const char*> allowed = extraFields;
     allowed.insert(allowed.end(), K::kFields.begin(), K::kFields.end());
     node.allowOnly(allowed);
-    return MaterialKind(K::read(JsonMaterialReader(node)));
+    return Kinds(K::read(reader));
   }
 }
 
-template <size_t... I>
-std::string kindNames(std::index_sequence<I...>) {
-  const std::string_view names[] = {std::variant_alternative_t<I, MaterialKind>::kName...};
-  std::string list;
-  for (size_t i = 0; i < std::size(names); ++i)
-    list += (i == 0 ? "" : i + 1 == std::size(names) ? " or " : ", ") + std::string(names[i]);
-  return list;
+// "a, b or c": the kind names of the kind list `Kinds`.
+template <class Kinds>
+std::string kindNames() {
+  return [&]<size_t... I>(std::index_sequence<I...>) {
+    const std::string_view names[] = {std::variant_alternative_t<I, Kinds>::kName...};
+    std::string list;
+    for (size_t i = 0; i < std::size(names); ++i)
+      list += (i == 0 ? "" : i + 1 == std::size(names) ? " or " : ", ") + std::string(names[i]);
+    return list;
+  }
+  (std::make_index_sequence<std::variant_size_v<Kinds>>());
 }
 
-Material parseMaterial(const std::string& name, const JsonNode& node) {
-  Material m;
-  m.name = name;
+// The kind named by the node's "type", or an error listing the kinds there are.
+template <class Kinds>
+Kinds readTypedKind(const JsonNode& node, const ParameterReader& reader, std::string_view what,
+                    std::initializer_list<const char*> extraFields) {
   const JsonNode type = node.at("type");
   const std::string t = type.string();
-  const std::optional<MaterialKind> kind = readKind(t, node);
+  const std::optional<Kinds> kind = readKind<Kinds>(t, node, reader, extraFields);
   if (!kind)
-    type.fail("unknown material type \"" + t + "\" (expected " +
-              kindNames(std::make_index_sequence<std::variant_size_v<MaterialKind>>()) + ")");
-  m.kind = *kind;
-  if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kHuge);
+    type.fail("unknown " + std::string(what) + " type \"" + t + "\" (expected " +
+              kindNames<Kinds>() + ")");
+  return *kind;
+}
+
+Material parseMaterial(const FileSource& files, const std::string& scenePath,
+                       const std::string& name, const JsonNode& node) {
+  Material m;
+  m.name = name;
+  m.kind = readTypedKind<MaterialKind>(node, JsonParameterReader(node, files, scenePath),
+                                       "material", {"type", "emission"});
+  if (auto emission = node.find("emission")) m.emission = emission->vec3(0.0f, kMaxSceneValue);
   return m;
 }
 
@@ -318,7 +295,7 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
 Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   const JsonNode root = JsonNode::parse(files.read(path), path);
   if (!root.isObject()) root.fail("a scene file must be a JSON object");
-  root.allowOnly({"camera", "film", "render", "materials", "shapes", "environment"});
+  root.allowOnly({"camera", "film", "render", "materials", "shapes", "environment", "lights"});
 
   Scene scene;
   scene.name = path;
@@ -326,11 +303,19 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   parseFilm(root.at("film"), scene.settings);
   parseRender(root.at("render"), scene.settings);
   scene.samplerGiven = root.at("render").has("sampler");
-  if (auto environment = root.find("environment"))
-    scene.environment = parseEnvironment(files, path, *environment);
+  // "environment": {…} is the sky alone, an environment light without its "type".
+  if (auto environment = root.find("environment")) {
+    const JsonParameterReader reader(*environment, files, path);
+    scene.lights.push_back(
+        *readKind<LightDesc>(std::string(EnvironmentDesc::kName), *environment, reader, {}));
+  }
+  if (auto lights = root.find("lights"))
+    for (const JsonNode& light : lights->elements())
+      scene.lights.push_back(readTypedKind<LightDesc>(
+          light, JsonParameterReader(light, files, path), "light", {"type"}));
   if (auto materials = root.find("materials"))
     for (const auto& [name, node] : materials->members())
-      scene.materials.push_back(parseMaterial(name, node));
+      scene.materials.push_back(parseMaterial(files, path, name, node));
   const size_t sceneMaterialCount = scene.materials.size();
   std::optional<GltfCamera> gltfCamera;
   if (auto shapes = root.find("shapes"))
@@ -375,10 +360,10 @@ Scene loadGltfAsScene(const FileSource& files, const std::string& path) {
   const float aspect = camera && camera->aspect > 0 ? camera->aspect : 1.0f;
   scene.settings.width = 512;
   scene.settings.height = std::clamp(int(std::lround(512 / aspect)), 1, kMaxFilmSide);
-  bool lit = !scene.punctualLights.empty();
+  bool lit = !scene.lights.empty();
   for (const Material& m : scene.materials) lit |= m.isEmissive();
   if (!lit) {
-    scene.environment = EnvironmentDesc{};
+    scene.lights.push_back(EnvironmentDesc{});
     scene.warnings.push_back(path + ": no lights: lit by a white sky of radiance 1");
   }
   return scene;

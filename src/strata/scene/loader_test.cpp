@@ -138,7 +138,7 @@ TEST(Loader, NormalsAndTextureCoordinates) {
   EXPECT_EQ(scene.mesh.uvIndices[2], (TriangleMesh::Corners{0, 2, 0}));
   EXPECT_FALSE(scene.mesh.hasUvs(3));
   EXPECT_EQ(scene.mesh.normalIndices[3], (TriangleMesh::Corners{1, 0, 1}));  // negative indices
-  EXPECT_EQ(scene.environment->radiance, Color(0.5f, 0.25f, 1));
+  EXPECT_EQ(scene.environment()->radiance, Color(0.5f, 0.25f, 1));
 
   auto error = [&](const std::string& obj) { return objSceneError(dir, obj); };
   const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";

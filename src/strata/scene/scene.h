@@ -1,6 +1,7 @@
 // The scene as loaded: camera, default render settings, materials and geometry in world space.
 // Plain data with no library types in it; render/render_scene.h builds what rendering needs
-// from it (the ray-query structure, the lights).
+// from it (the ray-query structure, the lights). The lights a file names are their kinds'
+// descriptions (lights/light_kinds.h); emissive shapes become area lights there.
 #pragma once
 
 #include <algorithm>
@@ -12,18 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "strata/core/parameter_reader.h"
 #include "strata/core/vec.h"
+#include "strata/lights/light_kinds.h"
 #include "strata/materials/material.h"
 #include "strata/settings/settings.h"
 #include "strata/textures/texture.h"
 
 namespace strata {
-
-// Positions (camera, look_at, sphere centres, mesh vertices) and radii are limited to this
-// magnitude: Embree refuses rays whose origin lies beyond about 1.8e18 (it asserts, and the
-// process aborts), and every hit point becomes a ray origin. With |centre| and radius both within
-// the limit, every surface point stays well inside Embree's range.
-inline constexpr double kMaxCoordinate = 1e17;
 
 // Motion. Everything that moves is defined over scene time [0, 1]: a shape translates linearly by
 // its `motion` from time 0 to time 1, the camera moves linearly from its pose to `end`. The
@@ -45,16 +42,6 @@ struct CameraDesc {
       std::nullopt;                         // the pose at time 1; none: the camera stands still
   float shutterOpen = 0, shutterClose = 1;  // 0 ≤ open ≤ close ≤ 1
 };
-
-// A triangle's corner texture coordinates; without the mesh's own, pbrt's default.
-using CornerUvs = std::array<Point2, 3>;
-inline constexpr CornerUvs kDefaultCornerUvs = {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
-// The uv at barycentrics (b1, b2) of corners 1 and 2: what SurfaceInteraction, the alpha test and
-// textured lights all evaluate, so they agree to the bit.
-inline Point2 interpolateUv(const CornerUvs& c, float b1, float b2) {
-  const float b0 = 1.0f - b1 - b2;
-  return {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2};
-}
 
 // Storage for vectors whose blocks are each followed by kPadding readable (zeroed) bytes: Embree
 // reads a mesh's positions where they lie (geometry/accel.cpp) and loads 16 bytes at the last
@@ -130,31 +117,6 @@ struct Sphere {
   Vec3 centerAt(float time) const { return center + motion * time; }
 };
 
-// The sky: radiance arriving from every direction no geometry blocks. Without a map it is the
-// constant `radiance`; with one, radiance(ω) = scale · map(ω), the map equirectangular (lat-long)
-// and turned by `rotationDegrees` about +y (lights/environment_light.h has the mapping).
-struct EnvironmentDesc {
-  explicit EnvironmentDesc(const Color& radiance = Color(1.0f)) : radiance(radiance) {}
-
-  Color radiance;
-  std::shared_ptr<const Texture> map;
-  float scale = 1;
-  float rotationDegrees = 0;
-};
-
-// A punctual light (KHR_lights_punctual): a delta light that only NEE can sample, since no ray
-// ever hits it (lights/punctual_light.h). Intensities are taken as radiometric: point and spot
-// give radiant intensity I (W/sr), a directional light the irradiance E (W/m²) it gives a surface
-// facing it.
-struct PunctualLightDesc {
-  enum class Kind { Point, Spot, Directional };
-  Kind kind = Kind::Point;
-  Vec3 position{0.0f};             // point, spot
-  Vec3 direction{0.0f, 0.0f, -1};  // spot, directional: unit, the way the light travels
-  Color intensity{1.0f};
-  float innerConeRadians = 0, outerConeRadians = kPi / 4;  // spot: full below inner, 0 past outer
-};
-
 struct Scene {
   std::string name;          // file path or built-in name, for messages and metadata
   uint64_t contentHash = 0;  // of every file the loader read: checkpoints refuse another scene
@@ -164,8 +126,15 @@ struct Scene {
   std::vector<Material> materials;
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
-  std::optional<EnvironmentDesc> environment;
-  std::vector<PunctualLightDesc> punctualLights;
+  // The lights that are not emissive shapes — the sky, punctual lights (lights/light_kinds.h) —
+  // in the order the file gives them.
+  std::vector<LightDesc> lights;
+  // The sky: the first environment among the lights, if any.
+  const EnvironmentDesc* environment() const {
+    for (const LightDesc& light : lights)
+      if (const auto* sky = std::get_if<EnvironmentDesc>(&light)) return sky;
+    return nullptr;
+  }
   // Image textures, which materials refer to by index (MaterialTextures); shared, since render
   // scenes of one study copy the scene.
   std::vector<std::shared_ptr<const Texture>> textures;

@@ -12,6 +12,7 @@
 // (metallic-roughness, normals, alpha) and float formats are taken as they are.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -60,6 +61,16 @@ class Texture {
   TextureImage image_;
   TextureWrap wrapU_ = TextureWrap::Repeat, wrapV_ = TextureWrap::Repeat;
 };
+
+// A triangle's corner texture coordinates; without the mesh's own, pbrt's default.
+using CornerUvs = std::array<Point2, 3>;
+inline constexpr CornerUvs kDefaultCornerUvs = {Point2{0, 0}, Point2{1, 0}, Point2{1, 1}};
+// The uv at barycentrics (b1, b2) of corners 1 and 2: what SurfaceInteraction, the alpha test and
+// textured lights all evaluate, so they agree to the bit.
+inline Point2 interpolateUv(const CornerUvs& c, float b1, float b2) {
+  const float b0 = 1.0f - b1 - b2;
+  return {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2};
+}
 
 // The sRGB transfer function and its inverse (IEC 61966-2-1).
 float srgbToLinear(float v);
