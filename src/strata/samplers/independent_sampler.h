@@ -19,6 +19,7 @@ class IndependentSampler {
   static constexpr std::string_view kDescription =
       "independent uniform random numbers in every dimension (no stratification)";
   static constexpr bool kFixedSpp = false;  // any spp, and a resume may raise it
+  static constexpr bool kBiased = false;
   static std::optional<std::string> configProblem(const SamplerConfig&) { return std::nullopt; }
 
   explicit IndependentSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}

@@ -11,6 +11,7 @@ std::vector<SamplerInfo> infos(std::index_sequence<I...>) {
   return {SamplerInfo{std::variant_alternative_t<I, AnySampler>::kName,
                       std::variant_alternative_t<I, AnySampler>::kDescription,
                       std::variant_alternative_t<I, AnySampler>::kFixedSpp,
+                      std::variant_alternative_t<I, AnySampler>::kBiased,
                       &std::variant_alternative_t<I, AnySampler>::configProblem}...};
 }
 

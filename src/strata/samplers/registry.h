@@ -20,6 +20,7 @@ using AnySampler = std::variant<IndependentSampler, StratifiedSampler, UnpaddedS
 struct SamplerInfo {
   std::string_view name, description;
   bool fixedSpp;  // its numbers depend on the spp (see SamplerConfig)
+  bool biased;    // on purpose: a teaching example (see SamplerConfig)
   // Why the sampler cannot render with a configuration (spp, resolution), if it cannot.
   std::optional<std::string> (*configProblem)(const SamplerConfig& config);
 };

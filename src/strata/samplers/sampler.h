@@ -55,7 +55,8 @@ constexpr Bounce bounce(int vertex) {
 // What a render asks of a sampler type when it makes one: samplers with strata need the spp, and
 // zsobol the resolution. A sampler whose numbers depend on the spp says so (kFixedSpp): a
 // checkpoint then records the spp and refuses a resume with another one (driver/checkpoint.h),
-// since its samples would differ.
+// since its samples would differ. A sampler that is biased on purpose (a teaching example of what
+// goes wrong) says so (kBiased): the unbiasedness tests expect it to fail, not to pass.
 struct SamplerConfig {
   uint64_t seed = 0;
   int spp = 1;
@@ -67,6 +68,7 @@ concept PixelSampler = std::copyable<S> &&
     requires(S s, const S c, Point2i p, uint64_t i, uint32_t d, const SamplerConfig& config) {
   S(config);
   { S::kFixedSpp } -> std::convertible_to<bool>;
+  { S::kBiased } -> std::convertible_to<bool>;
   // Why the sampler cannot render with this configuration (spp, resolution), if it cannot.
   { S::configProblem(config) } -> std::same_as<std::optional<std::string>>;
   s.startPixelSample(p, i);

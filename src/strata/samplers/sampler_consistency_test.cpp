@@ -87,7 +87,14 @@ double worstZ(const BlockEstimate& t, const BlockEstimate& r) {
 }
 
 const char* const kScenes[] = {"cornell-box", "veach-mis", "dof", "motion"};
-const char* const kSamplers[] = {"stratified", "sobol", "zsobol"};
+// Every registered sampler but the first (independent, the reference) and those biased on
+// purpose (stratified-unpadded, rejected below).
+const std::vector<std::string> kSamplers = [] {
+  std::vector<std::string> names;
+  for (const SamplerInfo& info : samplerInfos())
+    if (&info != &samplerInfos().front() && !info.biased) names.emplace_back(info.name);
+  return names;
+}();
 
 // The deliberately wrong twins, each rejected under each QMC sampler.
 struct Twin {
@@ -111,7 +118,7 @@ TEST(SamplerConsistency, CorrelatedSamplersConvergeToTheIndependentImage) {
   for (const char* name : kScenes) {
     const Scene scene = smallScene(name);
     const BlockEstimate reference = independentReference(scene);
-    for (const char* sampler : kSamplers) {
+    for (const std::string& sampler : kSamplers) {
       Settings settings = test::presetSettings(scene, "mis");
       settings.sampler = sampler;
       const double z = worstZ(replicates(scene, settings), reference);

@@ -61,6 +61,7 @@ class SobolSampler {
   static constexpr std::string_view kDescription =
       "Owen-scrambled Sobol points, padded per dimension pair (any spp, best at powers of two)";
   static constexpr bool kFixedSpp = false;
+  static constexpr bool kBiased = false;
   static std::optional<std::string> configProblem(const SamplerConfig&) { return std::nullopt; }
 
   explicit SobolSampler(const SamplerConfig& config) : seed_(mix64(config.seed)) {}

@@ -28,7 +28,8 @@ class StratifiedSamplerT {
       kPadded ? "jittered n x n strata in every dimension pair (spp = n^2), pairs decorrelated"
               : "teaching sampler: stratified, but the same stratum order in every dimension pair "
                 "(correlated, and biased where dimensions couple)";
-  static constexpr bool kFixedSpp = true;  // the strata are laid out for spp = n²
+  static constexpr bool kFixedSpp = true;    // the strata are laid out for spp = n²
+  static constexpr bool kBiased = !kPadded;  // where dimensions couple (the lecture's warning)
 
   // Why the spp cannot be used (it must be a square), naming the nearest valid values.
   static std::optional<std::string> configProblem(const SamplerConfig& config) {

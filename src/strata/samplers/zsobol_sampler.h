@@ -87,6 +87,7 @@ class ZSobolSampler {
       "Morton-ordered Owen-scrambled Sobol (Ahmed & Wonka 2020): blue-noise error across pixels; "
       "spp fixed in advance, best at powers of two";
   static constexpr bool kFixedSpp = true;
+  static constexpr bool kBiased = false;
   // Sobol's 32-bit generator matrices see 32 index bits: the Morton indices of the whole image
   // (its pixels padded to a power-of-two square, each pixel's spp to a power of two) must fit,
   // or distant pixels would share their points.
