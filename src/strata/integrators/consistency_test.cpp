@@ -13,6 +13,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include "strata/scene/loader.h"
 #include "strata/settings/presets.h"
@@ -28,57 +29,74 @@ constexpr int kBlock = 6;      // pixels per block side
 constexpr int kFilmSide = 12;  // so 2 × 2 blocks
 constexpr int kComparisonsPerImage = (kFilmSide / kBlock) * (kFilmSide / kBlock) * 3;
 
-struct TestScene {
-  const char* name;
-  Scene scene;
-  int referenceSpp;
-  int testSpp;
-};
-
 Scene shrink(Scene scene, int maxDepth) {
   scene.settings.width = scene.settings.height = kFilmSide;
   scene.settings.maxDepth = maxDepth;
   return scene;
 }
 
-std::vector<TestScene> testScenes() {
-  std::vector<TestScene> scenes;
-  scenes.push_back({"furnace", shrink(loadSceneByPathOrName("furnace"), 6), 8192, 2048});
-  scenes.push_back({"cornell-box", shrink(loadSceneByPathOrName("cornell-box"), 6), 16384, 1024});
-  // A glossy plate under two lights of very different size.
+// A glossy plate under two lights of very different size.
+Scene glossyTwoLights() {
   Scene glossy = shrink(loadSceneByPathOrName("two-lights"), 4);
   for (Material& m : glossy.materials)
     if (m.name == "floor") {
       m.kind = GlossyMaterial{Color(0.8f), 0.25f};
     }
   glossy.camera.lookAt = Vec3(1.5f, 0, 0);
-  scenes.push_back({"glossy-two-lights", glossy, 8192, 1024});
-  // The same under a blue sky: the environment light competes with the two area lights in light
-  // selection and under MIS.
-  Scene sky = glossy;
-  sky.lights = {EnvironmentDesc{Color(0.2f, 0.3f, 0.5f)}};
-  scenes.push_back({"glossy-two-lights-sky", sky, 8192, 1024});
-  scenes.push_back(
-      {"mirror-and-glass", shrink(loadSceneByPathOrName("cornell-spheres"), 8), 16384, 1024});
-  // Motion blur: a moving sphere light and a moving diffuse sphere (NEE aims at the light where it
-  // is at the path's time), and the two-lights plate with both quad lights moving.
-  scenes.push_back({"motion", shrink(loadSceneByPathOrName("motion"), 6), 16384, 1024});
-  Scene moving = glossy;
-  moving.mesh.motions.assign(moving.mesh.positions.size(), Vec3(0.0f));
-  for (size_t i = 0; i < moving.mesh.size(); ++i)
-    if (moving.materials[moving.mesh.materialIds[i]].isEmissive())
-      for (uint32_t v : moving.mesh.triangles[i]) moving.mesh.motions[v] = Vec3(0.6f, 0, 0.4f);
-  scenes.push_back({"two-lights-moving", moving, 8192, 1024});
-  // Many lights: 64 small quads of powers over three decades, some hidden (scene/many_lights.h).
-  scenes.push_back(
-      {"many-lights", shrink(loadSceneByPathOrName("many-lights:64"), 4), 16384, 1024});
-  // glTF: textured base colour and roughness, a normal map, an alpha mask, metal and glass, lit by
-  // an emission-textured panel (NEE looks up the texture at its sample) — and the same objects
-  // under the sun-and-sky map (importance-sampled environment).
-  scenes.push_back(
-      {"textured-room", shrink(loadSceneByPathOrName("textured-room"), 6), 16384, 1024});
-  scenes.push_back({"textured-sky", shrink(loadSceneByPathOrName("textured-sky"), 6), 16384, 1024});
-  return scenes;
+  return glossy;
+}
+
+// Each scene is made when its test runs (a test process runs one test).
+struct TestScene {
+  const char* name;
+  Scene (*make)();
+  int referenceSpp;
+  int testSpp;
+};
+
+const TestScene kScenes[] = {
+    {"furnace", [] { return shrink(loadSceneByPathOrName("furnace"), 6); }, 8192, 2048},
+    {"cornell_box", [] { return shrink(loadSceneByPathOrName("cornell-box"), 6); }, 16384, 1024},
+    {"glossy_two_lights", glossyTwoLights, 8192, 1024},
+    // The same under a blue sky: the environment light competes with the two area lights in light
+    // selection and under MIS.
+    {"glossy_two_lights_sky",
+     [] {
+       Scene sky = glossyTwoLights();
+       sky.lights = {EnvironmentDesc{Color(0.2f, 0.3f, 0.5f)}};
+       return sky;
+     },
+     8192, 1024},
+    {"mirror_and_glass", [] { return shrink(loadSceneByPathOrName("cornell-spheres"), 8); }, 16384,
+     1024},
+    // Motion blur: a moving sphere light and a moving diffuse sphere (NEE aims at the light where
+    // it is at the path's time), and the two-lights plate with both quad lights moving.
+    {"motion", [] { return shrink(loadSceneByPathOrName("motion"), 6); }, 16384, 1024},
+    {"two_lights_moving",
+     [] {
+       Scene moving = glossyTwoLights();
+       moving.mesh.motions.assign(moving.mesh.positions.size(), Vec3(0.0f));
+       for (size_t i = 0; i < moving.mesh.size(); ++i)
+         if (moving.materials[moving.mesh.materialIds[i]].isEmissive())
+           for (uint32_t v : moving.mesh.triangles[i]) moving.mesh.motions[v] = Vec3(0.6f, 0, 0.4f);
+       return moving;
+     },
+     8192, 1024},
+    // Many lights: 64 small quads of powers over three decades, some hidden (scene/many_lights.h).
+    {"many_lights", [] { return shrink(loadSceneByPathOrName("many-lights:64"), 4); }, 16384, 1024},
+    // glTF: textured base colour and roughness, a normal map, an alpha mask, metal and glass, lit
+    // by an emission-textured panel (NEE looks up the texture at its sample) — and the same
+    // objects under the sun-and-sky map (importance-sampled environment).
+    {"textured_room", [] { return shrink(loadSceneByPathOrName("textured-room"), 6); }, 16384,
+     1024},
+    {"textured_sky", [] { return shrink(loadSceneByPathOrName("textured-sky"), 6); }, 16384, 1024},
+};
+
+void PrintTo(const TestScene& scene, std::ostream* os) { *os << scene.name; }
+
+const TestScene& sceneNamed(std::string_view name) {
+  return *std::find_if(std::begin(kScenes), std::end(kScenes),
+                       [&](const TestScene& t) { return t.name == name; });
 }
 
 // A configuration: the switches applied to a scene's own settings.
@@ -144,25 +162,34 @@ double maxBlockZ(const Film& test, const Film& reference, std::string* where) {
   return std::fabs(r.worstZ);
 }
 
-TEST(Consistency, EveryConfigurationConvergesToTheReference) {
-  const std::vector<TestScene> scenes = testScenes();
-  const std::vector<Config> cfgs = configs();
-  const double z =
-      test::zThreshold(kAlpha, int(scenes.size() * cfgs.size()) * kComparisonsPerImage);
-  for (const TestScene& ts : scenes) {
-    const auto ref = test::renderScene(ts.scene, test::presetSettings(ts.scene, "reference"),
-                                       ts.referenceSpp, 0, 1000);
-    for (const Config& cfg : cfgs) {
-      Settings s = ts.scene.settings;
-      cfg.apply(s);
-      s.sampler = "independent";  // the z-test takes the film's s²/n: independent samples
-      const auto img = test::renderScene(ts.scene, s, ts.testSpp, 0, 1);
-      std::string where;
-      const double worst = maxBlockZ(img.film, ref.film, &where);
-      EXPECT_LT(worst, z) << ts.name << " / " << cfg.name << ": |z| = " << worst << " at " << where;
-    }
+// The threshold of every comparison in this file: Šidák over all scenes × configurations.
+double familyThreshold() {
+  return test::zThreshold(kAlpha,
+                          int(std::size(kScenes) * configs().size()) * kComparisonsPerImage);
+}
+
+// One test per scene (CTest runs them side by side), under the family's one budget.
+class Consistency : public testing::TestWithParam<TestScene> {};
+
+TEST_P(Consistency, EveryConfigurationConvergesToTheReference) {
+  const TestScene& ts = GetParam();
+  const Scene scene = ts.make();
+  const double z = familyThreshold();
+  const auto ref =
+      test::renderScene(scene, test::presetSettings(scene, "reference"), ts.referenceSpp, 0, 1000);
+  for (const Config& cfg : configs()) {
+    Settings s = scene.settings;
+    cfg.apply(s);
+    s.sampler = "independent";  // the z-test takes the film's s²/n: independent samples
+    const auto img = test::renderScene(scene, s, ts.testSpp, 0, 1);
+    std::string where;
+    const double worst = maxBlockZ(img.film, ref.film, &where);
+    EXPECT_LT(worst, z) << ts.name << " / " << cfg.name << ": |z| = " << worst << " at " << where;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Consistency, testing::ValuesIn(kScenes),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // The same test, on the scene where the reference is precise enough, must reject the twin.
 struct Twin {
@@ -176,16 +203,13 @@ void PrintTo(const Twin& twin, std::ostream* os) { *os << twin.name; }
 class WrongLightProbabilities : public testing::TestWithParam<Twin> {};
 
 TEST_P(WrongLightProbabilities, AreCaught) {
-  const std::vector<TestScene> scenes = testScenes();
-  const double z =
-      test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
-  const TestScene& furnace = scenes[0];
-  const auto ref =
-      test::renderScene(furnace.scene, test::presetSettings(furnace.scene, "reference"),
-                        furnace.referenceSpp, 0, 1000);
-  const auto img =
-      test::renderScene(furnace.scene, test::presetSettings(furnace.scene, GetParam().preset),
-                        furnace.testSpp, 0, 1, GetParam().make);
+  const double z = familyThreshold();
+  const TestScene& furnace = sceneNamed("furnace");
+  const Scene scene = furnace.make();
+  const auto ref = test::renderScene(scene, test::presetSettings(scene, "reference"),
+                                     furnace.referenceSpp, 0, 1000);
+  const auto img = test::renderScene(scene, test::presetSettings(scene, GetParam().preset),
+                                     furnace.testSpp, 0, 1, GetParam().make);
   std::string where;
   const double worst = maxBlockZ(img.film, ref.film, &where);
   EXPECT_GT(worst, z) << "the wrong twin went unnoticed: |z| = " << worst << " at " << where;
@@ -194,16 +218,13 @@ TEST_P(WrongLightProbabilities, AreCaught) {
 
 // A renderer that forgets that lights move (NEE, and every ray, sees the light at time 0) must
 // fail against the moving reference.
-TEST(Consistency, LightsFrozenAtTimeZeroAreRejected) {
-  const std::vector<TestScene> scenes = testScenes();
-  const double z =
-      test::zThreshold(kAlpha, int(scenes.size() * configs().size()) * kComparisonsPerImage);
-  const TestScene& motion = *std::find_if(scenes.begin(), scenes.end(), [](const TestScene& t) {
-    return std::string(t.name) == "motion";
-  });
-  const auto ref = test::renderScene(motion.scene, test::presetSettings(motion.scene, "reference"),
+TEST(ConsistencyTwin, LightsFrozenAtTimeZeroAreRejected) {
+  const double z = familyThreshold();
+  const TestScene& motion = sceneNamed("motion");
+  const Scene scene = motion.make();
+  const auto ref = test::renderScene(scene, test::presetSettings(scene, "reference"),
                                      motion.referenceSpp, 0, 1000);
-  Scene frozen = motion.scene;
+  Scene frozen = scene;
   for (Sphere& s : frozen.spheres)
     if (frozen.materials[s.materialId].isEmissive()) s.motion = Vec3(0.0f);
   const auto img =
