@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB_RECURSE STRATA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/strata/*_test.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 add_executable(strata_tests ${STRATA_TEST_SOURCES} support/chi2.cpp support/stats.cpp support/render.cpp
-               support/sky.cpp)
+               support/sky.cpp support/analytic_lights.cpp)
 target_include_directories(strata_tests PRIVATE "${CMAKE_SOURCE_DIR}")
 target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(strata_tests PRIVATE

@@ -14,8 +14,9 @@
 #include <functional>
 #include <string>
 
-#include "strata/settings/presets.h"
+#include "strata/lights/light_samplers.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
 #include "tests/support/wrong_light_samplers.h"
@@ -90,9 +91,10 @@ struct Config {
 std::vector<Config> configs() {
   std::vector<Config> out;
   out.push_back({"bsdf", [](Settings& s) { s = withPreset(s, "bsdf"); }});
-  for (const char* selection : {"uniform", "power", "bvh"}) {
+  // Every light sampler of the registry: a new one is in this test the day it is registered.
+  for (const LightSamplerInfo& info : lightSamplerInfos()) {
     // Light selection and the heuristic only matter with NEE.
-    const std::string select = selection;
+    const std::string select(info.name);
     out.push_back({"nee-" + select, [=](Settings& s) {
                      s = withPreset(s, "nee");
                      s.lightSelect = select;

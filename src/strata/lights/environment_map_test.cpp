@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "strata/lights/light_sampler.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/loader.h"
+#include "tests/support/analytic_lights.h"
 #include "tests/support/chi2.h"
 #include "tests/support/render.h"
 #include "tests/support/sky.h"
@@ -38,12 +40,27 @@ namespace {
 
 constexpr double kAlpha = 0.01;
 // Šidák over the χ² cases that must pass: importance and uniform sampling of the sun map.
-constexpr int kChi2Cases = 2;
-const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
-// …and over the renders that must agree with their closed form: the furnace's 5 cases × 2 scenes,
-// the hemisphere's 4 cases.
-constexpr int kRenderCases = 14;
-const double kRenderAlpha = test::sidakAlpha(kAlpha, kRenderCases);
+const test::Chi2Budget kChi2(kAlpha, {"env map importance", "env map uniform"});
+
+// …and over the renders that must agree with their closed form: the furnace's cases on its two
+// scenes (EnvironmentMapFurnace's two tests, a white sphere and a white plane), the hemisphere's
+// cases.
+struct RenderCase {
+  const char* preset;
+  EnvironmentSampling sampling;
+};
+constexpr RenderCase kFurnaceCases[] = {{"bsdf", EnvironmentSampling::Importance},
+                                        {"nee", EnvironmentSampling::Uniform},
+                                        {"nee", EnvironmentSampling::Importance},
+                                        {"mis", EnvironmentSampling::Uniform},
+                                        {"mis", EnvironmentSampling::Importance}};
+constexpr int kFurnaceScenes = 2;
+constexpr RenderCase kHemisphereCases[] = {{"nee", EnvironmentSampling::Uniform},
+                                           {"nee", EnvironmentSampling::Importance},
+                                           {"mis", EnvironmentSampling::Uniform},
+                                           {"mis", EnvironmentSampling::Importance}};
+const double kRenderAlpha = test::sidakAlpha(
+    kAlpha, kFurnaceScenes* int(std::size(kFurnaceCases)) + int(std::size(kHemisphereCases)));
 
 template <class Radiance>
 std::shared_ptr<const Texture> makeMap(int width, int height, Radiance radiance) {
@@ -238,14 +255,14 @@ const EnvironmentDesc kSunSky =
 TEST(EnvironmentMapChi2, ImportanceSamplingFollowsPdfLi) {
   const EnvironmentLight env(kSunSky, 1.0f, EnvironmentSampling::Importance);
   const test::Chi2Result r = chi2OfLight("env map importance", env, env);
-  EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+  EXPECT_TRUE(r.passes(kChi2.caseAlpha("env map importance"))) << r.describe();
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-4) << r.describe();
 }
 
 TEST(EnvironmentMapChi2, UniformSamplingFollowsPdfLi) {
   const EnvironmentLight env(kSunSky, 1.0f, EnvironmentSampling::Uniform);
   const test::Chi2Result r = chi2OfLight("env map uniform", env, env);
-  EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+  EXPECT_TRUE(r.passes(kChi2.caseAlpha("env map uniform"))) << r.describe();
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-4) << r.describe();
 }
 
@@ -309,11 +326,6 @@ TEST(EnvironmentMap, EmitsLightUnlessBlackOrScaledToZero) {
 
 // ---- renders against closed forms ---------------------------------------------------------------
 
-struct RenderCase {
-  const char* preset;
-  EnvironmentSampling sampling;
-};
-
 std::string caseName(const testing::TestParamInfo<RenderCase>& info) {
   return std::string(info.param.preset) + "_" +
          std::string(nameOf(kEnvironmentSamplingNames, info.param.sampling));
@@ -350,12 +362,7 @@ TEST_P(EnvironmentMapFurnace, WhitePlaneIsInvisible) {
   EXPECT_TRUE(test::resolvesRelativeError(r.film, kL, 0.01, kRenderAlpha));
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, EnvironmentMapFurnace,
-                         testing::Values(RenderCase{"bsdf", EnvironmentSampling::Importance},
-                                         RenderCase{"nee", EnvironmentSampling::Uniform},
-                                         RenderCase{"nee", EnvironmentSampling::Importance},
-                                         RenderCase{"mis", EnvironmentSampling::Uniform},
-                                         RenderCase{"mis", EnvironmentSampling::Importance}),
+INSTANTIATE_TEST_SUITE_P(Presets, EnvironmentMapFurnace, testing::ValuesIn(kFurnaceCases),
                          caseName);
 
 // L above the horizon, 0 below (8 × 4 texels: the horizon is the edge between rows 1 and 2), over
@@ -400,11 +407,7 @@ TEST(EnvironmentMapTwin, WithoutSinThetaItFailsTheHemisphereUnderNeeAndMis) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, EnvironmentMapHemisphere,
-                         testing::Values(RenderCase{"nee", EnvironmentSampling::Uniform},
-                                         RenderCase{"nee", EnvironmentSampling::Importance},
-                                         RenderCase{"mis", EnvironmentSampling::Uniform},
-                                         RenderCase{"mis", EnvironmentSampling::Importance}),
+INSTANTIATE_TEST_SUITE_P(Presets, EnvironmentMapHemisphere, testing::ValuesIn(kHemisphereCases),
                          caseName);
 
 // ---- the scene format ---------------------------------------------------------------------------

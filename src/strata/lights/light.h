@@ -15,7 +15,7 @@
 //   (lights/light_bounds.h); none for infinite lights.
 //
 // Kinds: triangle_light.h, sphere_light.h (area), environment_light.h (infinite),
-// punctual_light.h (delta). Each sampled one is χ²-tested in light_test.cpp (delta lights against
+// punctual_light.h (delta). Each sampled one is χ²-tested in NAME_test.cpp (delta lights against
 // their closed form). Adding one: its file, a line in RenderScene where the scene's lights are
 // made, its test.
 #pragma once

@@ -20,7 +20,7 @@
 // exact half vector of the closest direction measured worse, study_lights). A guess, not a bound,
 // so it is floored at 1e-2 (a sweep on veach-mis: docs/lights-study.md): a light the guess
 // undervalues keeps a fair chance, and every light keeps a positive one. strata's extension
-// (pbrt-v4's BVH has no BSDF term); light_test.cpp and the consistency suite check it stays
+// (pbrt-v4's BVH has no BSDF term); light_bvh_test.cpp and the consistency suite check it stays
 // unbiased, study_lights measures what it buys.
 #pragma once
 

@@ -12,7 +12,7 @@
 // a node whose children both have importance 0 — no light below can contribute — and then the
 // pick fails (nullopt; those lights have pmf 0): the pmfs sum to 1 − P(no pick). Unbiased (only
 // lights that cannot contribute are never picked); the lost fraction is wasted shadow-ray budget,
-// measured in light_test.cpp. O(depth) per pick and per pmf; memory: one node per light and per
+// measured in light_bvh_test.cpp. O(depth) per pick and per pmf; memory: one node per light and per
 // split (2N − 1 nodes of 56 bytes) plus an 8-byte trail and a light pointer per light.
 #pragma once
 

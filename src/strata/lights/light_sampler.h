@@ -4,7 +4,7 @@
 //
 // `sample(ctx, u)` draws from 64 random bits (sampleUniformIndex in sampling/warps.h), so that
 // pmf() is the probability of the pick to well below float resolution for any number of lights.
-// Kinds are chosen by name (lights/light_samplers.h): `uniform`, `power` (the light array).
+// The kinds, by name, are the registry's (lights/light_samplers.h).
 #pragma once
 
 #include <cstdint>

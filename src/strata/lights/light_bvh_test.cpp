@@ -1,0 +1,136 @@
+// The light BVH (lights/light_bvh.h) at 14 shading points of many-lights:200 under a sky: every
+// pick's pmf is pmf()'s to the bit, picks follow pmf (χ², "no pick" an outcome of its own), the
+// test tells the BVH from uniform and from a BVH that forgets the glossy lobe, and no light that
+// can light a point has pmf 0.
+#include "strata/lights/light_bvh.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strata/core/random.h"
+#include "strata/render/render_scene.h"
+#include "strata/sampling/warps.h"
+#include "strata/scene/loader.h"
+#include "tests/support/analytic_lights.h"
+#include "tests/support/stats.h"
+
+namespace strata {
+namespace {
+
+using test::frequencyChi2PValue;
+
+// many-lights:200 under a sky, with a light BVH: 200 quads (400 triangle lights) of powers over
+// three decades, facing down, sideways and up, some in an open box, plus the environment.
+struct BvhScene {
+  BvhScene() : rs(makeScene(), makeSettings()) {}
+  static Scene makeScene() {
+    Scene scene = loadSceneByPathOrName("many-lights:200");
+    scene.environment = EnvironmentDesc{Color(0.2f)};
+    return scene;
+  }
+  static Settings makeSettings() {
+    Settings s;
+    s.lightSelect = "bvh";
+    return s;
+  }
+  // Shading points across the room, with normals in every direction; every other one glossy (a
+  // sharp or a rough GGX lobe about a random mirror direction), which the BVH weighs by.
+  static std::vector<LightSampleContext> contexts() {
+    std::vector<LightSampleContext> out;
+    RandomStream r(5, 0, 0);
+    for (int i = 0; i < 12; ++i) {
+      const Vec3 p(-2.8f + 5.6f * r.get1D(), 0.05f + 2.9f * r.get1D(), -1.9f + 4.6f * r.get1D());
+      out.push_back({p, sampleUniformSphere(r.get2D()), 0});
+      if (i % 2 == 1)
+        out.back().lobe = {sampleUniformSphere(r.get2D()), i % 4 == 1 ? 0.005f : 0.1f};
+    }
+    out.push_back({{1.2f, 0.05f, -0.8f}, {0, 1, 0}, 0});   // inside the open box, on its floor
+    out.push_back({{0.0f, 2.995f, 0.0f}, {0, -1, 0}, 0});  // on the ceiling, among its lights
+    return out;
+  }
+  RenderScene rs;
+};
+
+// A node's bound is looser than its children's, so a walk can reach a node whose children both have
+// importance 0 (every light below is culled: none can contribute); that pick fails. So the pmfs sum
+// to 1 − P(no pick), and the counts are tested with "no pick" as one more outcome.
+TEST(LightBvh, PmfsAndNoPickSumToOneAndPicksFollowThemAtEveryShadingPoint) {
+  const BvhScene scene;
+  const LightSampler& bvh = scene.rs.lightSampler();
+  const LightList lights = scene.rs.lights();
+  const auto contexts = BvhScene::contexts();
+  const double alpha = test::sidakAlpha(0.01, int(contexts.size()));
+  int rejectedWrong = 0, glossy = 0, rejectedLobeless = 0;
+  double noPick = 0;
+  for (const LightSampleContext& ctx : contexts) {
+    std::vector<double> pmf(lights.size() + 1), uniform(lights.size() + 1);
+    double sum = 0;
+    for (const Light* l : lights) sum += pmf[l->index()] = bvh.pmf(ctx, *l);
+    EXPECT_LE(sum, 1 + 1e-5);
+    pmf.back() = std::max(0.0, 1 - sum);  // "no pick"
+    for (size_t i = 0; i < lights.size(); ++i) uniform[i] = sum / lights.size();
+    uniform.back() = pmf.back();
+    std::vector<double> count(lights.size() + 1, 0);
+    for (int k = 0; k < 200'000; ++k) {
+      RandomStream rs(77, k, 0);
+      const std::optional<SampledLight> s = bvh.sample(ctx, rs.getBits());
+      if (!s) {
+        count.back() += 1;
+        continue;
+      }
+      // The probability of the pick is the product of the branch probabilities taken, and pmf()
+      // replays it to the bit.
+      ASSERT_EQ(s->pmf, bvh.pmf(ctx, *s->light));
+      count[s->light->index()] += 1;
+    }
+    EXPECT_GT(frequencyChi2PValue(count, pmf, "bvh"), alpha);
+    noPick = std::max(noPick, pmf.back());
+    rejectedWrong += frequencyChi2PValue(count, uniform, "bvh against uniform (wrong)") < alpha;
+    if (ctx.lobe.alpha > 0) {  // wrong twin: the pmf of a BVH that forgets the lobe
+      LightSampleContext lobeless = ctx;
+      lobeless.lobe = {};
+      std::vector<double> wrong(lights.size() + 1);
+      double wrongSum = 0;
+      for (const Light* l : lights) wrongSum += wrong[l->index()] = bvh.pmf(lobeless, *l);
+      wrong.back() = std::max(0.0, 1 - wrongSum);
+      ++glossy;
+      rejectedLobeless += frequencyChi2PValue(count, wrong, "bvh without the lobe (wrong)") < alpha;
+    }
+  }
+  EXPECT_EQ(rejectedWrong, int(contexts.size())) << "the test must tell the BVH from uniform";
+  EXPECT_EQ(rejectedLobeless, glossy) << "the test must see the glossy lobe";
+  RecordProperty("worst_no_pick_probability", std::to_string(noPick));
+}
+
+// The importance is a bound: a light that can light the shading point (one of 64 points sampled on
+// it sends radiance there, |cos| at the receiver > 0) never gets pmf 0.
+TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
+  const BvhScene scene;
+  int lit = 0, culled = 0;
+  for (const LightSampleContext& ctx : BvhScene::contexts())
+    for (const Light* l : scene.rs.lights()) {
+      bool contributes = false;
+      for (int k = 0; k < 64 && !contributes; ++k) {
+        RandomStream r(3, k, l->index());
+        const std::optional<LightLiSample> s = l->sampleLi(ctx, r.get2D());
+        contributes = s && !isBlack(s->L) && std::fabs(dot(s->wi, ctx.n)) > 0;
+      }
+      const float pmf = scene.rs.lightSampler().pmf(ctx, *l);
+      if (contributes) {
+        ++lit;
+        EXPECT_GT(pmf, 0.0f) << "light " << l->index();
+      } else {
+        culled += pmf == 0;
+      }
+    }
+  EXPECT_GT(lit, 1000);
+  EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
+}
+
+}  // namespace
+}  // namespace strata
