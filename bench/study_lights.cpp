@@ -9,28 +9,37 @@
 // `independent` and `sobol` samples (veach.csv beside, plotted by scripts/plot-lights.py). Prints
 // Markdown. Not a test: run by hand (`make study-lights`), about 20 minutes on 2 cores.
 //
-//   strata_study_lights [--quick] [--only many|bvh|veach] [CSV_DIR]
+// `--only time` is issue 24's equal-time table: uniform, power, bvh and RIS over BVH candidates
+// on six scenes, each scene's own settings under `mis` with `independent` samples at ≤ 128 pixels
+// wide, efficiency = 1 / (relMSE × seconds) with the seconds each render measured (what the EXR's
+// `strata:seconds` holds, not the budget), median of 3 seeds at 2 s each; references (2048 spp,
+// bvh) are cached as EXRs in CSV_DIR so that two builds compare against the same ones.
+//
+//   strata_study_lights [--quick] [--only many|bvh|veach|time] [CSV_DIR]
 //
 // Every render: the `mis` preset, `independent` samples (the selectors alone), spherical
 // triangle sampling (the lights are small quads, often close to the surfaces they light: area
 // sampling's 1/d² would turn every selector's relMSE into a firefly lottery).
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "debiased_rel_mse.h"
+#include "strata/driver/renderer.h"
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
 #include "strata/image/compare.h"
-#include "strata/settings/presets.h"
+#include "strata/image/image.h"
 #include "strata/lights/light_bvh.h"
 #include "strata/render/render_scene.h"
-#include "strata/driver/renderer.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 
 using namespace strata;
 
@@ -140,6 +149,64 @@ void studyVeach(int k, const std::string& csvDir) {
   }
 }
 
+// Equal time, every built-in kind of scene: efficiency from measured seconds.
+void studyEqualTime(int k, const std::string& dir) {
+  const std::vector<Selector> selectors = {
+      {"uniform", "uniform", "power", 8, RisWeight::Talbot},
+      {"power", "power", "power", 8, RisWeight::Talbot},
+      {"bvh", "bvh", "power", 8, RisWeight::Talbot},
+      {"ris M=8 (bvh)", "ris", "bvh", 8, RisWeight::Talbot},
+  };
+  const char* scenes[] = {"cornell-box",          "veach-mis",
+                          "many-lights:1024",     "many-lights:16384",
+                          "many-lights-sun:1024", "textured-room"};
+  constexpr int kSeeds = 3;
+  const double budget = 2.0 / k;
+  std::ofstream csv(dir + "/equal-time.csv");
+  csv << "scene,selector,seed,spp,seconds,relmse,efficiency\n";
+  fmt::print(
+      "\n#### Equal time ({} s, median of {} seeds): efficiency = 1 / (relMSE × measured "
+      "seconds), and its ratio to `power`\n\n| scene | {} |\n|---|---|---|---|---|\n",
+      budget, kSeeds, "uniform | power | bvh | ris M=8 (bvh)");
+  for (const char* name : scenes) {
+    Scene scene = loadSceneByPathOrName(name);
+    const int shrink = (scene.settings.width + 128 * k - 1) / (128 * k);
+    scene.settings.width /= shrink;
+    scene.settings.height /= shrink;
+    auto settingsOf = [&](const Selector& s, int spp, int64_t seed) {
+      Settings settings = settingsFor(scene, s, spp, seed);
+      settings.triangleSampling = scene.settings.triangleSampling;  // the scene's own
+      return settings;
+    };
+    std::string slug = name;
+    std::replace(slug.begin(), slug.end(), ':', '-');
+    const std::string refPath = fmt::format("{}/reference-{}-{}.exr", dir, slug, k);
+    if (!std::filesystem::exists(refPath)) {
+      fmt::print(stderr, "{}: reference…\n", name);
+      writeExr(imageFromFilm(renderWith(scene, settingsOf(selectors[2], 2048 / k, 999)).film),
+               refPath);
+    }
+    const Image reference = readExr(refPath);
+    std::vector<double> median;
+    for (const Selector& s : selectors) {
+      std::vector<double> efficiency;
+      for (int seed = 1; seed <= kSeeds; ++seed) {
+        const Rendered t = renderWith(scene, settingsOf(s, kMaxSpp, seed), budget);
+        const double e = debiasedError(imageFromFilm(t.film), reference).relMse;
+        efficiency.push_back(e > 0 ? 1 / (e * t.stats.seconds) : 0);
+        csv << name << ',' << s.name << ',' << seed << ',' << t.stats.spp << ',' << t.stats.seconds
+            << ',' << e << ',' << efficiency.back() << '\n';
+      }
+      std::sort(efficiency.begin(), efficiency.end());
+      median.push_back(efficiency[kSeeds / 2]);
+    }
+    std::string row = fmt::format("| {} ", name);
+    for (double m : median) row += fmt::format("| {:.4g} ({:.2f}×) ", m, m / median[1]);
+    fmt::print("{}|\n", row);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +222,10 @@ int main(int argc, char** argv) {
       csvDir = arg;
   }
   const int k = quick ? 4 : 1;
+  if (only == "time") {
+    studyEqualTime(k, csvDir);
+    return 0;
+  }
   if (only.empty() || only == "veach") studyVeach(k, csvDir);
   std::vector<Selector> selectors = {
       {"uniform", "uniform", "power", 8, RisWeight::Talbot},
