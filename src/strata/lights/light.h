@@ -17,8 +17,8 @@
 //
 // Kinds: triangle_light.h, sphere_light.h (area: made from emissive shapes), and the kinds a scene
 // file names, listed in light_kinds.h: environment_light.h (infinite), punctual_light.h (delta).
-// Each sampled one is χ²-tested (delta lights against their closed form). Adding a kind: its file,
-// one entry in light_kinds.h, its test.
+// Each sampled one is χ²-tested in NAME_test.cpp (delta lights against their closed form). Adding a
+// kind: its file, one entry in light_kinds.h, its test.
 #pragma once
 
 #include <cstdint>
