@@ -10,8 +10,8 @@
 
 #include "strata/cli/progress.h"
 #include "strata/image/image.h"
-#include "strata/settings/presets.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 #include "tests/support/render.h"
 
 namespace strata {
@@ -20,23 +20,17 @@ namespace {
 using test::CliResult;
 CliResult run(std::vector<std::string> args) { return test::runStrata(std::move(args)); }
 
-const char* kCamera =
-    R"("camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40})";
-const char* kFilm = R"("film": {"width": 8, "height": 8})";
-const char* kRender = R"("render": {"spp": 1, "max_depth": 1})";
-const char* kMaterials = R"("materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}})";
-const char* kShapes = R"("shapes": [{"type": "obj", "file": "tri.obj", "material": "a"}])";
-
-std::string scene(const std::string& camera = kCamera, const std::string& film = kFilm,
-                  const std::string& render = kRender, const std::string& materials = kMaterials,
-                  const std::string& shapes = kShapes) {
-  return "{" + camera + ",\n" + film + ",\n" + render + ",\n" + materials + ",\n" + shapes + "}";
-}
+// A valid scene, so that each case's flags are what is wrong. Bad scene files are the corpus's
+// (tests/corpus/): one folder per case.
+const char* kScene = R"({"camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0],
+  "up": [0,1,0], "fov_y": 40}, "film": {"width": 8, "height": 8},
+  "render": {"spp": 1, "max_depth": 1},
+  "materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+  "shapes": [{"type": "obj", "file": "tri.obj", "material": "a"}]})";
 
 struct BadInput {
   const char* name;
-  std::string sceneJson;  // written to s.json; empty: not written
-  std::string objText;    // written to tri.obj
+  bool writeScene;  // false: s.json does not exist
   std::vector<std::string> extraArgs;
   std::string expected;  // substring of the one error line
 };
@@ -48,9 +42,8 @@ class CliBadInput : public testing::TestWithParam<BadInput> {};
 TEST_P(CliBadInput, ExitsWithCode2AndOneLineNamingThePlace) {
   const BadInput& c = GetParam();
   const std::string dir = test::makeTempDir();
-  if (!c.sceneJson.empty()) test::writeFile(dir + "/s.json", c.sceneJson);
-  test::writeFile(dir + "/tri.obj",
-                  c.objText.empty() ? "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n" : c.objText);
+  if (c.writeScene) test::writeFile(dir + "/s.json", kScene);
+  test::writeFile(dir + "/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   std::vector<std::string> args = {"render", dir + "/s.json", "-o", dir + "/out.exr", "--quiet"};
   args.insert(args.end(), c.extraArgs.begin(), c.extraArgs.end());
   const CliResult r = run(args);
@@ -65,184 +58,22 @@ TEST_P(CliBadInput, ExitsWithCode2AndOneLineNamingThePlace) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
     testing::Values(
-        BadInput{"missing_file", "", "", {}, "s.json: no such file"},
-        BadInput{"malformed_json",
-                 "{\n  \"camera\": {,\n}",
-                 "",
-                 {},
-                 "s.json: line 2, column 14: invalid JSON"},
-        BadInput{"truncated_json", scene().substr(0, 60), "", {}, "invalid JSON"},
-        BadInput{
-            "not_an_object", "[1, 2]", "", {}, "top level: a scene file must be a JSON object"},
-        BadInput{"unknown_top_field",
-                 "{\"bogus\": 1, " + scene().substr(1),
-                 "",
-                 {},
-                 "s.json: bogus: unknown field"},
-        BadInput{
-            "unknown_camera_field",
-            scene(
-                R"("camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov": 40})"),
-            "",
-            {},
-            "camera.fov: unknown field"},
-        BadInput{
-            "missing_fov",
-            scene(
-                R"("camera": {"type": "perspective", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0]})"),
-            "",
-            {},
-            "camera: missing required field \"fov_y\""},
-        BadInput{
-            "unknown_camera_type",
-            scene(
-                R"("camera": {"type": "fisheye", "position": [0,0,5], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40})"),
-            "",
-            {},
-            "camera.type: unknown camera type"},
-        BadInput{
-            "camera_looks_at_itself",
-            scene(
-                R"("camera": {"type": "perspective", "position": [0,0,0], "look_at": [0,0,0], "up": [0,1,0], "fov_y": 40})"),
-            "",
-            {},
-            "camera.look_at: must differ"},
-        BadInput{"wrong_type",
-                 scene(kCamera, R"("film": {"width": "wide", "height": 8})"),
-                 "",
-                 {},
-                 "film.width: must be a whole number, not a string"},
-        BadInput{"zero_film",
-                 scene(kCamera, R"("film": {"width": 0, "height": 8})"),
-                 "",
-                 {},
-                 "film.width: must lie in [1, 16384]"},
-        BadInput{"absurd_film",
-                 scene(kCamera, R"("film": {"width": 16384, "height": 16384})"),
-                 "",
-                 {},
-                 "film: film of 16384x16384 pixels exceeds"},
-        BadInput{"huge_number",
-                 scene(kCamera, R"("film": {"width": 1e300, "height": 8})"),
-                 "",
-                 {},
-                 "film.width: must be a whole number"},
-        BadInput{"negative_spp",
-                 scene(kCamera, kFilm, R"("render": {"spp": -1, "max_depth": 1})"),
-                 "",
-                 {},
-                 "render.spp: must lie in"},
-        BadInput{"absurd_depth",
-                 scene(kCamera, kFilm, R"("render": {"spp": 1, "max_depth": 100000})"),
-                 "",
-                 {},
-                 "render.max_depth: must lie in"},
-        BadInput{"negative_albedo",
-                 scene(kCamera, kFilm, kRender,
-                       R"("materials": {"a": {"type": "diffuse", "albedo": [0.5, -0.5, 0.5]}})"),
-                 "",
-                 {},
-                 "materials.a.albedo[1]: must lie in [0, 1]"},
-        BadInput{"albedo_above_one",
-                 scene(kCamera, kFilm, kRender,
-                       R"("materials": {"a": {"type": "diffuse", "albedo": [1.5, 0.5, 0.5]}})"),
-                 "",
-                 {},
-                 "materials.a.albedo[0]: must lie in [0, 1]"},
-        BadInput{
-            "negative_emission",
-            scene(
-                kCamera, kFilm, kRender,
-                R"("materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5], "emission": [-1, 0, 0]}})"),
-            "",
-            {},
-            "materials.a.emission[0]: must lie in"},
-        BadInput{"short_vector",
-                 scene(kCamera, kFilm, kRender,
-                       R"("materials": {"a": {"type": "diffuse", "albedo": [0.5, 0.5]}})"),
-                 "",
-                 {},
-                 "materials.a.albedo: must be an array of 3 numbers"},
-        BadInput{"unknown_material_type",
-                 scene(kCamera, kFilm, kRender,
-                       R"("materials": {"a": {"type": "velvet", "albedo": [0.5, 0.5, 0.5]}})"),
-                 "",
-                 {},
-                 "materials.a.type: unknown material type \"velvet\""},
-        BadInput{"missing_shape_material",
-                 scene(kCamera, kFilm, kRender, kMaterials,
-                       R"("shapes": [{"type": "obj", "file": "tri.obj", "material": "b"}])"),
-                 "",
-                 {},
-                 "shapes[0].material: no material named \"b\""},
-        BadInput{"missing_obj",
-                 scene(kCamera, kFilm, kRender, kMaterials,
-                       R"("shapes": [{"type": "obj", "file": "nope.obj"}])"),
-                 "",
-                 {},
-                 "shapes[0].file: cannot read the mesh"},
-        BadInput{"unknown_shape_type",
-                 scene(kCamera, kFilm, kRender, kMaterials, R"("shapes": [{"type": "torus"}])"),
-                 "",
-                 {},
-                 "shapes[0].type: unknown shape type \"torus\""},
-        BadInput{"usemtl_undefined",
-                 scene(kCamera, kFilm, kRender, kMaterials,
-                       R"("shapes": [{"type": "obj", "file": "tri.obj"}])"),
-                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl nowhere\nf 1 2 3\n",
-                 {},
-                 "tri.obj: line 4: material 'nowhere'"},
-        BadInput{"face_without_material",
-                 scene(kCamera, kFilm, kRender, kMaterials,
-                       R"("shapes": [{"type": "obj", "file": "tri.obj"}])"),
-                 "",
-                 {},
-                 "tri.obj: line 4: face without a material"},
-        BadInput{"obj_index_out_of_range",
-                 scene(),
-                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n",
-                 {},
-                 "tri.obj: line 4: vertex index 7 is out of range"},
-        BadInput{"obj_negative_index",
-                 scene(),
-                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -9\n",
-                 {},
-                 "tri.obj: line 4: vertex index -9 is out of range"},
-        BadInput{"obj_zero_index",
-                 scene(),
-                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
-                 {},
-                 "tri.obj: line 4: vertex index 0"},
-        BadInput{"missing_mtl",
-                 scene(kCamera, kFilm, kRender, kMaterials,
-                       R"("shapes": [{"type": "obj", "file": "tri.obj"}])"),
-                 "mtllib gone.mtl\nv 0 0 0\n",
-                 {},
-                 "tri.obj: line 1: cannot read the material library 'gone.mtl'"},
-        BadInput{"unknown_builtin", "", "", {}, "no such file"},
+        BadInput{"missing_file", false, {}, "s.json: no such file"},
         BadInput{"bad_output_extension",
-                 scene(),
-                 "",
+                 true,
                  {"-o", "/tmp/x.jpg"},
                  "x.jpg: unknown output format '.jpg'"},
-        BadInput{"spp_flag_out_of_range", scene(), "", {"--spp", "0"}, "command line: --spp"},
+        BadInput{"spp_flag_out_of_range", true, {"--spp", "0"}, "command line: --spp"},
+        BadInput{"width_flag_not_a_number", true, {"--width", "big"}, "command line: --width"},
         BadInput{
-            "width_flag_not_a_number", scene(), "", {"--width", "big"}, "command line: --width"},
-        BadInput{"unknown_integrator",
-                 scene(),
-                 "",
-                 {"--integrator", "magic"},
-                 "command line: --integrator"},
+            "unknown_integrator", true, {"--integrator", "magic"}, "command line: --integrator"},
         BadInput{"zsobol_without_spp_under_a_budget",
-                 scene(),
-                 "",
+                 true,
                  {"--sampler", "zsobol", "--time-budget", "1", "--width", "256", "--height", "256"},
                  "render.spp: 16777216 spp: the zsobol sampler needs spp x pixels <= 2^32"},
-        BadInput{
-            "zero_replicates", scene(), "", {"--replicates", "0"}, "command line: --replicates"},
+        BadInput{"zero_replicates", true, {"--replicates", "0"}, "command line: --replicates"},
         BadInput{"replicates_with_a_budget",
-                 scene(),
-                 "",
+                 true,
                  {"--replicates", "2", "--time-budget", "1"},
                  "command line: --time-budget excludes --replicates"}),
     [](const auto& info) { return std::string(info.param.name); });
@@ -315,22 +146,38 @@ TEST(Cli, ReplicatesAreRecorded) {
 // value — the effective ones, not only the preset's name.
 TEST(Cli, MetadataRoundTripsEverySetting) {
   const std::string dir = test::makeTempDir();
-  const CliResult r = run({"render",       "cornell-box",
-                           "--spp",        "3",
-                           "--width",      "8",
-                           "--height",     "6",
-                           "--quiet",      "--integrator",
-                           "nee",          "--mis",
-                           "power",        "--light-select",
-                           "uniform",      "--triangle-sampling",
-                           "spherical",    "--no-rr",
-                           "--directions", "uniform",
-                           "--max-depth",  "5",
-                           "--seed",       "7",
-                           "--sampler",    "independent",
-                           "--env-sampling", "uniform",
-                           "-o",           dir + "/m.exr",
-                           "--stats",      dir + "/m.json"});
+  const CliResult r = run({"render",
+                           "cornell-box",
+                           "--spp",
+                           "3",
+                           "--width",
+                           "8",
+                           "--height",
+                           "6",
+                           "--quiet",
+                           "--integrator",
+                           "nee",
+                           "--mis",
+                           "power",
+                           "--light-select",
+                           "uniform",
+                           "--triangle-sampling",
+                           "spherical",
+                           "--no-rr",
+                           "--directions",
+                           "uniform",
+                           "--max-depth",
+                           "5",
+                           "--seed",
+                           "7",
+                           "--sampler",
+                           "independent",
+                           "--env-sampling",
+                           "uniform",
+                           "-o",
+                           dir + "/m.exr",
+                           "--stats",
+                           dir + "/m.json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   Settings expected = withPreset(loadSceneByPathOrName("cornell-box").settings, "nee");
   expected.sampler = "independent";  // not the preset's sobol: the flag must win
