@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "strata/core/hash.h"
 #include "strata/integrators/path_integrator.h"
@@ -17,6 +18,15 @@ namespace strata {
 int samplesInPass(int passIndex, int done, int target, int maxPerPass) {
   const int doubling = passIndex < 30 ? (1 << passIndex) : maxPerPass;
   return std::min({doubling, maxPerPass, target - done});
+}
+
+int plannedSamplesInPass(int passIndex, int done, int target, int maxPerPass, double secondsLeft,
+                         double secondsPerSpp) {
+  const int wanted = samplesInPass(passIndex, done, target, maxPerPass);
+  if (secondsLeft <= 0) return 0;
+  if (secondsPerSpp <= 0) return wanted;
+  const double fit = std::max(1.0, std::floor(secondsLeft / secondsPerSpp));
+  return fit < wanted ? int(fit) : wanted;
 }
 
 namespace {
@@ -95,35 +105,52 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
   const int width = film.width(), height = film.height();
   constexpr int kTile = 16;
   auto stopRequested = [&] { return options.stop && options.stop->load(); };
+  const double budget = options.timeBudgetSeconds;
+  std::atomic<bool> budgetSpent{false};
+  // Checked before every tile: tiles of a pass still running when the budget ends are skipped.
+  auto tileMayStart = [&] {
+    if (stopRequested() || budgetSpent.load(std::memory_order_relaxed)) return false;
+    if (budget > 0 && elapsed() >= budget) {
+      budgetSpent = true;
+      return false;
+    }
+    return true;
+  };
 
   PassCounters counters;
   counters.firstDropped.pixels = uint64_t(width) * height;
   RenderStats stats;
   stats.threads = threads;
   int done = static_cast<int>(film.minSamples());
-  for (int pass = 0; done < settings.spp && !stopRequested(); ++pass) {
+  double secondsPerSpp = 0;  // the last full pass's, for sizing the next one to the budget
+  for (int pass = 0; done < settings.spp && !stopRequested() && !budgetSpent; ++pass) {
     const double now = elapsed();
-    if (options.timeBudgetSeconds > 0 && pass > 0 && now >= options.timeBudgetSeconds) {
-      stats.budgetExhausted = true;
+    const int samples =
+        budget > 0 ? plannedSamplesInPass(pass, done, settings.spp, options.maxSamplesPerPass,
+                                          budget - now, secondsPerSpp)
+                   : samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
+    if (samples == 0) {
+      budgetSpent = true;
       break;
     }
     stats.lastPassStartSeconds = now;
-    const uint64_t target =
-        done + samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
+    const uint64_t target = uint64_t(done) + uint64_t(samples);
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
-            if (!stopRequested())
+            if (tileMayStart())
               renderTile(tile, width, target, integrator, sampler, film, counters, progress);
           },
           tbb::simple_partitioner());
     });
+    secondsPerSpp = (elapsed() - now) / samples;
     done = static_cast<int>(film.minSamples());
     if (progress) progress->sppDone = done;
     if (options.afterPass) options.afterPass(film);
   }
   stats.interrupted = stopRequested() && done < settings.spp;
+  stats.budgetExhausted = budgetSpent && done < settings.spp;
   stats.spp = done;
   stats.sppMax = static_cast<int>(film.maxSamples());
   stats.samples = counters.samples;

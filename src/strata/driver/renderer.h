@@ -5,8 +5,13 @@
 // schedule, and across stop and resume: every pixel simply continues from its own next sample index
 // (PixelStats::nextSample).
 //
-// A render stops early, between tiles, when `stop` is set (SIGINT), or between passes when the
-// time budget is spent. Every pixel is then still an unbiased estimate of its own samples.
+// A render stops early, between tiles, when `stop` is set (SIGINT) or its time budget is spent.
+// A budget is kept rather than overrun by up to a whole pass: each pass after the first is sized
+// from the previous one's measured seconds per spp to fit in the time left (planPassSamples), and
+// a tile not yet started when the budget runs out is left for good (a pass cut short is what a
+// slow first pass or a misjudged rate costs). Every pixel is then still an unbiased estimate of
+// its own samples, each a pure function of (seed, pixel, sample index): the same budget may reach
+// different spp, never different numbers for a sample.
 #pragma once
 
 #include <atomic>
@@ -23,7 +28,7 @@ namespace strata {
 struct RenderControl {
   int threads = 0;  // 0: all cores
   int maxSamplesPerPass = 64;
-  double timeBudgetSeconds = 0;                // 0: none; else no new pass starts after it
+  double timeBudgetSeconds = 0;                // 0: none; else the render ends by it (above)
   const std::atomic<bool>* stop = nullptr;     // set by a signal handler: abandon remaining tiles
   std::function<void(const Film&)> afterPass;  // e.g. periodic checkpoints
 };
@@ -53,6 +58,13 @@ struct RenderStats {
 
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.
 int samplesInPass(int passIndex, int done, int target, int maxPerPass);
+
+// Pass k under a time budget: samplesInPass, but no more samples per pixel than fit in
+// `secondsLeft` at `secondsPerSpp` (the last pass's seconds over its spp; 0 before any pass has
+// been measured) — and at least 1 while any time is left, a last pass the deadline cuts at a tile
+// boundary, so the budget is used to its end. 0 once no time is left.
+int plannedSamplesInPass(int passIndex, int done, int target, int maxPerPass, double secondsLeft,
+                         double secondsPerSpp);
 
 // The sampler the settings name, configured with their spp and resolution and with the seed of
 // `replicate`: replicate 0 is the settings' seed itself, replicate k > 0 a hash of (seed, k) —

@@ -21,6 +21,52 @@ TEST(Renderer, PassesDoubleUpToTheCapAndHitTheTarget) {
   EXPECT_EQ(passes, (std::vector<int>{1, 2, 4, 8, 16, 32, 64, 64, 9}));
 }
 
+// A budget is a promise (issue 23: --time-budget 4 took 8 s): at a steady rate, the planned
+// passes end within one spp's time of the budget, where doubling alone overran it by a whole pass.
+TEST(Renderer, PlannedPassesFitTheBudgetAtTheMeasuredRate) {
+  const double secondsPerSpp = 0.13, budget = 4;  // 512² of the Cornell box on two cores
+  double now = 0;
+  int done = 0;
+  std::vector<int> passes;
+  for (int k = 0;; ++k) {
+    const int n =
+        plannedSamplesInPass(k, done, kMaxSpp, 64, budget - now, k == 0 ? 0 : secondsPerSpp);
+    if (n == 0) break;
+    passes.push_back(n);
+    // The renderer's tile check ends the last pass at the deadline.
+    now = std::min(budget, now + n * secondsPerSpp);
+    done += n;
+  }
+  // 1 + 2 + 4 + 8 spp end at 1.95 s; 15 more fit in the 2.05 s left (doubling: 16, to 4.03 s,
+  // or at a slightly faster rate 32, to twice the budget); one spp is cut at the deadline.
+  EXPECT_EQ(passes, (std::vector<int>{1, 2, 4, 8, 15, 1}));
+  int full = 0;
+  for (size_t i = 0; i + 1 < passes.size(); ++i) full += passes[i];
+  EXPECT_LE(full * secondsPerSpp, budget) << "every pass but the last fits whole";
+  EXPECT_EQ(plannedSamplesInPass(5, 31, kMaxSpp, 64, 0.5, secondsPerSpp), 3);
+  EXPECT_EQ(plannedSamplesInPass(5, 31, kMaxSpp, 64, 0.05, secondsPerSpp), 1);
+  EXPECT_EQ(plannedSamplesInPass(5, 31, kMaxSpp, 64, 0, secondsPerSpp), 0);
+  EXPECT_EQ(plannedSamplesInPass(5, 31, 40, 64, 100, secondsPerSpp), 9) << "the spp target";
+}
+
+// The budget ends a pass between tiles: a budget shorter than the first pass leaves pixels
+// without samples rather than running the pass to its end.
+TEST(Renderer, TheBudgetStopsAPassBetweenTiles) {
+  Scene scene = loadSceneByPathOrName("cornell-box");
+  scene.settings.width = 256;
+  scene.settings.height = 256;
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.spp = 64;
+  const RenderScene rs(std::move(scene), settings);
+  Film film(256, 256);
+  RenderControl control;
+  control.timeBudgetSeconds = 1e-6;  // shorter than any tile of 256 paths
+  const RenderStats stats = render(rs, film, control);
+  EXPECT_TRUE(stats.budgetExhausted);
+  EXPECT_EQ(film.minSamples(), 0u);
+  EXPECT_LT(stats.samples, uint64_t(256) * 256);
+}
+
 // Same seed, different thread counts: every pixel's statistics must be identical to the bit.
 TEST(Renderer, ImageIsBitIdenticalForAnyThreadCount) {
   Scene scene = loadSceneByPathOrName("cornell-box");

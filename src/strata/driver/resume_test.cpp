@@ -211,7 +211,7 @@ TEST(TimeBudget, NoPassStartsAfterTheBudget) {
   const auto stats = nlohmann::json::parse(std::ifstream(dir + "/t.json"));
   EXPECT_TRUE(stats["time_budget_exhausted"].get<bool>());
   EXPECT_LT(stats["last_pass_start_seconds"].get<double>(), 1.0);
-  EXPECT_GE(stats["render_seconds"].get<double>(), 1.0);
+  EXPECT_GE(stats["total_seconds"].get<double>(), 1.0);  // the budget is the run's
   EXPECT_GT(stats["spp"].get<int>(), 0);
 }
 
