@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -11,14 +13,18 @@
 
 namespace strata {
 
+std::string temporaryPathFor(const std::string& path) {
+  const std::filesystem::path target(path);
+  return (target.parent_path() /
+          (".strata-tmp-" + std::to_string(getpid()) + "-" + target.filename().string()))
+      .string();
+}
+
 void writeAtomically(const std::string& path,
                      const std::function<void(const std::string&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  // The extension stays last so that libraries choosing a codec by extension still see it.
-  const std::string temp = (target.parent_path() / (".strata-tmp-" + std::to_string(getpid()) +
-                                                    "-" + target.filename().string()))
-                               .string();
+  const std::string temp = temporaryPathFor(path);
   try {
     write(temp);
   } catch (...) {
@@ -36,10 +42,14 @@ void writeAtomically(const std::string& path,
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
   writeAtomically(path, [&](const std::string& temp) {
+    errno = 0;
     std::ofstream out(temp, std::ios::binary);
     out << content;
     out.close();
-    if (!out) throw InputError(path, "", "cannot write the output file");
+    if (!out)
+      throw InputError(path, "",
+                       std::string("cannot write the output file") +
+                           (errno ? std::string(" (") + std::strerror(errno) + ")" : ""));
   });
 }
 

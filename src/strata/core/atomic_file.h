@@ -8,6 +8,10 @@
 
 namespace strata {
 
+// The temporary name a write of `path` goes through: `.strata-tmp-PID-NAME` beside it (the
+// extension last, for libraries that pick a codec by it). The CLI's signal handler removes it.
+std::string temporaryPathFor(const std::string& path);
+
 // Calls write(tempPath) and renames tempPath to path; removes the temporary file if write throws.
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
 

@@ -10,11 +10,14 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStdIO.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <exception>
+#include <fstream>
 
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
@@ -76,9 +79,23 @@ void writeExr(const Image& image, const std::string& path) {
       Imf::FrameBuffer fb;
       insertSlices(fb, kChannels, image.rgb.data(), image.width);
       if (withVariance) insertSlices(fb, kVarianceChannels, image.variance.data(), image.width);
-      Imf::OutputFile file(temp.c_str(), header);
-      file.setFrameBuffer(fb);
-      file.writePixels(image.height);
+      // strata opens the file, so that a failure names the OS's reason and not the temporary
+      // name (OpenEXR's message would).
+      auto failed = [&] {
+        return InputError(path, "", std::string("cannot write EXR (") + std::strerror(errno) + ")");
+      };
+      std::ofstream stream(temp, std::ios::binary);
+      if (!stream) throw failed();
+      {
+        Imf::StdOFStream out(stream, path.c_str());
+        Imf::OutputFile file(out, header);
+        file.setFrameBuffer(fb);
+        file.writePixels(image.height);
+      }  // the file's destructor writes the line offsets
+      stream.close();
+      if (!stream) throw failed();
+    } catch (const InputError&) {
+      throw;
     } catch (const std::exception& e) {
       throw InputError(path, "", std::string("cannot write EXR: ") + e.what());
     }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "strata/image/film.h"
+#include "strata/image/tone_map.h"
 
 namespace strata {
 
@@ -25,13 +26,17 @@ struct Image {
 // A film's pixel means and the variances of those means (no metadata).
 Image imageFromFilm(const Film& film);
 
-// Chooses the format by the file's extension: .exr, .png, .pfm. Throws InputError otherwise.
-void writeImage(const Image& image, const std::string& path);
+// A path's extension in lower case (".PNG" is a PNG).
+std::string lowercaseExtension(const std::string& path);
+
+// Chooses the format by the file's extension, in any case: .exr, .png, .pfm. Throws InputError
+// otherwise. `display` shapes only the PNG (tone_map.h); EXR and PFM hold the linear values.
+void writeImage(const Image& image, const std::string& path, const DisplayTransform& display = {});
 // Reads an EXR written by strata (or any RGB EXR); throws InputError naming the file.
 Image readExr(const std::string& path);
 
 void writeExr(const Image& image, const std::string& path);
-void writePng(const Image& image, const std::string& path);
+void writePng(const Image& image, const std::string& path, const DisplayTransform& display = {});
 void writePfm(const Image& image, const std::string& path);
 
 }  // namespace strata
