@@ -47,10 +47,22 @@ set_target_properties(strata_lib PROPERTIES UNITY_BUILD ${STRATA_UNITY_LIB})
 target_include_directories(strata_lib PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_compile_options(strata_lib PUBLIC -Wall -Wextra)
 target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
-# Only the two files that run a script see the source tree's path, so a build in another checkout
-# of the same sources recompiles (and ccache misses) only them.
-set_source_files_properties(src/strata/cli/study_command.cpp src/strata/cli/mc_command.cpp
-  PROPERTIES COMPILE_DEFINITIONS STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+# --version: the commit (regenerated at every build, rewritten only when it changes), the build
+# type and the versions of the libraries strata was built with.
+add_custom_target(strata_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/strata_commit.h -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/strata_commit.h)
+add_dependencies(strata_lib strata_git_commit)
+# Only cli.cpp sees these, so the other files' flags (and their ccache entries) stay as they are.
+set_source_files_properties(src/strata/cli/cli.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${CMAKE_BINARY_DIR}/generated" COMPILE_DEFINITIONS
+  "STRATA_BUILD_INFO=\"${CMAKE_BUILD_TYPE} build, Embree ${embree_VERSION}, oneTBB ${TBB_VERSION}, OpenEXR ${OpenEXR_VERSION}\"")
+
+# The scripts are found beside the binary (cli/python_script.h): in the build tree through this
+# link to the source tree's scripts/, installed in share/strata/scripts.
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/share/strata")
+file(CREATE_LINK "${CMAKE_SOURCE_DIR}/scripts" "${CMAKE_BINARY_DIR}/share/strata/scripts" SYMBOLIC)
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
@@ -58,6 +70,23 @@ target_link_libraries(strata_lib
 
 add_executable(strata src/strata/cli/main.cpp)
 target_link_libraries(strata PRIVATE strata_lib)
+
+# `make install` (PREFIX): the binary, the scripts it runs, the docs, the man page and the bash and
+# zsh completions (generated from the command definitions by `strata docs`). Relocatable: the binary finds
+# its scripts in ../share/strata/scripts beside itself (cli/python_script.h), so the prefix and
+# the source tree may move.
+add_custom_command(TARGET strata POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DOUT=${CMAKE_BINARY_DIR}/share
+          -P ${CMAKE_SOURCE_DIR}/cmake/CommandDocs.cmake
+  COMMENT "The man page and shell completions (strata docs)")
+install(TARGETS strata RUNTIME DESTINATION bin)
+install(FILES ${CMAKE_BINARY_DIR}/share/man/man1/strata.1 DESTINATION share/man/man1)
+install(FILES ${CMAKE_BINARY_DIR}/share/bash-completion/completions/strata
+        DESTINATION share/bash-completion/completions)
+install(FILES ${CMAKE_BINARY_DIR}/share/zsh/site-functions/_strata DESTINATION share/zsh/site-functions)
+install(FILES scripts/plot-mc.py scripts/study-report.py DESTINATION share/strata/scripts)
+install(FILES README.md DESTINATION share/doc/strata)
+install(DIRECTORY docs/ DESTINATION share/doc/strata/docs)
 
 if(STRATA_BUILD_TESTS)
   enable_testing()

@@ -4,8 +4,9 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SPP ?= 64
+PREFIX ?= /usr/local
 
-.PHONY: run test build deps bench bench-cycles bench-load study study-presets study-samplers study-lights gallery clean format
+.PHONY: run test build install deps bench bench-budget bench-cycles bench-load study study-presets study-samplers study-lights gallery clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -20,6 +21,10 @@ run: build
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The binary, the scripts it runs and the docs under $(PREFIX) (bin/, share/strata/, share/doc/).
+install: build
+	@cmake --install $(BUILD) --prefix $(PREFIX)
 
 bench: build
 	@$(BUILD)/bench/strata_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true $(BENCH_ARGS)
@@ -54,6 +59,12 @@ study-lights: build
 # sample (median of 5) and resident bytes a triangle (bench/load-bench.sh; about 2 minutes).
 bench-load: build
 	@BUILD=$(BUILD) bash bench/load-bench.sh
+
+# Issue 23's budget table: --time-budget 1, 4, 20 s at 128² and 512², requested against wall
+# time, and start-up and first-sample time (bench/budget-bench.sh; about 3 minutes, twice that
+# with BEFORE=path/to/another/strata).
+bench-budget: build
+	@BUILD=$(BUILD) bash bench/budget-bench.sh
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

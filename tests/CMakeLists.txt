@@ -20,6 +20,15 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^strata [0-
 add_test(NAME cli.bad_input_exits_2
          COMMAND sh -c "$<TARGET_FILE:strata> render does-not-exist.json; test $? -eq 2")
 
+# `make install` into a temporary prefix, which is then moved: the installed binary runs the
+# plot and report scripts (`mc -o`, `study`) from beside itself, with no path of this tree in it.
+add_test(NAME install.relocatable
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+
+# The generated bash completion is valid bash.
+add_test(NAME docs.bash_completion_parses
+         COMMAND bash -n ${CMAKE_BINARY_DIR}/share/bash-completion/completions/strata)
+
 # The house rule of the README's Layout: no include runs from a lower floor to a higher one.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME house.no_include_runs_upward

@@ -4,8 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "strata/cli/command_docs.h"
 #include "strata/cli/mc_command.h"
 #include "strata/cli/output_path.h"
 #include "strata/cli/render_command.h"
@@ -16,9 +20,13 @@
 #include "strata/image/image.h"
 #include "strata/scene/builtin_scenes.h"
 #include "strata/scene/printable.h"
+#include "strata_commit.h"  // STRATA_GIT_COMMIT, generated (cmake/GitCommit.cmake)
 
 #ifndef STRATA_VERSION
 #define STRATA_VERSION "0.0.0"
+#endif
+#ifndef STRATA_BUILD_INFO
+#define STRATA_BUILD_INFO "unknown build"
 #endif
 
 namespace strata {
@@ -27,7 +35,7 @@ namespace {
 
 int compareCommand(const std::string& testPath, const std::string& referencePath,
                    const std::string& heatmapPath) {
-  if (!heatmapPath.empty()) checkOutputPath(heatmapPath, kImageExtensions);
+  if (!heatmapPath.empty()) checkOutputPath(heatmapPath, {".png"});
   const Image test = readExr(testPath);
   const Image reference = readExr(referencePath);
   const ImageComparison c = compareImages(test, reference, testPath);
@@ -44,12 +52,53 @@ int compareCommand(const std::string& testPath, const std::string& referencePath
   return kExitOk;
 }
 
+// CLI11's messages in strata's words, each naming the flag, the value and what is allowed
+// (issue 23: "The following arguments were not expected: 1 --max-depth", "abc not in range",
+// "Check maybe value in {none->0,…} OR {0,1,2} FAILED").
+std::string parseErrorText(const CLI::ParseError& e, const std::string& command) {
+  const std::string what = e.what();
+  std::smatch m;
+  static const std::regex range(R"((\S+): Value (.*) not in range (\S+) to (\S+))");
+  static const std::regex members(R"((\S+): (.*) not in \{(.*)\})");
+  static const std::regex mapped(R"((\S+): Check (.*) value in \{(.*)\} OR \{.*\} FAILED)");
+  static const std::regex missing(R"((\S+): \d+ required \S+ (?:in \[(.*)\] )?missing)");
+  static const std::regex extras(R"(The following arguments? (?:was|were) not expected: (.*))");
+  if (std::regex_match(what, m, range))
+    return fmt::format("{}: must be a number from {} to {}, got '{}'", m[1].str(), m[3].str(),
+                       m[4].str(), printable(m[2].str()));
+  if (std::regex_match(what, m, members) || std::regex_match(what, m, mapped)) {
+    std::string allowed;  // "none->0,balance->1" or "mis,nee": the names
+    std::stringstream list(m[3].str());
+    for (std::string item; std::getline(list, item, ',');)
+      allowed += (allowed.empty() ? "" : ", ") + item.substr(0, item.find("->"));
+    return fmt::format("{}: unknown value '{}' (allowed: {})", m[1].str(), printable(m[2].str()),
+                       allowed);
+  }
+  if (std::regex_match(what, m, missing))
+    return fmt::format(
+        "{}: needs a value{}", m[1].str(),
+        m[2].matched ? " (from " + std::regex_replace(m[2].str(), std::regex(" - "), " to ") + ")"
+                     : "");
+  if (std::regex_match(what, m, extras)) {
+    // CLI11 lists them last first.
+    std::vector<std::string> words;
+    std::stringstream list(m[1].str());
+    for (std::string w; list >> w;) words.insert(words.begin(), w);
+    std::string text;
+    for (const std::string& w : words) text += (text.empty() ? "'" : " '") + printable(w) + "'";
+    return fmt::format("unexpected argument{} {} (see 'strata {}--help')",
+                       words.size() > 1 ? "s" : "", text, command.empty() ? "" : command + " ");
+  }
+  return printable(what);
+}
+
 }  // namespace
 
 int runCli(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   CLI::App app{"strata — a path tracer for studying variance reduction in Monte Carlo rendering"};
-  app.set_version_flag("--version", std::string("strata ") + STRATA_VERSION);
+  app.set_version_flag("-V,--version", fmt::format("strata {} (commit {}, {})", STRATA_VERSION,
+                                                   STRATA_GIT_COMMIT, STRATA_BUILD_INFO));
   app.require_subcommand(1);
 
   RenderArgs args;
@@ -62,6 +111,14 @@ int runCli(int argc, char** argv) {
   addVerifyCommand(app, verifyArgs);
   StudyArgs studyArgs;
   addStudyCommand(app, studyArgs);
+
+  std::string docsKind;
+  app.add_subcommand("docs",
+                     "print the man page (man) or a shell completion script (bash, zsh), "
+                     "generated from these command definitions; make install installs them")
+      ->add_option("kind", docsKind, "man | bash | zsh")
+      ->required()
+      ->check(CLI::IsMember({"man", "bash", "zsh"}));
 
   std::string compareTest, compareReference, heatmapPath;
   CLI::App* compare = app.add_subcommand(
@@ -103,7 +160,9 @@ int runCli(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "strata: error: command line: {}\n", e.what());
+    std::string command;
+    for (const CLI::App* sub : app.get_subcommands()) command = sub->get_name();
+    fmt::print(stderr, "strata: error: command line: {}\n", parseErrorText(e, command));
     return kExitBadInput;
   }
 
@@ -112,6 +171,13 @@ int runCli(int argc, char** argv) {
       for (const std::string& name : builtinSceneNames()) fmt::print("{}\n", name);
       fmt::print("many-lights:N  (generated: N small lights, 1 <= N <= 65536)\n");
       fmt::print("many-lights-sun:N  (the same plus one large bright light)\n");
+      return kExitOk;
+    }
+    if (app.got_subcommand("docs")) {
+      if (docsKind == "man")
+        fmt::print("{}", manPage(app, std::string("strata ") + STRATA_VERSION));
+      if (docsKind == "bash") fmt::print("{}", bashCompletion(app, builtinSceneNames()));
+      if (docsKind == "zsh") fmt::print("{}", zshCompletion(app, builtinSceneNames()));
       return kExitOk;
     }
     if (app.got_subcommand("mc")) return mcCommand(mcArgs);

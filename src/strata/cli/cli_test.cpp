@@ -3,12 +3,14 @@
 #include "strata/cli/cli.h"
 
 #include <gtest/gtest.h>
+#include <stb/stb_image.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "strata/cli/progress.h"
+#include "strata/core/error.h"
 #include "strata/image/image.h"
 #include "strata/scene/loader.h"
 #include "strata/settings/presets.h"
@@ -70,7 +72,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"zsobol_without_spp_under_a_budget",
                  true,
                  {"--sampler", "zsobol", "--time-budget", "1", "--width", "256", "--height", "256"},
-                 "render.spp: 16777216 spp: the zsobol sampler needs spp x pixels <= 2^32"},
+                 "--time-budget: the zsobol sampler fixes its spp in advance (needs spp x pixels "
+                 "<= 2^32"},
         BadInput{"zero_replicates", true, {"--replicates", "0"}, "command line: --replicates"},
         BadInput{"replicates_with_a_budget",
                  true,
@@ -248,9 +251,10 @@ TEST(Cli, MessagesANewUserMeets) {
 
   const CliResult unknown = run({"nosuch"});
   EXPECT_EQ(unknown.code, kExitBadInput);
-  EXPECT_NE(unknown.err.find(
-                "unknown command 'nosuch' (commands: render, scenes, mc, verify, study, compare)"),
-            std::string::npos)
+  EXPECT_NE(
+      unknown.err.find(
+          "unknown command 'nosuch' (commands: render, scenes, mc, verify, study, docs, compare)"),
+      std::string::npos)
       << unknown.err;
 }
 
@@ -292,6 +296,19 @@ TEST(Cli, ProgressOfATimeBudgetIsTime) {
   EXPECT_DOUBLE_EQ(fraction, 0.5);
 }
 
+// The live bar fits the terminal: at 60 columns and narrower it must not wrap (a wrapped line
+// is a new line at every redraw).
+TEST(Cli, TheProgressBarFitsTheTerminal) {
+  const std::string text = " 42.0%  1.7s of 4.0s budget  12 spp  ETA 2.3s  1.97 M samples/s";
+  for (int columns : {10, 40, 60, 80, 100, 200}) {
+    const std::string line = progressBarLine(text, 0.42, columns);
+    EXPECT_LE(int(line.size()), columns - 1) << columns;
+  }
+  EXPECT_EQ(progressBarLine(text, 0.5, 200).substr(0, 32),
+            "[" + std::string(15, '#') + std::string(15, '.') + "]");
+  EXPECT_NE(progressBarLine(text, 0.5, 80).find(text), std::string::npos);
+}
+
 TEST(Cli, WritesAllImageFormatsAndStats) {
   const std::string dir = test::makeTempDir();
   const CliResult r = run({"render", "furnace", "--spp", "2", "--quiet", "-o", dir + "/f.exr", "-o",
@@ -302,6 +319,174 @@ TEST(Cli, WritesAllImageFormatsAndStats) {
   // PFM: header + 32×32 float RGB.
   EXPECT_EQ(std::filesystem::file_size(dir + "/f.pfm"),
             std::string("PF\n32 32\n-1\n").size() + 32 * 32 * 12);
+}
+
+// An output that cannot be written is refused before the render, not after it (issue 23:
+// `-o /proc/x.exr` rendered for 31 s and then failed): a render of a million spp exits 2 at once,
+// naming the user's path and the OS's reason, for the image, the stats and the checkpoint alike.
+TEST(Cli, AnUnwritableOutputIsRefusedBeforeTheRender) {
+  const std::string dir = test::makeTempDir();
+  const std::vector<std::vector<std::string>> cases = {
+      {"-o", "/proc/x.exr"}, {"--stats", "/proc/x.json"}, {"--checkpoint", "/proc/x.ckpt"}};
+  for (const std::vector<std::string>& flag : cases) {
+    std::vector<std::string> args = {"render",  "cornell-box", "--spp",        "1000000",
+                                     "--quiet", "-o",          dir + "/ok.exr"};
+    args.insert(args.end(), flag.begin(), flag.end());
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, kExitBadInput) << r.err;
+    EXPECT_NE(r.err.find("strata: error: " + flag[1] +
+                         ": cannot create a file in the output directory (No such file or "
+                         "directory)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// A write that still fails at the end says why (strerror) under the user's name, never the
+// temporary one.
+TEST(Cli, AFailedImageWriteNamesTheOutputAndTheReason) {
+  Image image;
+  image.width = image.height = 2;
+  image.rgb.assign(12, 0.5f);
+  for (const std::string path : {"/proc/x.exr", "/proc/x.png", "/proc/x.pfm"}) {
+    try {
+      writeImage(image, path);
+      ADD_FAILURE() << path << " written";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": cannot write", 0), 0u) << what;
+      EXPECT_NE(what.find("No such file or directory"), std::string::npos) << what;
+      EXPECT_EQ(what.find(".strata-tmp"), std::string::npos) << what;
+    }
+  }
+}
+
+// --size N is the film's longer side, and --width or --height alone keeps the scene's aspect
+// (issue 23: --width 192 on veach-mis, 768×512, gave 192×512).
+TEST(Cli, SizeAndASingleSideKeepTheAspect) {
+  const std::string dir = test::makeTempDir();
+  auto filmOf = [&](std::vector<std::string> flags) {
+    std::vector<std::string> args = {"render",      "veach-mis", "--spp", "1",           "--quiet",
+                                     "--max-depth", "1",         "-o",    dir + "/v.exr"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    EXPECT_EQ(run(args).code, kExitOk);
+    const Image image = readExr(dir + "/v.exr");
+    return std::pair(image.width, image.height);
+  };
+  EXPECT_EQ(filmOf({"--size", "48"}), std::pair(48, 32));
+  EXPECT_EQ(filmOf({"--width", "48"}), std::pair(48, 32));
+  EXPECT_EQ(filmOf({"--height", "16"}), std::pair(24, 16));
+  EXPECT_EQ(filmOf({"--width", "10", "--height", "20"}), std::pair(10, 20));
+  const CliResult both = run({"render", "veach-mis", "--size", "48", "--width", "10"});
+  EXPECT_EQ(both.code, kExitBadInput);
+  EXPECT_NE(both.err.find("--size"), std::string::npos) << both.err;
+}
+
+// --exposure and --tone-map shape the PNG only (issue 23: the furnace PNG was all white): the EXR
+// keeps the same linear pixels.
+TEST(Cli, ExposureAndToneMapShapeThePngNotTheExr) {
+  const std::string dir = test::makeTempDir();
+  auto render = [&](const std::string& name, std::vector<std::string> flags) {
+    std::vector<std::string> args = {"render",
+                                     "furnace",
+                                     "--spp",
+                                     "2",
+                                     "--quiet",
+                                     "-o",
+                                     dir + "/" + name + ".exr",
+                                     "-o",
+                                     dir + "/" + name + ".png"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    EXPECT_EQ(run(args).code, kExitOk);
+    int w = 0, h = 0, n = 0;
+    unsigned char* png = stbi_load((dir + "/" + name + ".png").c_str(), &w, &h, &n, 3);
+    double mean = 0;
+    for (int i = 0; i < w * h * 3; ++i) mean += png[i] / double(w * h * 3);
+    stbi_image_free(png);
+    return std::pair(readExr(dir + "/" + name + ".exr").rgb, mean);
+  };
+  const auto [plainExr, plainPng] = render("plain", {});
+  const auto [darkExr, darkPng] = render("dark", {"--exposure", "-2"});
+  const auto [acesExr, acesPng] = render("aces", {"--tone-map", "aces"});
+  EXPECT_EQ(plainExr, darkExr);
+  EXPECT_EQ(plainExr, acesExr);
+  EXPECT_GT(plainPng, 250) << "the furnace is lit to about 1: white when clamped";
+  EXPECT_LT(darkPng, 200);
+  EXPECT_LT(acesPng, 250);
+  const CliResult bad = run({"render", "furnace", "--tone-map", "reinhard"});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_NE(bad.err.find("--tone-map"), std::string::npos) << bad.err;
+}
+
+// Issue 23's smaller ones: .PNG is a PNG; --heatmap writes PNG only; no empty out/ after an
+// error; --checkpoint-every without a checkpoint warns; a budget without --spp requests no spp
+// (not the internal ceiling 16777216); a smaller --spp on resume says it renders nothing.
+TEST(Cli, TheSmallerOnesFromTheTrial) {
+  const std::string dir = test::makeTempDir();
+  EXPECT_EQ(run({"render", "furnace", "--spp", "1", "--quiet", "-o", dir + "/f.PNG", "-o",
+                 dir + "/f.exr"})
+                .code,
+            kExitOk);
+  EXPECT_GT(std::filesystem::file_size(dir + "/f.PNG"), 0u);
+  const CliResult heatmap =
+      run({"compare", dir + "/f.exr", dir + "/f.exr", "--heatmap", dir + "/h.exr"});
+  EXPECT_EQ(heatmap.code, kExitBadInput);
+  EXPECT_NE(heatmap.err.find("h.exr: unknown output format '.exr' (use .png)"), std::string::npos)
+      << heatmap.err;
+
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  const CliResult failed = run({"render", "furnace", "--quiet", "--resume", "none.ckpt"});
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(failed.code, kExitBadInput);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << "an empty out/ left after an error";
+
+  const CliResult every = run({"render", "furnace", "--spp", "1", "--quiet", "--checkpoint-every",
+                               "5", "-o", dir + "/e.exr"});
+  EXPECT_NE(every.err.find("warning: --checkpoint-every does nothing without --checkpoint"),
+            std::string::npos)
+      << every.err;
+
+  ASSERT_EQ(
+      run({"render", "furnace", "--width", "8", "--height", "8", "--time-budget", "0.2", "--quiet",
+           "-o", dir + "/b.exr", "--stats", dir + "/b.json", "--checkpoint", dir + "/b.ckpt"})
+          .code,
+      kExitOk);
+  EXPECT_EQ(readExr(dir + "/b.exr").metadata.count("spp_requested"), 0u);
+  std::ifstream in(dir + "/b.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_TRUE(stats.at("spp_requested").is_null());
+  const CliResult smaller = run({"render", "furnace", "--width", "8", "--height", "8", "--spp", "1",
+                                 "--quiet", "--resume", dir + "/b.ckpt", "-o", dir + "/r.exr"});
+  EXPECT_EQ(smaller.code, kExitOk) << smaller.err;
+  EXPECT_NE(smaller.err.find("--spp 1 asks for no more: nothing is rendered"), std::string::npos)
+      << smaller.err;
+}
+
+// CLI11's raw messages, as issue 23 met them, in strata's words: each names the flag, the value
+// and what is allowed; -V prints the version with the commit, build type and library versions.
+TEST(Cli, CommandLineErrorsNameTheFlagTheValueAndWhatIsAllowed) {
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"render", "furnace", "1", "--max-depth"}, "--max-depth: needs a value (from 0 to 1024)"},
+      {{"render", "furnace", "--spp", "abc"}, "--spp: must be a number from 1 to"},
+      {{"render", "furnace", "--mis", "maybe"},
+       "--mis: unknown value 'maybe' (allowed: none, balance, power)"},
+      {{"render", "furnace", "--integrator", "magic"},
+       "--integrator: unknown value 'magic' (allowed: mis, nee, bsdf, reference)"},
+      {{"render", "furnace", "extra1", "extra2"},
+       "unexpected arguments 'extra1' 'extra2' (see 'strata render --help')"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, kExitBadInput);
+    EXPECT_NE(r.err.find("strata: error: command line: " + expected), std::string::npos) << r.err;
+  }
+  const CliResult version = run({"-V"});
+  EXPECT_EQ(version.code, kExitOk) << version.err;
+  for (const char* part : {"strata ", "commit ", " build", "Embree ", "oneTBB ", "OpenEXR "})
+    EXPECT_NE(version.out.find(part), std::string::npos) << version.out;
 }
 
 TEST(Cli, HelpAndVersionSucceed) {

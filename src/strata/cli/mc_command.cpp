@@ -3,11 +3,11 @@
 #include <fmt/core.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 
 #include "strata/cli/cli.h"
 #include "strata/cli/output_path.h"
+#include "strata/cli/python_script.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
 #include "strata/lab/mc.h"
@@ -47,20 +47,17 @@ void printTable(const McExperiment& e) {
 
 // The plot: scripts/plot-mc.py reads the CSV and writes the PNG, both through temporary files.
 void plot(const McExperiment& e, const std::string& path) {
-  const std::string script = std::string(STRATA_SCRIPTS_DIR) + "/plot-mc.py";
-  if (!std::filesystem::exists(script))
-    throw InputError(path, "", "cannot plot: " + script + " not found (run from the source tree)");
+  const std::string script = scriptPath("plot-mc.py");
   const std::string csv = path + ".csv.tmp";
   writeFileAtomically(csv, csvOf(e));
-  writeAtomically(path, [&](const std::string& temp) {
-    const std::string command = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script, csv, temp);
-    const int status = std::system(command.c_str());
-    if (status != 0) {
-      std::filesystem::remove(csv);
-      throw InputError(path, "",
-                       "the plot script failed (is python3-matplotlib installed? make deps)");
-    }
-  });
+  try {
+    writeAtomically(path, [&](const std::string& temp) {
+      runPythonScript(script, {csv, temp}, path);
+    });
+  } catch (...) {
+    std::filesystem::remove(csv);
+    throw;
+  }
   std::filesystem::remove(csv);
 }
 

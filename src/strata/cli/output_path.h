@@ -6,8 +6,8 @@
 
 namespace strata {
 
-// Throws InputError naming the path unless its directory exists, it is not itself a directory,
-// and its extension is one of `extensions` (when any are given).
+// Throws InputError naming the path unless its directory exists, a file can be created in it, it
+// is not itself a directory, and its extension is one of `extensions` (when any are given).
 void checkOutputPath(const std::string& path, const std::vector<std::string>& extensions = {});
 
 // The image formats strata writes: .exr, .png, .pfm.

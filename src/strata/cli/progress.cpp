@@ -1,8 +1,10 @@
 #include "strata/cli/progress.h"
 
 #include <fmt/core.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -55,16 +57,26 @@ std::string progressText(const RenderProgress& progress, double elapsed, double*
                      rate * 1e-6);
 }
 
+std::string progressBarLine(const std::string& text, double fraction, int columns) {
+  constexpr int kWidest = 30;
+  const int room = columns - 1 - int(text.size()) - 3;  // "[", "] " around the bar
+  const int width = std::min(kWidest, room);
+  if (width < 5) return text.substr(0, size_t(std::max(0, columns - 1)));
+  const int filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
+  return fmt::format("[{}{}] {}", std::string(filled, '#'), std::string(width - filled, '.'), text);
+}
+
 void ProgressReporter::print(bool final) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   double fraction = 0;
   const std::string text = progressText(progress_, elapsed, &fraction);
   if (mode_ == Mode::Bar) {
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(fraction * kWidth);
-    const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
-    fmt::print(stderr, "\r[{}] {} ", bar, text);
+    winsize size{};
+    const int columns =
+        ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 ? size.ws_col : 80;
+    // \r and the erase-to-end-of-line: a shorter line leaves no tail of the last one.
+    fmt::print(stderr, "\r{}\x1b[K", progressBarLine(text, fraction, columns));
     if (final) fmt::print(stderr, "\n");
   } else if (!final) {
     fmt::print(stderr, "progress: {}\n", text);

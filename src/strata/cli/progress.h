@@ -16,6 +16,11 @@ namespace strata {
 // The progress line after `elapsed` seconds (percent, time, ETA, rate), and the fraction done.
 std::string progressText(const RenderProgress& progress, double elapsed, double* fraction);
 
+// The bar's line, `[###...] text`, fitted to a terminal of `columns` (issue 23: at 60 columns a
+// line longer than the terminal wrapped, and every redraw added a line): the bar narrows first,
+// down to nothing, then the text is cut. Never longer than columns - 1 (the cursor's cell).
+std::string progressBarLine(const std::string& text, double fraction, int columns);
+
 class ProgressReporter {
  public:
   enum class Mode { Quiet, Bar, Lines };

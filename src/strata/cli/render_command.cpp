@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -34,15 +35,22 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   Settings s = withTechnique(scene, args.technique);
   // A time budget without an explicit --spp renders as many samples as the budget allows.
   s.spp = args.spp.value_or(args.timeBudget > 0 ? kMaxSpp : s.spp);
-  s.width = args.width.value_or(s.width);
-  s.height = args.height.value_or(s.height);
+  const FilmSize film = resolveFilmSize(s, args.size, args.width, args.height);
+  s.width = film.width;
+  s.height = film.height;
   s.seed = args.seed.value_or(s.seed);
   if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
     throw InputError("--width/--height", "",
                      "film exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
-  if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}}))
+  if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}})) {
+    if (args.timeBudget > 0 && !args.spp)  // kMaxSpp is strata's ceiling, not the user's number
+      throw InputError("--time-budget", "",
+                       fmt::format("the {} sampler fixes its spp in advance ({}): give --spp as "
+                                   "well",
+                                   s.sampler, *problem));
     throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
                      fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
+  }
   warnIneffective(s, args.technique);
   return s;
 }
@@ -73,12 +81,24 @@ int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
   return kExitOk;
 }
 
+// A directory strata made for the default outputs: removed again, if still empty, when the command
+// ends — an error before the images are written leaves no empty out/ behind.
+struct MadeDirectory {
+  std::filesystem::path path;
+  bool made = false;
+  ~MadeDirectory() {
+    std::error_code ec;
+    if (made && std::filesystem::is_empty(path, ec)) std::filesystem::remove(path, ec);
+  }
+};
+
 // out/NAME.exr and out/NAME.png, NAME from the scene file (its folder for scene.json).
-std::vector<std::string> defaultOutputs(const Scene& scene) {
+std::vector<std::string> defaultOutputs(const Scene& scene, MadeDirectory& out) {
   const std::filesystem::path path(scene.name);
   const std::string base = path.stem().string() == "scene" ? path.parent_path().filename().string()
                                                            : path.stem().string();
-  std::filesystem::create_directories("out");
+  out.path = "out";
+  out.made = std::filesystem::create_directories(out.path);
   return {"out/" + base + ".exr", "out/" + base + ".png"};
 }
 
@@ -91,8 +111,16 @@ std::string varianceSource(int replicates) {
              : "samples (s^2/n; overstates the error of stratified and QMC samplers)";
 }
 
+// The spp asked for: none under a time budget without --spp (the render's spp is then only the
+// internal ceiling kMaxSpp, no request of the user's).
+std::optional<int> sppRequested(const Settings& settings, const RenderArgs& args) {
+  if (args.timeBudget > 0 && !args.spp) return std::nullopt;
+  return settings.spp;
+}
+
 std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Settings& settings,
-                                                   const RenderStats& stats, int replicates) {
+                                                   const RenderStats& stats, int replicates,
+                                                   std::optional<int> requested) {
   std::map<std::string, MetadataValue> m;
   for (const SettingValue& setting : describeSettings(settings)) {
     const std::string name(setting.name);
@@ -108,7 +136,7 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
         },
         setting.value);
   }
-  m["spp_requested"] = settings.spp;
+  if (requested) m["spp_requested"] = *requested;
   m["spp"] = stats.spp;
   m["spp_max"] = stats.sppMax;
   m["replicates"] = replicates;
@@ -121,12 +149,13 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
 }
 
 void writeStats(const std::string& path, const Scene& scene, const Settings& settings,
-                const RenderStats& stats, int replicates, double totalSeconds) {
+                const RenderStats& stats, int replicates, double totalSeconds,
+                std::optional<int> requested) {
   nlohmann::ordered_json j = {{"scene", scene.name}};
   for (const SettingValue& setting : describeSettings(settings))
     std::visit([&](const auto& v) { j[std::string(setting.name)] = v; }, setting.value);
   j["spp"] = stats.spp;
-  j["spp_requested"] = settings.spp;
+  j["spp_requested"] = requested ? nlohmann::ordered_json(*requested) : nullptr;
   j["replicates"] = replicates;
   j["variance"] = varianceSource(replicates);
   j["interrupted"] = stats.interrupted;
@@ -166,6 +195,15 @@ void printWarnings(const RenderScene& render, const RenderStats& stats, const Re
                scene.skippedDegenerateTriangles);
   for (const std::string& warning : scene.warnings)
     fmt::print(stderr, "strata: warning: {}\n", warning);
+  // Nothing emits: every path finds 0 (a glTF file without lights gets a sky; a JSON scene not).
+  if (render.lights().empty())
+    fmt::print(stderr,
+               "strata: warning: the scene has no light (no emissive material, environment or "
+               "punctual light): the image is black\n");
+  if (stats.budgetExhausted && stats.spp == 0)
+    fmt::print(stderr,
+               "strata: warning: the time budget ended before every pixel had a sample; pixels "
+               "without one are black\n");
   // Delta lights have no area a path could hit (lights/punctual_light.h).
   if (!scene.punctualLights.empty() && !settings.nee)
     fmt::print(stderr,
@@ -193,7 +231,9 @@ CLI::Validator seconds(bool strictlyPositive) {
 int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start) {
   Scene loaded = loadSceneByPathOrName(args.scene);
   const Settings settings = resolveSettings(loaded, args);
-  if (args.outputs.empty() && args.debugPixel.empty()) args.outputs = defaultOutputs(loaded);
+  MadeDirectory outDir;
+  if (args.outputs.empty() && args.debugPixel.empty())
+    args.outputs = defaultOutputs(loaded, outDir);
   for (const std::string& out : args.outputs) checkOutputPath(out, kImageExtensions);
   if (!args.statsPath.empty()) checkOutputPath(args.statsPath);
   if (!args.resumePath.empty() && !std::filesystem::is_regular_file(args.resumePath))
@@ -201,6 +241,10 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   const std::string checkpointPath =
       !args.checkpointPath.empty() ? args.checkpointPath : args.resumePath;
   if (!checkpointPath.empty()) checkOutputPath(checkpointPath);
+  if (args.checkpointEvery && checkpointPath.empty())
+    fmt::print(stderr,
+               "strata: warning: --checkpoint-every does nothing without --checkpoint or "
+               "--resume\n");
 
   const RenderScene scene(std::move(loaded), settings);
   if (!args.debugPixel.empty()) return debugSampleCommand(scene, args);
@@ -208,17 +252,31 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
 
   Film film(s.width, s.height);
   const uint64_t fingerprint = renderFingerprint(scene.scene(), s);
-  if (!args.resumePath.empty()) loadCheckpoint(args.resumePath, film, fingerprint);
+  if (!args.resumePath.empty()) {
+    loadCheckpoint(args.resumePath, film, fingerprint);
+    if (args.spp && film.minSamples() >= uint64_t(s.spp))
+      fmt::print(stderr,
+                 "strata: warning: {} already holds {} spp, --spp {} asks for no more: nothing is "
+                 "rendered (a render cannot shed samples)\n",
+                 args.resumePath, film.minSamples(), s.spp);
+  }
 
   RenderControl control;
   control.threads = args.threads.value_or(0);
-  control.timeBudgetSeconds = args.timeBudget;
+  // The budget is the run's, from the process's start: loading and the ray-query structure
+  // come out of it (at least a nanosecond is left, so that a budget start-up spent renders
+  // nothing rather than without a limit).
+  if (args.timeBudget > 0)
+    control.timeBudgetSeconds = std::max(
+        1e-9, args.timeBudget -
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   control.stop = &gStopRequested;
   auto lastCheckpoint = std::chrono::steady_clock::now();
   if (!checkpointPath.empty())
     control.afterPass = [&](const Film& f) {
       const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - lastCheckpoint).count() < args.checkpointEvery)
+      if (std::chrono::duration<double>(now - lastCheckpoint).count() <
+          args.checkpointEvery.value_or(kDefaultCheckpointSeconds))
         return;
       saveCheckpoint(checkpointPath, f, fingerprint);
       lastCheckpoint = now;
@@ -227,12 +285,19 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   progress.samplesTotal = uint64_t(s.width) * s.height * s.spp * uint64_t(args.replicates);
   progress.samplesDone = film.minSamples() * uint64_t(s.width) * s.height;
   progress.sppDone = int(film.minSamples());
-  progress.timeBudgetSeconds = args.timeBudget;
+  progress.timeBudgetSeconds = control.timeBudgetSeconds;
+
+  // The guard lives until the last file is written: a second Ctrl-C while the image is written
+  // removes the temporary files instead of leaving them in the output folder.
+  std::vector<std::string> temporaries;
+  for (const std::string& out : args.outputs) temporaries.push_back(temporaryPathFor(out));
+  if (!args.statsPath.empty()) temporaries.push_back(temporaryPathFor(args.statsPath));
+  if (!checkpointPath.empty()) temporaries.push_back(temporaryPathFor(checkpointPath));
+  const SignalGuard signals(std::move(temporaries));
 
   RenderStats stats;
   int replicates = 1;
   {
-    const SignalGuard signals;
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
     if (args.replicates > 1) {
       ReplicatedRender r = renderReplicates(scene, args.replicates, control, &progress);
@@ -250,13 +315,13 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   printWarnings(scene, stats, args);
 
   Image image = imageFromFilm(film);
-  image.metadata = imageMetadata(scene.scene(), s, stats, replicates);
-  for (const std::string& out : args.outputs) writeImage(image, out);
+  image.metadata = imageMetadata(scene.scene(), s, stats, replicates, sppRequested(s, args));
+  for (const std::string& out : args.outputs) writeImage(image, out, args.display);
 
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!args.statsPath.empty())
-    writeStats(args.statsPath, scene.scene(), s, stats, replicates, total);
+    writeStats(args.statsPath, scene.scene(), s, stats, replicates, total, sppRequested(s, args));
   if (!args.quiet) {
     std::string outs;
     for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
@@ -277,16 +342,41 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
       ->add_option("scene", args.scene,
                    "scene file (.json) or built-in scene name (see 'strata scenes')")
       ->required();
-  render->add_option("-o,--output", args.outputs,
-                     "output image, by extension: .exr (linear float RGB + variance layer + "
-                     "metadata), .png (sRGB, clamped), .pfm; repeat for several. Default: "
-                     "out/NAME.exr and out/NAME.png");
+  render->add_option(
+      "-o,--output", args.outputs,
+      "output image, by extension: .exr (linear float RGB + variance layer + "
+      "metadata), .png (sRGB; --exposure, --tone-map), .pfm; repeat for several. Default: "
+      "out/NAME.exr and out/NAME.png");
   render->add_option("--spp", args.spp, "samples per pixel (overrides the scene's render.spp)")
       ->check(CLI::Range(1, kMaxSpp));
-  render->add_option("--width", args.width, "film width in pixels (overrides film.width)")
-      ->check(CLI::Range(1, kMaxFilmSide));
-  render->add_option("--height", args.height, "film height in pixels (overrides film.height)")
-      ->check(CLI::Range(1, kMaxFilmSide));
+  CLI::Option* size =
+      render
+          ->add_option("--size", args.size,
+                       "the film's longer side in pixels, the scene's aspect kept (as verify and "
+                       "study take it)")
+          ->check(CLI::Range(1, kMaxFilmSide));
+  render
+      ->add_option("--width", args.width,
+                   "film width in pixels (overrides film.width; alone, the height follows the "
+                   "scene's aspect)")
+      ->check(CLI::Range(1, kMaxFilmSide))
+      ->excludes(size);
+  render
+      ->add_option("--height", args.height,
+                   "film height in pixels (overrides film.height; alone, the width follows the "
+                   "scene's aspect)")
+      ->check(CLI::Range(1, kMaxFilmSide))
+      ->excludes(size);
+  render
+      ->add_option("--exposure", args.display.exposure,
+                   "exposure of the PNG in stops: radiance x 2^EV (default 0; the EXR and PFM "
+                   "stay linear)")
+      ->check(CLI::Range(-30.0, 30.0));
+  render
+      ->add_option("--tone-map", args.display.curve,
+                   "the PNG's tone curve: clamp (cut at 1, the default) or aces (a filmic curve "
+                   "that rolls highlights off; the EXR and PFM stay linear)")
+      ->transform(choices(kToneCurveNames));
   addTechniqueOptions(render, args.technique);
   render
       ->add_option("--seed", args.seed,
@@ -303,8 +393,9 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
   render->add_flag("-q,--quiet", args.quiet, "no progress and no summary line");
   render
       ->add_option("--time-budget", args.timeBudget,
-                   "render passes until SECONDS have passed (no pass starts after it), up to --spp "
-                   "if given, else without an spp limit; stats report the spp reached")
+                   "finish within SECONDS of the start (plus writing the outputs): passes sized "
+                   "to the time left at the measured rate, the last one cut between tiles; up to "
+                   "--spp if given, else without an spp limit; stats report the spp reached")
       ->check(seconds(true));
   render->add_option("--checkpoint", args.checkpointPath,
                      "save the accumulation state to FILE (atomically) every --checkpoint-every "

@@ -11,23 +11,27 @@
 #include <vector>
 
 #include "strata/cli/technique_options.h"
+#include "strata/image/tone_map.h"
 
 namespace strata {
+
+inline constexpr double kDefaultCheckpointSeconds = 60;
 
 struct RenderArgs {
   std::string scene;
   std::vector<std::string> outputs;
-  std::optional<int> spp, width, height, threads;
+  std::optional<int> spp, size, width, height, threads;
   std::optional<int64_t> seed;
   TechniqueArgs technique;
   std::string statsPath;
   bool quiet = false;
   double timeBudget = 0;
   std::string checkpointPath, resumePath;
-  double checkpointEvery = 60;
+  std::optional<double> checkpointEvery;  // default kDefaultCheckpointSeconds
   std::vector<int> debugPixel;
   std::optional<int64_t> debugSample;
   int replicates = 1;
+  DisplayTransform display;  // the PNGs' exposure and tone curve
 };
 
 // The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's

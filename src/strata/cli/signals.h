@@ -1,11 +1,14 @@
 // SIGINT / SIGTERM while a command works: the first asks it to stop after the tiles in flight
 // (`render` then writes the image of the samples so far; `study` keeps the rows it finished); the
 // second exits at once with code 130 — every output is written to a temporary file and renamed,
-// so even then no half-written file is left behind.
+// so even then no half-written file is left behind, and the temporary files the guard was given
+// (the outputs' temporaryPathFor names) are removed before it exits.
 #pragma once
 
 #include <atomic>
 #include <csignal>
+#include <string>
+#include <vector>
 
 namespace strata {
 
@@ -14,12 +17,14 @@ extern std::atomic<bool> gStopRequested;
 
 class SignalGuard {
  public:
-  SignalGuard();
+  // `temporaries`: files the second signal removes (unlink(2) is async-signal-safe).
+  explicit SignalGuard(std::vector<std::string> temporaries = {});
   ~SignalGuard();
   SignalGuard(const SignalGuard&) = delete;
   SignalGuard& operator=(const SignalGuard&) = delete;
 
  private:
+  std::vector<std::string> temporaries_;
   struct sigaction previousInt_ {};
   struct sigaction previousTerm_ {};
 };

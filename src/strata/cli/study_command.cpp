@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "strata/cli/cli.h"
+#include "strata/cli/python_script.h"
 #include "strata/cli/signals.h"
 #include "strata/cli/technique_options.h"
 #include "strata/core/atomic_file.h"
@@ -347,13 +348,7 @@ int studyCommand(const StudyArgs& args) {
       }
 
   if (args.noReport) return kExitOk;
-  const std::string script = std::string(STRATA_SCRIPTS_DIR) + "/study-report.py";
-  if (!fs::exists(script))
-    throw InputError(script, "", "not found: the report needs the source tree (or --no-report)");
-  const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, args.outDir);
-  if (std::system(command.c_str()) != 0)
-    throw InputError(args.outDir, "",
-                     "the report script failed (is python3-matplotlib installed? make deps)");
+  runPythonScript(scriptPath("study-report.py"), {args.outDir}, args.outDir);
   fmt::print("study: {} renders; {}/report.md, {}/index.html\n", total, args.outDir, args.outDir);
   return kExitOk;
 }

@@ -6,30 +6,14 @@
 #include <cmath>
 
 #include "strata/core/error.h"
-#include "strata/settings/presets.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 
 namespace strata {
 
 namespace {
-
-// A CLI11 transformer from the names of a settings.h table to its enum values; the help shows
-// just the names: {a,b,c}.
-template <typename Enum, size_t N>
-CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)[N]) {
-  std::vector<std::pair<std::string, Enum>> pairs;
-  std::string list;
-  for (const auto& [name, value] : names) {
-    pairs.emplace_back(name, value);
-    list += (list.empty() ? "" : ",") + std::string(name);
-  }
-  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(pairs.begin(), pairs.end()),
-                            CLI::ignore_case);
-  t.description("{" + list + "}");
-  return t;
-}
 
 // An option taking one of the names of `items` (each with a name and a description), all listed
 // in its help.
@@ -216,10 +200,19 @@ void addLabOptions(CLI::App* app, LabArgs& args) {
       ->check(CLI::Range(1, 1024));
 }
 
+FilmSize resolveFilmSize(const Settings& scene, std::optional<int> size, std::optional<int> width,
+                         std::optional<int> height) {
+  const double aspect = double(scene.width) / scene.height;
+  auto side = [](double pixels) { return std::max(1, int(std::lround(pixels))); };
+  if (size) width = aspect >= 1 ? *size : side(*size * aspect);
+  if (size) height = aspect >= 1 ? side(*size / aspect) : *size;
+  if (width && !height) height = side(*width / aspect);
+  if (height && !width) width = side(*height * aspect);
+  return {width.value_or(scene.width), height.value_or(scene.height)};
+}
+
 std::vector<VariedTechnique> variedTechniques(const Scene& scene, const LabArgs& args) {
-  const double aspect = double(scene.settings.width) / scene.settings.height;
-  const int width = aspect >= 1 ? args.size : std::max(1, int(std::lround(args.size * aspect)));
-  const int height = aspect >= 1 ? std::max(1, int(std::lround(args.size / aspect))) : args.size;
+  const auto [width, height] = resolveFilmSize(scene.settings, args.size, {}, {});
   const std::vector<std::string> axes =
       args.vary.empty() ? std::vector<std::string>{"integrator=reference,bsdf,nee,mis"} : args.vary;
   std::vector<VariedTechnique> out;

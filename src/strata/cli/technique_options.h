@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "strata/settings/settings.h"
 #include "strata/scene/scene.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 
@@ -27,6 +27,22 @@ struct TechniqueArgs {
 };
 
 void addTechniqueOptions(CLI::App* app, TechniqueArgs& t);
+
+// A CLI11 transformer from the names of a table of (name, enum value) pairs (settings.h) to its
+// values; the help shows just the names: {a,b,c}.
+template <typename Enum, size_t N>
+CLI::CheckedTransformer choices(const std::pair<std::string_view, Enum> (&names)[N]) {
+  std::vector<std::pair<std::string, Enum>> pairs;
+  std::string list;
+  for (const auto& [name, value] : names) {
+    pairs.emplace_back(name, value);
+    list += (list.empty() ? "" : ",") + std::string(name);
+  }
+  CLI::CheckedTransformer t(CLI::TransformPairs<Enum>(pairs.begin(), pairs.end()),
+                            CLI::ignore_case);
+  t.description("{" + list + "}");
+  return t;
+}
 
 // The scene's settings under the preset (--integrator, default mis; the scene's render.sampler
 // beats the preset's), then every switch given.
@@ -49,6 +65,14 @@ std::string flagsLabel(const std::vector<std::string>& flags);
 // Parses technique flags (as varyAxisFlags makes them) into t; throws InputError naming `what`.
 void parseTechniqueFlags(const std::vector<std::string>& flags, TechniqueArgs& t,
                          const std::string& what);
+
+// The film: `size` pixels along the scene's longer side, or `width` or `height` alone with the
+// other side from the scene's aspect, or both as given; the scene's own film when none is given.
+struct FilmSize {
+  int width, height;
+};
+FilmSize resolveFilmSize(const Settings& scene, std::optional<int> size, std::optional<int> width,
+                         std::optional<int> height);
 
 // What the lab's commands (verify, study) share: SCENE, --vary, --size, --threads.
 struct LabArgs {

@@ -1,0 +1,32 @@
+#!/bin/sh
+# install.relocatable (tests/CMakeLists.txt): usage install-test.sh BUILD_DIR SOURCE_DIR.
+# Installs into a temporary prefix, moves the prefix, and runs the installed strata from an
+# unrelated directory: `mc -o` and `study` must find their scripts beside the binary. The binary
+# must hold no path of the source or build tree (what broke them when the clone moved).
+set -eu
+build=$1
+source=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+mv "$tmp/prefix" "$tmp/moved"
+strata="$tmp/moved/bin/strata"
+for tree in "$source" "$build"; do
+  if grep -qF "$(realpath "$tree")" "$strata"; then
+    echo "install-test: the installed binary holds the path $tree" >&2
+    exit 1
+  fi
+done
+mkdir "$tmp/work"
+cd "$tmp/work"
+"$strata" mc dice --samples 2000 -o "dice plot.png" >/dev/null
+test -s "dice plot.png"
+"$strata" study cornell-box --size 8 --spp 1 --seeds 1 --reference-spp 4 --vary integrator=mis \
+  -o study >/dev/null 2>&1
+test -s study/report.md
+test -s study/index.html
+test -s "$tmp/moved/share/doc/strata/README.md"
+test -s "$tmp/moved/share/man/man1/strata.1"
+test -s "$tmp/moved/share/bash-completion/completions/strata"
+test -s "$tmp/moved/share/zsh/site-functions/_strata"
+echo "install-test: installed, moved, ran mc -o and study"
