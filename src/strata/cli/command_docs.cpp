@@ -67,7 +67,11 @@ std::string words(const std::vector<std::string>& list) {
 
 std::string manPage(const CLI::App& app, const std::string& version) {
   std::string out = fmt::format(".TH STRATA 1 \"\" \"{}\" \"User Commands\"\n", roff(version));
-  out += ".SH NAME\nstrata \\- " + roff(app.get_description()) + "\n";
+  // The description reads "strata — what it is"; NAME is "strata \- what it is".
+  const std::string description = app.get_description();
+  const size_t dash = description.find("— ");
+  out += ".SH NAME\nstrata \\- " +
+         roff(dash == std::string::npos ? description : description.substr(dash + 4)) + "\n";
   out +=
       ".SH SYNOPSIS\n.B strata\n.I COMMAND\n[\\fIOPTIONS\\fR]\n.br\n.B strata\n"
       "\\-\\-version | \\-V\n";

@@ -355,18 +355,17 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
                        "the film's longer side in pixels, the scene's aspect kept (as verify and "
                        "study take it)")
           ->check(CLI::Range(1, kMaxFilmSide));
-  render
-      ->add_option("--width", args.width,
-                   "film width in pixels (overrides film.width; alone, the height follows the "
-                   "scene's aspect)")
-      ->check(CLI::Range(1, kMaxFilmSide))
-      ->excludes(size);
-  render
-      ->add_option("--height", args.height,
-                   "film height in pixels (overrides film.height; alone, the width follows the "
-                   "scene's aspect)")
-      ->check(CLI::Range(1, kMaxFilmSide))
-      ->excludes(size);
+  auto side = [&](const std::string& name, std::optional<int>& target, const std::string& other) {
+    render
+        ->add_option("--" + name, target,
+                     fmt::format("film {0} in pixels (overrides film.{0}; alone, the {1} follows "
+                                 "the scene's aspect)",
+                                 name, other))
+        ->check(CLI::Range(1, kMaxFilmSide))
+        ->excludes(size);
+  };
+  side("width", args.width, "height");
+  side("height", args.height, "width");
   render
       ->add_option("--exposure", args.display.exposure,
                    "exposure of the PNG in stops: radiance x 2^EV (default 0; the EXR and PFM "
