@@ -400,37 +400,16 @@ class GltfReader {
     out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
 
     constexpr auto kNone = TriangleMesh::kNone;
-    // A corner list is empty until some triangle has the attribute, then one entry per triangle
-    // (earlier shapes' triangles, OBJ or glTF, get kNone).
-    auto ensure = [&](std::vector<TriangleMesh::Corners>& list, bool has) {
-      if ((has || !list.empty()) && list.size() < out.triangles.size())
-        list.resize(out.triangles.size(), {kNone, kNone, kNone});
-    };
-    ensure(out.normalIndices, !normals.empty());
-    ensure(out.uvIndices, !uvs.empty());
-    ensure(out.tangentIndices, !tangents.empty());
     for (std::array<uint32_t, 3> t : triangles) {
       if (mirrored) std::swap(t[1], t[2]);
-      const Vec3 a = out.positions[first + t[0]], b = out.positions[first + t[1]],
-                 c = out.positions[first + t[2]];
-      const bool usable = isFinite(a) && isFinite(b) && isFinite(c) &&
-                          maxComponent(max(abs(a), max(abs(b), abs(c)))) <= kMaxCoordinate &&
-                          length(cross(b - a, c - a)) > 0;
-      if (!usable) {
-        ++scene_.skippedDegenerateTriangles;
-        continue;
-      }
-      out.triangles.push_back({first + t[0], first + t[1], first + t[2]});
-      out.materialIds.push_back(material);
-      auto corners = [&](uint32_t base) -> TriangleMesh::Corners {
+      auto corners = [&](bool given, uint32_t base) -> TriangleMesh::Corners {
+        if (!given) return {kNone, kNone, kNone};
         return {base + t[0], base + t[1], base + t[2]};
       };
-      const TriangleMesh::Corners none = {kNone, kNone, kNone};
-      if (!out.normalIndices.empty())
-        out.normalIndices.push_back(normals.empty() ? none : corners(firstNormal));
-      if (!out.uvIndices.empty()) out.uvIndices.push_back(uvs.empty() ? none : corners(firstUv));
-      if (!out.tangentIndices.empty())
-        out.tangentIndices.push_back(tangents.empty() ? none : corners(firstTangent));
+      if (!out.addTriangle(corners(true, first), material, corners(!normals.empty(), firstNormal),
+                           corners(!uvs.empty(), firstUv),
+                           corners(!tangents.empty(), firstTangent)))
+        ++scene_.skippedDegenerateTriangles;
     }
   }
 

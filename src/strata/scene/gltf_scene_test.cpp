@@ -8,9 +8,11 @@
 #include <cmath>
 #include <fstream>
 #include <variant>
+#include <iterator>
 
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
+#include "strata/image/image.h"
 #include "strata/lab/statistics.h"
 #include "strata/lights/triangle_light.h"
 #include "strata/materials/textured.h"
@@ -73,15 +75,17 @@ TEST(Gltf, GlbAndGltfGiveTheSameScene) {
       for (int c = 0; c < 3; ++c) ASSERT_EQ(fa.at(x, y).mean[c], fb.at(x, y).mean[c]);
 }
 
-// A .glb given as the scene: its own camera, a film 512 wide at its aspect ratio, its emissive
-// panel as the light (no white-sky fallback, no warning).
+// A .glb given as the scene: its own camera, a film 512 wide at its aspect ratio, and — with no
+// punctual light — the white sky with its warning, although its emissive panel lights the room.
 TEST(Gltf, AGlbFileIsAScene) {
   const Scene scene = loadSceneByPathOrName(std::string(STRATA_SOURCE_DIR) +
                                             "/scenes/textured-room-glb/textured-room.glb");
   EXPECT_EQ(scene.settings.width, 512);
   EXPECT_EQ(scene.settings.height, 512);
-  EXPECT_FALSE(scene.environment());
-  EXPECT_TRUE(scene.warnings.empty());
+  ASSERT_TRUE(scene.environment());
+  EXPECT_EQ(scene.environment()->radiance, Color(1.0f));
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("no punctual lights and no environment"), std::string::npos);
   expectNear(scene.camera.position, {0.0f, 1.1f, 4.2f});
   const test::CliResult r = test::runStrata(
       {"render", std::string(STRATA_SOURCE_DIR) + "/scenes/textured-room-glb/textured-room.glb",
@@ -271,6 +275,157 @@ TEST(Gltf, EmissionTexturesAreLookedUpPerSampleAndWeighPowerByTheirMean) {
     ASSERT_TRUE(s);
     const Point2 uv{s->pLight.x, s->pLight.y};
     EXPECT_NEAR(s->L.x, textures[0]->lookup(uv).rgb.x, 1e-4f);
+  }
+}
+
+// ---- A single-primitive model, as .gltf and as .glb -------------------------------------------
+
+// One mesh of one primitive, as real models are: a 3 × 2 quad in z = 0 facing +z with NORMAL
+// (0, 0.6, 0.8), TANGENT (0, 0.8, −0.6, +1) and TEXCOORD_0 u = x / 3, v = 1 − y / 2 (glTF's v
+// runs down the image: uv (0, 0) is the image's first texel, top-left, at the quad's corner
+// (0, 2)); an emissive texture of 3 × 2 blocks of 4 × 4 texels, each block one colour with
+// channels 0 or 1 (exact through sRGB); a 1 × 1 normal map; a black, purely diffuse base; a
+// camera at z = 2 whose 12 × 8 film covers the quad exactly, so pixel (i, j) sees texel (i, j).
+struct QuadModel {
+  std::string gltf, glb;
+};
+
+const Color kBlockColours[6] = {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1),
+                                Color(1, 1, 0), Color(0, 1, 1), Color(1, 0, 1)};
+// The normal map's texel as bytes: (204, 128, 230) / 255 decodes to ≈ (0.6, 0, 0.8).
+constexpr int kNormalBytes[3] = {204, 128, 230};
+
+std::string pngBytes(const Image& image, const std::string& dir, const std::string& name) {
+  writePng(image, dir + "/" + name);
+  std::ifstream in(dir + "/" + name, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+QuadModel writeQuadModel() {
+  const std::string dir = test::makeTempDir();
+  Image emissive{12, 8, std::vector<float>(12 * 8 * 3), {}, {}};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 12; ++x)
+      for (int c = 0; c < 3; ++c)
+        emissive.rgb[size_t(3 * (y * 12 + x) + c)] = kBlockColours[(y / 4) * 3 + x / 4][c];
+  Image normal{1, 1, std::vector<float>(3), {}, {}};
+  for (int c = 0; c < 3; ++c) normal.rgb[size_t(c)] = srgbToLinear(kNormalBytes[c] / 255.0f);
+  const std::string emissivePng = pngBytes(emissive, dir, "e.png");
+  const std::string normalPng = pngBytes(normal, dir, "n.png");
+
+  std::string bin;
+  auto floats = [&](std::initializer_list<float> v) {
+    for (float f : v) bin.append(reinterpret_cast<const char*>(&f), 4);
+  };
+  floats({0, 0, 0, 3, 0, 0, 3, 2, 0, 0, 2, 0});                  // 0: POSITION, 48 bytes
+  floats({0, .6f, .8f, 0, .6f, .8f, 0, .6f, .8f, 0, .6f, .8f});  // 48: NORMAL
+  floats({0, 1, 1, 1, 1, 0, 0, 0});                              // 96: TEXCOORD_0, 32
+  for (int v = 0; v < 4; ++v) floats({0, .8f, -.6f, 1});         // 128: TANGENT, 64
+  for (uint16_t i : {0, 1, 2, 0, 2, 3}) bin.append(reinterpret_cast<const char*>(&i), 2);  // 192
+  bin.append(2, '\0');
+  const size_t emissiveAt = bin.size();  // 204
+  bin += emissivePng;
+  bin.append((4 - bin.size() % 4) % 4, '\0');
+  const size_t normalAt = bin.size();
+  bin += normalPng;
+  bin.append((4 - bin.size() % 4) % 4, '\0');
+  auto n = [](size_t v) { return std::to_string(v); };
+  const std::string json = R"({
+ "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+ "extensionsUsed": ["KHR_materials_specular"],
+ "nodes": [{"mesh": 0}, {"camera": 0, "translation": [1.5, 1, 2]}],
+ "cameras": [{"type": "perspective",
+              "perspective": {"yfov": 0.9272952180016122, "aspectRatio": 1.5, "znear": 0.1}}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2,
+                                            "TANGENT": 3}, "indices": 4, "material": 0}]}],
+ "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
+                "extensions": {"KHR_materials_specular": {"specularFactor": 0}},
+                "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0},
+                "normalTexture": {"index": 1}}],
+ "textures": [{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}],
+ "samplers": [{"wrapS": 33071, "wrapT": 33071}],
+ "images": [{"bufferView": 5, "mimeType": "image/png"}, {"bufferView": 6, "mimeType": "image/png"}],
+ "buffers": [{BUFFER"byteLength": )" +
+                           n(bin.size()) + R"(}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                 {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                 {"buffer": 0, "byteOffset": 96, "byteLength": 32},
+                 {"buffer": 0, "byteOffset": 128, "byteLength": 64},
+                 {"buffer": 0, "byteOffset": 192, "byteLength": 12},
+                 {"buffer": 0, "byteOffset": )" +
+                           n(emissiveAt) + R"(, "byteLength": )" + n(emissivePng.size()) + R"(},
+                 {"buffer": 0, "byteOffset": )" +
+                           n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                "min": [0, 0, 0], "max": [3, 2, 0]},
+               {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+               {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+               {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC4"},
+               {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+})";
+  auto withBuffer = [&](const std::string& buffer) {
+    std::string j = json;
+    j.replace(j.find("BUFFER"), 6, buffer);
+    return j;
+  };
+  QuadModel model{dir + "/quad.gltf", dir + "/quad.glb"};
+  test::writeFile(dir + "/quad.bin", bin);
+  test::writeFile(model.gltf, withBuffer(R"("uri": "quad.bin", )"));
+  // GLB (glTF §4.4): a 12-byte header, a JSON chunk padded with spaces, a BIN chunk.
+  std::string chunk = withBuffer("");
+  chunk.append((4 - chunk.size() % 4) % 4, ' ');
+  std::string glb;
+  auto u32 = [&](uint32_t v) { glb.append(reinterpret_cast<const char*>(&v), 4); };
+  glb = "glTF";
+  u32(2);
+  u32(uint32_t(12 + 8 + chunk.size() + 8 + bin.size()));
+  u32(uint32_t(chunk.size()));
+  u32(0x4E4F534A);  // "JSON"
+  glb += chunk;
+  u32(uint32_t(bin.size()));
+  u32(0x004E4942);  // "BIN\0"
+  glb += bin;
+  test::writeFile(model.glb, glb);
+  return model;
+}
+
+// The first (and only) primitive keeps its uvs, normals and tangents: each texel of the emissive
+// texture lands on the pixel glTF puts it at — every pixel whose footprint lies where bilinear
+// filtering is its block's colour alone (the middle two of each block's four columns and rows)
+// is that colour exactly, as .gltf and as .glb — and the shading normal is the file's, turned by
+// the normal map in the frame of the file's tangent.
+TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
+  const QuadModel model = writeQuadModel();
+  for (const std::string& path : {model.gltf, model.glb}) {
+    SCOPED_TRACE(path);
+    Scene scene = loadSceneByPathOrName(path);
+    ASSERT_EQ(scene.mesh.size(), 2u);
+    for (size_t t = 0; t < 2; ++t) {
+      EXPECT_TRUE(scene.mesh.hasNormals(t));
+      EXPECT_TRUE(scene.mesh.hasUvs(t));
+      EXPECT_TRUE(scene.mesh.hasTangents(t));
+    }
+    scene.settings.width = 12;
+    scene.settings.height = 8;
+    const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), 4).film;
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 12; ++x) {
+        if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
+        const Color expected = kBlockColours[(y / 4) * 3 + x / 4];
+        for (int c = 0; c < 3; ++c)
+          EXPECT_EQ(film.at(x, y).mean[c], expected[c]) << x << ", " << y << ", channel " << c;
+      }
+    // Normal map (0.6, 0, 0.8) in the frame T = (0, 0.8, −0.6), B = ns × T = (−1, 0, 0),
+    // ns = (0, 0.6, 0.8): 0.6 T + 0.8 ns = (0, 0.96, 0.28). (With ∂p/∂u = +x as the tangent,
+    // it would be (0.6, 0.48, 0.64).)
+    const Accel accel(scene);
+    const Ray ray{Vec3(1.2f, 0.7f, 1.0f), Vec3(0, 0, -1)};
+    Hit hit;
+    ASSERT_TRUE(accel.intersect(ray, hit));
+    const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], Vec3(0, 0.96f, 0.28f)[k], 1e-2f) << k;
+    EXPECT_NEAR(s.uv.x, 0.4f, 1e-6f);
+    EXPECT_NEAR(s.uv.y, 0.65f, 1e-6f);
   }
 }
 

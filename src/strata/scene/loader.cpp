@@ -339,7 +339,8 @@ bool isGltfPath(const std::string& path) {
 
 // A glTF file given as the scene: its first camera (or one framing its bounds from +z), a film
 // 512 pixels wide at the camera's aspect ratio, the default render settings, and — when the file
-// has no light at all — a white sky of radiance 1, so that something is seen (with a warning).
+// has no punctual light (glTF has no environment) — a white sky of radiance 1, even where some
+// material emits, so that the model is seen (with a warning).
 Scene loadGltfAsScene(const FileSource& files, const std::string& path) {
   Scene scene;
   scene.name = path;
@@ -360,11 +361,13 @@ Scene loadGltfAsScene(const FileSource& files, const std::string& path) {
   const float aspect = camera && camera->aspect > 0 ? camera->aspect : 1.0f;
   scene.settings.width = 512;
   scene.settings.height = std::clamp(int(std::lround(512 / aspect)), 1, kMaxFilmSide);
-  bool lit = !scene.lights.empty();
-  for (const Material& m : scene.materials) lit |= m.isEmissive();
-  if (!lit) {
+  // Emissive materials do not count as the scene's lighting: a glowing label or screen lights
+  // little of a model, and renderers light such a file by their default world too. (A glTF's
+  // lights are its punctual ones.)
+  if (scene.lights.empty()) {
     scene.lights.push_back(EnvironmentDesc{});
-    scene.warnings.push_back(path + ": no lights: lit by a white sky of radiance 1");
+    scene.warnings.push_back(path + ": no punctual lights and no environment: lit by a white sky " +
+                             "of radiance 1");
   }
   return scene;
 }

@@ -501,19 +501,6 @@ std::vector<std::string_view> chunksOf(std::string_view text) {
   return chunks;
 }
 
-// Records the corner indices of fan triangle (0, k, k + 1), mesh triangle `triangle`, in `list`
-// (normalIndices or uvIndices): empty while no triangle has any, then one entry per triangle.
-// `corners`: the face's resolved indices, or null when it gave none.
-void addCorners(std::vector<TriangleMesh::Corners>& list, const uint32_t* corners, uint32_t first,
-                int k, size_t triangle) {
-  if (!corners && list.empty()) return;
-  constexpr uint32_t kNone = TriangleMesh::kNone;
-  list.resize(triangle, {kNone, kNone, kNone});  // the triangles before the first that had them
-  TriangleMesh::Corners entry{kNone, kNone, kNone};
-  if (corners) entry = {first + corners[0], first + corners[k], first + corners[k + 1]};
-  list.push_back(entry);
-}
-
 // The replay: the statements of the parsed chunks, in file order, resolved into the scene's mesh
 // (indices, materials, degenerate faces), each error naming the statement's line.
 struct ObjState {
@@ -528,7 +515,7 @@ struct ObjState {
   int line = 0;
   uint32_t firstVertex = 0;               // index of this file's vertex 1 in scene.mesh.positions
   uint32_t firstNormal = 0, firstUv = 0;  // likewise in scene.mesh.normals and scene.mesh.uvs
-  std::vector<bool> finiteVertex;
+  uint32_t vertices = 0;                  // defined so far in this file
   uint32_t normalCount = 0, uvCount = 0;
   std::map<std::string, tinyobj::material_t> mtlMaterials;
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
@@ -541,7 +528,7 @@ struct ObjState {
     throw InputError(path, "line " + std::to_string(line), message);
   }
 
-  uint32_t vertexCount() const { return static_cast<uint32_t>(finiteVertex.size()); }
+  uint32_t vertexCount() const { return vertices; }
 
   // OBJ indices count from 1; negative ones count back from the last one defined so far.
   // `what` names the list: vertices (v), normals (vn) or texture coordinates (vt).
@@ -592,9 +579,7 @@ struct ObjState {
 
   void addVertex(const Vec3& p) {
     scene.mesh.positions.push_back(p);
-    // Beyond kMaxCoordinate Embree cannot trace from the surface: such a vertex is treated like
-    // a non-finite one (its faces are skipped and counted).
-    finiteVertex.push_back(isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate);
+    ++vertices;
   }
 
   // A face's corners as raw OBJ indices; `normals` and `uvs` are null when no face so far gave
@@ -609,27 +594,18 @@ struct ObjState {
       faceVertices[k] = resolveIndex(vertices[k], vertexCount(), kVertices);
     const bool vn = cornerIndices(normals, count, normalCount, kNormals, faceNormals);
     const bool vt = cornerIndices(uvs, count, uvCount, kUvs, faceUvs);
-    TriangleMesh& mesh = scene.mesh;
-    for (int k = 1; k + 1 < count; ++k) {  // fan triangulation: exact for convex polygons
-      const uint32_t a = faceVertices[0], b = faceVertices[k], c = faceVertices[k + 1];
-      if (!finiteVertex[a] || !finiteVertex[b] || !finiteVertex[c]) {
+    constexpr uint32_t kNone = TriangleMesh::kNone;
+    // Fan triangle (0, k, k + 1)'s corners of a per-corner list, offset by `first`.
+    auto fan = [&](bool given, const std::vector<uint32_t>& list, uint32_t first,
+                   int k) -> TriangleMesh::Corners {
+      if (!given) return {kNone, kNone, kNone};
+      return {first + list[0], first + list[size_t(k)], first + list[size_t(k) + 1]};
+    };
+    for (int k = 1; k + 1 < count; ++k)  // fan triangulation: exact for convex polygons
+      if (!scene.mesh.addTriangle(fan(true, faceVertices, firstVertex, k), *material,
+                                  fan(vn, faceNormals, firstNormal, k),
+                                  fan(vt, faceUvs, firstUv, k), {kNone, kNone, kNone}))
         ++scene.skippedDegenerateTriangles;
-        continue;
-      }
-      const Vec3 pa = mesh.positions[firstVertex + a], pb = mesh.positions[firstVertex + b],
-                 pc = mesh.positions[firstVertex + c];
-      const float area2 = length(cross(pb - pa, pc - pa));
-      if (!(area2 > 0) || !std::isfinite(area2)) {
-        ++scene.skippedDegenerateTriangles;
-        continue;
-      }
-      mesh.triangles.push_back({firstVertex + a, firstVertex + b, firstVertex + c});
-      mesh.materialIds.push_back(*material);
-      addCorners(mesh.normalIndices, vn ? faceNormals.data() : nullptr, firstNormal, k,
-                 mesh.triangles.size() - 1);
-      addCorners(mesh.uvIndices, vt ? faceUvs.data() : nullptr, firstUv, k,
-                 mesh.triangles.size() - 1);
-    }
   }
 
   // The chunk's statements in order, its lines counted from `lineBase` + 1; `parseAlone` gets its
@@ -693,7 +669,6 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
   size_t vertices = 0, faces = 0;
   for (const PlainCounts& c : counts) vertices += c.vertices, faces += c.faces;
   scene.mesh.positions.reserve(scene.mesh.positions.size() + vertices);
-  state.finiteVertex.reserve(vertices);
   scene.mesh.triangles.reserve(scene.mesh.triangles.size() + faces);
   scene.mesh.materialIds.reserve(scene.mesh.materialIds.size() + faces);
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -87,6 +88,32 @@ struct TriangleMesh {
 
   size_t size() const { return triangles.size(); }
   bool moves() const { return !motions.empty(); }
+  // The one rule for which faces a mesh keeps, OBJ's and glTF's alike: a triangle whose corners
+  // are all finite and within ±kMaxCoordinate (beyond it Embree cannot trace from the surface)
+  // and whose area is positive and finite is appended with its material and corner lists (kNone:
+  // the face gave none; a list stays empty until some triangle has entries, then earlier
+  // triangles get kNone); any other is skipped (false), for the caller to count.
+  bool addTriangle(const Corners& corners, uint32_t material, const Corners& normalCorners,
+                   const Corners& uvCorners, const Corners& tangentCorners) {
+    const Vec3 a = positions[corners[0]], b = positions[corners[1]], c = positions[corners[2]];
+    auto usable = [](const Vec3& p) {
+      return isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate;
+    };
+    if (!usable(a) || !usable(b) || !usable(c)) return false;
+    const float area2 = length(cross(b - a, c - a));
+    if (!(area2 > 0) || !std::isfinite(area2)) return false;
+    triangles.push_back(corners);
+    materialIds.push_back(material);
+    auto record = [&](std::vector<Corners>& list, const Corners& entry) {
+      if (entry[0] == kNone && list.empty()) return;
+      list.resize(triangles.size() - 1, {kNone, kNone, kNone});
+      list.push_back(entry);
+    };
+    record(normalIndices, normalCorners);
+    record(uvIndices, uvCorners);
+    record(tangentIndices, tangentCorners);
+    return true;
+  }
   // Corner positions at time 0, and at `time`.
   Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
   Vec3 motion(size_t tri) const { return moves() ? motions[triangles[tri][0]] : Vec3(0.0f); }
