@@ -17,15 +17,10 @@ namespace {
 constexpr float kShadowEpsilon = 1e-4f;
 
 // The light BVH weighs its nodes by a glossy BSDF's lobe (lights/light_bounds.h).
+// The light BVH weighs its nodes by the glossy lobe the material names, if any (scattering.h).
 GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec3& n) {
-  if (const auto* glossy = material.as<GlossyMaterial>())
-    return {reflect(woWorld, n), glossy->roughness};
-  // Only where the specular lobe takes ≥ 90 % of the samples (metals, grazing dielectrics): the
-  // lobe term would starve a plastic's diffuse lobe of the lights away from the mirror direction.
-  if (const auto* mr = material.as<MetallicRoughnessMaterial>();
-      mr && mr->specularProbability({0, 0, dot(woWorld, n)}) >= 0.9f)
-    return {reflect(woWorld, n), mr->specularLobe().roughness};
-  return {};
+  const std::optional<float> alpha = material.glossyLobeAlpha(dot(woWorld, n));
+  return alpha ? GlossyLobe{reflect(woWorld, n), *alpha} : GlossyLobe{};
 }
 }  // namespace
 

@@ -18,6 +18,8 @@ struct DiffuseMaterial {
 
   Color albedo{0.0f};
 
+  void applyTextures(const TextureValues& t) { albedo = albedo * t.baseColor; }
+
   Color eval(const Vec3& wo, const Vec3& wi, bool) const {
     return wo.z > 0 && wi.z > 0 ? albedo * kInvPi : Color(0.0f);
   }

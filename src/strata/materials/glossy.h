@@ -34,6 +34,9 @@ struct GlossyMaterial {
   Color reflectance{1.0f};
   float roughness = 0.1f;
 
+  void applyTextures(const TextureValues& t) { reflectance = reflectance * t.baseColor; }
+  std::optional<float> glossyLobeAlpha(float) const { return roughness; }
+
   Color eval(const Vec3& wo, const Vec3& wi, bool) const;
   float pdf(const Vec3& wo, const Vec3& wi, bool) const;
   std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe, bool) const;

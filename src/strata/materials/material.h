@@ -8,6 +8,7 @@
 // one entry in MaterialKind below, its test. The scene loader and the BSDF find it from here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -50,6 +51,16 @@ struct Material {
   bool isEmissive() const { return !isBlack(emission); }
   bool isSpecular() const {
     return std::visit([](const auto& k) { return k.kSpecular; }, kind);
+  }
+  // The GGX α of the glossy lobe that dominates sampling at cos θo, if any (scattering.h).
+  std::optional<float> glossyLobeAlpha(float cosThetaO) const {
+    return std::visit(
+        [&](const auto& k) -> std::optional<float> {
+          if constexpr (requires { k.glossyLobeAlpha(cosThetaO); })
+            return k.glossyLobeAlpha(cosThetaO);
+          return std::nullopt;
+        },
+        kind);
   }
   std::string_view kindName() const {
     return std::visit([](const auto& k) { return k.kName; }, kind);

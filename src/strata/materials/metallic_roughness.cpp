@@ -48,6 +48,11 @@ float MetallicRoughnessMaterial::specularProbability(const Vec3& wo) const {
   return std::clamp(s / (s + d), kMinLobeProbability, 1 - kMinLobeProbability);
 }
 
+std::optional<float> MetallicRoughnessMaterial::glossyLobeAlpha(float cosThetaO) const {
+  if (specularProbability({0, 0, cosThetaO}) < 0.9f) return std::nullopt;
+  return specularLobe().roughness;
+}
+
 Color MetallicRoughnessMaterial::eval(const Vec3& wo, const Vec3& wi, bool) const {
   if (wo.z <= 0 || wi.z <= 0) return Color(0.0f);
   const Vec3 h = normalize(wo + wi);

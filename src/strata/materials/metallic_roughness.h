@@ -70,6 +70,15 @@ struct MetallicRoughnessMaterial {
   float metallic = 1;
   float roughness = 1;  // perceptual: α = roughness²
 
+  void applyTextures(const TextureValues& t) {
+    baseColor = baseColor * t.baseColor;
+    metallic *= t.metallic;
+    roughness *= t.roughness;
+  }
+  // Only where the specular lobe takes ≥ 90 % of the samples (metals, grazing dielectrics): the
+  // lobe term would starve a plastic's diffuse lobe of the lights away from the mirror direction.
+  std::optional<float> glossyLobeAlpha(float cosThetaO) const;
+
   Color eval(const Vec3& wo, const Vec3& wi, bool) const;
   float pdf(const Vec3& wo, const Vec3& wi, bool) const;
   std::optional<BsdfSample> sample(const Vec3& wo, Point2 u, float uLobe, bool) const;

@@ -11,6 +11,12 @@
 // - sample(wo, u, uLobe, entering): weight = f·|cos θi| / pdf (the throughput factor); for delta
 //   lobes the lobe's reflectance/transmittance over its selection probability, pdf = 0,
 //   `specular` = true. u picks the direction, uLobe the lobe.
+// and optionally
+// - applyTextures(const TextureValues&): scales its parameters by the texture values at a point
+//   (materials/textured.h looks them up); a kind without it takes no texture;
+// - glossyLobeAlpha(cos θo): the GGX α of the lobe the light BVH should weigh its nodes by
+//   (lights/light_bounds.h) when a glossy lobe dominates the kind's sampling at cos θo; nullopt
+//   (or no member) where none does.
 // `entering`: wo is on the outside of the surface (its front face), as a dielectric needs.
 #pragma once
 
@@ -28,6 +34,14 @@ struct BsdfSample {
   float pdf;     // solid angle; 0 for a delta lobe
   bool specular;
   float eta = 1;  // relative index of refraction of a transmission (1 for reflection)
+};
+
+// The textures' values at a surface point, each 1 where the material has no such texture (glTF
+// §3.9: factor × texture): the base colour (sRGB-decoded), and metallic and roughness (the
+// metallic-roughness texture's blue and green channels).
+struct TextureValues {
+  Color baseColor{1.0f};
+  float metallic = 1, roughness = 1;
 };
 
 // Mirror reflection of w about the normal m (both pointing away from the surface).

@@ -20,16 +20,14 @@ MaterialKind scatteringAt(const Material& material, TextureList textures, Point2
   if (maps.baseColor == MaterialTextures::kNone &&
       maps.metallicRoughness == MaterialTextures::kNone)
     return material.kind;
-  const Color base = lookup(textures, maps.baseColor, uv).rgb;
+  const Color mr = lookup(textures, maps.metallicRoughness, uv).rgb;
+  const TextureValues values{lookup(textures, maps.baseColor, uv).rgb, mr.z, mr.y};
   MaterialKind kind = material.kind;
-  if (auto* d = std::get_if<DiffuseMaterial>(&kind)) d->albedo = d->albedo * base;
-  if (auto* g = std::get_if<GlossyMaterial>(&kind)) g->reflectance = g->reflectance * base;
-  if (auto* m = std::get_if<MetallicRoughnessMaterial>(&kind)) {
-    m->baseColor = m->baseColor * base;
-    const Color mr = lookup(textures, maps.metallicRoughness, uv).rgb;
-    m->metallic *= mr.z;
-    m->roughness *= mr.y;
-  }
+  std::visit(
+      [&](auto& k) {
+        if constexpr (requires { k.applyTextures(values); }) k.applyTextures(values);
+      },
+      kind);
   return kind;
 }
 

@@ -15,9 +15,8 @@ namespace strata {
 
 using TextureList = std::span<const std::shared_ptr<const Texture>>;
 
-// The material's scattering parameters at uv: the base colour texture scales a diffuse albedo, a
-// glossy reflectance and a metallic-roughness base colour; the metallic-roughness texture scales
-// metallic and roughness. Dielectrics and mirrors take no texture.
+// The material's scattering parameters at uv: each kind scales its own by the texture values
+// (its applyTextures: scattering.h); kinds without one, and untextured materials, are unchanged.
 MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv);
 // Emitted radiance at uv: emission × the emission texture (0 where the alpha mask cuts out).
 Color emissionAt(const Material& material, TextureList textures, Point2 uv);
