@@ -89,6 +89,11 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
     if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
   }
   s.uv = interpolateUv(mesh.cornerUvs(tri), b[1], b[2]);
+  if (mesh.hasColors(tri)) {
+    const auto& ci = mesh.colorIndices[tri];
+    s.vertexColor =
+        mesh.colors[ci[0]] * b[0] + mesh.colors[ci[1]] * b[1] + mesh.colors[ci[2]] * b[2];
+  }
 
   if (material.textures.normal == MaterialTextures::kNone) return;
   const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);

@@ -28,6 +28,7 @@ struct SurfaceInteraction {
   Vec3 ng;      // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
   Vec3 ns;      // unit shading normal: interpolated vertex normals, on ng's side; ng without them
   Point2 uv;    // surface parameters: the mesh's texture coordinates, else (b1 + b2, b2)
+  Color vertexColor{1.0f};  // the mesh's interpolated vertex colour (× base colour), else 1
   float time = 0;
   bool frontFace;  // the ray arrived on the ng side, where emitters emit
   const Material* material = nullptr;

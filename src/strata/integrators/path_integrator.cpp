@@ -31,7 +31,7 @@ struct PathIntegrator::Vertex {
   Vertex(const SurfaceInteraction& hit, const Vec3& woWorld, TextureList textures, bool nee)
       : hit(hit),
         frame(hit.frontFace ? hit.ns : -hit.ns),
-        bsdf(scatteringAt(*hit.material, textures, hit.uv), hit.frontFace),
+        bsdf(scatteringAt(*hit.material, textures, hit.uv, hit.vertexColor), hit.frontFace),
         wo(frame.toLocal(woWorld)),
         ctx{hit.p, frame.n, hit.time,
             nee ? glossyLobeOf(*hit.material, woWorld, frame.n) : GlossyLobe{}} {}

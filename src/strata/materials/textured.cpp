@@ -15,13 +15,14 @@ Rgba lookup(TextureList textures, int index, Point2 uv) {
 }
 }  // namespace
 
-MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv) {
+MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv,
+                          const Color& vertexColor) {
   const MaterialTextures& maps = material.textures;
   if (maps.baseColor == MaterialTextures::kNone &&
-      maps.metallicRoughness == MaterialTextures::kNone)
+      maps.metallicRoughness == MaterialTextures::kNone && vertexColor == Color(1.0f))
     return material.kind;
   const Color mr = lookup(textures, maps.metallicRoughness, uv).rgb;
-  const TextureValues values{lookup(textures, maps.baseColor, uv).rgb, mr.z, mr.y};
+  const TextureValues values{lookup(textures, maps.baseColor, uv).rgb * vertexColor, mr.z, mr.y};
   MaterialKind kind = material.kind;
   std::visit(
       [&](auto& k) {

@@ -16,8 +16,10 @@ namespace strata {
 using TextureList = std::span<const std::shared_ptr<const Texture>>;
 
 // The material's scattering parameters at uv: each kind scales its own by the texture values
-// (its applyTextures: scattering.h); kinds without one, and untextured materials, are unchanged.
-MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv);
+// (its applyTextures: scattering.h), the base colour also by the vertex colour; kinds without
+// applyTextures, and untextured materials without a vertex colour, are unchanged.
+MaterialKind scatteringAt(const Material& material, TextureList textures, Point2 uv,
+                          const Color& vertexColor = Color(1.0f));
 // Emitted radiance at uv: emission × the emission texture (0 where the alpha mask cuts out).
 Color emissionAt(const Material& material, TextureList textures, Point2 uv);
 // Whether the alpha mask keeps the surface at uv (always, for an opaque material).

@@ -135,6 +135,15 @@ class GltfReader {
         if (!isChild[i]) roots.push_back(int(i));
     }
     for (int root : roots) visit(root, Mat4{}, "scenes.nodes", 0);
+    // Skinned meshes stay as stored under their node's transform (their bind pose, as Blender
+    // shows a skinned model with its armature at rest), animations at the nodes' static
+    // transforms: strata renders one instant of a still scene.
+    if (!model_.skins.empty())
+      warn(std::to_string(model_.skins.size()) +
+           " skin(s) ignored: skinned meshes are rendered in their bind pose");
+    if (!model_.animations.empty())
+      warn(std::to_string(model_.animations.size()) +
+           " animation(s) ignored: nodes keep their static transforms");
     return camera_;
   }
 
@@ -334,6 +343,21 @@ class GltfReader {
     const std::vector<double> normals = optional("NORMAL", 3, Allowed::Floats);
     const std::vector<double> uvs = optional("TEXCOORD_0", 2, Allowed::FloatsOrNormalised);
     std::vector<double> tangents = optional("TANGENT", 4, Allowed::Floats);
+    // COLOR_0 (glTF §3.7.2.1): VEC3 or VEC4, float or normalised unsigned byte/short, linear;
+    // it multiplies the base colour. Its alpha is not read (the alpha test sees textures only).
+    std::vector<double> colours;
+    int colourComponents = 3;
+    if (attribute("COLOR_0") >= 0) {
+      const size_t a = checkIndex(attribute("COLOR_0"), model_.accessors.size(),
+                                  place + ".attributes.COLOR_0", "accessor");
+      if (model_.accessors[a].type == TINYGLTF_TYPE_VEC4) colourComponents = 4;
+      colours = optional("COLOR_0", colourComponents, Allowed::FloatsOrNormalised);
+      for (size_t i = 0; i < colours.size(); ++i)
+        if (!(colours[i] >= 0 && colours[i] <= 1))
+          fail(place + ".attributes.COLOR_0",
+               "element " + std::to_string(i / size_t(colourComponents)) + " lies outside [0, 1]");
+      if (colourComponents == 4) warn(place + ": COLOR_0's alpha is ignored");
+    }
 
     std::vector<uint32_t> indices;
     if (prim.indices >= 0) {
@@ -398,6 +422,11 @@ class GltfReader {
     if (worldTangents.empty()) tangents.clear();
     const uint32_t firstTangent = uint32_t(out.tangents.size());
     out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
+    const uint32_t firstColour = uint32_t(out.colors.size());
+    for (size_t v = 0; v < colours.size() / size_t(colourComponents); ++v) {
+      const double* c = &colours[v * size_t(colourComponents)];
+      out.colors.push_back(Color(float(c[0]), float(c[1]), float(c[2])));
+    }
 
     constexpr auto kNone = TriangleMesh::kNone;
     for (std::array<uint32_t, 3> t : triangles) {
@@ -406,9 +435,10 @@ class GltfReader {
         if (!given) return {kNone, kNone, kNone};
         return {base + t[0], base + t[1], base + t[2]};
       };
-      if (!out.addTriangle(corners(true, first), material, corners(!normals.empty(), firstNormal),
-                           corners(!uvs.empty(), firstUv),
-                           corners(!tangents.empty(), firstTangent)))
+      if (!out.addTriangle(
+              corners(true, first), material,
+              {corners(!normals.empty(), firstNormal), corners(!uvs.empty(), firstUv),
+               corners(!tangents.empty(), firstTangent), corners(!colours.empty(), firstColour)}))
         ++scene_.skippedDegenerateTriangles;
     }
   }
@@ -598,7 +628,12 @@ class GltfReader {
   void addCamera(int index, const Mat4& world, const std::string& place) {
     const size_t c = checkIndex(index, model_.cameras.size(), place, "camera");
     const tinygltf::Camera& cam = model_.cameras[c];
-    if (camera_ || cam.type != "perspective") return;
+    if (cam.type != "perspective") {
+      warn(at("cameras", c) + ": its " + cam.type +
+           " projection is ignored (only perspective cameras are read)");
+      return;
+    }
+    if (camera_) return;
     const std::string where = at("cameras", c) + ".perspective";
     const double yfov = checked(cam.perspective.yfov, 1e-5, M_PI - 1e-5, where + ".yfov");
     GltfCamera out;

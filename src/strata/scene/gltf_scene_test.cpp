@@ -242,6 +242,15 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   EXPECT_EQ(mr.metallic, 0.0f);
   EXPECT_EQ(mr.roughness, 0.8f);
   EXPECT_EQ(emissionAt(m, textures, {0, 0}), m.emission);  // no emission texture: the factor
+  // A vertex colour multiplies the base colour, textured or not, and nothing else.
+  const auto tinted = std::get<MetallicRoughnessMaterial>(
+      scatteringAt(m, textures, {0.3f, 0.7f}, Color(0.5f, 0.25f, 1.0f)));
+  EXPECT_EQ(tinted.baseColor, Color(0.25f, 0.125f, 0.5f));
+  EXPECT_EQ(tinted.roughness, 0.8f);
+  Material plain;
+  plain.kind = DiffuseMaterial{Color(0.5f)};
+  EXPECT_EQ(std::get<DiffuseMaterial>(scatteringAt(plain, {}, {0, 0}, Color(0.5f, 1, 0))).albedo,
+            Color(0.25f, 0.5f, 0.0f));
 }
 
 // An emission texture: the light's radiance is looked up at each sample's uv, and its power is
@@ -278,14 +287,48 @@ TEST(Gltf, EmissionTexturesAreLookedUpPerSampleAndWeighPowerByTheirMean) {
   }
 }
 
+// What strata does not render is said: skins (meshes in their bind pose), animations (the static
+// transforms) and orthographic cameras each warn, and the perspective camera is still found.
+TEST(Gltf, SkinsAnimationsAndOrthographicCamerasWarn) {
+  const std::string path = writeTinyGltf();
+  std::string json = [&] {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(json.find(from), std::string::npos) << from;
+    json.replace(json.find(from), from.size(), to);
+  };
+  replace(R"("cameras": [)", R"("skins": [{"joints": [0]}],
+ "animations": [{"channels": [], "samplers": []}],
+ "cameras": [{"type": "orthographic",
+              "orthographic": {"xmag": 1, "ymag": 1, "znear": 0.1, "zfar": 10}}, )");
+  replace(R"({"camera": 0,)", R"({"camera": 1,)");
+  replace(R"("nodes": [0, 1, 2, 3])", R"("nodes": [4, 0, 1, 2, 3])");
+  replace(R"({"light": 1}}}])", R"({"light": 1}}}, {"camera": 0}])");
+  test::writeFile(path, json);
+  const Scene scene = loadSceneByPathOrName(path);
+  std::string all;
+  for (const std::string& w : scene.warnings) all += w + "\n";
+  EXPECT_NE(all.find("1 skin(s) ignored: skinned meshes are rendered in their bind pose"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("1 animation(s) ignored"), std::string::npos) << all;
+  EXPECT_NE(all.find("cameras[0]: its orthographic projection is ignored"), std::string::npos) << all;
+  EXPECT_EQ(all.find("no camera"), std::string::npos) << all;
+  expectNear(scene.camera.position, {0, 1, 5});
+}
+
 // ---- A single-primitive model, as .gltf and as .glb -------------------------------------------
 
 // One mesh of one primitive, as real models are: a 3 × 2 quad in z = 0 facing +z with NORMAL
 // (0, 0.6, 0.8), TANGENT (0, 0.8, −0.6, +1) and TEXCOORD_0 u = x / 3, v = 1 − y / 2 (glTF's v
 // runs down the image: uv (0, 0) is the image's first texel, top-left, at the quad's corner
-// (0, 2)); an emissive texture of 3 × 2 blocks of 4 × 4 texels, each block one colour with
-// channels 0 or 1 (exact through sRGB); a 1 × 1 normal map; a black, purely diffuse base; a
-// camera at z = 2 whose 12 × 8 film covers the quad exactly, so pixel (i, j) sees texel (i, j).
+// (0, 2)); COLOR_0 as normalised RGBA bytes, red, green, blue and white at the corners (0, 0),
+// (3, 0), (3, 2), (0, 2); an emissive texture of 3 × 2 blocks of 4 × 4 texels, each block one
+// colour with channels 0 or 1 (exact through sRGB); a 1 × 1 normal map; a black, purely diffuse
+// base; a camera at z = 2 whose 12 × 8 film covers the quad exactly, so pixel (i, j) sees texel (i,
+// j).
 struct QuadModel {
   std::string gltf, glb;
 };
@@ -322,8 +365,9 @@ QuadModel writeQuadModel() {
   floats({0, 1, 1, 1, 1, 0, 0, 0});                              // 96: TEXCOORD_0, 32
   for (int v = 0; v < 4; ++v) floats({0, .8f, -.6f, 1});         // 128: TANGENT, 64
   for (uint16_t i : {0, 1, 2, 0, 2, 3}) bin.append(reinterpret_cast<const char*>(&i), 2);  // 192
-  bin.append(2, '\0');
-  const size_t emissiveAt = bin.size();  // 204
+  for (uint8_t c : {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255})
+    bin.push_back(char(c));              // 204: COLOR_0, 16
+  const size_t emissiveAt = bin.size();  // 220
   bin += emissivePng;
   bin.append((4 - bin.size() % 4) % 4, '\0');
   const size_t normalAt = bin.size();
@@ -337,7 +381,8 @@ QuadModel writeQuadModel() {
  "cameras": [{"type": "perspective",
               "perspective": {"yfov": 0.9272952180016122, "aspectRatio": 1.5, "znear": 0.1}}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2,
-                                            "TANGENT": 3}, "indices": 4, "material": 0}]}],
+                                            "TANGENT": 3, "COLOR_0": 5}, "indices": 4,
+                 "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
                 "extensions": {"KHR_materials_specular": {"specularFactor": 0}},
                 "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0},
@@ -355,13 +400,16 @@ QuadModel writeQuadModel() {
                  {"buffer": 0, "byteOffset": )" +
                            n(emissiveAt) + R"(, "byteLength": )" + n(emissivePng.size()) + R"(},
                  {"buffer": 0, "byteOffset": )" +
-                           n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(}],
+                           n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(},
+                 {"buffer": 0, "byteOffset": 204, "byteLength": 16}],
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
                 "min": [0, 0, 0], "max": [3, 2, 0]},
                {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
                {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
                {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC4"},
-               {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+               {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
+               {"bufferView": 7, "componentType": 5121, "normalized": true, "count": 4,
+                "type": "VEC4"}]
 })";
   auto withBuffer = [&](const std::string& buffer) {
     std::string j = json;
@@ -393,7 +441,7 @@ QuadModel writeQuadModel() {
 // texture lands on the pixel glTF puts it at — every pixel whose footprint lies where bilinear
 // filtering is its block's colour alone (the middle two of each block's four columns and rows)
 // is that colour exactly, as .gltf and as .glb — and the shading normal is the file's, turned by
-// the normal map in the frame of the file's tangent.
+// the normal map in the frame of the file's tangent; the vertex colour is interpolated like them.
 TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
   const QuadModel model = writeQuadModel();
   for (const std::string& path : {model.gltf, model.glb}) {
@@ -426,6 +474,9 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], Vec3(0, 0.96f, 0.28f)[k], 1e-2f) << k;
     EXPECT_NEAR(s.uv.x, 0.4f, 1e-6f);
     EXPECT_NEAR(s.uv.y, 0.65f, 1e-6f);
+    // (1.2, 0.7) lies in the triangle (0, 0), (3, 0), (3, 2) at barycentrics (0.6, 0.05, 0.35).
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.vertexColor[k], Color(0.6f, 0.05f, 0.35f)[k], 1e-6f);
+    EXPECT_EQ(scene.warnings.size(), 2u);  // the white sky, COLOR_0's alpha
   }
 }
 

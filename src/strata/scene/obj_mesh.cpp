@@ -603,8 +603,8 @@ struct ObjState {
     };
     for (int k = 1; k + 1 < count; ++k)  // fan triangulation: exact for convex polygons
       if (!scene.mesh.addTriangle(fan(true, faceVertices, firstVertex, k), *material,
-                                  fan(vn, faceNormals, firstNormal, k),
-                                  fan(vt, faceUvs, firstUv, k), {kNone, kNone, kNone}))
+                                  {.normals = fan(vn, faceNormals, firstNormal, k),
+                                   .uvs = fan(vt, faceUvs, firstUv, k)}))
         ++scene.skippedDegenerateTriangles;
   }
 

@@ -82,19 +82,27 @@ struct TriangleMesh {
   // for normal maps; without them the tangent is the triangle's ∂p/∂u.
   std::vector<std::array<float, 4>> tangents;
   std::vector<Corners> tangentIndices;  // empty, or one per triangle
+  // Per-corner vertex colours (glTF COLOR_0: linear RGB in [0, 1]), which multiply the base
+  // colour; without them 1.
+  std::vector<Color> colors;
+  std::vector<Corners> colorIndices;  // empty, or one per triangle
   // Per position: its displacement from time 0 to time 1 (its shape's translation, so all corners
   // of a triangle share it); empty when nothing moves.
   std::vector<Vec3> motions;
 
   size_t size() const { return triangles.size(); }
   bool moves() const { return !motions.empty(); }
+  // A triangle's per-corner attribute indices; kNone where its face gave none.
+  struct CornerAttributes {
+    Corners normals{kNone, kNone, kNone}, uvs{kNone, kNone, kNone}, tangents{kNone, kNone, kNone},
+        colors{kNone, kNone, kNone};
+  };
   // The one rule for which faces a mesh keeps, OBJ's and glTF's alike: a triangle whose corners
   // are all finite and within ±kMaxCoordinate (beyond it Embree cannot trace from the surface)
-  // and whose area is positive and finite is appended with its material and corner lists (kNone:
-  // the face gave none; a list stays empty until some triangle has entries, then earlier
-  // triangles get kNone); any other is skipped (false), for the caller to count.
-  bool addTriangle(const Corners& corners, uint32_t material, const Corners& normalCorners,
-                   const Corners& uvCorners, const Corners& tangentCorners) {
+  // and whose area is positive and finite is appended with its material and corner lists (a list
+  // stays empty until some triangle has entries, then earlier triangles get kNone); any other is
+  // skipped (false), for the caller to count.
+  bool addTriangle(const Corners& corners, uint32_t material, const CornerAttributes& attributes) {
     const Vec3 a = positions[corners[0]], b = positions[corners[1]], c = positions[corners[2]];
     auto usable = [](const Vec3& p) {
       return isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate;
@@ -109,9 +117,10 @@ struct TriangleMesh {
       list.resize(triangles.size() - 1, {kNone, kNone, kNone});
       list.push_back(entry);
     };
-    record(normalIndices, normalCorners);
-    record(uvIndices, uvCorners);
-    record(tangentIndices, tangentCorners);
+    record(normalIndices, attributes.normals);
+    record(uvIndices, attributes.uvs);
+    record(tangentIndices, attributes.tangents);
+    record(colorIndices, attributes.colors);
     return true;
   }
   // Corner positions at time 0, and at `time`.
@@ -126,6 +135,9 @@ struct TriangleMesh {
   bool hasUvs(size_t tri) const { return !uvIndices.empty() && uvIndices[tri][0] != kNone; }
   bool hasTangents(size_t tri) const {
     return tri < tangentIndices.size() && tangentIndices[tri][0] != kNone;
+  }
+  bool hasColors(size_t tri) const {
+    return tri < colorIndices.size() && colorIndices[tri][0] != kNone;
   }
   CornerUvs cornerUvs(size_t tri) const {
     if (!hasUvs(tri)) return kDefaultCornerUvs;
