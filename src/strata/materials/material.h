@@ -8,6 +8,7 @@
 // one entry in MaterialKind below, its test. The scene loader and the BSDF find it from here.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <variant>
@@ -24,6 +25,23 @@ namespace strata {
 using MaterialKind = std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial,
                                   GlossyMaterial, MetallicRoughnessMaterial>;
 
+// KHR_texture_transform of one texture reference: uv' = T · R · S · uv with T the offset, R the
+// rotation by r (clockwise in uv: u' = cos r · u + sin r · v, v' = −sin r · u + cos r · v) and S
+// the scale, as the 2 × 3 matrix m: u' = m0 u + m1 v + m2, v' = m3 u + m4 v + m5.
+struct UvTransform {
+  float m[6] = {1, 0, 0, 0, 1, 0};
+  bool identity = true;
+
+  static UvTransform of(Point2 offset, float rotation, Point2 scale) {
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    return {{c * scale.x, s * scale.y, offset.x, -s * scale.x, c * scale.y, offset.y}, false};
+  }
+  Point2 apply(Point2 uv) const {
+    if (identity) return uv;
+    return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]};
+  }
+};
+
 // The image textures a material's parameters are multiplied by, as indices into Scene::textures
 // (kNone: untextured); glTF's metallic-roughness conventions (materials/textured.h applies them).
 struct MaterialTextures {
@@ -35,6 +53,8 @@ struct MaterialTextures {
   float normalScale = 1;          // scales the map's x and y
   float alpha = 1;                // base colour's alpha factor
   float alphaCutoff = -1;         // alpha mode MASK: cut out where α < cutoff; < 0: opaque
+  // Each texture's uv transform (the base colour's also places the alpha it holds).
+  UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv;
 
   bool any() const {
     return baseColor != kNone || metallicRoughness != kNone || normal != kNone ||

@@ -9,9 +9,9 @@ const Texture* find(TextureList textures, int index) {
   return index >= 0 && size_t(index) < textures.size() ? textures[size_t(index)].get() : nullptr;
 }
 // A slot without a texture multiplies by 1: the factor alone.
-Rgba lookup(TextureList textures, int index, Point2 uv) {
+Rgba lookup(TextureList textures, int index, const UvTransform& transform, Point2 uv) {
   const Texture* t = find(textures, index);
-  return t ? t->lookup(uv) : Rgba{Color(1.0f), 1.0f};
+  return t ? t->lookup(transform.apply(uv)) : Rgba{Color(1.0f), 1.0f};
 }
 }  // namespace
 
@@ -21,8 +21,9 @@ MaterialKind scatteringAt(const Material& material, TextureList textures, Point2
   if (maps.baseColor == MaterialTextures::kNone &&
       maps.metallicRoughness == MaterialTextures::kNone && vertexColor == Color(1.0f))
     return material.kind;
-  const Color mr = lookup(textures, maps.metallicRoughness, uv).rgb;
-  const TextureValues values{lookup(textures, maps.baseColor, uv).rgb * vertexColor, mr.z, mr.y};
+  const Color mr = lookup(textures, maps.metallicRoughness, maps.metallicRoughnessUv, uv).rgb;
+  const TextureValues values{
+      lookup(textures, maps.baseColor, maps.baseColorUv, uv).rgb * vertexColor, mr.z, mr.y};
   MaterialKind kind = material.kind;
   std::visit(
       [&](auto& k) {
@@ -35,13 +36,14 @@ MaterialKind scatteringAt(const Material& material, TextureList textures, Point2
 Color emissionAt(const Material& material, TextureList textures, Point2 uv) {
   if (!alphaKeeps(material, textures, uv)) return Color(0.0f);
   if (material.textures.emission == MaterialTextures::kNone) return material.emission;
-  return material.emission * lookup(textures, material.textures.emission, uv).rgb;
+  return material.emission *
+         lookup(textures, material.textures.emission, material.textures.emissionUv, uv).rgb;
 }
 
 bool alphaKeeps(const Material& material, TextureList textures, Point2 uv) {
   const MaterialTextures& maps = material.textures;
   if (maps.alphaCutoff < 0) return true;
-  return maps.alpha * lookup(textures, maps.baseColor, uv).a >= maps.alphaCutoff;
+  return maps.alpha * lookup(textures, maps.baseColor, maps.baseColorUv, uv).a >= maps.alphaCutoff;
 }
 
 Vec3 tangentSpaceNormal(const Material& material, TextureList textures, Point2 uv) {
@@ -50,7 +52,7 @@ Vec3 tangentSpaceNormal(const Material& material, TextureList textures, Point2 u
   // glTF §3.9.3: the texel maps [0, 1] to [−1, 1]; x and y are scaled, then the vector is
   // normalised. A map that points below the surface (z ≤ 0 after scaling) is kept at the horizon
   // by the caller's orthonormalisation; a zero vector falls back to the unperturbed normal.
-  const Color c = map->lookup(uv).rgb;
+  const Color c = map->lookup(material.textures.normalUv.apply(uv)).rgb;
   const float s = material.textures.normalScale;
   const Vec3 n((2 * c.x - 1) * s, (2 * c.y - 1) * s, 2 * c.z - 1);
   const float len = length(n);

@@ -52,7 +52,7 @@ bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, 
 // glTF extensions strata reads; a file that requires another cannot be rendered as meant.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-    "KHR_materials_ior", "KHR_materials_specular"};
+    "KHR_materials_ior",   "KHR_materials_specular",          "KHR_texture_transform"};
 // Node trees deeper than this are refused (the traversal recurses once per level).
 constexpr int kMaxNodeDepth = 256;
 // All textures of one glTF together: 2^28 texels = 4 GiB of float RGBA.
@@ -516,19 +516,22 @@ class GltfReader {
     }
     MaterialTextures& maps = m.textures;
     maps.alpha = float(base[3]);
-    maps.baseColor =
-        textureFor(pbr.baseColorTexture, true, place + ".pbrMetallicRoughness.baseColorTexture");
+    maps.baseColor = textureFor(pbr.baseColorTexture, true,
+                                place + ".pbrMetallicRoughness.baseColorTexture", maps.baseColorUv);
     maps.metallicRoughness = textureFor(pbr.metallicRoughnessTexture, false,
-                                        place + ".pbrMetallicRoughness.metallicRoughnessTexture");
+                                        place + ".pbrMetallicRoughness.metallicRoughnessTexture",
+                                        maps.metallicRoughnessUv);
     if (g.normalTexture.index >= 0) {
       tinygltf::TextureInfo info;
       info.index = g.normalTexture.index;
       info.texCoord = g.normalTexture.texCoord;
-      maps.normal = textureFor(info, false, place + ".normalTexture");
+      info.extensions = g.normalTexture.extensions;
+      maps.normal = textureFor(info, false, place + ".normalTexture", maps.normalUv);
       maps.normalScale = float(checked(g.normalTexture.scale, -kMaxSceneValue, kMaxSceneValue,
                                        place + ".normalTexture.scale"));
     }
-    maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture", false);
+    maps.emission =
+        textureFor(g.emissiveTexture, true, place + ".emissiveTexture", maps.emissionUv, false);
     if (!g.emissiveFactor.empty()) {
       if (g.emissiveFactor.size() != 3) fail(place + ".emissiveFactor", "must have 3 numbers");
       const double strength = checked(
@@ -550,6 +553,34 @@ class GltfReader {
     return m;
   }
 
+  // KHR_texture_transform: offset [2], rotation (radians), scale [2], each finite and within
+  // ±1e30; its texCoord overrides the reference's.
+  UvTransform uvTransform(const tinygltf::Value& ext, const std::string& place, int& texCoord) {
+    if (!ext.IsObject()) fail(place, "must be an object");
+    auto pair = [&](const char* key, float fallback) {
+      Point2 v{fallback, fallback};
+      if (!ext.Has(key)) return v;
+      const tinygltf::Value& a = ext.Get(key);
+      if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+        fail(place + "." + key, "must be 2 numbers");
+      v = {
+          float(checked(a.Get(0).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key)),
+          float(checked(a.Get(1).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key))};
+      return v;
+    };
+    float rotation = 0;
+    if (ext.Has("rotation")) {
+      if (!ext.Get("rotation").IsNumber()) fail(place + ".rotation", "must be a number");
+      rotation = float(checked(ext.Get("rotation").GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue,
+                               place + ".rotation"));
+    }
+    if (ext.Has("texCoord")) {
+      if (!ext.Get("texCoord").IsInt()) fail(place + ".texCoord", "must be an integer");
+      texCoord = ext.Get("texCoord").GetNumberAsInt();
+    }
+    return UvTransform::of(pair("offset", 0), rotation, pair("scale", 1));
+  }
+
   static TextureWrap wrapOf(int mode) {
     switch (mode) {
       case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
@@ -565,12 +596,13 @@ class GltfReader {
   // `bounded`: the texture scales a reflectance or a factor in [0, 1] (everything but emission):
   // its texels are clamped to 1 (HDR or EXR data could hold more).
   int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place,
-                 bool bounded = true) {
+                 UvTransform& transform, bool bounded = true) {
     if (info.index < 0) return MaterialTextures::kNone;
-    if (info.extensions.count("KHR_texture_transform"))
-      warn(place + ": KHR_texture_transform is ignored");
-    if (info.texCoord != 0)
-      warn(place + ": texCoord " + std::to_string(info.texCoord) +
+    int texCoord = info.texCoord;
+    if (auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end())
+      transform = uvTransform(it->second, place + ".extensions.KHR_texture_transform", texCoord);
+    if (texCoord != 0)
+      warn(place + ": texCoord " + std::to_string(texCoord) +
            " read as TEXCOORD_0 (only the first set is loaded)");
     const size_t t = checkIndex(info.index, model_.textures.size(), place + ".index", "texture");
     const tinygltf::Texture& texture = model_.textures[t];

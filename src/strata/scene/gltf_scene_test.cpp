@@ -287,6 +287,17 @@ TEST(Gltf, EmissionTexturesAreLookedUpPerSampleAndWeighPowerByTheirMean) {
   }
 }
 
+// KHR_texture_transform's matrix is T · R · S (the extension's README): rotation r = π/2, scale
+// (2, 3), offset (0.5, 0.25) take (1, 0) to (0.5, −1.75) and (0, 1) to (3.5, 0.25).
+TEST(Gltf, TextureTransformIsTranslationRotationScale) {
+  const UvTransform t = UvTransform::of({0.5f, 0.25f}, kPi / 2, {2, 3});
+  EXPECT_NEAR(t.apply({1, 0}).x, 0.5f, 1e-6f);
+  EXPECT_NEAR(t.apply({1, 0}).y, -1.75f, 1e-6f);
+  EXPECT_NEAR(t.apply({0, 1}).x, 3.5f, 1e-6f);
+  EXPECT_NEAR(t.apply({0, 1}).y, 0.25f, 1e-6f);
+  EXPECT_EQ(UvTransform{}.apply({0.3f, 0.7f}).x, 0.3f);
+}
+
 // What strata does not render is said: skins (meshes in their bind pose), animations (the static
 // transforms) and orthographic cameras each warn, and the perspective camera is still found.
 TEST(Gltf, SkinsAnimationsAndOrthographicCamerasWarn) {
@@ -314,7 +325,8 @@ TEST(Gltf, SkinsAnimationsAndOrthographicCamerasWarn) {
             std::string::npos)
       << all;
   EXPECT_NE(all.find("1 animation(s) ignored"), std::string::npos) << all;
-  EXPECT_NE(all.find("cameras[0]: its orthographic projection is ignored"), std::string::npos) << all;
+  EXPECT_NE(all.find("cameras[0]: its orthographic projection is ignored"), std::string::npos)
+      << all;
   EXPECT_EQ(all.find("no camera"), std::string::npos) << all;
   expectNear(scene.camera.position, {0, 1, 5});
 }
@@ -344,7 +356,8 @@ std::string pngBytes(const Image& image, const std::string& dir, const std::stri
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-QuadModel writeQuadModel() {
+// `emissiveExtensions`: the emissive texture reference's "extensions" object, if any.
+QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
   const std::string dir = test::makeTempDir();
   Image emissive{12, 8, std::vector<float>(12 * 8 * 3), {}, {}};
   for (int y = 0; y < 8; ++y)
@@ -374,7 +387,8 @@ QuadModel writeQuadModel() {
   bin += normalPng;
   bin.append((4 - bin.size() % 4) % 4, '\0');
   auto n = [](size_t v) { return std::to_string(v); };
-  const std::string json = R"({
+  const std::string json =
+      R"({
  "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
  "extensionsUsed": ["KHR_materials_specular"],
  "nodes": [{"mesh": 0}, {"camera": 0, "translation": [1.5, 1, 2]}],
@@ -385,22 +399,24 @@ QuadModel writeQuadModel() {
                  "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
                 "extensions": {"KHR_materials_specular": {"specularFactor": 0}},
-                "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0},
+                "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0)" +
+      (emissiveExtensions.empty() ? "" : ", \"extensions\": " + emissiveExtensions) +
+      R"(},
                 "normalTexture": {"index": 1}}],
  "textures": [{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}],
  "samplers": [{"wrapS": 33071, "wrapT": 33071}],
  "images": [{"bufferView": 5, "mimeType": "image/png"}, {"bufferView": 6, "mimeType": "image/png"}],
  "buffers": [{BUFFER"byteLength": )" +
-                           n(bin.size()) + R"(}],
+      n(bin.size()) + R"(}],
  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
                  {"buffer": 0, "byteOffset": 48, "byteLength": 48},
                  {"buffer": 0, "byteOffset": 96, "byteLength": 32},
                  {"buffer": 0, "byteOffset": 128, "byteLength": 64},
                  {"buffer": 0, "byteOffset": 192, "byteLength": 12},
                  {"buffer": 0, "byteOffset": )" +
-                           n(emissiveAt) + R"(, "byteLength": )" + n(emissivePng.size()) + R"(},
+      n(emissiveAt) + R"(, "byteLength": )" + n(emissivePng.size()) + R"(},
                  {"buffer": 0, "byteOffset": )" +
-                           n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(},
+      n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(},
                  {"buffer": 0, "byteOffset": 204, "byteLength": 16}],
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
                 "min": [0, 0, 0], "max": [3, 2, 0]},
@@ -478,6 +494,25 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.vertexColor[k], Color(0.6f, 0.05f, 0.35f)[k], 1e-6f);
     EXPECT_EQ(scene.warnings.size(), 2u);  // the white sky, COLOR_0's alpha
   }
+}
+
+// The quad with an offset of 1/3 in u on its emissive texture (clamped to the edge): pixel column
+// i shows texel column i + 4, so each block shows the next block's colour, and the last shows the
+// clamped edge texel — the last block's own colour.
+TEST(Gltf, TextureTransformOffsetsWhereTheTexelsLand) {
+  const QuadModel model =
+      writeQuadModel(R"({"KHR_texture_transform": {"offset": [0.33333334, 0]}})");
+  Scene scene = loadSceneByPathOrName(model.glb);
+  scene.settings.width = 12;
+  scene.settings.height = 8;
+  const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), 4).film;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 12; ++x) {
+      if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
+      const Color expected = kBlockColours[(y / 4) * 3 + std::min(x / 4 + 1, 2)];
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(film.at(x, y).mean[c], expected[c]) << x << ", " << y << ", channel " << c;
+    }
 }
 
 }  // namespace
