@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <variant>
 #include <iterator>
 
@@ -453,11 +454,26 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
   return model;
 }
 
+// Renders the quad model's 12 × 8 film and checks every pixel whose footprint lies where bilinear
+// filtering gives its block's colour alone (the middle two of each block's four columns and rows)
+// against `block(bx, by)`, the colour of the texture block glTF puts there, exactly.
+void expectBlocks(Scene scene, const std::function<Color(int bx, int by)>& block) {
+  scene.settings.width = 12;
+  scene.settings.height = 8;
+  const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), 4).film;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 12; ++x) {
+      if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
+      const Color expected = block(x / 4, y / 4);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(film.at(x, y).mean[c], expected[c]) << x << ", " << y << ", channel " << c;
+    }
+}
+
 // The first (and only) primitive keeps its uvs, normals and tangents: each texel of the emissive
-// texture lands on the pixel glTF puts it at — every pixel whose footprint lies where bilinear
-// filtering is its block's colour alone (the middle two of each block's four columns and rows)
-// is that colour exactly, as .gltf and as .glb — and the shading normal is the file's, turned by
-// the normal map in the frame of the file's tangent; the vertex colour is interpolated like them.
+// texture lands on the pixel glTF puts it at, as .gltf and as .glb, and the shading normal is the
+// file's, turned by the normal map in the frame of the file's tangent; the vertex colour is
+// interpolated like them.
 TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
   const QuadModel model = writeQuadModel();
   for (const std::string& path : {model.gltf, model.glb}) {
@@ -469,16 +485,7 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
       EXPECT_TRUE(scene.mesh.hasUvs(t));
       EXPECT_TRUE(scene.mesh.hasTangents(t));
     }
-    scene.settings.width = 12;
-    scene.settings.height = 8;
-    const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), 4).film;
-    for (int y = 0; y < 8; ++y)
-      for (int x = 0; x < 12; ++x) {
-        if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
-        const Color expected = kBlockColours[(y / 4) * 3 + x / 4];
-        for (int c = 0; c < 3; ++c)
-          EXPECT_EQ(film.at(x, y).mean[c], expected[c]) << x << ", " << y << ", channel " << c;
-      }
+    expectBlocks(scene, [](int bx, int by) { return kBlockColours[by * 3 + bx]; });
     // Normal map (0.6, 0, 0.8) in the frame T = (0, 0.8, −0.6), B = ns × T = (−1, 0, 0),
     // ns = (0, 0.6, 0.8): 0.6 T + 0.8 ns = (0, 0.96, 0.28). (With ∂p/∂u = +x as the tangent,
     // it would be (0.6, 0.48, 0.64).)
@@ -502,17 +509,8 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
 TEST(Gltf, TextureTransformOffsetsWhereTheTexelsLand) {
   const QuadModel model =
       writeQuadModel(R"({"KHR_texture_transform": {"offset": [0.33333334, 0]}})");
-  Scene scene = loadSceneByPathOrName(model.glb);
-  scene.settings.width = 12;
-  scene.settings.height = 8;
-  const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), 4).film;
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 12; ++x) {
-      if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
-      const Color expected = kBlockColours[(y / 4) * 3 + std::min(x / 4 + 1, 2)];
-      for (int c = 0; c < 3; ++c)
-        EXPECT_EQ(film.at(x, y).mean[c], expected[c]) << x << ", " << y << ", channel " << c;
-    }
+  expectBlocks(loadSceneByPathOrName(model.glb),
+               [](int bx, int by) { return kBlockColours[by * 3 + std::min(bx + 1, 2)]; });
 }
 
 }  // namespace
