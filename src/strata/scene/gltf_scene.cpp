@@ -52,7 +52,7 @@ bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, 
 // glTF extensions strata reads; a file that requires another cannot be rendered as meant.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-    "KHR_materials_ior", "KHR_materials_specular"};
+    "KHR_materials_ior",   "KHR_materials_specular",          "KHR_texture_transform"};
 // Node trees deeper than this are refused (the traversal recurses once per level).
 constexpr int kMaxNodeDepth = 256;
 // All textures of one glTF together: 2^28 texels = 4 GiB of float RGBA.
@@ -135,6 +135,15 @@ class GltfReader {
         if (!isChild[i]) roots.push_back(int(i));
     }
     for (int root : roots) visit(root, Mat4{}, "scenes.nodes", 0);
+    // Skinned meshes stay as stored under their node's transform (their bind pose, as Blender
+    // shows a skinned model with its armature at rest), animations at the nodes' static
+    // transforms: strata renders one instant of a still scene.
+    if (!model_.skins.empty())
+      warn(std::to_string(model_.skins.size()) +
+           " skin(s) ignored: skinned meshes are rendered in their bind pose");
+    if (!model_.animations.empty())
+      warn(std::to_string(model_.animations.size()) +
+           " animation(s) ignored: nodes keep their static transforms");
     return camera_;
   }
 
@@ -334,6 +343,21 @@ class GltfReader {
     const std::vector<double> normals = optional("NORMAL", 3, Allowed::Floats);
     const std::vector<double> uvs = optional("TEXCOORD_0", 2, Allowed::FloatsOrNormalised);
     std::vector<double> tangents = optional("TANGENT", 4, Allowed::Floats);
+    // COLOR_0 (glTF §3.7.2.1): VEC3 or VEC4, float or normalised unsigned byte/short, linear;
+    // it multiplies the base colour. Its alpha is not read (the alpha test sees textures only).
+    std::vector<double> colours;
+    int colourComponents = 3;
+    if (attribute("COLOR_0") >= 0) {
+      const size_t a = checkIndex(attribute("COLOR_0"), model_.accessors.size(),
+                                  place + ".attributes.COLOR_0", "accessor");
+      if (model_.accessors[a].type == TINYGLTF_TYPE_VEC4) colourComponents = 4;
+      colours = optional("COLOR_0", colourComponents, Allowed::FloatsOrNormalised);
+      for (size_t i = 0; i < colours.size(); ++i)
+        if (!(colours[i] >= 0 && colours[i] <= 1))
+          fail(place + ".attributes.COLOR_0",
+               "element " + std::to_string(i / size_t(colourComponents)) + " lies outside [0, 1]");
+      if (colourComponents == 4) warn(place + ": COLOR_0's alpha is ignored");
+    }
 
     std::vector<uint32_t> indices;
     if (prim.indices >= 0) {
@@ -398,39 +422,24 @@ class GltfReader {
     if (worldTangents.empty()) tangents.clear();
     const uint32_t firstTangent = uint32_t(out.tangents.size());
     out.tangents.insert(out.tangents.end(), worldTangents.begin(), worldTangents.end());
+    const uint32_t firstColour = uint32_t(out.colors.size());
+    for (size_t v = 0; v < colours.size() / size_t(colourComponents); ++v) {
+      const double* c = &colours[v * size_t(colourComponents)];
+      out.colors.push_back(Color(float(c[0]), float(c[1]), float(c[2])));
+    }
 
     constexpr auto kNone = TriangleMesh::kNone;
-    // A corner list is empty until some triangle has the attribute, then one entry per triangle
-    // (earlier shapes' triangles, OBJ or glTF, get kNone).
-    auto ensure = [&](std::vector<TriangleMesh::Corners>& list, bool has) {
-      if ((has || !list.empty()) && list.size() < out.triangles.size())
-        list.resize(out.triangles.size(), {kNone, kNone, kNone});
-    };
-    ensure(out.normalIndices, !normals.empty());
-    ensure(out.uvIndices, !uvs.empty());
-    ensure(out.tangentIndices, !tangents.empty());
     for (std::array<uint32_t, 3> t : triangles) {
       if (mirrored) std::swap(t[1], t[2]);
-      const Vec3 a = out.positions[first + t[0]], b = out.positions[first + t[1]],
-                 c = out.positions[first + t[2]];
-      const bool usable = isFinite(a) && isFinite(b) && isFinite(c) &&
-                          maxComponent(max(abs(a), max(abs(b), abs(c)))) <= kMaxCoordinate &&
-                          length(cross(b - a, c - a)) > 0;
-      if (!usable) {
-        ++scene_.skippedDegenerateTriangles;
-        continue;
-      }
-      out.triangles.push_back({first + t[0], first + t[1], first + t[2]});
-      out.materialIds.push_back(material);
-      auto corners = [&](uint32_t base) -> TriangleMesh::Corners {
+      auto corners = [&](bool given, uint32_t base) -> TriangleMesh::Corners {
+        if (!given) return {kNone, kNone, kNone};
         return {base + t[0], base + t[1], base + t[2]};
       };
-      const TriangleMesh::Corners none = {kNone, kNone, kNone};
-      if (!out.normalIndices.empty())
-        out.normalIndices.push_back(normals.empty() ? none : corners(firstNormal));
-      if (!out.uvIndices.empty()) out.uvIndices.push_back(uvs.empty() ? none : corners(firstUv));
-      if (!out.tangentIndices.empty())
-        out.tangentIndices.push_back(tangents.empty() ? none : corners(firstTangent));
+      if (!out.addTriangle(
+              corners(true, first), material,
+              {corners(!normals.empty(), firstNormal), corners(!uvs.empty(), firstUv),
+               corners(!tangents.empty(), firstTangent), corners(!colours.empty(), firstColour)}))
+        ++scene_.skippedDegenerateTriangles;
     }
   }
 
@@ -507,19 +516,22 @@ class GltfReader {
     }
     MaterialTextures& maps = m.textures;
     maps.alpha = float(base[3]);
-    maps.baseColor =
-        textureFor(pbr.baseColorTexture, true, place + ".pbrMetallicRoughness.baseColorTexture");
+    maps.baseColor = textureFor(pbr.baseColorTexture, true,
+                                place + ".pbrMetallicRoughness.baseColorTexture", maps.baseColorUv);
     maps.metallicRoughness = textureFor(pbr.metallicRoughnessTexture, false,
-                                        place + ".pbrMetallicRoughness.metallicRoughnessTexture");
+                                        place + ".pbrMetallicRoughness.metallicRoughnessTexture",
+                                        maps.metallicRoughnessUv);
     if (g.normalTexture.index >= 0) {
       tinygltf::TextureInfo info;
       info.index = g.normalTexture.index;
       info.texCoord = g.normalTexture.texCoord;
-      maps.normal = textureFor(info, false, place + ".normalTexture");
+      info.extensions = g.normalTexture.extensions;
+      maps.normal = textureFor(info, false, place + ".normalTexture", maps.normalUv);
       maps.normalScale = float(checked(g.normalTexture.scale, -kMaxSceneValue, kMaxSceneValue,
                                        place + ".normalTexture.scale"));
     }
-    maps.emission = textureFor(g.emissiveTexture, true, place + ".emissiveTexture", false);
+    maps.emission =
+        textureFor(g.emissiveTexture, true, place + ".emissiveTexture", maps.emissionUv, false);
     if (!g.emissiveFactor.empty()) {
       if (g.emissiveFactor.size() != 3) fail(place + ".emissiveFactor", "must have 3 numbers");
       const double strength = checked(
@@ -541,6 +553,34 @@ class GltfReader {
     return m;
   }
 
+  // KHR_texture_transform: offset [2], rotation (radians), scale [2], each finite and within
+  // ±1e30; its texCoord overrides the reference's.
+  UvTransform uvTransform(const tinygltf::Value& ext, const std::string& place, int& texCoord) {
+    if (!ext.IsObject()) fail(place, "must be an object");
+    auto pair = [&](const char* key, float fallback) {
+      Point2 v{fallback, fallback};
+      if (!ext.Has(key)) return v;
+      const tinygltf::Value& a = ext.Get(key);
+      if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+        fail(place + "." + key, "must be 2 numbers");
+      v = {
+          float(checked(a.Get(0).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key)),
+          float(checked(a.Get(1).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key))};
+      return v;
+    };
+    float rotation = 0;
+    if (ext.Has("rotation")) {
+      if (!ext.Get("rotation").IsNumber()) fail(place + ".rotation", "must be a number");
+      rotation = float(checked(ext.Get("rotation").GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue,
+                               place + ".rotation"));
+    }
+    if (ext.Has("texCoord")) {
+      if (!ext.Get("texCoord").IsInt()) fail(place + ".texCoord", "must be an integer");
+      texCoord = ext.Get("texCoord").GetNumberAsInt();
+    }
+    return UvTransform::of(pair("offset", 0), rotation, pair("scale", 1));
+  }
+
   static TextureWrap wrapOf(int mode) {
     switch (mode) {
       case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
@@ -556,12 +596,13 @@ class GltfReader {
   // `bounded`: the texture scales a reflectance or a factor in [0, 1] (everything but emission):
   // its texels are clamped to 1 (HDR or EXR data could hold more).
   int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place,
-                 bool bounded = true) {
+                 UvTransform& transform, bool bounded = true) {
     if (info.index < 0) return MaterialTextures::kNone;
-    if (info.extensions.count("KHR_texture_transform"))
-      warn(place + ": KHR_texture_transform is ignored");
-    if (info.texCoord != 0)
-      warn(place + ": texCoord " + std::to_string(info.texCoord) +
+    int texCoord = info.texCoord;
+    if (auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end())
+      transform = uvTransform(it->second, place + ".extensions.KHR_texture_transform", texCoord);
+    if (texCoord != 0)
+      warn(place + ": texCoord " + std::to_string(texCoord) +
            " read as TEXCOORD_0 (only the first set is loaded)");
     const size_t t = checkIndex(info.index, model_.textures.size(), place + ".index", "texture");
     const tinygltf::Texture& texture = model_.textures[t];
@@ -619,7 +660,12 @@ class GltfReader {
   void addCamera(int index, const Mat4& world, const std::string& place) {
     const size_t c = checkIndex(index, model_.cameras.size(), place, "camera");
     const tinygltf::Camera& cam = model_.cameras[c];
-    if (camera_ || cam.type != "perspective") return;
+    if (cam.type != "perspective") {
+      warn(at("cameras", c) + ": its " + cam.type +
+           " projection is ignored (only perspective cameras are read)");
+      return;
+    }
+    if (camera_) return;
     const std::string where = at("cameras", c) + ".perspective";
     const double yfov = checked(cam.perspective.yfov, 1e-5, M_PI - 1e-5, where + ".yfov");
     GltfCamera out;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -81,12 +82,47 @@ struct TriangleMesh {
   // for normal maps; without them the tangent is the triangle's ∂p/∂u.
   std::vector<std::array<float, 4>> tangents;
   std::vector<Corners> tangentIndices;  // empty, or one per triangle
+  // Per-corner vertex colours (glTF COLOR_0: linear RGB in [0, 1]), which multiply the base
+  // colour; without them 1.
+  std::vector<Color> colors;
+  std::vector<Corners> colorIndices;  // empty, or one per triangle
   // Per position: its displacement from time 0 to time 1 (its shape's translation, so all corners
   // of a triangle share it); empty when nothing moves.
   std::vector<Vec3> motions;
 
   size_t size() const { return triangles.size(); }
   bool moves() const { return !motions.empty(); }
+  // A triangle's per-corner attribute indices; kNone where its face gave none.
+  struct CornerAttributes {
+    Corners normals{kNone, kNone, kNone}, uvs{kNone, kNone, kNone}, tangents{kNone, kNone, kNone},
+        colors{kNone, kNone, kNone};
+  };
+  // The one rule for which faces a mesh keeps, OBJ's and glTF's alike: a triangle whose corners
+  // are all finite and within ±kMaxCoordinate (beyond it Embree cannot trace from the surface)
+  // and whose area is positive and finite is appended with its material and corner lists (a list
+  // stays empty until some triangle has entries, then earlier triangles get kNone); any other is
+  // skipped (false), for the caller to count.
+  bool addTriangle(const Corners& corners, uint32_t material, const CornerAttributes& attributes) {
+    const Vec3 a = positions[corners[0]], b = positions[corners[1]], c = positions[corners[2]];
+    auto usable = [](const Vec3& p) {
+      return isFinite(p) && maxComponent(abs(p)) <= kMaxCoordinate;
+    };
+    if (!usable(a) || !usable(b) || !usable(c)) return false;
+    const float area2 = length(cross(b - a, c - a));
+    if (!(area2 > 0) || !std::isfinite(area2)) return false;
+    triangles.push_back(corners);
+    materialIds.push_back(material);
+    auto record = [&](std::vector<Corners>& list, const Corners& entry) {
+      if (entry[0] == kNone && list.empty()) return;
+      list.resize(triangles.size() - 1, {kNone, kNone, kNone});
+      list.push_back(entry);
+    };
+    record(normalIndices, attributes.normals);
+    record(uvIndices, attributes.uvs);
+    record(tangentIndices, attributes.tangents);
+    record(colorIndices, attributes.colors);
+    return true;
+  }
   // Corner positions at time 0, and at `time`.
   Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
   Vec3 motion(size_t tri) const { return moves() ? motions[triangles[tri][0]] : Vec3(0.0f); }
@@ -99,6 +135,9 @@ struct TriangleMesh {
   bool hasUvs(size_t tri) const { return !uvIndices.empty() && uvIndices[tri][0] != kNone; }
   bool hasTangents(size_t tri) const {
     return tri < tangentIndices.size() && tangentIndices[tri][0] != kNone;
+  }
+  bool hasColors(size_t tri) const {
+    return tri < colorIndices.size() && colorIndices[tri][0] != kNone;
   }
   CornerUvs cornerUvs(size_t tri) const {
     if (!hasUvs(tri)) return kDefaultCornerUvs;
