@@ -563,16 +563,17 @@ class GltfReader {
       const tinygltf::Value& a = ext.Get(key);
       if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
         fail(place + "." + key, "must be 2 numbers");
-      v = {
-          float(checked(a.Get(0).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key)),
-          float(checked(a.Get(1).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue, place + "." + key))};
+      v = {float(checked(a.Get(0).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue,
+                         place + "." + key)),
+           float(checked(a.Get(1).GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue,
+                         place + "." + key))};
       return v;
     };
     float rotation = 0;
     if (ext.Has("rotation")) {
       if (!ext.Get("rotation").IsNumber()) fail(place + ".rotation", "must be a number");
-      rotation = float(checked(ext.Get("rotation").GetNumberAsDouble(), -kMaxSceneValue, kMaxSceneValue,
-                               place + ".rotation"));
+      rotation = float(checked(ext.Get("rotation").GetNumberAsDouble(), -kMaxSceneValue,
+                               kMaxSceneValue, place + ".rotation"));
     }
     if (ext.Has("texCoord")) {
       if (!ext.Get("texCoord").IsInt()) fail(place + ".texCoord", "must be an integer");

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <variant>
 #include <iterator>
+#include <variant>
 
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
