@@ -51,6 +51,14 @@ target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}
 # of the same sources recompiles (and ccache misses) only them.
 set_source_files_properties(src/strata/cli/study_command.cpp src/strata/cli/mc_command.cpp
   PROPERTIES COMPILE_DEFINITIONS STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+# The study's provenance names the commit it was built from (as of the last configure).
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
+                OUTPUT_VARIABLE STRATA_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT STRATA_GIT_DESCRIBE)
+  set(STRATA_GIT_DESCRIBE "not a git checkout")
+endif()
+set_property(SOURCE src/strata/cli/study_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             STRATA_GIT_DESCRIBE="${STRATA_GIT_DESCRIBE}")
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

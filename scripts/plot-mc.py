@@ -4,9 +4,11 @@
     plot-mc.py MC.CSV OUT.png
 
 Left: each estimator's measured mean with its 95 % confidence interval, and the truth as a line
-(an unbiased estimator's interval holds it 95 % of the time). Right: the variance per sample,
-measured (bars, with 95 % intervals) against the exact theory (black diamonds), on a log axis;
-a zero-variance estimator is drawn at the axis floor and labelled.
+(an unbiased estimator's interval holds it 95 % of the time); plain tick labels, no offset.
+Right: the variance per sample, measured (dots with 95 % intervals) against the exact theory
+(black diamonds), on a log axis with a labelled tick at every 1, 2, 5 of each decade the values
+span; a zero-variance estimator has no place on a log axis, so its row says "zero variance" in
+words instead of a point at an arbitrary floor.
 """
 import csv
 import sys
@@ -15,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter  # noqa: E402
 
 
 def main():
@@ -31,30 +34,44 @@ def main():
     var_ci = [1.96 * float(r["variance_error"]) for r in rows]
     theory = [float(r["theory_variance"]) for r in rows]
     truth = float(rows[0]["truth"])
-    positive = [v for v in var + theory if v > 0]
-    floor = min(positive) / 10 if positive else 1e-6
     y = list(range(len(rows)))
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 0.45 * len(rows) + 1.8), sharey=True)
-    left.errorbar(mean, y, xerr=ci, fmt="o", capsize=3)
+    left.errorbar(mean, y, xerr=ci, fmt="o", capsize=3, label="measured mean ± 95 % CI")
     left.axvline(truth, color="black", linestyle="--", linewidth=1, label=f"truth {truth:.6g}")
     left.set_yticks(y, names)
     left.invert_yaxis()
-    left.set_xlabel("mean ± 95 % CI")
-    left.legend(loc="best", fontsize=8)
+    left.set_xlabel("estimate")
+    left.ticklabel_format(axis="x", style="plain", useOffset=False)
+    left.xaxis.set_major_locator(MaxNLocator(6))
+    # Legends above the axes, never over a row.
+    left.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, fontsize=8, frameon=False)
     left.grid(True, axis="x", alpha=0.3)
 
-    right.barh(y, [max(v, floor) for v in var], xerr=var_ci, alpha=0.7, label="measured")
-    right.scatter([max(t, floor) for t in theory], y, marker="D", color="black", zorder=3,
-                  label="theory")
-    for i, t in enumerate(theory):
-        if t == 0:
-            right.annotate("zero variance", (floor, i), xytext=(4, -3), textcoords="offset points",
-                           fontsize=8)
+    shown = [i for i in y if var[i] > 0]
+    exact = [i for i in y if theory[i] > 0]
+    # Hollow diamonds under the dots: where measurement and theory agree, both stay visible.
+    right.scatter([theory[i] for i in exact], exact, marker="D", s=90, facecolors="none",
+                  edgecolors="black", linewidths=1.5, zorder=2, label="theory (exact)")
+    right.errorbar([var[i] for i in shown], shown, xerr=[var_ci[i] for i in shown], fmt="o",
+                   capsize=3, zorder=3, label="measured ± 95 % CI")
     right.set_xscale("log")
-    right.set_xlabel("variance per sample (log)")
-    right.legend(loc="best", fontsize=8)
-    right.grid(True, axis="x", which="both", alpha=0.3)
+    positive = [v for v in var + theory if v > 0]
+    if positive:
+        lo, hi = min(positive), max(positive)
+        right.set_xlim(lo / 1.6, hi * 1.6)
+    # Few decades: label 1, 2 and 5 of each, so the axis has several readable ticks.
+    right.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    right.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    right.xaxis.set_minor_formatter(NullFormatter())
+    for i in y:
+        if var[i] == 0:
+            words = "zero variance, as the theory says" if theory[i] == 0 else "measured zero variance"
+            right.annotate(words, (0.02, i), xycoords=("axes fraction", "data"), va="center",
+                           fontsize=8)
+    right.set_xlabel("variance per sample (log scale)")
+    right.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, fontsize=8, frameon=False)
+    right.grid(True, axis="x", which="major", alpha=0.3)
     fig.suptitle(f"strata mc {rows[0]['experiment']}")
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=110, format="png")

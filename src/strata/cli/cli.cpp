@@ -299,11 +299,33 @@ CLI::Validator seconds(bool strictlyPositive) {
       "SECONDS " + bound);
 }
 
+// Two renders of different scenes compare nothing: their strata:scene metadata says so.
+void warnIfOtherScenes(const Image& a, const std::string& aPath, const Image& b,
+                       const std::string& bPath) {
+  const auto sa = a.metadata.find("scene"), sb = b.metadata.find("scene");
+  if (sa == a.metadata.end() || sb == b.metadata.end() || sa->second == sb->second) return;
+  const auto text = [](const MetadataValue& v) {
+    return std::holds_alternative<std::string>(v) ? std::get<std::string>(v) : std::string("?");
+  };
+  fmt::print(stderr, "strata: warning: {} renders scene {}, {} renders scene {}\n", aPath,
+             text(sa->second), bPath, text(sb->second));
+}
+
 int compareCommand(const std::string& testPath, const std::string& referencePath,
                    const std::string& heatmapPath) {
   if (!heatmapPath.empty()) checkOutputPath(heatmapPath, kImageExtensions);
-  const Image test = readExr(testPath);
-  const Image reference = readExr(referencePath);
+  Image test = readExr(testPath), reference = readExr(referencePath);
+  warnIfOtherScenes(test, testPath, reference, referencePath);
+  // A variance layer that is not an error bar gives no z: the error of that image is unknown.
+  for (const auto& [image, path] : {std::pair{&test, testPath}, {&reference, referencePath}})
+    if (!image->variance.empty() && !varianceIsErrorBar(*image)) {
+      fmt::print(stderr,
+                 "strata: warning: {}: its variance layer is s^2/n of a correlated sampler (see "
+                 "strata:variance), not an error bar; no z-scores (render it with --replicates)\n",
+                 path);
+      test.variance.clear();
+      reference.variance.clear();
+    }
   const ImageComparison c = compareImages(test, reference, testPath);
   fmt::print("MSE     {:.6g}\n", c.mse);
   fmt::print("relMSE  {:.6g}   (mean of (t-r)^2 / (r^2 + {}))\n", c.relMse, kRelMseEpsilon);
@@ -314,7 +336,13 @@ int compareCommand(const std::string& testPath, const std::string& referencePath
         "z       R {:+.3f}  G {:+.3f}  B {:+.3f}   (bias / its standard error from the variance "
         "layers)\n",
         c.z[0], c.z[1], c.z[2]);
-  if (!heatmapPath.empty()) writeImage(relMseHeatmap(test, reference), heatmapPath);
+  if (!heatmapPath.empty()) {
+    writeImage(relMseHeatmap(test, reference), heatmapPath);
+    fmt::print(
+        "heatmap {}: per-pixel relMSE, log colour scale: 1e-4 black, 1e-3 blue, 1e-2 "
+        "magenta, 1e-1 orange, 1 yellow, 10 and above white\n",
+        heatmapPath);
+  }
   return kExitOk;
 }
 
@@ -455,7 +483,10 @@ int runCli(int argc, char** argv) {
     }
     if (app.got_subcommand("mc")) return mcCommand(mcArgs);
     if (app.got_subcommand("verify")) return verifyCommand(verifyArgs);
-    if (app.got_subcommand("study")) return studyCommand(studyArgs);
+    if (app.got_subcommand("study")) {
+      for (int i = 0; i < argc; ++i) studyArgs.commandLine += (i ? " " : "") + std::string(argv[i]);
+      return studyCommand(studyArgs);
+    }
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
     return renderCommand(args, start);

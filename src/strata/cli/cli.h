@@ -1,6 +1,7 @@
 // The strata command line. runCli is main() minus the process: tests call it in-process.
 // Exit codes: 0 success, 1 internal error or a failed `strata verify`, 2 bad input (one line on
-// stderr naming file and place), 130 interrupted (the image of the samples so far is written).
+// stderr naming file and place), 3 an inconclusive `strata verify` (nothing failed, something
+// unresolved), 130 interrupted (the image of the samples so far is written).
 #pragma once
 
 namespace strata {
@@ -9,7 +10,8 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitVerifyFailed = 1;  // a technique failed its z-test (strata verify)
 inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, the shell's convention
+inline constexpr int kExitVerifyInconclusive = 3;  // nothing failed, some blocks unresolved
+inline constexpr int kExitInterrupted = 130;       // 128 + SIGINT, the shell's convention
 
 int runCli(int argc, char** argv);
 

@@ -1,5 +1,6 @@
 // The lab's commands as users run them: `strata verify` passes every honest technique on the
-// Cornell box at its default settings and rejects an injected 1 % bias; `strata study` writes the
+// Cornell box at its default settings and rejects an injected 1 % bias (its engine in-process,
+// the films rendered once), prints its verdicts and exits 0, 1 or 3; `strata study` writes the
 // rows it should, a report and a page that a real browser (headless Chromium) renders with every
 // image decoded, and continues after Ctrl-C with only the missing rows; `strata mc` prints its
 // table and writes its CSV and plot; bad input exits 2 naming the place.
@@ -7,6 +8,7 @@
 #include <signal.h>
 #include <stb/stb_image.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +21,10 @@
 #include <sstream>
 #include <thread>
 
+#include "strata/cli/verify_command.h"
+#include "strata/experiments/verification_renders.h"
+#include "strata/lab/verification.h"
+#include "strata/scene/loader.h"
 #include "tests/support/render.h"
 
 namespace strata {
@@ -41,9 +47,18 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
+// A CSV's lines without its provenance ("# key: value", rewritten by every run): header and rows.
+std::vector<std::string> csvLines(const std::string& path) {
+  std::vector<std::string> all = lines(readText(path));
+  all.erase(std::remove_if(all.begin(), all.end(),
+                           [](const std::string& l) { return l.rfind("#", 0) == 0; }),
+            all.end());
+  return all;
+}
+
 // The CSV's rows as maps from the header's names (the technique is the one quoted field).
 std::vector<std::map<std::string, std::string>> csvRows(const std::string& path) {
-  const std::vector<std::string> all = lines(readText(path));
+  const std::vector<std::string> all = csvLines(path);
   std::vector<std::string> names;
   std::stringstream header(all.at(0));
   for (std::string f; std::getline(header, f, ',');) names.push_back(f);
@@ -78,27 +93,55 @@ int count(const std::string& text, const std::string& word) {
   return n;
 }
 
-// Both halves in one test, at the command's defaults: a verifier that passes everything or fails
-// everything cannot pass it. The biased half leaves out the `reference` technique: at 512 spp its
-// own noise hides a 1 % bias about half the time (expected image z ≈ 4.7 against the threshold
-// 4.36); the others are expected at z ≈ 8–9.
+// Both halves in one test, at the command's defaults, on films rendered once: a verifier that
+// passes everything or fails everything cannot pass it. The biased half is the same films with
+// every sample × 1.01, judged against the same reference; it leaves out the `reference`
+// technique: at 512 spp its own noise hides a 1 % bias about half the time (expected image z ≈
+// 4.7 against a threshold near 4.4); the others are expected at z ≈ 8–9.
 TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
-  const CliResult honest = run({"verify", "cornell-box", "--threads", "2"});
-  EXPECT_EQ(honest.code, 0) << honest.out << honest.err;
-  EXPECT_EQ(count(honest.out, "PASS"), 4) << honest.out;
-  const CliResult biased = run({"verify", "cornell-box", "--threads", "2", "--vary",
-                                "integrator=bsdf,nee,mis", "--inject-bias", "0.01"});
-  EXPECT_EQ(biased.code, 1) << biased.out << biased.err;
-  EXPECT_EQ(count(biased.out, "FAIL"), 3) << biased.out;
+  VerifyArgs args;
+  args.lab.scene = "cornell-box";
+  args.lab.threads = 2;
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
+  const VerifyPlan plan = verifyPlan(scene, args);
+  ASSERT_EQ(plan.techniques.size(), 4u);
+  const VerifyRenders renders = renderVerification(scene, plan);
+  const VerifyOptions options{args.block, args.alpha};
+  const VerifyResult honest = judgeVerification(verifyCandidates(plan, renders), options);
+  // No honest technique fails; and the reference resolves most of the box, so the biased half
+  // below is judged on most of it (the rest: cross-checked, or INCONCLUSIVE where a heavy tail
+  // of its own or the reference's leaves too few effective samples per replicate).
+  for (const TechniqueVerdict& v : honest.techniques) {
+    EXPECT_NE(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z << " at "
+                                        << v.worst.blockX << ", " << v.worst.blockY;
+    EXPECT_GT(v.conclusiveBlocks, honest.blocks / 2) << v.label;
+  }
+  std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders, 1.01);
+  biased.erase(biased.begin());  // the `reference` technique
+  for (const TechniqueVerdict& v : judgeVerification(biased, options).techniques)
+    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z;
 }
 
+// The command's output: the reference on its own line, a verdict per technique of the product.
 TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   const CliResult r = run({"verify", "cornell-box", "--size", "16", "--block", "8", "--spp", "16",
-                           "--reference-spp", "64", "--vary", "integrator=nee,mis", "--vary",
-                           "sampler=independent,sobol"});
-  EXPECT_EQ(r.code, 0) << r.out << r.err;
-  EXPECT_EQ(count(r.out, "PASS"), 4) << r.out;
+                           "--reference-spp", "64", "--reference-replicates", "4", "--vary",
+                           "integrator=nee,mis", "--vary", "sampler=independent,sobol"});
+  EXPECT_NE(r.code, 1) << r.out << r.err;
+  EXPECT_EQ(count(r.out, "PASS  ") + count(r.out, "INCONCLUSIVE  "), 4) << r.out;
   EXPECT_EQ(count(r.out, "--integrator mis --sampler sobol"), 1) << r.out;
+  EXPECT_EQ(count(r.out, "\nreference  --integrator reference  (4 × 16 spp"), 1) << r.out;
+}
+
+// A reference that cannot resolve the scene: veach-mis at 4 spp per replicate sees the small
+// lights through the glossy plates too rarely. Nothing fails; the verdict says what to run.
+TEST(Verify, AnUnresolvedReferenceIsInconclusiveWithExitThree) {
+  const CliResult r = run({"verify", "veach-mis", "--size", "32", "--block", "8", "--spp", "16",
+                           "--vary", "integrator=nee"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_EQ(count(r.out, "INCONCLUSIVE  --integrator nee"), 1) << r.out;
+  EXPECT_NE(r.out.find("verdict: INCONCLUSIVE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--reference-spp "), std::string::npos) << r.out;
 }
 
 TEST(Verify, BadAxesExitTwoNamingTheAxis) {
@@ -143,6 +186,12 @@ TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = csvRows(dir + "/results.csv");
   ASSERT_EQ(rows.size(), 2u * 3 * 2);  // techniques × budgets × seeds
+  // Provenance in all three: the version, the machine, the command line.
+  for (const char* file : {"results.csv", "report.md", "index.html"}) {
+    const std::string text = readText(dir + "/" + file);
+    for (const char* what : {"strata 0.", "cores", "study cornell-box --size 16"})
+      EXPECT_NE(text.find(what), std::string::npos) << file << " lacks " << what;
+  }
   std::map<std::string, int> lastSpp;
   for (const auto& row : rows) {
     EXPECT_TRUE(std::isfinite(std::stod(row.at("relmse")))) << row.at("technique");
@@ -157,11 +206,11 @@ TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
   }
   for (const char* file :
        {"report.md", "index.html", "plots/error-vs-spp.png", "plots/error-vs-seconds.png",
-        "images/reference.png", "images/integrator-mis.png", "images/integrator-mis-error.png"})
+        "images/ground-truth.png", "images/integrator-mis.png", "images/integrator-mis-error.png"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
 
-  // A real browser: every image decodes (2 plots, the comparison viewer, and image, crop and
-  // error map per technique), no script error; and the screenshot is not blank.
+  // A real browser: every image decodes (2 plots, the comparison viewer, the colour bar, and image,
+  // crop and error map per technique), no script error; and the screenshot is not blank.
   ASSERT_TRUE(std::filesystem::exists(kChromium)) << "chromium is missing: make deps";
   const std::string dom = shell(std::string(kChromium) + kChromiumFlags + "--dump-dom 'file://" +
                                 dir + "/index.html' 2>/dev/null");
@@ -170,7 +219,7 @@ TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
       dom, m,
       std::regex(R"re(data-images-ok="(\d+)" data-images-failed="(\d+)" data-errors="(\d+)")re")))
       << dom.substr(0, 400);
-  EXPECT_EQ(std::stoi(m[1]), 2 + 1 + 3 * 2);
+  EXPECT_EQ(std::stoi(m[1]), 2 + 1 + 1 + 3 * 2);  // and the colour bar of the relMSE maps
   EXPECT_EQ(std::stoi(m[2]), 0);
   EXPECT_EQ(std::stoi(m[3]), 0);
   const std::string shot = dir + "/screenshot.png";
@@ -195,13 +244,13 @@ TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
   std::vector<std::string> args = smallStudy(dir, "100");
   ASSERT_EQ(test::spawnStrata(args, &pid), 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline &&
-         (!std::filesystem::exists(dir + "/results.csv") ||
-          lines(readText(dir + "/results.csv")).size() < 6))
+  while (
+      std::chrono::steady_clock::now() < deadline &&
+      (!std::filesystem::exists(dir + "/results.csv") || csvLines(dir + "/results.csv").size() < 6))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   kill(pid, SIGINT);
   EXPECT_EQ(test::waitExitCode(pid), 130);
-  const std::vector<std::string> before = lines(readText(dir + "/results.csv"));
+  const std::vector<std::string> before = csvLines(dir + "/results.csv");
   ASSERT_GE(before.size(), 6u);
   ASSERT_LT(before.size(), 1u + 2 * 3 * 100) << "the study finished before the interrupt";
   {
@@ -213,7 +262,7 @@ TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
   EXPECT_NE(resumed.err.find(std::to_string(before.size() - 1) + " of 600 renders already done"),
             std::string::npos)
       << resumed.err;
-  const std::vector<std::string> after = lines(readText(dir + "/results.csv"));
+  const std::vector<std::string> after = csvLines(dir + "/results.csv");
   ASSERT_EQ(after.size(), 1u + 2 * 3 * 100);
   for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(after[i], before[i]) << "row " << i;
   std::set<std::string> keys;

@@ -1,27 +1,31 @@
 #include "strata/cli/study_command.h"
 
 #include <fmt/core.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "strata/cli/cli.h"
 #include "strata/cli/signals.h"
 #include "strata/cli/technique_options.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
+#include "strata/driver/checkpoint.h"
+#include "strata/driver/renderer.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
-#include "strata/driver/checkpoint.h"
 #include "strata/render/render_scene.h"
-#include "strata/driver/renderer.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
 
@@ -140,15 +144,7 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
     // Its variance layer is subtracted from every error (compare.h), so it must be honest: s²/n
     // of independent samples, or the spread of replicates. Any other is dropped (the reference is
     // then taken as exact, which overstates small errors rather than hiding them).
-    const auto sampler = ref.metadata.find("sampler");
-    const auto replicates = ref.metadata.find("replicates");
-    const bool independent = sampler != ref.metadata.end() &&
-                             std::holds_alternative<std::string>(sampler->second) &&
-                             std::get<std::string>(sampler->second) == "independent";
-    const bool replicated = replicates != ref.metadata.end() &&
-                            std::holds_alternative<int>(replicates->second) &&
-                            std::get<int>(replicates->second) > 1;
-    if (!ref.variance.empty() && !independent && !replicated) {
+    if (!ref.variance.empty() && !varianceIsErrorBar(ref)) {
       fmt::print(stderr,
                  "strata: warning: {}: its variance layer is not from independent samples or "
                  "replicates; the reference is taken as exact\n",
@@ -163,10 +159,12 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
   t.maxDepth = maxDepth;
   Settings s = withTechnique(scene, t);
   s.width = width, s.height = height, s.spp = args.referenceSpp, s.seed = 1'000'003;
-  const std::string path =
-      args.outDir + fmt::format("/reference-{:016x}-{}spp.exr", renderFingerprint(scene, s), s.spp);
+  const std::string path = args.outDir + fmt::format("/ground-truth-{:016x}-{}spp.exr",
+                                                     renderFingerprint(scene, s), s.spp);
   if (fs::exists(path)) return readExr(path);
-  fmt::print(stderr, "study: the reference (mis, independent, {} spp)…\n", s.spp);
+  fmt::print(stderr,
+             "study: the ground truth (the reference technique mis, independent, {} spp)…\n",
+             s.spp);
   const RenderScene rs(base, s);
   Film film(width, height);
   RenderControl control;
@@ -212,23 +210,30 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
   return study;
 }
 
-int studyCommand(const StudyArgs& args) {
-  if (args.spp.empty() && args.times.empty())
-    throw InputError("--spp/--time", "", "give the budgets: --spp 1,4,16 or --time 0.5,1,2");
-  const Scene scene = loadSceneByPathOrName(args.lab.scene);
+namespace {
+
+// Step 1: the output directory (its parent must exist) with images/ in it.
+void makeStudyDirectory(const StudyArgs& args) {
   const fs::path parent = fs::path(args.outDir).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec))
     throw InputError(args.outDir, "", "its parent directory does not exist");
   fs::create_directories(fs::path(args.outDir) / "images", ec);
   if (ec) throw InputError(args.outDir, "", "cannot create the directory: " + ec.message());
+}
 
+// Step 2: the budgets, ascending, and the techniques, each checked against every budget.
+std::vector<Budget> studyBudgets(const StudyArgs& args) {
   std::vector<Budget> budgets;
   for (int s : args.spp) budgets.push_back({false, double(s)});
   for (double t : args.times) budgets.push_back({true, t});
   std::sort(budgets.begin(), budgets.end(),
             [](const Budget& a, const Budget& b) { return a.value < b.value; });
+  return budgets;
+}
 
+std::vector<Technique> studyTechniques(const Scene& scene, const StudyArgs& args,
+                                       const std::vector<Budget>& budgets) {
   std::vector<Technique> techniques;
   for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
     for (const Budget& b : budgets) {
@@ -242,46 +247,167 @@ int studyCommand(const StudyArgs& args) {
     }
     techniques.push_back({v.label, slugOf(v.flags), v.settings});
   }
-  const int width = techniques.front().settings.width, height = techniques.front().settings.height;
-  const std::string identityPath = args.outDir + "/study.json";
-  const nlohmann::json id = identity(args, scene, techniques);
-  if (fs::exists(identityPath)) {
-    std::ifstream in(identityPath);
-    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    if (old != id)
-      throw InputError(identityPath, "",
-                       "holds a study with other arguments; use another -o DIR, or the same "
-                       "arguments to continue it");
-  } else {
-    writeFileAtomically(identityPath, id.dump(2) + "\n");
-  }
-
-  // The scene's ray-query structure, built once and shared by every render of the study.
-  const RenderScene base(scene, techniques.front().settings);
-  const SignalGuard signals;
   const int maxDepth = techniques.front().settings.maxDepth;
   for (const Technique& t : techniques)
     if (t.settings.maxDepth != maxDepth)
       throw InputError("--vary", "",
-                       "every technique of a study must share max-depth (one reference)");
-  Image reference;
-  try {
-    reference = referenceImage(args, base, width, height, maxDepth);
-  } catch (const std::runtime_error& e) {
-    if (!gStopRequested) throw;
-    fmt::print(stderr, "study: interrupted while rendering the reference; nothing else was done\n");
+                       "every technique of a study must share max-depth (one ground truth)");
+  return techniques;
+}
+
+// Step 3: study.json — written for a new study, and the same arguments to continue one.
+void checkIdentity(const StudyArgs& args, const Scene& scene,
+                   const std::vector<Technique>& techniques) {
+  const std::string identityPath = args.outDir + "/study.json";
+  const nlohmann::json id = identity(args, scene, techniques);
+  if (!fs::exists(identityPath)) {
+    writeFileAtomically(identityPath, id.dump(2) + "\n");
+    return;
+  }
+  std::ifstream in(identityPath);
+  const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+  if (old != id)
+    throw InputError(identityPath, "",
+                     "holds a study with other arguments; use another -o DIR, or the same "
+                     "arguments to continue it");
+}
+
+// Where the rows came from, as results.csv's first lines ("# key: value"): readers skip them.
+std::string provenance(const StudyArgs& args) {
+  std::string cpu = "unknown";
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);)
+    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+  const unsigned cores = std::thread::hardware_concurrency();
+  return fmt::format(
+      "# version: strata {} ({})\n# date: {}\n# machine: {}, {} cores; threads: {}\n"
+      "# command: {}\n",
+      STRATA_VERSION, STRATA_GIT_DESCRIBE, date, cpu, cores,
+      args.lab.threads ? std::to_string(*args.lab.threads) : fmt::format("all ({})", cores),
+      args.commandLine.empty() ? "(not recorded)" : args.commandLine);
+}
+
+// Step 4: results.csv's provenance and header over the rows already finished.
+std::string csvHeader(const Technique& first) {
+  std::string header =
+      "technique,slug,seed,budget_kind,budget,spp,seconds,samples,mse,relmse,efficiency";
+  for (const SettingValue& c : describeSettings(first.settings))
+    if (isSettingColumn(c)) header += "," + std::string(c.name);
+  return header;
+}
+
+// Step 5: one render of the study, its row.
+struct StudyRender {
+  bool interrupted;
+  std::string row;
+  double relMse, seconds;
+};
+StudyRender renderRow(const StudyArgs& args, const RenderScene& base, const Technique& t,
+                      const Budget& b, int seed, const Image& groundTruth, bool writeImages) {
+  Settings s = t.settings;
+  s.seed = seed;
+  s.spp = b.time ? kMaxSpp : int(b.value);
+  RenderControl control;
+  control.threads = args.lab.threads.value_or(0);
+  control.stop = &gStopRequested;
+  if (b.time) {
+    control.timeBudgetSeconds = b.value;
+    control.maxSamplesPerPass = 1;
+  }
+  const RenderScene rs(base, s);
+  Film film(s.width, s.height);
+  const RenderStats stats = render(rs, film, control);
+  if (stats.interrupted) return {true, "", 0, 0};
+  const Image image = imageFromFilm(film);
+  const DebiasedError e = debiasedError(image, groundTruth);
+  const double efficiency = e.relMse > 0 && stats.seconds > 0 ? 1 / (e.relMse * stats.seconds) : 0;
+  std::string row = fmt::format("\"{}\",{},{},{},{},{},{:.6g},{},{:.9g},{:.9g},{:.9g}", t.label,
+                                t.slug, seed, b.time ? "seconds" : "spp", b.text(), stats.spp,
+                                stats.seconds, stats.samples, e.mse, e.relMse, efficiency);
+  for (const SettingValue& c : describeSettings(s))
+    if (isSettingColumn(c)) row += "," + settingText(c);
+  // The images first: the row is the mark of a finished render.
+  if (writeImages) {
+    writeImage(image, args.outDir + "/images/" + t.slug + ".png");
+    writeImage(relMseHeatmap(image, groundTruth), args.outDir + "/images/" + t.slug + "-error.png");
+  }
+  return {false, row, e.relMse, stats.seconds};
+}
+
+void appendRow(const std::string& csvPath, const std::string& row) {
+  std::ofstream out(csvPath, std::ios::app);
+  out << row << '\n';
+  out.flush();
+  if (!out) throw std::runtime_error("cannot append to " + csvPath);
+}
+
+// Step 6: report.md, index.html and plots/ by scripts/study-report.py. Ctrl-C reaches the script
+// (the shell runs it in our process group) and it exits 130; the rows stay.
+int runReport(const StudyArgs& args, size_t total) {
+  const std::string script = std::string(STRATA_SCRIPTS_DIR) + "/study-report.py";
+  if (!fs::exists(script))
+    throw InputError(script, "", "not found: the report needs the source tree (or --no-report)");
+  const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, args.outDir);
+  const int status = std::system(command.c_str());
+  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) ||
+      (WIFEXITED(status) && WEXITSTATUS(status) == kExitInterrupted)) {
+    fmt::print(stderr,
+               "study: interrupted while making the report; every row is in {}/results.csv — "
+               "rerun the same command to make it\n",
+               args.outDir);
     return kExitInterrupted;
   }
-  writeImage(reference, args.outDir + "/images/reference.png");
+  if (status != 0)
+    throw InputError(args.outDir, "",
+                     "the report script failed (is python3-matplotlib installed? make deps)");
+  fmt::print("study: {} renders; {}/report.md, {}/index.html\n", total, args.outDir, args.outDir);
+  return kExitOk;
+}
+
+}  // namespace
+
+int studyCommand(const StudyArgs& args) {
+  if (args.spp.empty() && args.times.empty())
+    throw InputError("--spp/--time", "", "give the budgets: --spp 1,4,16 or --time 0.5,1,2");
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
+  makeStudyDirectory(args);
+  const std::vector<Budget> budgets = studyBudgets(args);
+  const std::vector<Technique> techniques = studyTechniques(scene, args, budgets);
+  checkIdentity(args, scene, techniques);
+  const Settings& front = techniques.front().settings;
+  if (args.referencePath.empty() && !args.spp.empty() &&
+      args.referenceSpp <= *std::max_element(args.spp.begin(), args.spp.end()))
+    fmt::print(stderr,
+               "strata: warning: --reference-spp {}: the ground truth has no more samples than the "
+               "largest budget; its own variance, subtracted from every error, may leave a "
+               "debiased relMSE at or below 0 there\n",
+               args.referenceSpp);
+
+  // The scene's ray-query structure, built once and shared by every render of the study.
+  const RenderScene base(scene, front);
+  const SignalGuard signals;
+  Image groundTruth;
+  try {
+    groundTruth = referenceImage(args, base, front.width, front.height, front.maxDepth);
+  } catch (const std::runtime_error& e) {
+    if (!gStopRequested) throw;
+    fmt::print(stderr,
+               "study: interrupted while rendering the ground truth; nothing else was done\n");
+    return kExitInterrupted;
+  }
+  writeImage(groundTruth, args.outDir + "/images/ground-truth.png");
 
   const std::string csvPath = args.outDir + "/results.csv";
   const FinishedRows previous = finishedRows(csvPath);
   const std::set<std::string>& done = previous.keys;
-  std::string header =
-      "technique,slug,seed,budget_kind,budget,spp,seconds,samples,mse,relmse,efficiency";
-  for (const SettingValue& c : describeSettings(techniques.front().settings))
-    if (isSettingColumn(c)) header += "," + std::string(c.name);
-  writeFileAtomically(csvPath, header + "\n" + previous.lines);
+  writeFileAtomically(csvPath,
+                      provenance(args) + csvHeader(techniques.front()) + "\n" + previous.lines);
 
   const size_t total = techniques.size() * budgets.size() * size_t(args.seeds);
   size_t finished = 0, renderedNow = 0;
@@ -296,66 +422,24 @@ int studyCommand(const StudyArgs& args) {
     for (const Budget& b : budgets)
       for (int seed = 1; seed <= args.seeds; ++seed) {
         if (done.count(rowKey(t, b, seed))) continue;
-        Settings s = t.settings;
-        s.seed = seed;
-        s.spp = b.time ? kMaxSpp : int(b.value);
-        RenderControl control;
-        control.threads = args.lab.threads.value_or(0);
-        control.stop = &gStopRequested;
-        if (b.time) {
-          control.timeBudgetSeconds = b.value;
-          control.maxSamplesPerPass = 1;
-        }
-        const RenderScene rs(base, s);
-        Film film(width, height);
-        const RenderStats stats = render(rs, film, control);
-        if (stats.interrupted) {
+        const StudyRender r =
+            renderRow(args, base, t, b, seed, groundTruth, &b == &budgets.back() && seed == 1);
+        if (r.interrupted) {
           fmt::print(stderr,
                      "\nstudy: interrupted; {} of {} renders are in {} — rerun the same command "
                      "to continue\n",
                      finished, total, csvPath);
           return kExitInterrupted;
         }
-        const Image image = imageFromFilm(film);
-        const DebiasedError e = debiasedError(image, reference);
-        const double efficiency =
-            e.relMse > 0 && stats.seconds > 0 ? 1 / (e.relMse * stats.seconds) : 0;
-        std::string row =
-            fmt::format("\"{}\",{},{},{},{},{},{:.6g},{},{:.9g},{:.9g},{:.9g}", t.label, t.slug,
-                        seed, b.time ? "seconds" : "spp", b.text(), stats.spp, stats.seconds,
-                        stats.samples, e.mse, e.relMse, efficiency);
-        for (const SettingValue& c : describeSettings(s))
-          if (isSettingColumn(c)) row += "," + settingText(c);
-        // The images first: the row is the mark of a finished render.
-        if (&b == &budgets.back() && seed == 1) {
-          writeImage(image, args.outDir + "/images/" + t.slug + ".png");
-          writeImage(relMseHeatmap(image, reference),
-                     args.outDir + "/images/" + t.slug + "-error.png");
-        }
-        {
-          std::ofstream out(csvPath, std::ios::app);
-          out << row << '\n';
-          out.flush();
-          if (!out) throw std::runtime_error("cannot append to " + csvPath);
-        }
+        appendRow(csvPath, r.row);
         ++finished, ++renderedNow;
-        renderSeconds += stats.seconds;
+        renderSeconds += r.seconds;
         const double eta = renderSeconds / double(renderedNow) * double(total - finished);
         fmt::print(stderr, "study {} {}/{}  {}  {} {}  seed {}: relMSE {:.4g} ({:.2f} s)  ETA {}\n",
                    progressBar(finished, total), finished, total, t.label, b.text(),
-                   b.time ? "s" : "spp", seed, e.relMse, stats.seconds, duration(eta));
+                   b.time ? "s" : "spp", seed, r.relMse, r.seconds, duration(eta));
       }
-
-  if (args.noReport) return kExitOk;
-  const std::string script = std::string(STRATA_SCRIPTS_DIR) + "/study-report.py";
-  if (!fs::exists(script))
-    throw InputError(script, "", "not found: the report needs the source tree (or --no-report)");
-  const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, args.outDir);
-  if (std::system(command.c_str()) != 0)
-    throw InputError(args.outDir, "",
-                     "the report script failed (is python3-matplotlib installed? make deps)");
-  fmt::print("study: {} renders; {}/report.md, {}/index.html\n", total, args.outDir, args.outDir);
-  return kExitOk;
+  return args.noReport ? kExitOk : runReport(args, total);
 }
 
 }  // namespace strata

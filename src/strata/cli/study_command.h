@@ -34,6 +34,7 @@ struct StudyArgs {
   std::vector<double> times;
   int seeds = 4, referenceSpp = 1024;
   bool noReport = false;
+  std::string commandLine;  // as typed, for the report's provenance
 };
 
 CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args);

@@ -2,69 +2,66 @@
 
 #include <fmt/core.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "strata/cli/cli.h"
 #include "strata/cli/technique_options.h"
 #include "strata/core/error.h"
-#include "strata/lab/statistics.h"
-#include "strata/render/render_scene.h"
-#include "strata/driver/replicates.h"
+#include "strata/experiments/verification_renders.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 
 namespace strata {
 
 namespace {
 
-struct VerifiedTechnique {
-  std::string label;  // its flags, as typed
-  Settings settings;
-  int replicates;
-};
-
-Film renderFilm(const Scene& scene, const Settings& settings, int replicates,
-                const std::optional<int>& threads) {
-  const RenderScene rs(scene, settings);
-  RenderControl control;
-  control.threads = threads.value_or(0);
-  return renderReplicates(rs, replicates, control).film;
-}
-
-// The injected bias of the test-only switch: every sample × (1 + bias), as a biased technique
-// would give — its mean and its spread.
-void scaleFilm(Film& film, double factor) {
-  for (PixelStats& p : film.pixels())
-    for (int c = 0; c < 3; ++c) {
-      p.mean[c] *= factor;
-      p.m2[c] *= factor * factor;
-    }
-}
-
 constexpr char kChannels[] = "RGB";
+
+const char* verdictName(Verdict v) {
+  return v == Verdict::Pass ? "PASS" : v == Verdict::Fail ? "FAIL" : "INCONCLUSIVE";
+}
+
+std::string comparisonText(const BlockComparison& c) {
+  const std::string where =
+      c.blockX < 0 ? std::string("the image") : fmt::format("({}, {})", c.blockX, c.blockY);
+  return fmt::format(
+      "worst z = {:+.2f} at {} {} against {}: {:.5g} vs {:.5g} (ESS {:.0f} vs {:.0f})", c.z, where,
+      kChannels[c.channel], c.other, c.mean, c.otherMean, c.ess, c.otherEss);
+}
 
 }  // namespace
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
   CLI::App* verify = app.add_subcommand(
       "verify",
-      "check that techniques are unbiased: render each and the reference preset, and z-test them "
-      "block by block and over the image (Sidak-corrected); exit 1 if any fails");
+      "check that techniques are unbiased: render each and a reference, and z-test them block by "
+      "block and over the image (Sidak-corrected) where the reference resolves them; exit 0 "
+      "PASS, 1 FAIL, 3 INCONCLUSIVE");
   addLabOptions(verify, args.lab);
   verify->add_option("--spp", args.spp, "samples per pixel of each technique (default 512)")
       ->check(CLI::Range(1, 1 << 20));
   verify
       ->add_option("--reference-spp", args.referenceSpp,
-                   "samples per pixel of the reference (default 2048)")
-      ->check(CLI::Range(1, 1 << 20));
-  // ≥ 8: a block's variance sums ≥ 64 pixels' estimates, each with K − 1 degrees of freedom, so
-  // its z is close enough to normal for the normal threshold (one pixel of 8 replicates would be
-  // a Student t with 7 and raise false alarms far beyond α).
+                   "samples per pixel of the reference (default 4 x --spp)")
+      ->check(CLI::Range(1, 1 << 24));
   verify
-      ->add_option("--block", args.block, "block side in pixels for the z-test, >= 8 (default 16)")
-      ->check(CLI::Range(8, 4096));
+      ->add_option("--reference-technique", args.referenceTechnique,
+                   "the preset the reference renders with, independent samples (default "
+                   "reference: no tricks)")
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const Preset& p : integratorPresets()) names.emplace_back(p.name);
+        return names;
+      }()));
+  verify
+      ->add_option("--reference-replicates", args.referenceReplicates,
+                   "independent replicates of the reference: its variance is their spread, with "
+                   "Student-t quantiles (default 64)")
+      ->check(CLI::Range(2, 4096));
+  verify->add_option("--block", args.block, "block side in pixels for the z-test (default 16)")
+      ->check(CLI::Range(1, 4096));
   verify
       ->add_option("--replicates", args.replicates,
                    "replicates for correlated samplers: their variance is honest, the film's "
@@ -77,72 +74,135 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       ->check(CLI::Range(1e-12, 0.5));
   verify->add_option("--seed", args.seed, "seed of the techniques; the reference takes another")
       ->check(CLI::Range(int64_t(0), int64_t(1) << 30));
-  verify->add_option("--inject-bias", args.injectBias)->group("");  // tests: a known bias
+  verify->add_option("--inject-bias", args.injectBias)->delimiter(',')->group("");  // a known bias
   return verify;
 }
 
-int verifyCommand(const VerifyArgs& args) {
-  const Scene scene = loadSceneByPathOrName(args.lab.scene);
-  std::vector<VerifiedTechnique> techniques;
+VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args) {
+  VerifyPlan plan;
+  plan.threads = args.lab.threads;
+  const int referenceSpp = args.referenceSpp.value_or(4 * args.spp);
+  if (referenceSpp < args.referenceReplicates)
+    throw InputError("--reference-spp", "",
+                     fmt::format("{} spp cannot make {} replicates (--reference-replicates)",
+                                 referenceSpp, args.referenceReplicates));
   for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
-    Settings s = v.settings;
-    s.seed = args.seed;
-    const int k = s.sampler == "independent" ? 1 : args.replicates;
-    s.spp = std::max(1, args.spp / k);
-    if (const auto problem = samplerConfigProblem(s.sampler, {0, s.spp, {s.width, s.height}}))
-      throw InputError("--vary " + v.label, "",
-                       fmt::format("{} spp per replicate ({} / {}): the {} sampler {}", s.spp,
-                                   args.spp, k, s.sampler, *problem));
-    techniques.push_back({v.label, s, k});
-  }
-  const int width = techniques.front().settings.width, height = techniques.front().settings.height;
-  const int blocks =
-      ((width + args.block - 1) / args.block) * ((height + args.block - 1) / args.block);
-  const int perTechnique = 3 * blocks + 3;
-  const double z = zThreshold(args.alpha, perTechnique * int(techniques.size()));
-  fmt::print(
-      "verify {} ({}×{}, blocks {}×{}: {} comparisons per technique, {} techniques; pass: every "
-      "|z| < "
-      "{:.2f}, a false alarm rate of {} for the run)\n",
-      scene.name, width, height, args.block, args.block, perTechnique, techniques.size(), z,
-      args.alpha);
-
-  std::map<int, Film> references;  // by max depth: a technique is compared with its own depth
-  bool allPass = true;
-  for (size_t i = 0; i < techniques.size(); ++i) {
-    const VerifiedTechnique& t = techniques[i];
-    const auto start = std::chrono::steady_clock::now();
-    auto found = references.find(t.settings.maxDepth);
-    if (found == references.end()) {
+    VerifiedTechnique t{v.label, v.settings, 1, 0};
+    t.settings.seed = args.seed;
+    t.replicates = t.settings.sampler == "independent" ? 1 : args.replicates;
+    t.settings.spp = std::max(1, args.spp / t.replicates);
+    if (const auto problem = samplerConfigProblem(
+            t.settings.sampler, {0, t.settings.spp, {t.settings.width, t.settings.height}}))
+      throw InputError(
+          "--vary " + v.label, "",
+          fmt::format("{} spp per replicate ({} / {}): the {} sampler {}", t.settings.spp, args.spp,
+                      t.replicates, t.settings.sampler, *problem));
+    const auto same = std::find_if(plan.references.begin(), plan.references.end(), [&](auto& r) {
+      return r.settings.maxDepth == t.settings.maxDepth;
+    });
+    t.reference = size_t(same - plan.references.begin());
+    if (same == plan.references.end()) {
       TechniqueArgs ref;
-      ref.integrator = "reference";
+      ref.integrator = args.referenceTechnique;
       ref.sampler = "independent";
       ref.maxDepth = t.settings.maxDepth;
-      Settings s = withTechnique(scene, ref);
-      s.width = width, s.height = height, s.spp = args.referenceSpp;
-      s.seed = args.seed + 1'000'003;  // independent of every technique
-      fmt::print(stderr, "verify: the reference ({} spp, max depth {})…\n", s.spp, s.maxDepth);
-      found =
-          references.emplace(t.settings.maxDepth, renderFilm(scene, s, 1, args.lab.threads)).first;
+      VerifyReference r{withTechnique(scene, ref), args.referenceReplicates};
+      r.settings.width = t.settings.width, r.settings.height = t.settings.height;
+      r.settings.spp = referenceSpp / args.referenceReplicates;
+      r.settings.seed = args.seed + 1'000'003;  // independent of every technique
+      plan.references.push_back(r);
     }
-    fmt::print(stderr, "verify: {}/{} {}…\n", i + 1, techniques.size(), t.label);
-    Film film = renderFilm(scene, t.settings, t.replicates, args.lab.threads);
-    if (args.injectBias != 0) scaleFilm(film, 1 + args.injectBias);
-    const BlockZTest r = blockZTest(film, found->second, args.block);
-    bool pass = std::fabs(r.worstZ) < z;
-    for (double iz : r.imageZ) pass = pass && std::fabs(iz) < z;
-    allPass = allPass && pass;
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fmt::print(
-        "{}  {}  ({} × {} spp, {})  worst block z = {:+.2f} at ({}, {}) {}: {:.5g} vs {:.5g}; "
-        "image z = {:+.2f} {:+.2f} {:+.2f}  ({:.1f} s)\n",
-        pass ? "PASS" : "FAIL", t.label, t.replicates, t.settings.spp, t.settings.sampler, r.worstZ,
-        r.blockX, r.blockY, kChannels[r.channel], r.testMean, r.referenceMean, r.imageZ[0],
-        r.imageZ[1], r.imageZ[2], seconds);
-    std::fflush(stdout);
+    plan.techniques.push_back(t);
   }
-  return allPass ? kExitOk : kExitVerifyFailed;
+  return plan;
+}
+
+namespace {
+
+// One judgement's lines; its exit code.
+int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const VerifyResult& result,
+                   const VerifyArgs& args) {
+  fmt::print(
+      "pass: every conclusive |z| < {:.2f} ({} comparisons, a false-alarm rate of {} for the run); "
+      "a block is conclusive where each replicate of both sides has an effective sample size >= "
+      "{:.1f}\n",
+      result.threshold, result.comparisons, args.alpha, result.minEss);
+  bool anyFail = false, anyInconclusive = false;
+  double referenceSppNeeded = 0;
+  for (size_t i = 0; i < result.techniques.size(); ++i) {
+    const TechniqueVerdict& v = result.techniques[i];
+    const VerifiedTechnique& t = plan.techniques[i];
+    anyFail = anyFail || v.verdict == Verdict::Fail;
+    anyInconclusive = anyInconclusive || v.verdict == Verdict::Inconclusive;
+    referenceSppNeeded = std::max(referenceSppNeeded, v.referenceSppNeeded);
+    fmt::print(
+        "{}  {}  ({} × {} spp, {})  blocks {} conclusive, {} cross-checked, {} inconclusive; {}; "
+        "image z = {:+.2f} {:+.2f} {:+.2f}  ({:.1f} s)\n",
+        verdictName(v.verdict), v.label, t.replicates, t.settings.spp, t.settings.sampler,
+        v.conclusiveBlocks, v.crossCheckedBlocks, v.inconclusiveBlocks, comparisonText(v.worst),
+        v.imageZ[0], v.imageZ[1], v.imageZ[2], renders.techniqueSeconds[i]);
+    if (v.verdict == Verdict::Inconclusive) {
+      std::string need;
+      if (v.referenceSppNeeded > 0)
+        need += fmt::format(" the reference needs --reference-spp {:.0f};", v.referenceSppNeeded);
+      if (v.referenceSawNothing) need += " the reference saw no energy in some;";
+      if (v.sppNeeded > 0) need += fmt::format(" the technique needs --spp {:.0f};", v.sppNeeded);
+      fmt::print("      unresolved blocks:{}\n", need);
+    }
+  }
+  if (anyFail) {
+    fmt::print("verdict: FAIL\n");
+    return kExitVerifyFailed;
+  }
+  if (anyInconclusive) {
+    fmt::print(
+        "verdict: INCONCLUSIVE — no conclusive block disagrees, but some are unresolved; to decide "
+        "them: {}--reference-technique mis (a reference that samples the lights)\n",
+        referenceSppNeeded > 0 ? fmt::format("--reference-spp {:.0f}, or ", referenceSppNeeded)
+                               : std::string());
+    return kExitVerifyInconclusive;
+  }
+  fmt::print("verdict: PASS\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+int verifyCommand(const VerifyArgs& args) {
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
+  const VerifyPlan plan = verifyPlan(scene, args);
+  const Settings& front = plan.techniques.front().settings;
+  fmt::print("verify {} ({}×{}, blocks {}×{}, {} techniques)\n", scene.name, front.width,
+             front.height, args.block, args.block, plan.techniques.size());
+  std::fflush(stdout);
+  VerifyProgress progress;
+  size_t rendered = 0;
+  progress.started = [&](const std::string& what) {
+    fmt::print(stderr, "verify: {}…\n",
+               what == "the reference"
+                   ? what
+                   : fmt::format("{}/{} {}", ++rendered, plan.techniques.size(), what));
+  };
+  progress.finished = [&](const std::string& what, double seconds) {
+    if (what != "the reference") return;
+    const VerifyReference& r = plan.references.front();
+    fmt::print("reference  --integrator {}  ({} × {} spp, independent)  ({:.1f} s)\n",
+               r.settings.integrator, r.replicates, r.settings.spp, seconds);
+    std::fflush(stdout);
+  };
+  const VerifyRenders renders = renderVerification(scene, plan, progress);
+  // Each injected bias (tests and the README's measurements) judges the same films again.
+  const std::vector<double> biases =
+      args.injectBias.empty() ? std::vector<double>{0} : args.injectBias;
+  int code = kExitOk;
+  for (double bias : biases) {
+    if (!args.injectBias.empty()) fmt::print("with every sample × {:g}:\n", 1 + bias);
+    const VerifyResult result =
+        judgeVerification(verifyCandidates(plan, renders, 1 + bias), {args.block, args.alpha});
+    const int c = printJudgement(plan, renders, result, args);
+    if (c == kExitVerifyFailed || code == kExitOk) code = c;
+  }
+  return code;
 }
 
 }  // namespace strata

@@ -1,10 +1,11 @@
 // `strata verify SCENE [--vary KEY=V1,V2]…` — the lecture's "compare your output to a reference
-// frequently" as a command: each technique (the cartesian product of the --vary axes, written as
-// render flags) is rendered and compared with the `reference` preset (independent samples, more
-// spp, another seed) block by block and over the whole image (lab/statistics.h), at a Šidák-
-// corrected threshold for false-alarm rate α over every comparison of the run. Correlated
-// samplers (anything but `independent`) are rendered as K replicates, whose variance is honest
-// (driver/replicates.h). Prints PASS/FAIL per technique with its worst block; exit 1 on any FAIL.
+// frequently" as a command. Each technique (the cartesian product of the --vary axes, written as
+// render flags) and the reference technique (`reference` unless --reference-technique; independent
+// samples, 4 × --spp, another seed, as independent replicates) are rendered once
+// (experiments/verification_renders.h) and judged block by block and over the image
+// (lab/verification.h): PASS, FAIL, or INCONCLUSIVE where the reference cannot resolve a block and
+// no cross-check between independent strategies could, with what to run to decide it.
+// Exit codes: 0 every technique PASSes, 1 some FAILs, 3 none fails but some are INCONCLUSIVE.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -14,18 +15,27 @@
 #include <vector>
 
 #include "strata/cli/technique_options.h"
+#include "strata/experiments/verification_renders.h"
 
 namespace strata {
 
 struct VerifyArgs {
   LabArgs lab;  // SCENE, --vary, --size, --threads
-  int spp = 512, referenceSpp = 2048, block = 16, replicates = 8;
+  int spp = 512, block = 16, replicates = 8, referenceReplicates = 64;
+  std::optional<int> referenceSpp;  // default 4 × spp
+  std::string referenceTechnique = "reference";
   double alpha = 0.01;
   int64_t seed = 1;
-  double injectBias = 0;  // test only: every technique's image × (1 + bias)
+  // Tests and measurements: every technique's samples × (1 + bias), each bias judged in turn.
+  std::vector<double> injectBias;
 };
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args);
+
+// What the arguments ask to render: every technique at --spp (K replicates for correlated
+// samplers), and one reference per max depth among them. Throws InputError for bad axes.
+VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args);
+
 int verifyCommand(const VerifyArgs& args);
 
 }  // namespace strata

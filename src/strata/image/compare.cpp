@@ -81,6 +81,18 @@ ImageComparison compareImages(const Image& test, const Image& reference,
   return out;
 }
 
+bool varianceIsErrorBar(const Image& image) {
+  const auto sampler = image.metadata.find("sampler");
+  const auto replicates = image.metadata.find("replicates");
+  const bool independent = sampler != image.metadata.end() &&
+                           std::holds_alternative<std::string>(sampler->second) &&
+                           std::get<std::string>(sampler->second) == "independent";
+  const bool replicated = replicates != image.metadata.end() &&
+                          std::holds_alternative<int>(replicates->second) &&
+                          std::get<int>(replicates->second) > 1;
+  return independent || replicated;
+}
+
 Image relMseHeatmap(const Image& test, const Image& reference) {
   checkSameSize(test, reference, "test");
   constexpr std::array<std::array<float, 3>, 6> kStops = {{{0, 0, 0},

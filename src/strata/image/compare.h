@@ -41,6 +41,11 @@ struct DebiasedError {
 DebiasedError debiasedError(const Image& test, const Image& reference,
                             const std::vector<uint8_t>* mask = nullptr);
 
+// Whether an EXR's variance layer is an error bar: s²/n of independent samples, or the spread of
+// replicates (metadata strata:sampler, strata:replicates). The film's s²/n of a stratified or QMC
+// render is not (driver/replicates.h); nor is a layer whose origin is not recorded.
+bool varianceIsErrorBar(const Image& image);
+
 // Per-pixel relMSE (averaged over channels) as a false-colour image on a log scale from
 // 1e-4 (black) to 10 (white) through blue, magenta, orange and yellow.
 Image relMseHeatmap(const Image& test, const Image& reference);

@@ -19,6 +19,16 @@ double sidakAlpha(double alpha, int comparisons);
 // The two-sided z threshold for false-alarm rate α over m comparisons.
 double zThreshold(double alpha, int comparisons = 1);
 
+// The Student t distribution with ν degrees of freedom (ν may be fractional, as Welch–
+// Satterthwaite gives; ν = ∞ is the normal): its upper tail P(T > t), and, signed like t,
+// the z of the same upper tail: a t statistic judged at the threshold of zThreshold.
+double studentUpperTail(double t, double dof);
+double equivalentZ(double t, double dof);
+
+// Welch–Satterthwaite: the degrees of freedom of a difference of two independent means with
+// variance estimates v1, v2 of ν1, ν2 degrees of freedom (∞ for one known to double precision).
+double welchDegreesOfFreedom(double v1, double dof1, double v2, double dof2);
+
 // The film tiled by blocks of side `block` (smaller at the right and bottom edges), each
 // channel's block mean compared with the reference's: z = Δ / √(σ²_test + σ²_ref), both from the
 // films' varianceOfMean (s²/n for independent samples, s²_K/K over replicates). A block where

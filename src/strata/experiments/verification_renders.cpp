@@ -1,0 +1,58 @@
+#include "strata/experiments/verification_renders.h"
+
+#include "strata/driver/renderer.h"
+#include "strata/render/render_scene.h"
+
+namespace strata {
+
+namespace {
+
+// K replicates of `settings` (replicate k's random numbers: renderer.h), each film kept.
+Renders renderReplicateFilms(const RenderScene& rs, int replicates,
+                             const std::optional<int>& threads, double& seconds) {
+  Renders out;
+  RenderControl control;
+  control.threads = threads.value_or(0);
+  for (int k = 0; k < replicates; ++k) {
+    Film film(rs.settings().width, rs.settings().height);
+    const RenderStats stats = render(rs, film, control, nullptr, uint32_t(k));
+    seconds += stats.seconds;
+    out.spp += stats.spp;
+    out.replicates.push_back(std::move(film));
+  }
+  return out;
+}
+
+}  // namespace
+
+VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
+                                 const VerifyProgress& progress) {
+  VerifyRenders out;
+  const auto one = [&](const std::string& what, const Settings& settings, int replicates,
+                       std::vector<Renders>& renders, std::vector<double>& seconds) {
+    if (progress.started) progress.started(what);
+    const RenderScene rs(scene, settings);
+    double s = 0;
+    renders.push_back(renderReplicateFilms(rs, replicates, plan.threads, s));
+    seconds.push_back(s);
+    if (progress.finished) progress.finished(what, s);
+  };
+  for (const VerifyReference& r : plan.references)
+    one("the reference", r.settings, r.replicates, out.references, out.referenceSeconds);
+  for (const VerifiedTechnique& t : plan.techniques)
+    one(t.label, t.settings, t.replicates, out.techniques, out.techniqueSeconds);
+  return out;
+}
+
+std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan, const VerifyRenders& renders,
+                                              double scale) {
+  std::vector<VerifyCandidate> out;
+  for (size_t i = 0; i < plan.techniques.size(); ++i) {
+    const VerifiedTechnique& t = plan.techniques[i];
+    out.push_back(
+        {t.label, &renders.techniques[i], &renders.references[t.reference], t.settings.nee, scale});
+  }
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,55 @@
+// The renders of `strata verify`: every technique and every reference of a plan, each as
+// independent replicates (driver/replicates.h), kept film by film for the judgement
+// (lab/verification.h), which needs each replicate's spread and each sample's second moment.
+// Rendered once: a caller may judge them several times (the test judges the same films honest
+// and with a known bias).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strata/lab/verification.h"
+#include "strata/scene/scene.h"
+#include "strata/settings/settings.h"
+
+namespace strata {
+
+struct VerifiedTechnique {
+  std::string label;  // its flags, as typed
+  Settings settings;  // spp: per replicate
+  int replicates = 1;
+  size_t reference = 0;  // index into VerifyPlan::references
+};
+
+struct VerifyReference {
+  Settings settings;  // spp: per replicate
+  int replicates = 1;
+};
+
+struct VerifyPlan {
+  std::vector<VerifiedTechnique> techniques;
+  std::vector<VerifyReference> references;
+  std::optional<int> threads;
+};
+
+struct VerifyRenders {
+  std::vector<Renders> techniques, references;  // as in the plan
+  std::vector<double> techniqueSeconds, referenceSeconds;
+};
+
+// Renders the references first, then the techniques; `started` is told before each render
+// ("the reference" / a technique's label), `finished` after it with its seconds.
+struct VerifyProgress {
+  std::function<void(const std::string& what)> started;
+  std::function<void(const std::string& what, double seconds)> finished;
+};
+VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
+                                 const VerifyProgress& progress = {});
+
+// The candidates of the judgement: each technique against its reference, every sample × scale.
+std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan, const VerifyRenders& renders,
+                                              double scale = 1);
+
+}  // namespace strata

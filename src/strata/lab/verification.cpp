@@ -1,0 +1,188 @@
+#include "strata/lab/verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "strata/lab/statistics.h"
+
+namespace strata {
+
+namespace {
+
+// What one block and channel of a Renders adds up to; sums, so that blocks join into the image.
+struct Sums {
+  double pixels = 0;
+  std::vector<double> replicateSums;  // per replicate: Σ over pixels of the pixel means
+  double variance = 0, dof = 0;       // K = 1: Σ pixels' s²/n, and Σ (n − 1)
+  double x1 = 0, x2 = 0;              // Σx and Σx² over every sample: the ESS
+
+  void add(const Sums& o) {
+    pixels += o.pixels;
+    replicateSums.resize(o.replicateSums.size());
+    for (size_t k = 0; k < o.replicateSums.size(); ++k) replicateSums[k] += o.replicateSums[k];
+    variance += o.variance, dof += o.dof, x1 += o.x1, x2 += o.x2;
+  }
+};
+
+struct Estimate {
+  double mean, variance, dof, ess;
+  double essPerReplicate;  // what each of the K means the variance comes from rests on
+  bool sawNothing;         // no sample carried energy
+};
+
+Estimate estimate(const Sums& s, double scale) {
+  const size_t k = s.replicateSums.size();
+  double mean = 0;
+  for (double r : s.replicateSums) mean += r / s.pixels;
+  mean /= double(k);
+  double variance = 0, dof = INFINITY;
+  if (k == 1) {
+    variance = s.variance / (s.pixels * s.pixels);
+    if (s.dof > 0) dof = s.dof;
+  } else {
+    for (double r : s.replicateSums) variance += (r / s.pixels - mean) * (r / s.pixels - mean);
+    variance /= double(k - 1) * double(k);  // s²_K / K
+    dof = double(k - 1);
+  }
+  const double ess = s.x2 > 0 ? s.x1 * s.x1 / s.x2 : 0;
+  return {mean * scale, variance * scale * scale, dof, ess, ess / double(k), s.x2 <= 0};
+}
+
+// Per block (row-major) and channel, the Sums of every replicate film.
+std::vector<Sums> blockSums(const Renders& r, int block, int blocksX, int blocksY) {
+  std::vector<Sums> cells(size_t(blocksX) * blocksY * 3);
+  for (Sums& s : cells) s.replicateSums.assign(r.replicates.size(), 0.0);
+  for (size_t k = 0; k < r.replicates.size(); ++k) {
+    const Film& film = r.replicates[k];
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) {
+        const PixelStats& p = film.at(x, y);
+        const double n = double(p.count);
+        for (int c = 0; c < 3; ++c) {
+          Sums& s = cells[(size_t(y / block) * blocksX + x / block) * 3 + c];
+          if (k == 0) s.pixels += 1;
+          s.replicateSums[k] += p.mean[c];
+          s.variance += p.varianceOfMean(c);
+          s.dof += n > 1 ? n - 1 : 0;
+          s.x1 += n * p.mean[c];
+          s.x2 += p.m2[c] + n * p.mean[c] * p.mean[c];
+        }
+      }
+  }
+  return cells;
+}
+
+// z of a difference of two estimates; two exact (zero-variance) means must agree.
+double zOf(const Estimate& a, const Estimate& b) {
+  const double diff = a.mean - b.mean, variance = a.variance + b.variance;
+  if (variance > 0)
+    return equivalentZ(diff / std::sqrt(variance),
+                       welchDegreesOfFreedom(a.variance, a.dof, b.variance, b.dof));
+  return std::fabs(diff) > 1e-9 ? std::copysign(INFINITY, diff) : 0.0;
+}
+
+}  // namespace
+
+VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
+                               const VerifyOptions& options) {
+  if (candidates.empty()) return {};
+  const Film& first = candidates.front().renders->replicates.front();
+  const int width = first.width(), height = first.height(), block = options.block;
+  for (const VerifyCandidate& c : candidates)
+    for (const Renders* r : {c.renders, c.reference})
+      for (const Film& f : r->replicates)
+        if (f.width() != width || f.height() != height || block < 1)
+          throw std::invalid_argument("judgeVerification: films of different sizes, or block < 1");
+  const int blocksX = (width + block - 1) / block, blocksY = (height + block - 1) / block;
+  const int blocks = blocksX * blocksY;
+
+  std::map<const Renders*, std::vector<Sums>> sums;
+  for (const VerifyCandidate& c : candidates)
+    for (const Renders* r : {c.renders, c.reference})
+      if (!sums.count(r)) sums.emplace(r, blockSums(*r, block, blocksX, blocksY));
+
+  // The cross-check partners: the other strategy, against the same reference. Every comparison
+  // that could be made is counted for Šidák, made or not, so the threshold is fixed in advance.
+  std::vector<std::vector<size_t>> partners(candidates.size());
+  VerifyResult result;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    for (size_t j = 0; j < candidates.size(); ++j)
+      if (candidates[j].reference == candidates[i].reference &&
+          candidates[j].samplesLights != candidates[i].samplesLights)
+        partners[i].push_back(j);
+    result.comparisons += 3 * blocks * int(1 + partners[i].size()) + 3;
+  }
+  result.blocks = blocks;
+  result.threshold = zThreshold(options.alpha, result.comparisons);
+  result.minEss = result.threshold * result.threshold;
+  const double zStar = result.threshold, minEss = result.minEss;
+  const auto resolved = [&](const Estimate& e) { return e.essPerReplicate >= minEss; };
+
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const VerifyCandidate& cand = candidates[i];
+    const std::vector<Sums>& test = sums.at(cand.renders);
+    const std::vector<Sums>& ref = sums.at(cand.reference);
+    TechniqueVerdict v;
+    v.label = cand.label;
+    bool failed = false;
+    const auto judge = [&](const Estimate& a, const Estimate& b, int bx, int by, int c,
+                           const std::string& other) {
+      const double z = zOf(a, b);
+      if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0)
+        v.worst = {z, bx, by, c, a.mean, b.mean, a.ess, b.ess, other};
+      failed = failed || !(std::fabs(z) < zStar);
+      return std::fabs(z) < zStar;
+    };
+    Sums imageTest[3], imageRef[3];
+    for (int b = 0; b < blocks; ++b) {
+      const int bx = (b % blocksX) * block, by = (b / blocksX) * block;
+      bool conclusive = true, covered = true;
+      for (int c = 0; c < 3; ++c) {
+        const size_t cell = size_t(b) * 3 + c;
+        const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
+        if ((a.sawNothing && r.sawNothing) || (resolved(a) && resolved(r))) {
+          judge(a, r, bx, by, c, "the reference");
+          imageTest[c].add(test[cell]);
+          imageRef[c].add(ref[cell]);
+          continue;
+        }
+        conclusive = false;
+        bool checked = false;
+        for (size_t j : partners[i]) {
+          const Estimate p = estimate(sums.at(candidates[j].renders)[cell], candidates[j].scale);
+          if (!((a.sawNothing && p.sawNothing) || (resolved(a) && resolved(p)))) continue;
+          judge(a, p, bx, by, c, candidates[j].label);
+          checked = true;
+        }
+        if (checked) continue;
+        covered = false;
+        const auto needed = [&](const Estimate& e, int spp, double& most) {
+          if (resolved(e)) return;
+          if (e.ess > 0) most = std::max(most, std::ceil(spp * minEss / e.essPerReplicate));
+        };
+        needed(r, cand.reference->spp, v.referenceSppNeeded);
+        needed(a, cand.renders->spp, v.sppNeeded);
+        v.referenceSawNothing = v.referenceSawNothing || r.sawNothing;
+      }
+      if (conclusive)
+        ++v.conclusiveBlocks;
+      else if (covered)
+        ++v.crossCheckedBlocks;
+      else
+        ++v.inconclusiveBlocks;
+    }
+    for (int c = 0; c < 3; ++c)
+      if (imageTest[c].pixels > 0) {
+        v.imageZ[c] = zOf(estimate(imageTest[c], cand.scale), estimate(imageRef[c], 1));
+        failed = failed || !(std::fabs(v.imageZ[c]) < zStar);
+      }
+    v.verdict =
+        failed ? Verdict::Fail : (v.inconclusiveBlocks > 0 ? Verdict::Inconclusive : Verdict::Pass);
+    result.techniques.push_back(v);
+  }
+  return result;
+}
+
+}  // namespace strata

@@ -1,0 +1,91 @@
+// The judgement of `strata verify`: films in, verdicts out (docs/techniques.md, "Verification").
+// Each technique is compared block by block and channel by channel with a reference, and the
+// verdict never blames a technique for what the reference cannot resolve:
+//   - every side of a comparison is an honest estimate: K ≥ 2 independent replicates give the
+//     block mean's variance as their spread s²_K/K with K − 1 degrees of freedom (Student t);
+//     K = 1 (independent samples only) the film's s²/n. The difference is Welch's t, with
+//     Welch–Satterthwaite degrees of freedom, judged at the Šidák threshold of the whole run;
+//   - a block is conclusive only where both sides resolve it: the effective sample size of each
+//     replicate's contributions, ESS/K with ESS = (Σx)²/Σx² over the block's samples, is at least
+//     z*² (z* the run's threshold). The t test takes each of the K replicate means for normal; a
+//     mean carried by E effective samples behaves like a count of E rare events, of relative
+//     error 1/√E, which cannot fall z* standard errors below its mean unless E ≥ z*². Under that,
+//     the normal model, and the variance that comes from those few samples, mean nothing — and
+//     the events rarer still, which the side never saw, are what it misses (veach-mis: the
+//     brute-force reference sees Veach's small lights through the glossy plates a few times per
+//     replicate, ESS/K ≈ 3.5, and its block mean is 0.40 where bsdf and nee agree on 0.59);
+//   - where the reference does not resolve a block, a technique is cross-checked against the
+//     run's techniques of the other strategy (one that samples lights, NEE, against one that
+//     does not): independent estimators of the same integral, whose agreement is evidence where
+//     the reference has none;
+//   - the image-wide comparison (per channel) runs over the blocks conclusive against the
+//     reference.
+// A technique FAILs when a conclusive comparison disagrees; it PASSes when every block was
+// conclusive (against the reference or a cross-check) and agreed; otherwise it is INCONCLUSIVE,
+// with the spp the reference (or the technique) would need to resolve what was not.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "strata/image/film.h"
+
+namespace strata {
+
+// A technique's renders: K ≥ 1 films of the same settings with independent random numbers.
+// K = 1 is honest only for independent samples (its variance is the film's s²/n).
+struct Renders {
+  std::vector<Film> replicates;
+  int spp = 0;  // samples per pixel, over all replicates
+};
+
+struct VerifyCandidate {
+  std::string label;
+  const Renders* renders;
+  const Renders* reference;  // what it is compared with (one per max depth)
+  bool samplesLights;        // NEE: the cross-check pairs it with techniques that do not
+  double scale = 1;          // every sample × scale: a known bias, for tests of the verifier
+};
+
+struct VerifyOptions {
+  int block = 16;
+  double alpha = 0.01;  // false-alarm rate of the whole run
+};
+
+// One comparison of a block (or of the image, blockX = blockY = −1) and channel.
+struct BlockComparison {
+  double z = 0;  // Welch's t as the normal z of the same tail (equivalentZ), signed
+  int blockX = -1, blockY = -1, channel = 0;
+  double mean = 0, otherMean = 0;
+  double ess = 0, otherEss = 0;  // effective sample sizes of the two sides
+  std::string other;             // "the reference" or the cross-checking technique's label
+};
+
+enum class Verdict { Pass, Fail, Inconclusive };
+
+struct TechniqueVerdict {
+  std::string label;
+  Verdict verdict = Verdict::Pass;
+  int conclusiveBlocks = 0;    // every channel resolved by it and by the reference
+  int crossCheckedBlocks = 0;  // the rest, every channel resolved by a cross-check
+  int inconclusiveBlocks = 0;  // the rest
+  BlockComparison worst;       // the largest |z| of its conclusive comparisons (FAIL: the first)
+  double imageZ[3] = {0, 0, 0};
+  // Where blocks stayed inconclusive: the spp that would give the least resolved of them ESS/K =
+  // z*² (ESS grows in proportion to spp), 0 when the side saw no energy there at all (unknown).
+  double referenceSppNeeded = 0, sppNeeded = 0;
+  bool referenceSawNothing = false;  // some inconclusive block where the reference saw zero
+};
+
+struct VerifyResult {
+  double threshold = 0;  // z*: every conclusive |z| must stay below it
+  double minEss = 0;     // z*²
+  int comparisons = 0;   // of the run, for Šidák
+  int blocks = 0;        // per technique
+  std::vector<TechniqueVerdict> techniques;
+};
+
+VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
+                               const VerifyOptions& options);
+
+}  // namespace strata
