@@ -122,7 +122,7 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
     EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z;
 }
 
-// The command's output: the reference on its own line, a verdict per technique of the product.
+// The command's output: the ground truth on its own line, a verdict per technique of the product.
 TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   const CliResult r = run({"verify", "cornell-box", "--size", "16", "--block", "8", "--spp", "16",
                            "--reference-spp", "64", "--reference-replicates", "4", "--vary",
@@ -130,7 +130,7 @@ TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   EXPECT_NE(r.code, 1) << r.out << r.err;
   EXPECT_EQ(count(r.out, "PASS  ") + count(r.out, "INCONCLUSIVE  "), 4) << r.out;
   EXPECT_EQ(count(r.out, "--integrator mis --sampler sobol"), 1) << r.out;
-  EXPECT_EQ(count(r.out, "\nreference  --integrator reference  (4 × 16 spp"), 1) << r.out;
+  EXPECT_EQ(count(r.out, "\nground truth  --integrator reference  (4 × 16 spp"), 1) << r.out;
 }
 
 // A reference that cannot resolve the scene: veach-mis at 4 spp per replicate sees the small

@@ -182,7 +182,7 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
   CLI::App* study = app.add_subcommand(
       "study",
       "error against samples and time: render every technique of the --vary axes at every budget "
-      "for several seeds against a reference; results.csv, report.md and index.html in DIR");
+      "for several seeds against a ground truth; results.csv, report.md and index.html in DIR");
   addLabOptions(study, args.lab);
   study->add_option("-o,--output", args.outDir, "the study's directory (created if missing)")
       ->required();
@@ -199,11 +199,12 @@ CLI::App* addStudyCommand(CLI::App& app, StudyArgs& args) {
                    "(default 4)")
       ->check(CLI::Range(1, 1000));
   study->add_option("--reference", args.referencePath,
-                    "the reference image (.exr, the study's size); default: mis with independent "
-                    "samples at --reference-spp, cached in DIR");
+                    "the ground truth image (.exr, the study's size); default: rendered by the "
+                    "reference technique mis with independent samples at --reference-spp, cached "
+                    "in DIR");
   study
       ->add_option("--reference-spp", args.referenceSpp,
-                   "samples per pixel of the default reference (default 1024)")
+                   "samples per pixel of the default ground truth (default 1024)")
       ->check(CLI::Range(1, 1 << 20));
   study->add_flag("--no-report", args.noReport,
                   "only the renders and results.csv (no report.md, index.html, plots)");

@@ -36,20 +36,21 @@ std::string comparisonText(const BlockComparison& c) {
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
   CLI::App* verify = app.add_subcommand(
       "verify",
-      "check that techniques are unbiased: render each and a reference, and z-test them block by "
-      "block and over the image (Sidak-corrected) where the reference resolves them; exit 0 "
+      "check that techniques are unbiased: render each and a ground truth, and z-test them block "
+      "by "
+      "block and over the image (Sidak-corrected) where the ground truth resolves them; exit 0 "
       "PASS, 1 FAIL, 3 INCONCLUSIVE");
   addLabOptions(verify, args.lab);
   verify->add_option("--spp", args.spp, "samples per pixel of each technique (default 512)")
       ->check(CLI::Range(1, 1 << 20));
   verify
       ->add_option("--reference-spp", args.referenceSpp,
-                   "samples per pixel of the reference (default 4 x --spp)")
+                   "samples per pixel of the ground truth (default 4 x --spp)")
       ->check(CLI::Range(1, 1 << 24));
   verify
       ->add_option("--reference-technique", args.referenceTechnique,
-                   "the preset the reference renders with, independent samples (default "
-                   "reference: no tricks)")
+                   "the reference technique: the preset that renders the ground truth, with "
+                   "independent samples (default reference: no tricks)")
       ->check(CLI::IsMember([] {
         std::vector<std::string> names;
         for (const Preset& p : integratorPresets()) names.emplace_back(p.name);
@@ -57,7 +58,7 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       }()));
   verify
       ->add_option("--reference-replicates", args.referenceReplicates,
-                   "independent replicates of the reference: its variance is their spread, with "
+                   "independent replicates of the ground truth: its variance is their spread, with "
                    "Student-t quantiles (default 64)")
       ->check(CLI::Range(2, 4096));
   verify->add_option("--block", args.block, "block side in pixels for the z-test (default 16)")
@@ -72,7 +73,7 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
                    "false-alarm rate of the whole run: an honest technique fails with at most "
                    "this probability (default 0.01)")
       ->check(CLI::Range(1e-12, 0.5));
-  verify->add_option("--seed", args.seed, "seed of the techniques; the reference takes another")
+  verify->add_option("--seed", args.seed, "seed of the techniques; the ground truth takes another")
       ->check(CLI::Range(int64_t(0), int64_t(1) << 30));
   verify->add_option("--inject-bias", args.injectBias)->delimiter(',')->group("");  // a known bias
   return verify;
@@ -144,8 +145,9 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
     if (v.verdict == Verdict::Inconclusive) {
       std::string need;
       if (v.referenceSppNeeded > 0)
-        need += fmt::format(" the reference needs --reference-spp {:.0f};", v.referenceSppNeeded);
-      if (v.referenceSawNothing) need += " the reference saw no energy in some;";
+        need +=
+            fmt::format(" the ground truth needs --reference-spp {:.0f};", v.referenceSppNeeded);
+      if (v.referenceSawNothing) need += " the ground truth saw no energy in some;";
       if (v.sppNeeded > 0) need += fmt::format(" the technique needs --spp {:.0f};", v.sppNeeded);
       fmt::print("      unresolved blocks:{}\n", need);
     }
@@ -157,7 +159,7 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
   if (anyInconclusive) {
     fmt::print(
         "verdict: INCONCLUSIVE — no conclusive block disagrees, but some are unresolved; to decide "
-        "them: {}--reference-technique mis (a reference that samples the lights)\n",
+        "them: {}--reference-technique mis (a reference technique that samples the lights)\n",
         referenceSppNeeded > 0 ? fmt::format("--reference-spp {:.0f}, or ", referenceSppNeeded)
                                : std::string());
     return kExitVerifyInconclusive;
@@ -179,14 +181,14 @@ int verifyCommand(const VerifyArgs& args) {
   size_t rendered = 0;
   progress.started = [&](const std::string& what) {
     fmt::print(stderr, "verify: {}…\n",
-               what == "the reference"
+               what == "the ground truth"
                    ? what
                    : fmt::format("{}/{} {}", ++rendered, plan.techniques.size(), what));
   };
   progress.finished = [&](const std::string& what, double seconds) {
-    if (what != "the reference") return;
+    if (what != "the ground truth") return;
     const VerifyReference& r = plan.references.front();
-    fmt::print("reference  --integrator {}  ({} × {} spp, independent)  ({:.1f} s)\n",
+    fmt::print("ground truth  --integrator {}  ({} × {} spp, independent)  ({:.1f} s)\n",
                r.settings.integrator, r.replicates, r.settings.spp, seconds);
     std::fflush(stdout);
   };

@@ -38,7 +38,7 @@ VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
     if (progress.finished) progress.finished(what, s);
   };
   for (const VerifyReference& r : plan.references)
-    one("the reference", r.settings, r.replicates, out.references, out.referenceSeconds);
+    one("the ground truth", r.settings, r.replicates, out.references, out.referenceSeconds);
   for (const VerifiedTechnique& t : plan.techniques)
     one(t.label, t.settings, t.replicates, out.techniques, out.techniqueSeconds);
   return out;

@@ -40,7 +40,7 @@ struct VerifyRenders {
 };
 
 // Renders the references first, then the techniques; `started` is told before each render
-// ("the reference" / a technique's label), `finished` after it with its seconds.
+// ("the ground truth" / a technique's label), `finished` after it with its seconds.
 struct VerifyProgress {
   std::function<void(const std::string& what)> started;
   std::function<void(const std::string& what, double seconds)> finished;

@@ -143,7 +143,7 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
         const size_t cell = size_t(b) * 3 + c;
         const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
         if ((a.sawNothing && r.sawNothing) || (resolved(a) && resolved(r))) {
-          judge(a, r, bx, by, c, "the reference");
+          judge(a, r, bx, by, c, "the ground truth");
           imageTest[c].add(test[cell]);
           imageRef[c].add(ref[cell]);
           continue;

@@ -1,6 +1,7 @@
 // The judgement of `strata verify`: films in, verdicts out (docs/techniques.md, "Verification").
-// Each technique is compared block by block and channel by channel with a reference, and the
-// verdict never blames a technique for what the reference cannot resolve:
+// Each technique is compared block by block and channel by channel with the ground truth (the
+// reference technique's render), and the verdict never blames a technique for what the ground
+// truth cannot resolve:
 //   - every side of a comparison is an honest estimate: K ≥ 2 independent replicates give the
 //     block mean's variance as their spread s²_K/K with K − 1 degrees of freedom (Student t);
 //     K = 1 (independent samples only) the film's s²/n. The difference is Welch's t, with
@@ -14,15 +15,16 @@
 //     the events rarer still, which the side never saw, are what it misses (veach-mis: the
 //     brute-force reference sees Veach's small lights through the glossy plates a few times per
 //     replicate, ESS/K ≈ 3.5, and its block mean is 0.40 where bsdf and nee agree on 0.59);
-//   - where the reference does not resolve a block, a technique is cross-checked against the
+//   - where the ground truth does not resolve a block, a technique is cross-checked against the
 //     run's techniques of the other strategy (one that samples lights, NEE, against one that
 //     does not): independent estimators of the same integral, whose agreement is evidence where
-//     the reference has none;
+//     the ground truth has none;
 //   - the image-wide comparison (per channel) runs over the blocks conclusive against the
-//     reference.
+//     ground truth.
 // A technique FAILs when a conclusive comparison disagrees; it PASSes when every block was
-// conclusive (against the reference or a cross-check) and agreed; otherwise it is INCONCLUSIVE,
-// with the spp the reference (or the technique) would need to resolve what was not.
+// conclusive (against the ground truth or a cross-check) and agreed; otherwise it is
+// INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what was
+// not.
 #pragma once
 
 #include <string>
@@ -42,7 +44,7 @@ struct Renders {
 struct VerifyCandidate {
   std::string label;
   const Renders* renders;
-  const Renders* reference;  // what it is compared with (one per max depth)
+  const Renders* reference;  // the ground truth it is compared with (one per max depth)
   bool samplesLights;        // NEE: the cross-check pairs it with techniques that do not
   double scale = 1;          // every sample × scale: a known bias, for tests of the verifier
 };
@@ -58,7 +60,7 @@ struct BlockComparison {
   int blockX = -1, blockY = -1, channel = 0;
   double mean = 0, otherMean = 0;
   double ess = 0, otherEss = 0;  // effective sample sizes of the two sides
-  std::string other;             // "the reference" or the cross-checking technique's label
+  std::string other;             // "the ground truth" or the cross-checking technique's label
 };
 
 enum class Verdict { Pass, Fail, Inconclusive };
@@ -66,7 +68,7 @@ enum class Verdict { Pass, Fail, Inconclusive };
 struct TechniqueVerdict {
   std::string label;
   Verdict verdict = Verdict::Pass;
-  int conclusiveBlocks = 0;    // every channel resolved by it and by the reference
+  int conclusiveBlocks = 0;    // every channel resolved by it and by the ground truth
   int crossCheckedBlocks = 0;  // the rest, every channel resolved by a cross-check
   int inconclusiveBlocks = 0;  // the rest
   BlockComparison worst;       // the largest |z| of its conclusive comparisons (FAIL: the first)
@@ -74,7 +76,7 @@ struct TechniqueVerdict {
   // Where blocks stayed inconclusive: the spp that would give the least resolved of them ESS/K =
   // z*² (ESS grows in proportion to spp), 0 when the side saw no energy there at all (unknown).
   double referenceSppNeeded = 0, sppNeeded = 0;
-  bool referenceSawNothing = false;  // some inconclusive block where the reference saw zero
+  bool referenceSawNothing = false;  // an inconclusive block where the ground truth saw zero
 };
 
 struct VerifyResult {
