@@ -276,6 +276,34 @@ TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
   EXPECT_NE(other.err.find("study.json"), std::string::npos) << other.err;
 }
 
+// compare prints z only from variance layers that are error bars (metadata strata:sampler,
+// strata:replicates), and warns when the two files render different scenes.
+TEST(Compare, NoZFromACorrelatedSamplersVarianceAndAWarningForTwoScenes) {
+  const std::string dir = test::makeTempDir();
+  const auto render = [&](const std::string& scene, const std::string& sampler,
+                          const std::string& seed) {
+    const std::string path = dir + "/" + scene + "-" + sampler + seed + ".exr";
+    const CliResult r = run({"render", scene, "--spp", "4", "--width", "8", "--height", "8",
+                             "--sampler", sampler, "--seed", seed, "--quiet", "-o", path});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return path;
+  };
+  const std::string a = render("cornell-box", "independent", "1"),
+                    b = render("cornell-box", "independent", "2"),
+                    qmc = render("cornell-box", "sobol", "1"),
+                    other = render("furnace", "independent", "1");
+  const CliResult honest = run({"compare", a, b});
+  EXPECT_EQ(honest.code, 0) << honest.err;
+  EXPECT_NE(honest.out.find("\nz "), std::string::npos) << honest.out;
+  EXPECT_EQ(honest.err, "");
+  const CliResult correlated = run({"compare", qmc, b});
+  EXPECT_EQ(correlated.code, 0) << correlated.err;
+  EXPECT_EQ(correlated.out.find("\nz "), std::string::npos) << correlated.out;
+  EXPECT_NE(correlated.err.find("not an error bar"), std::string::npos) << correlated.err;
+  const CliResult scenes = run({"compare", a, other});
+  EXPECT_NE(scenes.err.find("renders scene cornell-box"), std::string::npos) << scenes.err;
+}
+
 TEST(Mc, PrintsTheTableAndWritesItsCsvAndPlot) {
   const std::string dir = test::makeTempDir();
   const CliResult r = run(
