@@ -129,13 +129,14 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
       "{:.1f}\n",
       result.threshold, result.comparisons, args.alpha, result.minEss);
   bool anyFail = false, anyInconclusive = false;
-  double referenceSppNeeded = 0;
+  double referenceSppNeeded = 0, sppNeeded = 0;
   for (size_t i = 0; i < result.techniques.size(); ++i) {
     const TechniqueVerdict& v = result.techniques[i];
     const VerifiedTechnique& t = plan.techniques[i];
     anyFail = anyFail || v.verdict == Verdict::Fail;
     anyInconclusive = anyInconclusive || v.verdict == Verdict::Inconclusive;
     referenceSppNeeded = std::max(referenceSppNeeded, v.referenceSppNeeded);
+    sppNeeded = std::max(sppNeeded, v.sppNeeded);
     fmt::print(
         "{}  {}  ({} × {} spp, {})  blocks {} conclusive, {} cross-checked, {} inconclusive; {}; "
         "image z = {:+.2f} {:+.2f} {:+.2f}  ({:.1f} s)\n",
@@ -157,11 +158,18 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
     return kExitVerifyFailed;
   }
   if (anyInconclusive) {
+    std::vector<std::string> ways;
+    if (referenceSppNeeded > 0)
+      ways.push_back(fmt::format("--reference-spp {:.0f}", referenceSppNeeded));
+    if (sppNeeded > 0) ways.push_back(fmt::format("--spp {:.0f}", sppNeeded));
+    if (args.referenceTechnique != "mis")
+      ways.push_back("--reference-technique mis (a reference technique that samples the lights)");
+    std::string text;
+    for (size_t i = 0; i < ways.size(); ++i) text += (i ? ", or " : "") + ways[i];
     fmt::print(
         "verdict: INCONCLUSIVE — no conclusive block disagrees, but some are unresolved; to decide "
-        "them: {}--reference-technique mis (a reference technique that samples the lights)\n",
-        referenceSppNeeded > 0 ? fmt::format("--reference-spp {:.0f}, or ", referenceSppNeeded)
-                               : std::string());
+        "them: {}\n",
+        text.empty() ? std::string("a ground truth of more samples (--reference-spp)") : text);
     return kExitVerifyInconclusive;
   }
   fmt::print("verdict: PASS\n");
