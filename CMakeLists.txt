@@ -63,6 +63,9 @@ set_source_files_properties(src/strata/cli/cli.cpp PROPERTIES
 # link to the source tree's scripts/, installed in share/strata/scripts.
 file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/share/strata")
 file(CREATE_LINK "${CMAKE_SOURCE_DIR}/scripts" "${CMAKE_BINARY_DIR}/share/strata/scripts" SYMBOLIC)
+# The study's provenance names the commit too (cli/study_command.cpp).
+set_source_files_properties(src/strata/cli/study_command.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

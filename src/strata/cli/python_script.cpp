@@ -100,6 +100,9 @@ void runPythonScript(const std::string& script, const std::vector<std::string>& 
                               ? fmt::format("exited with status {}", WEXITSTATUS(status))
                               : fmt::format("was killed by signal {}", WTERMSIG(status));
   const std::string why = lastLine(err);
+  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) ||
+      (WIFEXITED(status) && WEXITSTATUS(status) == 130))
+    throw ScriptInterrupted(blame, "", fs::path(script).filename().string() + " was interrupted");
   throw InputError(blame, "",
                    fmt::format("{} {}{}", fs::path(script).filename().string(), how,
                                why.empty() ? "" : ": " + printable(why)));

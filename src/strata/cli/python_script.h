@@ -16,14 +16,22 @@
 #include <string>
 #include <vector>
 
+#include "strata/core/error.h"
+
 namespace strata {
 
 // The path of scripts/`name`; throws InputError naming the places looked in when it is in none.
 std::string scriptPath(const std::string& name);
 
+// The script stopped for the user's Ctrl-C (killed by SIGINT, or its own exit 130).
+struct ScriptInterrupted : InputError {
+  using InputError::InputError;
+};
+
 // Runs the interpreter on `script` with `args` and waits for it. Its stdout is strata's; its
 // stderr is collected, and a failure (it cannot start, it is killed, it exits non-zero) throws
-// InputError(`blame`, "", …) with the exit status and the last line the script wrote on stderr.
+// InputError(`blame`, "", …) with the exit status and the last line the script wrote on stderr —
+// ScriptInterrupted when the user interrupted it.
 void runPythonScript(const std::string& script, const std::vector<std::string>& args,
                      const std::string& blame);
 
