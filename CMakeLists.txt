@@ -51,6 +51,9 @@ target_compile_definitions(strata_lib PRIVATE STRATA_VERSION="${PROJECT_VERSION}
 # of the same sources recompiles (and ccache misses) only them.
 set_source_files_properties(src/strata/cli/study_command.cpp src/strata/cli/mc_command.cpp
   PROPERTIES COMPILE_DEFINITIONS STRATA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+# The light BVH evaluates four children at once (lights/light_bvh.cpp): without errno to set,
+# std::sqrt of four floats is one sqrtps (the values are the same).
+set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

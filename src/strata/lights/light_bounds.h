@@ -3,14 +3,14 @@
 // emitters, the cone of their normals (axis w, half-angle θo) widened by the spread of each
 // emitter's emission (θe; π/2 for a Lambertian surface), and their total power φ (luminance).
 //
-// importance(p, n) is the BVH's guess of the group's contribution at shading point p with normal
-// n: φ · cos θx / d², where θx is the smallest angle the emitters' normals can make with the
-// direction to p — the angle to p, less θo, less the angle θb the box subtends from p — and
-// zero when even that is beyond θe: then no emitter in the box faces p. A bound, never an
-// estimate that could miss: a group that can light p always gets importance > 0, so picking by
-// importance is unbiased. The receiver's |cos θi| is bounded the same way (|·|: light from
-// below still reaches a refractive surface). Lights facing one way are also culled exactly
-// behind their plane.
+// The importance (light_bvh.cpp, four children at a time) is the BVH's guess of the group's
+// contribution at shading point p with normal n: φ · cos θx / d², where θx is the smallest angle
+// the emitters' normals can make with the direction to p — the angle to p, less θo, less the
+// angle θb the box subtends from p — and zero when even that is beyond θe: then no emitter in the
+// box faces p. A bound, never an estimate that could miss: a group that can light p always gets
+// importance > 0, so picking by importance is unbiased. The receiver's |cos θi| is bounded the
+// same way (|·|: light from below still reaches a refractive surface). Lights facing one way are
+// also culled exactly behind their plane.
 //
 // At a glossy surface the BSDF matters more than distance: on veach-mis the big far fill light
 // outweighs the plates' own lights by φ/d², yet a sharp plate reflects only what lies near its
@@ -90,86 +90,6 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
   u.twoSided = a.twoSided || b.twoSided;
   u.oneNormal = a.oneNormal && b.oneNormal && a.w == b.w;
   return u;
-}
-
-// The bounds as the traversal reads them (48 bytes, float): the box as its centre and bounding
-// sphere, the cone's sine beside its cosine, and the reach of the box along w for the plane cull
-// (negative: no cull — two-sided emitters or normals that are not all parallel).
-struct PackedLightBounds {
-  Vec3 centre;
-  float radius = 0;
-  Vec3 w{0, 0, 1};
-  float cosThetaO = 1, sinThetaO = 0, cosThetaE = 0, phi = 0, reach = -1;
-  bool twoSided = false;
-};
-
-inline PackedLightBounds pack(const LightBounds& b) {
-  PackedLightBounds p;
-  p.centre = (b.lo + b.hi) * 0.5f;
-  p.radius = 0.5f * length(b.hi - b.lo);
-  p.w = b.w;
-  p.cosThetaO = b.cosThetaO;
-  p.sinThetaO = std::sqrt(std::max(0.0f, 1 - b.cosThetaO * b.cosThetaO));
-  p.cosThetaE = b.cosThetaE;
-  p.phi = b.phi > 0 ? b.phi : 0;
-  p.twoSided = b.twoSided;
-  if (b.oneNormal && !b.twoSided) {
-    const Vec3 half = (b.hi - b.lo) * 0.5f;
-    p.reach = std::fabs(b.w.x) * half.x + std::fabs(b.w.y) * half.y + std::fabs(b.w.z) * half.z;
-  }
-  return p;
-}
-
-// cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π] — no trigonometry.
-inline float cosOfClampedDifference(float cosA, float sinA, float cosB, float sinB) {
-  return cosA >= cosB ? 1.0f : cosA * cosB + sinA * sinB;
-}
-
-// Float arithmetic, four square roots. Rounding can only matter where the true bound is within
-// 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps a
-// small positive importance instead of a false zero.
-inline float importance(const PackedLightBounds& b, const Vec3& p, const Vec3& n,
-                        const GlossyLobe& lobe = {}) {
-  constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
-  if (!(b.phi > 0)) return 0;
-  const Vec3 toP = p - b.centre;
-  // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
-  // behind the lowest plane of their box along that normal — exact where the cone bound is loose
-  // (a point on the ceiling beside a ceiling light, which the box subtends widely).
-  if (b.reach >= 0 && dot(toP, b.w) <= -b.reach - kSlack * (b.radius + std::fabs(dot(toP, b.w))))
-    return 0;
-  const float dist2 = dot(toP, toP), radius2 = b.radius * b.radius;
-  const float invDist = dist2 > 0 ? 1 / std::sqrt(dist2) : 0;
-  // The box's angular radius θb seen from p (all directions when p is inside its bounding sphere).
-  float cosB = -1, sinB = 0;
-  if (dist2 > radius2) {
-    sinB = b.radius * invDist;
-    cosB = std::sqrt(std::max(0.0f, 1 - sinB * sinB));
-  }
-  const Vec3 wi = dist2 > 0 ? toP * invDist : Vec3(0, 0, 1);  // from the lights towards p
-  float cosW = dot(b.w, wi);
-  if (b.twoSided) cosW = std::fabs(cosW);
-  const float sinW = std::sqrt(std::max(0.0f, 1 - cosW * cosW));
-  // θx = max(0, θw − θo − θb), as cosines; sin(θw − θo) by the difference formula.
-  const bool insideCone = cosW >= b.cosThetaO;
-  const float cosWo = insideCone ? 1.0f : cosW * b.cosThetaO + sinW * b.sinThetaO;
-  const float sinWo = insideCone ? 0.0f : std::max(0.0f, sinW * b.cosThetaO - cosW * b.sinThetaO);
-  const float cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
-  if (cosX <= b.cosThetaE - kSlack) return 0;
-  float result = b.phi * std::max(cosX, kSlack) / std::max(dist2, radius2);
-  if (n != Vec3(0.0f)) {
-    const float cosI = std::fabs(dot(wi, n)), sinI = std::sqrt(std::max(0.0f, 1 - cosI * cosI));
-    result *= std::max(cosOfClampedDifference(cosI, sinI, cosB, sinB), kSlack);
-  }
-  if (lobe.alpha > 0) {
-    const float cosR = -dot(wi, lobe.mirror), sinR = std::sqrt(std::max(0.0f, 1 - cosR * cosR));
-    const float cosT = cosOfClampedDifference(cosR, sinR, cosB, sinB);
-    // D(θ/2) / D(0) = 1 / (cos²(θ/2) + sin²(θ/2) / α²)²  (ggxD in materials/glossy.cpp).
-    const float alpha = std::max(lobe.alpha, 1e-4f);  // glossy.cpp's smallest α
-    const float q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) / (alpha * alpha);
-    result *= std::max(1 / (q * q), kLobeFloor);
-  }
-  return result;
 }
 
 // The surface area orientation heuristic's cost of a group (Conty Estevez & Kulla 2018, eq. 1):

@@ -153,7 +153,7 @@ TEST(RenderSceneLights, ThousandsOfKeTrianglesFromAnObjAreThousandsOfLights) {
     EXPECT_EQ(light->emission(), Color(float(1 + i / 1000), 1, 1)) << i;
   }
   const LightBvh bvh(rs.lights());
-  EXPECT_EQ(bvh.nodeCount(), size_t(2 * kTriangles - 1));
+  EXPECT_EQ(bvh.leafCount(), size_t(kTriangles));
 }
 
 }  // namespace
