@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "strata/core/error.h"
-#include "strata/settings/presets.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/samplers/registry.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 
 namespace strata {
 
@@ -75,10 +75,12 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
        "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
        "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
   addNamedOption(app, "--light-select", t.lightSelect,
-                 "light selection for NEE (default bvh):", lightSelections);
-  addNamedOption(
-      app, "--ris-source", t.risSource,
-      "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());
+                 fmt::format("light selection for NEE (default {}):", Settings{}.lightSelect),
+                 lightSelections);
+  addNamedOption(app, "--ris-source", t.risSource,
+                 fmt::format("where --light-select ris draws its candidates from (default {}):",
+                             Settings{}.risSource),
+                 lightSamplerInfos());
   app->add_option("--ris-candidates", t.risCandidates,
                   "M, the candidates RIS draws per shadow ray (default 8)")
       ->check(CLI::Range(1, 1024));

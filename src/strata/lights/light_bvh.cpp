@@ -31,8 +31,8 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<BinaryNode> binary;
   binary.reserve(2 * bounded.size() - 1);
   buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
-  nodes_.reserve(bounded.size() / 2 + 1);
   collapse(binary, 0, 0, 0);
+  nodes_.shrink_to_fit();
 }
 
 namespace {
@@ -125,11 +125,6 @@ F4 cosOfClampedDifference(F4 cosA, F4 sinA, F4 cosB, F4 sinB) {
   return cosA >= cosB ? splat(1) : cosA * cosB + sinA * sinB;
 }
 
-// light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded |cos θi| · the
-// glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p. Float
-// arithmetic, five square roots for the four. Rounding can only matter where the true bound is
-// within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
-// a small positive importance instead of a false zero.
 // The shading context as every level of one walk reads it.
 struct Receiver {
   explicit Receiver(const LightSampleContext& ctx)
@@ -152,6 +147,11 @@ struct Receiver {
   float invAlpha2;
 };
 
+// light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded |cos θi| · the
+// glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p. Float
+// arithmetic, five square roots for the four. Rounding can only matter where the true bound is
+// within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
+// a small positive importance instead of a false zero.
 [[gnu::always_inline]] inline F4 importance(const LightBvh::Node& node, const Receiver& rx) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
   const F4 phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
@@ -281,18 +281,23 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b, u
 
 namespace {
 
-// The probability of each of a node's four children at ctx: importance / their sum (≤ 0: no
-// child can light ctx). In double, in slot order — one computation for sample() and pmf() alike.
-// The four importances, compiled twice: for AVX2 where the processor has it (three-operand
-// instructions and blends: ~40 % fewer instructions) and for baseline x86-64, chosen at load time.
-// Both are the same IEEE single-precision operations (AVX2 does not enable FMA contraction), so
-// the result — and every image — is the same on either.
-[[gnu::target_clones("avx2", "default")]] void importances(const LightBvh::Node& node,
-                                                           const Receiver& rx, float (&out)[4]) {
+// The four importances, compiled twice on x86-64: for AVX2 where the processor has it
+// (three-operand instructions and blends: 166 instructions instead of 279) and for the baseline,
+// chosen at load time. Both are the same IEEE single-precision operations (AVX2 does not enable
+// FMA contraction), so the result — and every image — is the same on either.
+#if defined(__x86_64__)
+#define STRATA_AVX2_CLONE [[gnu::target_clones("avx2", "default")]]
+#else
+#define STRATA_AVX2_CLONE
+#endif
+STRATA_AVX2_CLONE void importances(const LightBvh::Node& node, const Receiver& rx,
+                                   float (&out)[4]) {
   const F4 v = importance(node, rx);
   std::memcpy(out, &v, sizeof out);
 }
 
+// The probability of each of a node's four children at ctx: importance / their sum (≤ 0: no
+// child can light ctx). In double, in slot order — one computation for sample() and pmf() alike.
 struct ChildProbabilities {
   ChildProbabilities(const LightBvh::Node& node, const Receiver& rx) {
     importances(node, rx, imp);

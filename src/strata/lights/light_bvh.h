@@ -8,9 +8,10 @@
 //
 // The tree is built binary and then collapsed to four children per node (each node's children are
 // its binary grandchildren, or a child that is a leaf): half the levels, and one node holds its
-// children's bounds side by side (struct of arrays, 224 bytes), so that a level is one contiguous
+// children's bounds side by side (struct of arrays, 240 bytes), so that a level is one contiguous
 // read and the four importances are one pass of 4-wide float arithmetic (GCC vector extensions;
-// light_bvh.cpp). That took the pick at 16k lights from ~0.7 to ~0.1 µs (README "Many lights").
+// light_bvh.cpp). At 16k lights that is 2.75× fewer instructions per pick than the binary walk and
+// 1.6× less time (README "Many lights", issue 24).
 //
 // pmf(ctx, light) replays the walk along the light's stored trail (two bits per level: which
 // child), with the same arithmetic in the same order as sample(), so the probability MIS uses is

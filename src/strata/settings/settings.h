@@ -89,9 +89,13 @@ struct Settings {
   DirectionSampling directions = DirectionSampling::Bsdf;
   bool nee = true;  // one shadow ray per non-specular vertex
   MisMode mis = MisMode::Balance;
-  std::string lightSelect = "bvh";  // lights/light_samplers.h, or kRisLightSelect; bvh by issue 9's study
-  std::string risSource = "power";    // where RIS draws its candidates from (a light sampler)
-  int risCandidates = 8;              // RIS's M
+  // Light selection: a name of lights/light_samplers.h, or kRisLightSelect; bvh by issue 9's
+  // study and issue 24's equal-time table (README "Many lights").
+  std::string lightSelect = "bvh";
+  // Where RIS draws its candidates from (a light sampler): bvh, the best at equal spp everywhere
+  // measured and the only source with which RIS beats uniform selection on veach-mis (issue 24).
+  std::string risSource = "bvh";
+  int risCandidates = 8;  // RIS's M
   RisWeight risWeight = RisWeight::Talbot;
   TriangleSampling triangleSampling = TriangleSampling::Area;
   EnvironmentSampling envSampling = EnvironmentSampling::Importance;
