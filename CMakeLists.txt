@@ -66,6 +66,9 @@ file(CREATE_LINK "${CMAKE_SOURCE_DIR}/scripts" "${CMAKE_BINARY_DIR}/share/strata
 # The study's provenance names the commit too (cli/study_command.cpp).
 set_source_files_properties(src/strata/cli/study_command.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${CMAKE_BINARY_DIR}/generated")
+# The light BVH evaluates four children at once (lights/light_bvh.cpp): without errno to set,
+# std::sqrt of four floats is one sqrtps (the values are the same).
+set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
