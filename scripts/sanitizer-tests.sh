@@ -4,9 +4,9 @@
 # reports; the same build as scripts/fuzz-smoke.sh's, which then only builds its harness). UBSan
 # aborts on the first error (-fno-sanitize-recover=undefined, halt_on_error=1), so any report
 # fails its test.
-# Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency and
-# its WrongLightProbabilities twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
-# moving triangle's χ², `strata verify` on the Cornell box: they converge estimators to
+# Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency (one
+# test per scene) and its twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
+# moving triangle's χ², `strata verify` on the Cornell box and its inconclusive case: they converge estimators to
 # references) — and Signals and TimeBudget (real signals and wall-clock budgets,
 # whose timing ASan distorts). Every other test runs; the slowest, LightChi2's grazing spherical
 # triangle, takes about 11 s.
@@ -16,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Consistency|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.PassesEvery'}
+exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)'}
 
 start=$(date +%s)
 JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests
