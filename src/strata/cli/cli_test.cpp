@@ -489,6 +489,31 @@ TEST(Cli, CommandLineErrorsNameTheFlagTheValueAndWhatIsAllowed) {
     EXPECT_NE(version.out.find(part), std::string::npos) << version.out;
 }
 
+// Each option's help names one default, the one the settings have: --ris-source's list of light
+// samplers once called bvh "the default" beside its own "(default power)".
+TEST(Cli, EachOptionsHelpNamesOneDefault) {
+  const std::string help = run({"render", "--help"}).out;
+  auto optionHelp = [&](const std::string& flag) {
+    const size_t begin = help.find("  " + flag + " ");
+    EXPECT_NE(begin, std::string::npos) << flag;
+    const size_t end = help.find("\n  -", begin + 1);
+    return help.substr(begin, end - begin);
+  };
+  auto count = [](const std::string& text, const std::string& word) {
+    int n = 0;
+    for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
+    return n;
+  };
+  const Settings defaults;
+  for (const auto& [flag, value] :
+       {std::pair<std::string, std::string>{"--ris-source", defaults.risSource},
+        {"--light-select", defaults.lightSelect}}) {
+    const std::string text = optionHelp(flag);
+    EXPECT_EQ(count(text, "default"), 1) << text;
+    EXPECT_NE(text.find("(default " + value + ")"), std::string::npos) << text;
+  }
+}
+
 TEST(Cli, HelpAndVersionSucceed) {
   EXPECT_EQ(run({"--version"}).code, kExitOk);
   EXPECT_EQ(run({"render", "--help"}).code, kExitOk);

@@ -252,9 +252,9 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   const Settings& s = scene.settings();
 
   Film film(s.width, s.height);
-  const uint64_t fingerprint = renderFingerprint(scene.scene(), s);
+  const RenderIdentity identity = renderIdentity(scene.scene(), s);
   if (!args.resumePath.empty()) {
-    loadCheckpoint(args.resumePath, film, fingerprint);
+    loadCheckpoint(args.resumePath, film, identity);
     if (args.spp && film.minSamples() >= uint64_t(s.spp))
       fmt::print(stderr,
                  "strata: warning: {} already holds {} spp, --spp {} asks for no more: nothing is "
@@ -279,7 +279,7 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
       if (std::chrono::duration<double>(now - lastCheckpoint).count() <
           args.checkpointEvery.value_or(kDefaultCheckpointSeconds))
         return;
-      saveCheckpoint(checkpointPath, f, fingerprint);
+      saveCheckpoint(checkpointPath, f, identity);
       lastCheckpoint = now;
     };
   RenderProgress progress;
@@ -312,7 +312,7 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   if (replicates < args.replicates)
     fmt::print(stderr, "strata: warning: {} of {} replicates finished; {}\n", replicates,
                args.replicates, varianceSource(replicates));
-  if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, fingerprint);
+  if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, identity);
   printWarnings(scene, stats, args);
 
   Image image = imageFromFilm(film);

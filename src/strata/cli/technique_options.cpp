@@ -58,11 +58,16 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
       {kRisLightSelect,
        "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
        "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
+  // The defaults named in the help are the settings' own, so that the help cannot drift from them;
+  // the registry's descriptions name none (it serves both options, whose defaults differ).
+  const Settings defaults;
   addNamedOption(app, "--light-select", t.lightSelect,
-                 "light selection for NEE (default bvh):", lightSelections);
-  addNamedOption(
-      app, "--ris-source", t.risSource,
-      "where --light-select ris draws its candidates from (default power):", lightSamplerInfos());
+                 fmt::format("light selection for NEE (default {}):", defaults.lightSelect),
+                 lightSelections);
+  addNamedOption(app, "--ris-source", t.risSource,
+                 fmt::format("where --light-select ris draws its candidates from (default {}):",
+                             defaults.risSource),
+                 lightSamplerInfos());
   app->add_option("--ris-candidates", t.risCandidates,
                   "M, the candidates RIS draws per shadow ray (default 8)")
       ->check(CLI::Range(1, 1024));

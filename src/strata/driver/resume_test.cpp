@@ -15,11 +15,11 @@
 
 #include "strata/cli/cli.h"
 #include "strata/core/error.h"
-#include "strata/image/image.h"
-#include "strata/settings/presets.h"
 #include "strata/driver/checkpoint.h"
 #include "strata/driver/renderer.h"
+#include "strata/image/image.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 #include "tests/support/render.h"
 
 extern char** environ;
@@ -55,10 +55,10 @@ TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
 
   // Through a checkpoint file and back.
   const std::string dir = test::makeTempDir();
-  const uint64_t fingerprint = renderFingerprint(scene, settings);
-  saveCheckpoint(dir + "/ck", partial, fingerprint);
+  const RenderIdentity identity = renderIdentity(scene, settings);
+  saveCheckpoint(dir + "/ck", partial, identity);
   Film resumed(20, 18);
-  loadCheckpoint(dir + "/ck", resumed, fingerprint);
+  loadCheckpoint(dir + "/ck", resumed, identity);
   EXPECT_TRUE(identical(resumed, partial));
   const RenderStats stats = renderTo(resumed, 11);
   EXPECT_EQ(stats.samples, uint64_t(20 * 8 * 4 + 20 * 10 * 8));  // only the missing samples
@@ -67,29 +67,60 @@ TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
   EXPECT_FALSE(identical(ahead, straight));
 }
 
-TEST(Resume, ADifferentRenderIsRefused) {
+// A refusal names the first setting that differs with both values, or else the scene.
+TEST(Resume, ADifferentRenderIsRefusedNamingWhatDiffers) {
   Scene scene = loadSceneByPathOrName("furnace");
   Settings settings = test::presetSettings(scene, "nee");
   const std::string dir = test::makeTempDir();
   Film film(32, 32);
-  saveCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings));
-  EXPECT_NO_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)));
+  settings.width = settings.height = 32;
+  saveCheckpoint(dir + "/ck", film, renderIdentity(scene, settings));
+  EXPECT_NO_THROW(loadCheckpoint(dir + "/ck", film, renderIdentity(scene, settings)));
+  auto refusal = [&] {
+    try {
+      loadCheckpoint(dir + "/ck", film, renderIdentity(scene, settings));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
   settings.seed = 1;
-  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  EXPECT_NE(refusal().find("seed differs: the checkpoint's is 0, this render's is 1"),
+            std::string::npos)
+      << refusal();
   settings.seed = 0;
   settings.mis = MisMode::Power;
-  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  EXPECT_NE(refusal().find("mis differs: the checkpoint's is none, this render's is power"),
+            std::string::npos)
+      << refusal();
   settings.mis = MisMode::None;
   scene.contentHash ^= 1;  // another scene file
-  EXPECT_THROW(loadCheckpoint(dir + "/ck", film, renderFingerprint(scene, settings)), InputError);
+  EXPECT_NE(refusal().find("the scene differs"), std::string::npos) << refusal();
   test::writeFile(dir + "/garbage", "not a checkpoint at all");
-  EXPECT_THROW(loadCheckpoint(dir + "/garbage", film, 0), InputError);
+  EXPECT_THROW(loadCheckpoint(dir + "/garbage", film, {}), InputError);
+  // A checkpoint of format 1 (a hash of the settings only) is refused as such.
+  test::writeFile(dir + "/old", std::string("STRATAC1") + std::string(24 + 32 * 32 * 80, '\0'));
+  try {
+    loadCheckpoint(dir + "/old", film, renderIdentity(scene, settings));
+    ADD_FAILURE() << "format 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("older strata (format 1"), std::string::npos) << e.what();
+  }
+  // Truncated in its settings or its pixels.
+  std::ifstream saved(dir + "/ck", std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(saved)),
+                          std::istreambuf_iterator<char>());
+  for (size_t keep : {size_t(20), size_t(45), whole.size() - 1}) {
+    test::writeFile(dir + "/cut", whole.substr(0, keep));
+    EXPECT_THROW(loadCheckpoint(dir + "/cut", film, renderIdentity(scene, settings)), InputError)
+        << keep;
+  }
 }
 
-// The fingerprint covers every setting describeSettings() writes out, except the target spp. The
+// The identity covers every setting describeSettings() writes out, except the target spp. The
 // list of changes below must name every setting: a setting added later fails this test until it
-// is listed (and then it is covered by the fingerprint without further work).
-TEST(Resume, FingerprintCoversEverySettingButSpp) {
+// is listed (and then it is covered by the identity without further work).
+TEST(Resume, IdentityCoversEverySettingButSpp) {
   const Scene scene = loadSceneByPathOrName("furnace");
   const Settings base = test::presetSettings(scene, "nee");
   const std::vector<std::pair<std::string, std::function<void(Settings&)>>> changes = {
@@ -115,20 +146,20 @@ TEST(Resume, FingerprintCoversEverySettingButSpp) {
     listed.push_back(name);
     Settings changed = base;
     change(changed);
-    EXPECT_NE(renderFingerprint(scene, changed), renderFingerprint(scene, base)) << name;
+    EXPECT_NE(renderIdentity(scene, changed), renderIdentity(scene, base)) << name;
   }
   for (const SettingValue& v : describeSettings(base))
     if (v.name != "spp") described.emplace_back(v.name);
   EXPECT_EQ(listed, described);
   Settings moreSpp = base;
   moreSpp.spp *= 2;
-  EXPECT_EQ(renderFingerprint(scene, moreSpp), renderFingerprint(scene, base));
+  EXPECT_EQ(renderIdentity(scene, moreSpp), renderIdentity(scene, base));
   // …unless the sampler lays its strata out for the spp: then a resume with another is refused.
   Settings stratified = base, moreStrata = base;
   stratified.sampler = moreStrata.sampler = "stratified";
   stratified.spp = 16;
   moreStrata.spp = 64;
-  EXPECT_NE(renderFingerprint(scene, moreStrata), renderFingerprint(scene, stratified));
+  EXPECT_NE(renderIdentity(scene, moreStrata), renderIdentity(scene, stratified));
 }
 
 // Through the command line: checkpoint a short render, resume it to more spp.
@@ -151,9 +182,13 @@ TEST(Resume, CommandLineCheckpointAndResume) {
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.variance, b.variance);
   EXPECT_EQ(std::get<int>(b.metadata.at("spp")), 9);
-  // A different seed is refused with exit code 2.
-  EXPECT_EQ(run(with({"--spp", "9", "--seed", "4", "--resume", dir + "/ck", "-o", dir + "/x.exr"})),
-            kExitBadInput);
+  // A different seed is refused with exit code 2, naming the seed and both values.
+  const test::CliResult refused = test::runStrata(
+      with({"--spp", "9", "--seed", "4", "--resume", dir + "/ck", "-o", dir + "/x.exr"}));
+  EXPECT_EQ(refused.code, kExitBadInput);
+  EXPECT_NE(refused.err.find("seed differs: the checkpoint's is 0, this render's is 4"),
+            std::string::npos)
+      << refused.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 

@@ -17,7 +17,7 @@ const std::vector<LightSamplerInfo>& lightSamplerInfos() {
   static const std::vector<LightSamplerInfo> all = {
       {"bvh",
        "a light BVH: probability by each node's importance at the shading point, weighed by a "
-       "glossy BSDF's lobe (Conty & Kulla 2018; the default)",
+       "glossy BSDF's lobe (Conty & Kulla 2018)",
        make<LightBvh>},
       {"power", "the light array: probability proportional to power (area x luminance)",
        make<LightArray>},
