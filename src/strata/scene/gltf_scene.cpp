@@ -704,14 +704,24 @@ std::optional<GltfCamera> appendGltf(const FileSource& files, const std::string&
     throw InputError(path, "", "file too large");
   const bool binary = content.size() >= 4 && content.compare(0, 4, "glTF") == 0;
   // tinygltf's JSON parser recurses once per nesting level: deep input is refused first. In a GLB
-  // the JSON is the first chunk (header 12 bytes, chunk header 8).
-  if (!binary) {
-    checkJsonNesting(content, path);
-  } else if (content.size() >= 20) {
-    uint32_t jsonLength;
+  // the JSON is the first chunk (header 12 bytes: magic, version, length; chunk header 8). A GLB
+  // cut short is named as such (tinygltf only says "Invalid glTF binary.").
+  std::string_view json = content;
+  if (binary && content.size() >= 20) {
+    uint32_t length, jsonLength;
+    std::memcpy(&length, content.data() + 8, 4);
     std::memcpy(&jsonLength, content.data() + 12, 4);
-    checkJsonNesting(std::string_view(content).substr(20, jsonLength), path);
+    if (length > content.size())
+      throw InputError(path, "",
+                       "truncated: the GLB header gives " + std::to_string(length) +
+                           " bytes, the file has " + std::to_string(content.size()));
+    if (20 + uint64_t(jsonLength) > length)
+      throw InputError(path, "",
+                       "the JSON chunk's " + std::to_string(jsonLength) +
+                           " bytes run past the GLB's end (" + std::to_string(length) + " bytes)");
+    json = std::string_view(content).substr(20, jsonLength);
   }
+  checkJsonNesting(json, path);
   // tinygltf 2.7 reads the BIN chunk's 8-byte header without checking it lies within the file:
   // the bytes it is given are padded with zeros, and it is told the true length.
   std::vector<unsigned char> padded(content.begin(), content.end());
@@ -721,6 +731,9 @@ std::optional<GltfCamera> appendGltf(const FileSource& files, const std::string&
                          : loader.LoadASCIIFromString(&model, &err, &warn, content.data(),
                                                       unsigned(content.size()), baseDir);
   if (!ok) {
+    // For JSON it cannot parse, tinygltf passes on the JSON library's exception text: our own
+    // parser, which throws for the same JSON, names the line and column and what is wrong.
+    if (err.rfind("[json.exception.", 0) == 0) JsonNode::parse(std::string(json), path);
     // tinygltf's messages end in newlines and may hold several lines: the first says what.
     std::string first = err.substr(0, err.find('\n'));
     throw InputError(path, "", first.empty() ? "not a valid glTF file" : first);
