@@ -489,6 +489,23 @@ TEST(Cli, CommandLineErrorsNameTheFlagTheValueAndWhatIsAllowed) {
     EXPECT_NE(version.out.find(part), std::string::npos) << version.out;
 }
 
+// EXRs are run-length encoded, not ZIP-compressed: writing ZIP took a quarter of a second at 512²,
+// past a --time-budget. The header's "compression" attribute (OpenEXR file layout: name, type,
+// size 1, value; RLE = 1, ZIP = 3) is read from the bytes, OpenEXR being behind image/exr.cpp.
+TEST(Cli, ExrIsRunLengthEncoded) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(
+      run({"render", "cornell-box", "--size", "8", "--spp", "1", "--quiet", "-o", dir + "/c.exr"})
+          .code,
+      kExitOk);
+  std::ifstream in(dir + "/c.exr", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string attribute("compression\0compression\0\x01\0\0\0", 28);
+  const size_t at = bytes.find(attribute);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(int(bytes[at + attribute.size()]), 1);
+}
+
 // Each option's help names one default, the one the settings have: --ris-source's list of light
 // samplers once called bvh "the default" beside its own "(default power)".
 TEST(Cli, EachOptionsHelpNamesOneDefault) {
