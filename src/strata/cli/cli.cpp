@@ -1,9 +1,12 @@
 #include "strata/cli/cli.h"
 
 #include <fmt/core.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <ctime>
+#include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -94,8 +97,28 @@ std::string parseErrorText(const CLI::ParseError& e, const std::string& command)
 
 }  // namespace
 
-int runCli(int argc, char** argv) {
-  const auto start = std::chrono::steady_clock::now();
+std::chrono::steady_clock::time_point processStartTime() {
+  const auto now = std::chrono::steady_clock::now();
+  std::ifstream in("/proc/self/stat");
+  const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Field 22 is the start time since boot; fields count from after the command name, which is in
+  // parentheses and may hold spaces.
+  const size_t paren = stat.rfind(')');
+  if (paren == std::string::npos) return now;
+  std::istringstream fields(stat.substr(paren + 1));
+  std::string field;
+  for (int i = 3; i <= 22; ++i)
+    if (!(fields >> field)) return now;
+  timespec boot;
+  if (clock_gettime(CLOCK_BOOTTIME, &boot) != 0) return now;
+  const double age =
+      double(boot.tv_sec) + 1e-9 * double(boot.tv_nsec) - std::stod(field) / sysconf(_SC_CLK_TCK);
+  if (!(age >= 0)) return now;
+  return now - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                   std::chrono::duration<double>(age));
+}
+
+int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
   CLI::App app{"strata — a path tracer for studying variance reduction in Monte Carlo rendering"};
   app.set_version_flag("-V,--version", fmt::format("strata {} (commit {}, {})", STRATA_VERSION,
                                                    STRATA_GIT_COMMIT, STRATA_BUILD_INFO));

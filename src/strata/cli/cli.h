@@ -3,6 +3,8 @@
 // stderr naming file and place), 130 interrupted (the image of the samples so far is written).
 #pragma once
 
+#include <chrono>
+
 namespace strata {
 
 inline constexpr int kExitOk = 0;
@@ -11,6 +13,14 @@ inline constexpr int kExitVerifyFailed = 1;  // a technique failed its z-test (s
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, the shell's convention
 
-int runCli(int argc, char** argv);
+// When this process began — its exec, before the dynamic loader and static initialisers, which
+// take tens of milliseconds that a --time-budget must count too. Read from Linux's
+// /proc/self/stat (in clock ticks, so up to one tick early); now() where that cannot be read.
+std::chrono::steady_clock::time_point processStartTime();
+
+// `start`: when the run began, from which --time-budget and the stats' total_seconds count (main
+// passes processStartTime(); a test calling in-process, the call's own time).
+int runCli(int argc, char** argv,
+           std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
 
 }  // namespace strata

@@ -489,6 +489,18 @@ TEST(Cli, CommandLineErrorsNameTheFlagTheValueAndWhatIsAllowed) {
     EXPECT_NE(version.out.find(part), std::string::npos) << version.out;
 }
 
+// Taken while the test binary's static objects are built, after its exec and dynamic loading.
+const auto kStaticInitialisation = std::chrono::steady_clock::now();
+
+// A --time-budget counts from the process's exec (main passes processStartTime()), so the
+// dynamic loader's and static initialisers' time is inside it: the start lies before this
+// binary's static initialisation, and no later than now.
+TEST(Cli, TheProcessStartPrecedesStaticInitialisation) {
+  const auto start = processStartTime();
+  EXPECT_LT(start, kStaticInitialisation);
+  EXPECT_LE(start, std::chrono::steady_clock::now());
+}
+
 // EXRs are run-length encoded, not ZIP-compressed: writing ZIP took a quarter of a second at 512²,
 // past a --time-budget. The header's "compression" attribute (OpenEXR file layout: name, type,
 // size 1, value; RLE = 1, ZIP = 3) is read from the bytes, OpenEXR being behind image/exr.cpp.
