@@ -292,6 +292,24 @@ void parseShape(const FileSource& files, const std::string& scenePath, const Jso
     std::fill(scene.mesh.motions.begin() + long(firstPosition), scene.mesh.motions.end(), motion);
 }
 
+// The camera fields every scene may give that change nothing in this one: a focus distance
+// without a lens, a shutter while nothing moves. (Every other field the loader accepts has an
+// effect: allowOnly refuses the rest.)
+void warnIneffectiveCameraFields(const std::string& path, const JsonNode& camera, Scene& scene) {
+  if (camera.has("focus_distance") && !(scene.camera.apertureRadius > 0))
+    scene.warnings.push_back(path +
+                             ": camera.focus_distance: has no effect without "
+                             "camera.aperture_radius > 0 (a pinhole camera is sharp at every "
+                             "distance)");
+  const bool moves = scene.camera.end || scene.mesh.moves() ||
+                     std::any_of(scene.spheres.begin(), scene.spheres.end(),
+                                 [](const Sphere& s) { return s.motion != Vec3(0.0f); });
+  if (camera.has("shutter") && !moves)
+    scene.warnings.push_back(path +
+                             ": camera.shutter: has no effect, nothing in the scene moves (no "
+                             "camera.end, no shape's motion)");
+}
+
 Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   const JsonNode root = JsonNode::parse(files.read(path), path);
   if (!root.isObject()) root.fail("a scene file must be a JSON object");
@@ -324,6 +342,8 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   if (!root.has("camera")) {
     if (!gltfCamera) root.at("camera");  // fails: "missing camera" (no glTF gave one)
     scene.camera = gltfCamera->camera;
+  } else {
+    warnIneffectiveCameraFields(path, root.at("camera"), scene);
   }
   return scene;
 }
