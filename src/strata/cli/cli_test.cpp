@@ -125,6 +125,9 @@ TEST(Cli, SamplerDefaultsComeFromThePresetThenTheSceneThenTheFlag) {
   EXPECT_EQ(samplerOf({dir + "/scene.json"}), "stratified");
   EXPECT_EQ(samplerOf({dir + "/scene.json", "--integrator", "reference"}), "stratified");
   EXPECT_EQ(samplerOf({dir + "/scene.json", "--sampler", "zsobol"}), "zsobol");
+  // The scene carries the file's sampler as an optional, no flag beside a default.
+  EXPECT_EQ(loadSceneByPathOrName(dir + "/scene.json").sampler, "stratified");
+  EXPECT_EQ(loadSceneByPathOrName("cornell-box").sampler, std::nullopt);
 }
 
 // --replicates K: the EXR says what its variance layer holds, and the stats JSON counts every

@@ -98,9 +98,8 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
 
 Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   Settings s = withPreset(scene.settings, t.integrator.value_or(integratorPresets()[0].name));
-  if (scene.samplerGiven) s.sampler = scene.settings.sampler;
   s.maxDepth = t.maxDepth.value_or(s.maxDepth);
-  s.sampler = t.sampler.value_or(s.sampler);
+  s.sampler = t.sampler.value_or(scene.sampler.value_or(s.sampler));
   if (t.nee) s.nee = true;
   if (t.noNee) s.nee = false;
   if (t.russianRoulette) s.russianRoulette = true;

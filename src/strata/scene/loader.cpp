@@ -96,22 +96,24 @@ void parseFilm(const JsonNode& node, Settings& settings) {
               " pixels exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
 }
 
-void parseRender(const JsonNode& node, Settings& settings) {
+void parseRender(const JsonNode& node, Scene& scene) {
   node.allowOnly({"spp", "max_depth", "seed", "sampler"});
+  Settings& settings = scene.settings;
   settings.spp = static_cast<int>(node.at("spp").integer(1, kMaxSpp));
   settings.maxDepth = static_cast<int>(node.at("max_depth").integer(0, kMaxDepth));
   if (auto seed = node.find("seed")) settings.seed = seed->integer(0, kMaxSeed);
   if (auto sampler = node.find("sampler")) {
-    settings.sampler = sampler->string();
-    if (!isSamplerName(settings.sampler)) {
+    const std::string name = sampler->string();
+    if (!isSamplerName(name)) {
       std::string names;
       for (const SamplerInfo& info : samplerInfos())
         names += (names.empty() ? "" : ", ") + std::string(info.name);
-      sampler->fail("unknown sampler \"" + settings.sampler + "\" (expected " + names + ")");
+      sampler->fail("unknown sampler \"" + name + "\" (expected " + names + ")");
     }
-    if (const auto problem = samplerConfigProblem(
-            settings.sampler, {0, settings.spp, {settings.width, settings.height}}))
-      node.at("spp").fail("the " + settings.sampler + " sampler " + *problem);
+    if (const auto problem =
+            samplerConfigProblem(name, {0, settings.spp, {settings.width, settings.height}}))
+      node.at("spp").fail("the " + name + " sampler " + *problem);
+    scene.sampler = name;
   }
 }
 
@@ -319,8 +321,7 @@ Scene loadSceneUnchecked(const FileSource& files, const std::string& path) {
   scene.name = path;
   if (root.has("camera")) scene.camera = parseCamera(root.at("camera"));
   parseFilm(root.at("film"), scene.settings);
-  parseRender(root.at("render"), scene.settings);
-  scene.samplerGiven = root.at("render").has("sampler");
+  parseRender(root.at("render"), scene);
   // "environment": {…} is the sky alone, an environment light without its "type".
   if (auto environment = root.find("environment")) {
     const JsonParameterReader reader(*environment, files, path);

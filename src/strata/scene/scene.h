@@ -121,8 +121,10 @@ struct Scene {
   std::string name;          // file path or built-in name, for messages and metadata
   uint64_t contentHash = 0;  // of every file the loader read: checkpoints refuse another scene
   CameraDesc camera;
-  Settings settings;  // the scene's film and render defaults; the command line overrides them
-  bool samplerGiven = false;  // render.sampler named one: it beats the preset's (presets.h)
+  // The scene's film and render defaults (width, height, spp, max_depth, seed); the command line
+  // overrides them. Its sampler is the preset's (presets.h) unless the file names one:
+  Settings settings;
+  std::optional<std::string> sampler;  // render.sampler, which then beats the preset's
   std::vector<Material> materials;
   TriangleMesh mesh;
   std::vector<Sphere> spheres;
