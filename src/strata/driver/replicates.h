@@ -11,8 +11,8 @@
 // read it unchanged. Replicate 0 is the plain render, so K = 1 is exactly `render`.
 #pragma once
 
-#include "strata/driver/renderer.h"
 #include "strata/image/film.h"
+#include "strata/driver/renderer.h"
 
 namespace strata {
 
