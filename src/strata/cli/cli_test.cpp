@@ -125,6 +125,9 @@ TEST(Cli, SamplerDefaultsComeFromThePresetThenTheSceneThenTheFlag) {
   EXPECT_EQ(samplerOf({dir + "/scene.json"}), "stratified");
   EXPECT_EQ(samplerOf({dir + "/scene.json", "--integrator", "reference"}), "stratified");
   EXPECT_EQ(samplerOf({dir + "/scene.json", "--sampler", "zsobol"}), "zsobol");
+  // The scene carries the file's sampler as an optional, no flag beside a default.
+  EXPECT_EQ(loadSceneByPathOrName(dir + "/scene.json").sampler, "stratified");
+  EXPECT_EQ(loadSceneByPathOrName("cornell-box").sampler, std::nullopt);
 }
 
 // --replicates K: the EXR says what its variance layer holds, and the stats JSON counts every
@@ -487,6 +490,60 @@ TEST(Cli, CommandLineErrorsNameTheFlagTheValueAndWhatIsAllowed) {
   EXPECT_EQ(version.code, kExitOk) << version.err;
   for (const char* part : {"strata ", "commit ", " build", "Embree ", "oneTBB ", "OpenEXR "})
     EXPECT_NE(version.out.find(part), std::string::npos) << version.out;
+}
+
+// Taken while the test binary's static objects are built, after its exec and dynamic loading.
+const auto kStaticInitialisation = std::chrono::steady_clock::now();
+
+// A --time-budget counts from the process's exec (main passes processStartTime()), so the
+// dynamic loader's and static initialisers' time is inside it: the start lies before this
+// binary's static initialisation, and no later than now.
+TEST(Cli, TheProcessStartPrecedesStaticInitialisation) {
+  const auto start = processStartTime();
+  EXPECT_LT(start, kStaticInitialisation);
+  EXPECT_LE(start, std::chrono::steady_clock::now());
+}
+
+// EXRs are run-length encoded, not ZIP-compressed: writing ZIP took a quarter of a second at 512²,
+// past a --time-budget. The header's "compression" attribute (OpenEXR file layout: name, type,
+// size 1, value; RLE = 1, ZIP = 3) is read from the bytes, OpenEXR being behind image/exr.cpp.
+TEST(Cli, ExrIsRunLengthEncoded) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(
+      run({"render", "cornell-box", "--size", "8", "--spp", "1", "--quiet", "-o", dir + "/c.exr"})
+          .code,
+      kExitOk);
+  std::ifstream in(dir + "/c.exr", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string attribute("compression\0compression\0\x01\0\0\0", 28);
+  const size_t at = bytes.find(attribute);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(int(bytes[at + attribute.size()]), 1);
+}
+
+// Each option's help names one default, the one the settings have: --ris-source's list of light
+// samplers once called bvh "the default" beside its own "(default power)".
+TEST(Cli, EachOptionsHelpNamesOneDefault) {
+  const std::string help = run({"render", "--help"}).out;
+  auto optionHelp = [&](const std::string& flag) {
+    const size_t begin = help.find("  " + flag + " ");
+    EXPECT_NE(begin, std::string::npos) << flag;
+    const size_t end = help.find("\n  -", begin + 1);
+    return help.substr(begin, end - begin);
+  };
+  auto count = [](const std::string& text, const std::string& word) {
+    int n = 0;
+    for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
+    return n;
+  };
+  const Settings defaults;
+  for (const auto& [flag, value] :
+       {std::pair<std::string, std::string>{"--ris-source", defaults.risSource},
+        {"--light-select", defaults.lightSelect}}) {
+    const std::string text = optionHelp(flag);
+    EXPECT_EQ(count(text, "default"), 1) << text;
+    EXPECT_NE(text.find("(default " + value + ")"), std::string::npos) << text;
+  }
 }
 
 TEST(Cli, HelpAndVersionSucceed) {

@@ -58,12 +58,15 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
       {kRisLightSelect,
        "resampled importance sampling: --ris-candidates candidates from --ris-source, one kept "
        "by its unshadowed contribution (Talbot et al. 2005; slides 62-63)"});
+  // The defaults named in the help are the settings' own, so that the help cannot drift from them;
+  // the registry's descriptions name none (it serves both options, whose defaults differ).
+  const Settings defaults;
   addNamedOption(app, "--light-select", t.lightSelect,
-                 fmt::format("light selection for NEE (default {}):", Settings{}.lightSelect),
+                 fmt::format("light selection for NEE (default {}):", defaults.lightSelect),
                  lightSelections);
   addNamedOption(app, "--ris-source", t.risSource,
                  fmt::format("where --light-select ris draws its candidates from (default {}):",
-                             Settings{}.risSource),
+                             defaults.risSource),
                  lightSamplerInfos());
   app->add_option("--ris-candidates", t.risCandidates,
                   "M, the candidates RIS draws per shadow ray (default 8)")
@@ -95,9 +98,8 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
 
 Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   Settings s = withPreset(scene.settings, t.integrator.value_or(integratorPresets()[0].name));
-  if (scene.samplerGiven) s.sampler = scene.settings.sampler;
   s.maxDepth = t.maxDepth.value_or(s.maxDepth);
-  s.sampler = t.sampler.value_or(s.sampler);
+  s.sampler = t.sampler.value_or(scene.sampler.value_or(s.sampler));
   if (t.nee) s.nee = true;
   if (t.noNee) s.nee = false;
   if (t.russianRoulette) s.russianRoulette = true;
