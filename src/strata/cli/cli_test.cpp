@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <stb/stb_image.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -319,6 +320,25 @@ TEST(Cli, WritesAllImageFormatsAndStats) {
   // PFM: header + 32×32 float RGB.
   EXPECT_EQ(std::filesystem::file_size(dir + "/f.pfm"),
             std::string("PF\n32 32\n-1\n").size() + 32 * 32 * 12);
+}
+
+// The stats say where the start-up went and what the process holds (issue 21): the triangle count
+// is exactly the loaded scene's, the load and build times are measured (positive, finite; no
+// threshold: the machine's speed is not the test's), the peak resident set is the process's.
+TEST(Cli, StatsCarryLoadTimeTrianglesAndMemory) {
+  const std::string dir = test::makeTempDir();
+  const CliResult r = run({"render", "cornell-box", "--spp", "1", "--size", "8", "--quiet", "-o",
+                           dir + "/c.pfm", "--stats", dir + "/c.json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  std::ifstream in(dir + "/c.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats.at("triangles").get<size_t>(), loadSceneByPathOrName("cornell-box").mesh.size());
+  for (const char* key : {"load_seconds", "build_seconds"}) {
+    const double seconds = stats.at(key).get<double>();
+    EXPECT_TRUE(std::isfinite(seconds) && seconds > 0) << key << " = " << seconds;
+    EXPECT_LE(seconds, stats.at("total_seconds").get<double>()) << key;
+  }
+  EXPECT_GT(stats.at("peak_resident_bytes").get<uint64_t>(), 0u);
 }
 
 // An output that cannot be written is refused before the render, not after it (issue 23:

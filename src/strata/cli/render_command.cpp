@@ -1,6 +1,7 @@
 #include "strata/cli/render_command.h"
 
 #include <fmt/core.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -148,9 +149,29 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
   return m;
 }
 
+// Where the start-up went and what the process holds: the scene file's reading and decoding
+// (meshes, textures), the render-time scene's build (Embree, lights), and the process's peak
+// resident set (getrusage: everything — scene, film, libraries — not only the scene's buffers).
+struct LoadStats {
+  double loadSeconds = 0;
+  double buildSeconds = 0;
+  size_t triangles = 0;
+  uint64_t peakResidentBytes = 0;
+};
+
+uint64_t peakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return uint64_t(usage.ru_maxrss) * 1024;  // Linux counts ru_maxrss in KiB
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 void writeStats(const std::string& path, const Scene& scene, const Settings& settings,
                 const RenderStats& stats, int replicates, double totalSeconds,
-                std::optional<int> requested) {
+                std::optional<int> requested, const LoadStats& load) {
   nlohmann::ordered_json j = {{"scene", scene.name}};
   for (const SettingValue& setting : describeSettings(settings))
     std::visit([&](const auto& v) { j[std::string(setting.name)] = v; }, setting.value);
@@ -167,6 +188,10 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
   j["render_seconds"] = stats.seconds;
   j["last_pass_start_seconds"] = stats.lastPassStartSeconds;
   j["total_seconds"] = totalSeconds;
+  j["load_seconds"] = load.loadSeconds;
+  j["build_seconds"] = load.buildSeconds;
+  j["triangles"] = load.triangles;
+  j["peak_resident_bytes"] = load.peakResidentBytes;
   j["samples_per_second"] = stats.samples / stats.seconds;
   j["rays_per_second"] = stats.rays / stats.seconds;
   j["skipped_degenerate_triangles"] = scene.skippedDegenerateTriangles;
@@ -230,7 +255,11 @@ CLI::Validator seconds(bool strictlyPositive) {
 }  // namespace
 
 int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start) {
+  LoadStats load;
+  const auto loadStart = std::chrono::steady_clock::now();
   Scene loaded = loadSceneByPathOrName(args.scene);
+  load.loadSeconds = secondsSince(loadStart);
+  load.triangles = loaded.mesh.size();
   const Settings settings = resolveSettings(loaded, args);
   MadeDirectory outDir;
   if (args.outputs.empty() && args.debugPixel.empty())
@@ -247,7 +276,9 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
                "strata: warning: --checkpoint-every does nothing without --checkpoint or "
                "--resume\n");
 
+  const auto buildStart = std::chrono::steady_clock::now();
   const RenderScene scene(std::move(loaded), settings);
+  load.buildSeconds = secondsSince(buildStart);
   if (!args.debugPixel.empty()) return debugSampleCommand(scene, args);
   const Settings& s = scene.settings();
 
@@ -319,20 +350,21 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   image.metadata = imageMetadata(scene.scene(), s, stats, replicates, sppRequested(s, args));
   for (const std::string& out : args.outputs) writeImage(image, out, args.display);
 
-  const double total =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = secondsSince(start);
+  load.peakResidentBytes = peakResidentBytes();
   if (!args.statsPath.empty())
-    writeStats(args.statsPath, scene.scene(), s, stats, replicates, total, sppRequested(s, args));
+    writeStats(args.statsPath, scene.scene(), s, stats, replicates, total, sppRequested(s, args),
+               load);
   if (!args.quiet) {
     std::string outs;
     for (const std::string& out : args.outputs) outs += (outs.empty() ? "" : ", ") + out;
     fmt::print(
-        "{}: {}x{}, {} spp{}, {}, {} threads, {:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s -> "
-        "{}\n",
-        scene.scene().name, s.width, s.height, stats.spp,
-        replicates > 1 ? fmt::format(" x {} replicates", replicates) : "", s.integrator,
+        "{}: {} triangles, loaded in {:.2f} s + {:.2f} s build; {}x{}, {} spp{}, {}, {} threads, "
+        "{:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s; {:.1f} MB peak resident -> {}\n",
+        scene.scene().name, load.triangles, load.loadSeconds, load.buildSeconds, s.width, s.height,
+        stats.spp, replicates > 1 ? fmt::format(" x {} replicates", replicates) : "", s.integrator,
         stats.threads, stats.seconds, stats.samples / stats.seconds * 1e-6,
-        stats.rays / stats.seconds * 1e-6, outs);
+        stats.rays / stats.seconds * 1e-6, load.peakResidentBytes * 1e-6, outs);
   }
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
