@@ -50,15 +50,16 @@ struct MaterialTextures {
   int metallicRoughness = kNone;  // B × metallic, G × roughness
   int normal = kNone;             // tangent-space normal map
   int emission = kNone;           // × emission (sRGB-decoded)
+  int alphaMap = kNone;           // its alpha × α (MTL's map_d: a coverage map of its own)
   float normalScale = 1;          // scales the map's x and y
   float alpha = 1;                // base colour's alpha factor
   float alphaCutoff = -1;         // alpha mode MASK: cut out where α < cutoff; < 0: opaque
   // Each texture's uv transform (the base colour's also places the alpha it holds).
-  UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv;
+  UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv, alphaMapUv;
 
   bool any() const {
     return baseColor != kNone || metallicRoughness != kNone || normal != kNone ||
-           emission != kNone || alphaCutoff >= 0;
+           emission != kNone || alphaMap != kNone || alphaCutoff >= 0;
   }
 };
 

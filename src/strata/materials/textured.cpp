@@ -43,7 +43,9 @@ Color emissionAt(const Material& material, TextureList textures, Point2 uv) {
 bool alphaKeeps(const Material& material, TextureList textures, Point2 uv) {
   const MaterialTextures& maps = material.textures;
   if (maps.alphaCutoff < 0) return true;
-  return maps.alpha * lookup(textures, maps.baseColor, maps.baseColorUv, uv).a >= maps.alphaCutoff;
+  return maps.alpha * lookup(textures, maps.baseColor, maps.baseColorUv, uv).a *
+             lookup(textures, maps.alphaMap, maps.alphaMapUv, uv).a >=
+         maps.alphaCutoff;
 }
 
 Vec3 tangentSpaceNormal(const Material& material, TextureList textures, Point2 uv) {

@@ -16,6 +16,7 @@
 
 #include "strata/core/error.h"
 #include "strata/scene/json_reader.h"
+#include "strata/scene/scene_texture.h"
 
 namespace strata {
 
@@ -55,8 +56,6 @@ constexpr const char* kSupportedExtensions[] = {
     "KHR_materials_ior",   "KHR_materials_specular",          "KHR_texture_transform"};
 // Node trees deeper than this are refused (the traversal recurses once per level).
 constexpr int kMaxNodeDepth = 256;
-// All textures of one glTF together: 2^28 texels = 4 GiB of float RGBA.
-constexpr int64_t kMaxSceneTexels = int64_t(1) << 28;
 
 // ---- Transforms ---------------------------------------------------------------------------------
 
@@ -594,8 +593,7 @@ class GltfReader {
   }
 
   // The scene texture for a glTF texture reference, decoded once per (image, colour, wrap modes).
-  // `bounded`: the texture scales a reflectance or a factor in [0, 1] (everything but emission):
-  // its texels are clamped to 1 (HDR or EXR data could hold more).
+  // `bounded`: as decodeSceneTexture's.
   int textureFor(const tinygltf::TextureInfo& info, bool colour, const std::string& place,
                  UvTransform& transform, bool bounded = true) {
     if (info.index < 0) return MaterialTextures::kNone;
@@ -635,23 +633,7 @@ class GltfReader {
     }
     // tinygltf only warns about an image file it cannot read, and leaves it empty.
     if (bytes.empty()) throw InputError(name, "", "missing or unreadable image file");
-    TextureImage decoded = decodeTexture(bytes, name, colour);
-    texels_ += int64_t(decoded.width) * decoded.height;
-    if (texels_ > kMaxSceneTexels)
-      throw InputError(
-          name, "",
-          "the glTF's textures exceed " + std::to_string(kMaxSceneTexels) + " texels together");
-    for (size_t i = 0; i < decoded.texels.size(); ++i) {
-      Rgba& t = decoded.texels[i];
-      if (!(isFinite(t.rgb) && std::isfinite(t.a) && minComponent(t.rgb) >= 0 && t.a >= 0 &&
-            maxComponent(t.rgb) <= kMaxSceneValue))
-        throw InputError(name, "",
-                         "texel (" + std::to_string(i % size_t(decoded.width)) + ", " +
-                             std::to_string(i / size_t(decoded.width)) +
-                             ") is negative, not finite or beyond 1e30");
-      if (bounded) t.rgb = min(t.rgb, Color(1.0f));
-      t.a = std::min(t.a, 1.0f);
-    }
+    TextureImage decoded = decodeSceneTexture(bytes, name, colour, bounded, texels_);
     scene_.textures.push_back(std::make_shared<const Texture>(std::move(decoded), wrapS, wrapT));
     return textures_[key] = int(scene_.textures.size() - 1);
   }

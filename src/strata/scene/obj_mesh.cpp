@@ -24,6 +24,10 @@
 #include <istream>
 #include <limits>
 #include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <streambuf>
@@ -31,6 +35,7 @@
 #include <vector>
 
 #include "strata/core/error.h"
+#include "strata/scene/scene_texture.h"
 
 namespace strata {
 
@@ -165,22 +170,90 @@ bool isMtlStatementUsed(std::string_view keyword) {
          keyword == "Ns" || keyword == "Ni" || keyword == "illum";
 }
 
-// The MTL text as LoadMtl gets it: used statements only, their numbers checked.
-std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
+// The texture maps strata reads, by the slot they fill; map_Bump and bump are one slot.
+enum class MtlMapSlot { Kd, Ks, D, Bump, Norm };
+std::optional<MtlMapSlot> mtlMapSlotOf(std::string_view keyword) {
+  if (keyword == "map_Kd") return MtlMapSlot::Kd;
+  if (keyword == "map_Ks") return MtlMapSlot::Ks;
+  if (keyword == "map_d") return MtlMapSlot::D;
+  if (keyword == "map_Bump" || keyword == "bump") return MtlMapSlot::Bump;
+  if (keyword == "norm") return MtlMapSlot::Norm;
+  return std::nullopt;
+}
+
+// One map statement of an MTL: its image, resolved relative to the MTL, and where it was given.
+struct MtlMap {
+  std::string keyword;  // as written (map_Bump or bump), for messages
+  std::string file;     // as written
+  std::string path;     // resolved relative to the MTL file
+  std::string place;    // "newmtl NAME, line N"
+  float bumpScale = 1;  // -bm, which scales a normal map's x and y
+};
+using MtlMaps = std::map<MtlMapSlot, MtlMap>;
+
+// A map statement's option flags and file name (`words` after the keyword). Only -bm (on bump
+// maps) is read; every other option moves, scales, clamps or re-channels the lookup, which a
+// render without it would silently get wrong, so it is refused.
+MtlMap readMtlMap(std::string_view keyword, std::string_view statement, Words words,
+                  const std::string& mtlPath, const std::string& place) {
+  MtlMap map{std::string(keyword), "", "", place};
+  std::string_view word = words.next();
+  while (!word.empty() && word[0] == '-') {
+    if (word != "-bm" || mtlMapSlotOf(keyword) != MtlMapSlot::Bump)
+      throw InputError(mtlPath, place,
+                       std::string(keyword) + " option '" + shown(word) +
+                           "' is not supported (only the file name, and -bm on bump maps)");
+    const std::string scale(words.next());
+    char* end = nullptr;
+    map.bumpScale = std::strtof(scale.c_str(), &end);
+    if (scale.empty() || *end != '\0' || !std::isfinite(map.bumpScale))
+      throw InputError(mtlPath, place, "-bm needs a finite number, got '" + shown(scale) + "'");
+    word = words.next();
+  }
+  if (word.empty()) throw InputError(mtlPath, place, std::string(keyword) + " names no file");
+  // The name is the rest of the line, spaces included (file names may hold them).
+  map.file = std::string(statement.substr(size_t(word.data() - statement.data())));
+  map.file.erase(map.file.find_last_not_of(" \t") + 1);
+  map.path = resolveRelative(mtlPath, map.file);
+  return map;
+}
+
+// The MTL text as LoadMtl gets it: used statements only, their numbers checked. The texture maps
+// go to `maps` (per material name; the first definition of a name wins, as in mtlMaterials);
+// every other statement strata does not read warns once per keyword, at its first line.
+std::string checkedMtl(std::string_view content, const std::string& mtlPath,
+                       std::map<std::string, MtlMaps>& maps, std::vector<std::string>& warnings) {
   std::string kept, material;
+  std::set<std::string, std::less<>> warned;
+  std::set<std::string> defined;
+  bool firstDefinition = true;
   forEachStatement(content, [&](std::string_view statement, int line) {
     Words words(statement);
-    const std::string_view keyword = keywordOf(words.next(), words);
-    if (!isMtlStatementUsed(keyword)) return true;
+    const std::string_view first = words.next();
+    const std::string_view keyword = keywordOf(first, words);
+    const std::string place =
+        (material.empty() ? "" : "newmtl " + material + ", ") + "line " + std::to_string(line);
+    if (const auto slot = mtlMapSlotOf(keyword)) {
+      if (!material.empty() && firstDefinition)
+        maps[material].insert_or_assign(*slot,
+                                        readMtlMap(keyword, statement, words, mtlPath, place));
+      return true;
+    }
+    if (!isMtlStatementUsed(keyword)) {
+      if (!first.empty() && first[0] != '#' && warned.insert(std::string(first)).second)
+        warnings.push_back(mtlPath + ": line " + std::to_string(line) + ": '" + shown(first) +
+                           "' is not read (docs/scene-format.md lists what is); further '" +
+                           shown(first) + "' statements of this file are not reported");
+      return true;
+    }
     if (keyword == "newmtl") {
       material = std::string(statement.substr(statement.find("newmtl") + 7));
       material.erase(material.find_last_not_of(" \t") + 1);
+      firstDefinition = defined.insert(material).second && !maps.count(material);
     } else {
       for (std::string_view word = words.next(); !word.empty(); word = words.next())
         if (exponentTooLong(word))
-          throw InputError(mtlPath,
-                           (material.empty() ? "" : "newmtl " + material + ", ") + "line " +
-                               std::to_string(line),
+          throw InputError(mtlPath, place,
                            "number '" + shown(word) + "' has an exponent of more than 9 digits");
     }
     kept.append(statement).push_back('\n');
@@ -192,8 +265,9 @@ std::string checkedMtl(std::string_view content, const std::string& mtlPath) {
 // Reads "mtllib" files through the FileSource, relative to the OBJ.
 class MtlReader : public tinyobj::MaterialReader {
  public:
-  MtlReader(const FileSource& files, std::string objPath, const int& line)
-      : files_(files), objPath_(std::move(objPath)), line_(line) {}
+  MtlReader(const FileSource& files, std::string objPath, const int& line,
+            std::vector<std::string>& warnings)
+      : files_(files), objPath_(std::move(objPath)), line_(line), warnings_(warnings) {}
 
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* materialMap, std::string* warn,
@@ -206,7 +280,7 @@ class MtlReader : public tinyobj::MaterialReader {
       throw InputError(objPath_, "line " + std::to_string(line_),
                        "cannot read the material library '" + name + "' (" + path + ")");
     }
-    std::istringstream in(checkedMtl(content, path));
+    std::istringstream in(checkedMtl(content, path, mapsOf, warnings_));
     const size_t before = materials->size();
     tinyobj::LoadMtl(materialMap, materials, &in, warn, nullptr);
     // Each material's own file, for its messages (with two mtllib lines, the last one read used
@@ -216,11 +290,13 @@ class MtlReader : public tinyobj::MaterialReader {
     return true;
   }
   std::map<std::string, std::string> mtlPathOf;  // material name → the MTL file defining it
+  std::map<std::string, MtlMaps> mapsOf;         // material name → its texture maps
 
  private:
   const FileSource& files_;
   std::string objPath_;
   const int& line_;
+  std::vector<std::string>& warnings_;
 };
 
 // What the replay does for one statement of a chunk: the statements strata reads.
@@ -520,7 +596,11 @@ struct ObjState {
   std::map<std::string, tinyobj::material_t> mtlMaterials;
   std::map<std::string, uint32_t> resolved;  // usemtl name → scene material
   const std::map<std::string, std::string>* mtlPathOf = nullptr;
-  std::optional<uint32_t> current;  // material of the faces that follow
+  const std::map<std::string, MtlMaps>* mtlMapsOf = nullptr;
+  const FileSource* files = nullptr;
+  std::map<std::pair<std::string, int>, int> textureOf;  // (image path, MapUse) → scene texture
+  int64_t texels = 0;                                    // of this OBJ's textures so far
+  std::optional<uint32_t> current;                       // material of the faces that follow
   // The resolved corners of the face being added, kept to spare three allocations per face.
   std::vector<uint32_t> faceVertices, faceNormals, faceUvs;
 
@@ -572,9 +652,93 @@ struct ObjState {
         fail("material '" + name + "' is defined neither in the scene's materials nor in an MTL");
       Material m = materialFromMtl(mtl->second);
       checkMtlMaterial(m, mtlPathOf->at(name));
+      if (auto maps = mtlMapsOf->find(name); maps != mtlMapsOf->end())
+        applyMtlMaps(maps->second, mtlPathOf->at(name), m);
       id = resolver.addMtlMaterial(m);
     }
     return resolved[name] = *id;
+  }
+
+  // How a map's image is read: sRGB colour, data as it is (normals), or coverage (map_d: the
+  // alpha channel where the image has one, an RGBA colour map named again, else its grey level).
+  enum class MapUse { Colour, Data, Coverage };
+
+  // A map's image, decoded; its scene texture, once per (image, use) for this OBJ.
+  TextureImage mtlImage(const MtlMap& map, const std::string& mtlPath, MapUse use) {
+    std::string bytes;
+    try {
+      bytes = files->read(map.path);
+    } catch (const InputError&) {
+      throw InputError(
+          mtlPath, map.place,
+          "cannot read the " + map.keyword + " image '" + map.file + "' (" + map.path + ")");
+    }
+    TextureImage image = decodeSceneTexture(
+        std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()), map.path,
+        use == MapUse::Colour, true, texels);
+    if (use == MapUse::Coverage && std::all_of(image.texels.begin(), image.texels.end(),
+                                               [](const Rgba& t) { return t.a == 1; }))
+      for (Rgba& t : image.texels) t.a = t.rgb.x;
+    return image;
+  }
+  int mtlTexture(const MtlMap& map, const std::string& mtlPath, MapUse use,
+                 std::optional<TextureImage> decoded = std::nullopt) {
+    const auto key = std::make_pair(map.path, int(use));
+    if (auto it = textureOf.find(key); it != textureOf.end()) return it->second;
+    scene.textures.push_back(
+        std::make_shared<const Texture>(decoded ? std::move(*decoded) : mtlImage(map, mtlPath, use),
+                                        TextureWrap::Repeat, TextureWrap::Repeat));
+    return textureOf[key] = int(scene.textures.size() - 1);
+  }
+
+  // An MTL material's texture maps, read into its MaterialTextures (docs/scene-format.md): each
+  // map scales what its statement's value does, on the one lobe materialFromMtl chose; a map the
+  // lobe has no use for warns. OBJ's vt origin is the image's bottom-left, the texture code's
+  // (glTF's) its top-left: every lookup flips v.
+  void applyMtlMaps(const MtlMaps& maps, const std::string& mtlPath, Material& m) {
+    const UvTransform flipV{{1, 0, 0, 0, -1, 1}, false};
+    MaterialTextures& t = m.textures;
+    auto ignored = [&](const MtlMap& map, const std::string& why) {
+      scene.warnings.push_back(mtlPath + ": " + map.place + ": " + map.keyword + " is ignored (" +
+                               why + ")");
+    };
+    auto colourMap = [&](MtlMapSlot slot, bool usedByLobe, const char* lobes) {
+      auto it = maps.find(slot);
+      if (it == maps.end()) return;
+      if (!usedByLobe)
+        return ignored(it->second, std::string("only ") + lobes + " read it; this is " +
+                                       std::string(m.kindName()));
+      t.baseColor = mtlTexture(it->second, mtlPath, MapUse::Colour);
+      t.baseColorUv = flipV;
+    };
+    colourMap(MtlMapSlot::Kd, m.as<DiffuseMaterial>() != nullptr, "diffuse materials");
+    colourMap(MtlMapSlot::Ks, m.as<GlossyMaterial>() != nullptr, "glossy materials");
+    if (auto it = maps.find(MtlMapSlot::D); it != maps.end()) {
+      // Coverage: the image's alpha where it has one (an RGBA colour map named again), else its
+      // grey level; cut out below ½, as glTF's MASK by default.
+      t.alphaMap = mtlTexture(it->second, mtlPath, MapUse::Coverage);
+      t.alphaMapUv = flipV;
+      t.alphaCutoff = 0.5f;
+    }
+    const auto norm = maps.find(MtlMapSlot::Norm), bump = maps.find(MtlMapSlot::Bump);
+    if (norm != maps.end()) {
+      t.normal = mtlTexture(norm->second, mtlPath, MapUse::Data);
+      if (bump != maps.end()) ignored(bump->second, "norm gives the normal map");
+    } else if (bump != maps.end()) {
+      // A tangent-space normal map is never grey (its flat (0, 0, 1) is (½, ½, 1)); a grey
+      // image is a height map, which would need its derivatives turned into normals.
+      TextureImage image = mtlImage(bump->second, mtlPath, MapUse::Data);
+      if (std::all_of(image.texels.begin(), image.texels.end(),
+                      [](const Rgba& t) { return t.rgb.x == t.rgb.y && t.rgb.y == t.rgb.z; })) {
+        ignored(bump->second,
+                "a grey image is a height map; only tangent-space normal maps are "
+                "read");
+      } else {
+        t.normal = mtlTexture(bump->second, mtlPath, MapUse::Data, std::move(image));
+        t.normalScale = bump->second.bumpScale;
+      }
+    }
+    t.normalUv = flipV;
   }
 
   void addVertex(const Vec3& p) {
@@ -681,8 +845,10 @@ void appendObjMesh(const FileSource& files, const std::string& path, const std::
     auto& s = *static_cast<ObjState*>(user);
     for (int i = 0; i < count; ++i) s.mtlMaterials.emplace(materials[i].name, materials[i]);
   };
-  MtlReader mtlReader(files, path, state.line);
+  MtlReader mtlReader(files, path, state.line, scene.warnings);
   state.mtlPathOf = &mtlReader.mtlPathOf;
+  state.mtlMapsOf = &mtlReader.mapsOf;
+  state.files = &files;
   auto parseAlone = [&](std::string_view statement) {
     TextStreamBuf buffer(statement);
     std::istream in(&buffer);
