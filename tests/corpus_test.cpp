@@ -145,7 +145,9 @@ TEST_P(CorpusValid, RendersWithExitCode0) {
   if (expected.empty())
     EXPECT_EQ(r.err.find("strata:"), std::string::npos) << "stderr: " << r.err;
   else
-    EXPECT_NE(r.err.find("strata: warning: " + expected), std::string::npos)
+    // A warning about one of the case's files names it by its path: FOLDER/ then the expect.
+    EXPECT_TRUE(r.err.find("strata: warning: " + expected) != std::string::npos ||
+                r.err.find("strata: warning: " + dir + "/" + expected) != std::string::npos)
         << "expected: " << expected << "\nstderr:   " << r.err;
   ASSERT_TRUE(fs::exists(tmp + "/out.exr"));
   const Image image = readExr(tmp + "/out.exr");

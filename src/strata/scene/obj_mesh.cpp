@@ -738,7 +738,7 @@ struct ObjState {
         t.normalScale = bump->second.bumpScale;
       }
     }
-    t.normalUv = flipV;
+    if (t.normal != MaterialTextures::kNone) t.normalUv = flipV;
   }
 
   void addVertex(const Vec3& p) {
