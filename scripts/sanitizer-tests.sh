@@ -7,8 +7,10 @@
 # Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency (one
 # test per scene) and its twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
 # moving triangle's χ², `strata verify` on the Cornell box and its inconclusive case: they converge estimators to
-# references) — and Signals and TimeBudget (real signals and wall-clock budgets,
-# whose timing ASan distorts). Every other test runs; the slowest, LightChi2's grazing spherical
+# references) — Signals and TimeBudget (real signals and wall-clock budgets,
+# whose timing ASan distorts), and install.relocatable (UBSan's checks carry the source files'
+# paths, which the test rightly refuses in an installed binary; make test runs it on Release).
+# Every other test runs; the slowest, LightChi2's grazing spherical
 # triangle, takes about 11 s.
 # Idempotent: configure and build only redo what changed. Needs clang (scripts/install-deps.sh).
 # Environment: ASAN_BUILD (default build-asan), JOBS (default 2), ASAN_EXCLUDE.
@@ -16,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)'}
+exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.'}
 
 start=$(date +%s)
 JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests
