@@ -4,9 +4,13 @@
 // rows it should, a report and a page that a real browser (headless Chromium) renders with every
 // image decoded, and continues after Ctrl-C with only the missing rows; `strata mc` prints its
 // table and writes its CSV and plot; bad input exits 2 naming the place.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <spawn.h>
 #include <stb/stb_image.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -74,18 +78,34 @@ std::vector<std::map<std::string, std::string>> csvRows(const std::string& path)
   return rows;
 }
 
-std::string shell(const std::string& command) {
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return out;
+// Runs a program with an argument vector (no shell: the temporary directory's name is just text)
+// and returns what it wrote on stdout; its stderr goes to /dev/null.
+std::string runProgram(const std::vector<std::string>& args) {
+  int out[2];
+  if (pipe(out) != 0) return "";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, out[0]);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out[1]);
+  std::string text;
   char buffer[4096];
-  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe.get())) > 0;) out.append(buffer, n);
-  return out;
+  for (ssize_t n; (n = read(out[0], buffer, sizeof buffer)) > 0;) text.append(buffer, size_t(n));
+  close(out[0]);
+  if (spawned == 0) waitpid(pid, nullptr, 0);
+  return text;
 }
 
 const char* kChromium = "/usr/bin/chromium";
-const std::string kChromiumFlags =
-    " --headless --no-sandbox --disable-gpu --hide-scrollbars --virtual-time-budget=5000 ";
+const char* const kChromiumFlags[] = {"--headless", "--no-sandbox", "--disable-gpu",
+                                      "--hide-scrollbars", "--virtual-time-budget=5000"};
 
 int count(const std::string& text, const std::string& word) {
   int n = 0;
@@ -212,8 +232,15 @@ TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
   // A real browser: every image decodes (2 plots, the comparison viewer, the colour bar, and image,
   // crop and error map per technique), no script error; and the screenshot is not blank.
   ASSERT_TRUE(std::filesystem::exists(kChromium)) << "chromium is missing: make deps";
-  const std::string dom = shell(std::string(kChromium) + kChromiumFlags + "--dump-dom 'file://" +
-                                dir + "/index.html' 2>/dev/null");
+  std::vector<std::string> chromium = {kChromium};
+  chromium.insert(chromium.end(), std::begin(kChromiumFlags), std::end(kChromiumFlags));
+  auto withArgs = [&](std::initializer_list<std::string> more) {
+    std::vector<std::string> args = chromium;
+    args.insert(args.end(), more);
+    return args;
+  };
+  const std::string page = "file://" + dir + "/index.html";
+  const std::string dom = runProgram(withArgs({"--dump-dom", page}));
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       dom, m,
@@ -223,8 +250,7 @@ TEST(Study, WritesItsRowsAReportAndAPageABrowserRenders) {
   EXPECT_EQ(std::stoi(m[2]), 0);
   EXPECT_EQ(std::stoi(m[3]), 0);
   const std::string shot = dir + "/screenshot.png";
-  shell(std::string(kChromium) + kChromiumFlags + "--window-size=1200,1600 --screenshot=" + shot +
-        " 'file://" + dir + "/index.html' 2>/dev/null");
+  runProgram(withArgs({"--window-size=1200,1600", "--screenshot=" + shot, page}));
   int w = 0, h = 0, channels = 0;
   unsigned char* pixels = stbi_load(shot.c_str(), &w, &h, &channels, 3);
   ASSERT_NE(pixels, nullptr) << "no screenshot";
