@@ -1,6 +1,7 @@
 #include "strata/integrators/path_integrator.h"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "strata/integrators/ris.h"
@@ -43,13 +44,22 @@ struct PathIntegrator::Vertex {
     return (wi.z > 0) == arrivingSide;
   }
 
+  // The absorbing medium a ray leaving along local wi travels in (materials/material.h): refracting
+  // through a surface that bounds a medium enters it through the front and leaves it through the
+  // back; anything else stays in the medium the path arrived in.
+  Color absorptionTowards(const Vec3& wi) const {
+    if (wi.z >= 0 || isBlack(hit.material->absorption)) return arrivalAbsorption;
+    return hit.frontFace ? hit.material->absorption : Color(0.0f);
+  }
+
   const SurfaceInteraction& hit;
   Frame frame;  // shading frame, its normal on the side the path arrived from
   Bsdf bsdf;
   Vec3 wo;  // local, towards the previous vertex
   LightSampleContext ctx;
-  bool specularBounce = false;  // the continuation was a delta lobe: NEE could not compete
-  float directionPdf = 0;       // solid-angle pdf of the continuation direction
+  bool specularBounce = false;    // the continuation was a delta lobe: NEE could not compete
+  float directionPdf = 0;         // solid-angle pdf of the continuation direction
+  Color arrivalAbsorption{0.0f};  // σ_a of the medium the path arrived in (KHR_materials_volume)
 };
 
 float PathIntegrator::misWeight(float pdfThis, float pdfOther) const {
@@ -128,12 +138,15 @@ Color PathIntegrator::sampleDirectLight(const Vertex& v, uint64_t uPick, Point2 
   ++counters.rays;
   ++counters.shadowRays;
   if (scene_.occluded(shadow)) return Color(0.0f);
+  const Color absorption = v.absorptionTowards(wi);
+  const Color transmittance =
+      isBlack(absorption) ? Color(1.0f) : beerLambertTransmittance(absorption, shadow.tMax);
 
   // A delta light's direction has density 0 under the BSDF: NEE is its only strategy.
   const float weight = settings_.mis == MisMode::None || ls->delta
                            ? 1.0f
                            : misWeight(sampled->pdf, continuationPdf(v, wi));
-  return f * ls->L * (std::fabs(wi.z) * weight * sampled->scale);
+  return f * ls->L * transmittance * (std::fabs(wi.z) * weight * sampled->scale);
 }
 
 // The lecture's iterative form: throughput T and estimate E, one vertex per iteration.
@@ -149,6 +162,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
   SurfaceInteraction hits[2];
   std::optional<Vertex> slots[2];
   const Vertex* previous = nullptr;
+  Color absorption(0.0f);  // σ_a of the medium the ray travels in (materials/material.h)
   auto addEmission = [&](const Light& light, const Color& Le, const Vec3& pLight,
                          TraceVertex* record) {
     const float w = previous ? emissionWeight(*previous, light, ray.direction, pLight) : 1.0f;
@@ -162,6 +176,10 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     SurfaceInteraction& hit = hits[depth & 1];
     ++counters.rays;
     const bool found = scene_.intersect(ray, hit);
+    // Beer–Lambert along the segment; a ray that escapes from inside a medium travels forever.
+    if (!isBlack(absorption))
+      throughput *= beerLambertTransmittance(
+          absorption, found ? length(hit.p - ray.origin) : std::numeric_limits<float>::infinity());
 
     TraceVertex* record = nullptr;
     if (trace) {
@@ -185,6 +203,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     const dims::Bounce dim = dims::bounce(depth);
     Vertex& v =
         slots[depth & 1].emplace(hit, -ray.direction, scene_.scene().textures, settings_.nee);
+    v.arrivalAbsorption = absorption;
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {
@@ -213,6 +232,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     }
     const Vec3 wiWorld = v.frame.toWorld(wi);
     if (!v.leavesAsSampled(wi, wiWorld)) break;
+    absorption = v.absorptionTowards(wi);
 
     if (record) {
       record->directionPdf = v.directionPdf;

@@ -120,3 +120,86 @@ TEST(RussianRoulette, RefractionIsNotAnEnergyLoss) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// Beer–Lambert inside a closed dielectric (KHR_materials_volume): a glass slab of thickness d
+// absorbing σ_a per unit length, seen at normal incidence against an emitter of radiance 1 behind
+// it, under a black sky. A path refracts in (probability 1 − F), crosses (τ = exp(−σ_a d)), and
+// either refracts out to the emitter or reflects back (F) for another round trip, so with at most
+// D bounces L = Σ_{k=0..(D−2)/2} (1 − F)² F^{2k} τ^{2k+1} exactly (the 1/η² of entering and the η²
+// of leaving cancel). Every sample is one term, so the z-test uses the measured standard error.
+struct SlabCase {
+  Scene scene;
+  Settings settings;
+  static constexpr float kIor = 1.5f, kThickness = 1.0f;
+  static constexpr int kMaxDepth = 12;
+};
+
+SlabCase absorbingSlab(const Color& absorption) {
+  SlabCase c;
+  Scene& scene = c.scene;
+  scene.name = "absorbing-slab";
+  Material glass, emitter;
+  glass.name = "glass";
+  glass.kind = DielectricMaterial{SlabCase::kIor};
+  glass.absorption = absorption;
+  emitter.name = "emitter";
+  emitter.kind = DiffuseMaterial{Color(0.0f)};
+  emitter.emission = Color(1.0f);
+  scene.materials = {glass, emitter};
+  TriangleMesh& mesh = scene.mesh;
+  auto quad = [&](Vec3 a, Vec3 b, Vec3 c2, Vec3 d, uint32_t material) {
+    const uint32_t first = uint32_t(mesh.positions.size());
+    for (const Vec3& p : {a, b, c2, d}) mesh.positions.push_back(p);
+    EXPECT_TRUE(mesh.addTriangle({first, first + 1, first + 2}, material, {}));
+    EXPECT_TRUE(mesh.addTriangle({first, first + 2, first + 3}, material, {}));
+  };
+  // The slab: a closed box, counter-clockwise seen from outside (front faces outward).
+  const float h = SlabCase::kThickness / 2, w = 2;
+  quad({-w, -w, h}, {w, -w, h}, {w, w, h}, {-w, w, h}, 0);      // +z
+  quad({-w, -w, -h}, {-w, w, -h}, {w, w, -h}, {w, -w, -h}, 0);  // −z
+  quad({w, -w, -h}, {w, w, -h}, {w, w, h}, {w, -w, h}, 0);      // +x
+  quad({-w, -w, -h}, {-w, -w, h}, {-w, w, h}, {-w, w, -h}, 0);  // −x
+  quad({-w, w, -h}, {-w, w, h}, {w, w, h}, {w, w, -h}, 0);      // +y
+  quad({-w, -w, -h}, {w, -w, -h}, {w, -w, h}, {-w, -w, h}, 0);  // −y
+  // The emitter below, facing the slab (+z).
+  quad({-4, -4, -3}, {4, -4, -3}, {4, 4, -3}, {-4, 4, -3}, 1);
+  // Looking straight down at a spot 1e-3 wide: the rays' angles (< 1e-4 rad) change F and the
+  // path length by parts in 1e-8, far below the test's resolution.
+  scene.camera = {{0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 0.005f};
+  scene.settings.width = scene.settings.height = 4;
+  c.settings = test::presetSettings(scene, "mis");
+  c.settings.maxDepth = SlabCase::kMaxDepth;
+  return c;
+}
+
+// The closed form above; `exitDistance` > 0 models a renderer that forgets to leave the medium on
+// the way out and also absorbs over the gap to the emitter.
+double slabRadiance(double sigma, double exitDistance = 0) {
+  const double f = fresnelDielectric(1.0f, SlabCase::kIor),
+               tau = std::exp(-sigma * SlabCase::kThickness);
+  double sum = 0;
+  for (int k = 0; 2 + 2 * k <= SlabCase::kMaxDepth; ++k)
+    sum += (1 - f) * (1 - f) * std::pow(f, 2 * k) * std::pow(tau, 2 * k + 1);
+  return sum * std::exp(-sigma * exitDistance);
+}
+
+TEST(Volume, AbsorbingSlabMatchesBeerLambertWithItsInternalReflections) {
+  const Color sigma(0.5f, 1.0f, 2.0f);
+  const SlabCase c = absorbingSlab(sigma);
+  const test::Rendered r = test::renderScene(c.scene, c.settings, 20000);
+  const double z = test::zThreshold(kAlpha, 2 * 3);
+  for (int channel = 0; channel < 3; ++channel) {
+    const test::Estimate e = test::imageMean(r.film, channel);
+    const double se = std::sqrt(e.variance), expected = slabRadiance(sigma[channel]);
+    EXPECT_GT(se, 0.0);
+    EXPECT_NEAR(e.mean, expected, z * se) << "channel " << channel;
+    // The test tells the rule apart from a medium that is never left: over the 2.5 to the
+    // emitter it would absorb too.
+    EXPECT_GT(std::fabs(e.mean - slabRadiance(sigma[channel], 2.5)), z * se) << channel;
+  }
+}
+}  // namespace
+}  // namespace strata

@@ -46,12 +46,31 @@ const std::array<MetallicRoughnessCase, 4> kMetallicRoughness{{
     {"half_metal", {0.5f, 0.7f, 0.9f}, 0.5f, 0.5f},
 }};
 
+// Rough dielectric cases: narrow and wide lobes, glass, water and diamond, from outside and from
+// inside (where, past the critical angle of the macrosurface, only some microfacets refract).
+struct RoughDielectricCase {
+  const char* name;
+  float alpha, ior, thetaDeg;
+  bool entering;
+};
+const std::array<RoughDielectricCase, 8> kRoughDielectric{{
+    {"narrow_glass_30", 0.05f, 1.5f, 30, true},
+    {"glass_60", 0.3f, 1.5f, 60, true},
+    {"wide_glass_0", 0.7f, 1.5f, 0, true},
+    {"diamond_grazing", 1.0f, 2.4f, 85, true},
+    {"inside_glass_20", 0.1f, 1.5f, 20, false},
+    {"inside_glass_past_critical_50", 0.3f, 1.5f, 50, false},
+    {"inside_water_80", 0.5f, 1.33f, 80, false},
+    {"inside_near_1_10", 0.2f, 1.05f, 10, false},
+}};
+
 // Šidák over the χ² cases of this file that must pass (diffuse, then the glossy BSDF and the
 // visible-normal sampler on the roughness × angle grid, then metallic-roughness on its cases ×
-// angles), so together they raise a false alarm 1 % of the time. The rejection tests must fail at
-// the same per-case level.
+// angles, then the rough dielectric's cases), so together they raise a false alarm 1 % of the
+// time. The rejection tests must fail at the same per-case level.
 constexpr int kChi2Cases = 1 + 2 * int(kRoughness.size() * kThetaDeg.size()) +
-                           int(kMetallicRoughness.size() * kThetaDeg.size());
+                           int(kMetallicRoughness.size() * kThetaDeg.size()) +
+                           int(kRoughDielectric.size()) + 1;  // + the specular-extension case
 const double kCaseAlpha = test::sidakAlpha(kAlpha, kChi2Cases);
 // Two computations of one float expression along different paths agree to a few ulps; 1e-4 leaves
 // room for the ≈10 roundings in each without hiding any modelling error.
@@ -888,6 +907,181 @@ TEST(Bsdf, DielectricFurnaceConservesEnergy) {
       EXPECT_NEAR(radiance.mean, f + (1 - f) / (eta * eta), z * radiance.standardError() + 1e-9)
           << (entering ? "entering" : "leaving") << " at " << thetaDeg;
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// glTF's KHR_materials_specular: the metallic-roughness kind with another dielectric F0 and F90
+
+MetallicRoughnessMaterial withSpecular(Color base, float metallic, float roughness, Color f0,
+                                       float f90) {
+  MetallicRoughnessMaterial k{base, metallic, roughness};
+  k.dielectricF0 = f0;
+  k.dielectricF90 = f90;
+  return k;
+}
+
+TEST(Bsdf, MetallicRoughnessWithSpecularColourSampleMatchesPdf) {
+  Material material;
+  material.kind = withSpecular({0.7f, 0.5f, 0.3f}, 0.25f, 0.4f, {0.3f, 0.1f, 0.02f}, 0.5f);
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(45);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo),
+                                         [&](const Vec3& wi) { return bsdf.pdf(wo, wi); });
+  RecordProperty("chi2", r.describe());
+  EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+}
+
+TEST(Bsdf, MetallicRoughnessWithSpecularExtremesStaysAtMostOne) {
+  // The bound's argument (metallic_roughness.h) holds for any F0, F90 in [0, 1]: ρ is at most
+  // 1 at the extremes — F0 = F90 = 1 (all specular), F0 = F90 = 0 (the Lambertian base alone,
+  // exactly 1), and the strongest colour glTF allows, F0 = 1 with F90 = 1 in one channel only.
+  struct Extreme {
+    Color f0;
+    float f90;
+  };
+  const std::array<Extreme, 3> extremes{{{Color(1.0f), 1}, {Color(0.0f), 0}, {{1, 0.04f, 0}, 1}}};
+  const int cases = int(extremes.size() * 2 * 3);
+  for (const Extreme& e : extremes)
+    for (float roughness : {0.05f, 0.5f})
+      for (float thetaDeg : {0.0f, 60.0f, 85.0f}) {
+        Material material;
+        material.kind = withSpecular(Color(1.0f), 0, roughness, e.f0, e.f90);
+        expectAlbedoAtMostOne(material, thetaDeg, cases, roughness >= 0.5f);
+      }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rough dielectric (Walter et al. 2007): χ² over the whole sphere, a twin without the refraction
+// Jacobian, reciprocity, the furnace
+
+Material roughDielectric(const RoughDielectricCase& c) {
+  Material m;
+  m.kind = RoughDielectricMaterial{c.alpha, c.ior, Color(1.0f)};
+  return m;
+}
+
+std::string roughDielectricCaseName(const testing::TestParamInfo<RoughDielectricCase>& info) {
+  return info.param.name;
+}
+
+class RoughDielectricChi2 : public testing::TestWithParam<RoughDielectricCase> {};
+
+TEST_P(RoughDielectricChi2, SampleMatchesPdf) {
+  const RoughDielectricCase c = GetParam();
+  const Material material = roughDielectric(c);
+  const Bsdf bsdf(material, c.entering);
+  const Vec3 wo = direction(c.thetaDeg);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo),
+                                         [&](const Vec3& wi) { return bsdf.pdf(wo, wi); });
+  RecordProperty("chi2", r.describe());
+  EXPECT_TRUE(r.passes(kCaseAlpha)) << r.describe();
+  // Samples whose microfacet sends them to the wrong side fail; the pdf covers the rest.
+  EXPECT_LE(r.pdfIntegral, 1.0 + 1e-3) << r.describe();
+  EXPECT_GT(r.pdfIntegral, 0.5) << r.describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Bsdf, RoughDielectricChi2, testing::ValuesIn(kRoughDielectric),
+                         roughDielectricCaseName);
+
+TEST(Bsdf, Chi2RejectsARoughDielectricPdfWithoutTheRefractionJacobian) {
+  // The wrong twin: the refracted direction's density taken as its microfacet's, (1 − F) D_wo(h),
+  // without dω_h/dω_i = |wi·h| / (wi·h + wo·h/η)² (Walter eq. 17). Reflection is left exact.
+  const RoughDielectricCase c{"twin", 0.3f, 1.5f, 30, true};
+  const Material material = roughDielectric(c);
+  const Bsdf bsdf(material, true);
+  const Vec3 wo = direction(c.thetaDeg);
+  const auto r = chi2WithNormalOnEquator(sampledDirectionWithLobe(bsdf, wo), [&](const Vec3& wi) {
+    const double exact = bsdf.pdf(wo, wi);
+    if (wi.z >= 0 || exact == 0) return exact;
+    const Vec3 h = -normalize(c.ior * wi + wo);
+    const double wih = dot(wi, h), woh = dot(wo, h), denominator = wih + woh / c.ior;
+    return exact * denominator * denominator / std::fabs(wih);
+  });
+  EXPECT_FALSE(r.passes(kCaseAlpha)) << r.describe();
+}
+
+TEST(Bsdf, RoughDielectricIsReciprocal) {
+  // Reflection: f(wo, wi) = f(wi, wo). Refraction in radiance units (f carries 1/η²): seen from
+  // the other side, f(wi, wo) = η² f(wo, wi) (Veach 1997, eq. 5.14). The other side's frame is
+  // this one with z flipped (a mirror image; the BSDF is isotropic).
+  const auto flip = [](const Vec3& w) { return Vec3(w.x, w.y, -w.z); };
+  RandomStream random(37, 0, 0);
+  int refractions = 0, reflections = 0;
+  for (const RoughDielectricCase& c : kRoughDielectric) {
+    const RoughDielectricMaterial kind{c.alpha, c.ior, Color(1.0f)};
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 wo = direction(80 * random.get1D(), 2 * M_PI * random.get1D());
+      const std::optional<BsdfSample> s =
+          kind.sample(wo, random.get2D(), random.get1D(), c.entering);
+      if (!s || std::fabs(s->wi.z) < 0.17f) continue;  // θi ≤ 80°, as wo, away from grazing
+      const Color f = kind.eval(wo, s->wi, c.entering);
+      if (s->wi.z > 0) {
+        ++reflections;
+        EXPECT_TRUE(relativelyClose(kind.eval(s->wi, wo, c.entering).x, f.x, kRoundingTolerance))
+            << c.name;
+      } else {
+        ++refractions;
+        const float eta = c.entering ? c.ior : 1 / c.ior;
+        // The half vector is the normalised sum η wi + wo: where η is near 1 the sum is short and
+        // its rounding is amplified by (η + 1) / |η wi + wo| (20× at η = 1.05, θ = 10°).
+        const float amplification = std::max(1.0f, (eta + 1) / length(eta * s->wi + wo));
+        EXPECT_TRUE(relativelyClose(kind.eval(flip(s->wi), flip(wo), !c.entering).x,
+                                    eta * eta * f.x, kRoundingTolerance * amplification))
+            << c.name << " wo " << wo.z << " wi " << s->wi.z;
+      }
+    }
+  }
+  EXPECT_GT(reflections, 1000);
+  EXPECT_GT(refractions, 1000);
+}
+
+// The furnace: all light reflected or refracted, counted as flux (a refracted weight × η² undoes
+// the radiance compression), is at most 1 — single scattering loses what bounces between
+// microfacets. Where the lobes are wide the sampled estimate is compared with one that draws wi
+// uniformly over the sphere and uses neither sample() nor pdf(): agreement says the weights are
+// unbiased. The measured loss is recorded (README, issue 21).
+TEST(Bsdf, RoughDielectricFurnaceIsAtMostOne) {
+  constexpr std::array<float, 4> alphas{0.01f, 0.1f, 0.5f, 1.0f};
+  constexpr std::array<float, 3> thetas{0, 45, 80};
+  const double z = test::zThreshold(kAlpha, int(2 * 2 * alphas.size() * thetas.size()));
+  for (bool entering : {true, false})
+    for (float alpha : alphas)
+      for (float thetaDeg : thetas) {
+        const float ior = 1.5f, eta = entering ? ior : 1 / ior;
+        const RoughDielectricMaterial kind{alpha, ior, Color(1.0f)};
+        const Vec3 wo = direction(thetaDeg);
+        MeanEstimate sampled, uniform;
+        for (int k = 0; k < 100'000; ++k) {
+          RandomStream sampler(41, 0, k);
+          const Point2 uSample = sampler.get2D();
+          const std::optional<BsdfSample> s = kind.sample(wo, uSample, sampler.get1D(), entering);
+          sampled.add(!s ? 0.0 : s->wi.z < 0 ? s->weight.x * eta * eta : s->weight.x);
+          const Point2 u = sampler.get2D();
+          const double cz = 1 - 2 * u.x, r = std::sqrt(std::max(0.0, 1 - cz * cz));
+          const Vec3 wi(float(r * std::cos(2 * M_PI * u.y)), float(r * std::sin(2 * M_PI * u.y)),
+                        float(cz));
+          const double flux = wi.z < 0 ? eta * eta : 1;
+          uniform.add(kind.eval(wo, wi, entering).x * std::fabs(wi.z) * 4 * M_PI * flux);
+        }
+        const std::string where = std::string(entering ? "outside" : "inside") + " α " +
+                                  std::to_string(alpha) + " θ " + std::to_string(thetaDeg);
+        RecordProperty("albedo " + where, std::to_string(sampled.mean));
+        EXPECT_LE(sampled.mean, 1 + z * sampled.standardError()) << where;
+        if (alpha >= 0.5f)
+          EXPECT_NEAR(sampled.mean, uniform.mean,
+                      z * std::hypot(sampled.standardError(), uniform.standardError()))
+              << where;
+      }
+}
+
+TEST(Bsdf, RoughDielectricTintScalesOnlyTheRefraction) {
+  const Color tint(0.2f, 0.5f, 0.9f);
+  const RoughDielectricMaterial white{0.3f, 1.5f, Color(1.0f)}, tinted{0.3f, 1.5f, tint};
+  const Vec3 wo = direction(30), reflected = direction(40, 1 + M_PI),
+             refracted = -direction(20, 1 + M_PI);
+  EXPECT_EQ(tinted.eval(wo, reflected, true), white.eval(wo, reflected, true));
+  EXPECT_EQ(tinted.eval(wo, refracted, true), white.eval(wo, refracted, true) * tint);
+  EXPECT_EQ(tinted.pdf(wo, refracted, true), white.pdf(wo, refracted, true));
 }
 
 }  // namespace

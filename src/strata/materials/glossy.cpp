@@ -4,17 +4,13 @@
 #include <cmath>
 
 namespace strata {
-namespace {
-
 // |cos θ| (1 + 2Λ(w)) for GGX, where Λ(w) = (√(1 + α² tan²θ) − 1) / 2 (Heitz 2014,
 // "Understanding the Masking-Shadowing Function", eq. 72). Expressed without tan θ, so it stays
 // finite at the horizon; every Smith term below is a ratio of these roots and the cosines, which
 // removes the 1/cos θ singularities instead of cancelling them numerically.
-float smithRoot(const Vec3& w, float alpha) {
+float ggxSmithRoot(const Vec3& w, float alpha) {
   return std::sqrt(alpha * alpha * (w.x * w.x + w.y * w.y) + w.z * w.z);
 }
-
-}  // namespace
 
 Color GlossyMaterial::eval(const Vec3& wo, const Vec3& wi, bool) const {
   if (wo.z <= 0 || wi.z <= 0) return Color(0.0f);
@@ -22,7 +18,8 @@ Color GlossyMaterial::eval(const Vec3& wo, const Vec3& wi, bool) const {
   // (Heitz 2014, eq. 99) = 2 cos θo cos θi / (root_o cos θi + root_i cos θo): the cosines cancel.
   const float alpha = std::max(roughness, kMinGgxAlpha);
   const Vec3 m = normalize(wo + wi);
-  const float denominator = 2.0f * (smithRoot(wo, alpha) * wi.z + smithRoot(wi, alpha) * wo.z);
+  const float denominator =
+      2.0f * (ggxSmithRoot(wo, alpha) * wi.z + ggxSmithRoot(wi, alpha) * wo.z);
   return reflectance * (ggxD(m, alpha) / denominator);
 }
 
@@ -31,7 +28,7 @@ float GlossyMaterial::pdf(const Vec3& wo, const Vec3& wi, bool) const {
   // Visible normals mapped through the reflection Jacobian dω_m/dω_i = 1 / (4 wo·m):
   // D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cos θo) = D(m) / (2 (cos θo + root_o)).
   const float alpha = std::max(roughness, kMinGgxAlpha);
-  return ggxD(normalize(wo + wi), alpha) / (2.0f * (wo.z + smithRoot(wo, alpha)));
+  return ggxD(normalize(wo + wi), alpha) / (2.0f * (wo.z + ggxSmithRoot(wo, alpha)));
 }
 
 std::optional<BsdfSample> GlossyMaterial::sample(const Vec3& wo, Point2 u, float, bool) const {
@@ -40,7 +37,7 @@ std::optional<BsdfSample> GlossyMaterial::sample(const Vec3& wo, Point2 u, float
   if (wi.z <= 0) return std::nullopt;
   // f cos θi / pdf = R G2 / G1(wo) = R cos θi (cos θo + root_o) / (root_o cos θi + root_i cos θo).
   // root_i ≥ cos θi bounds this by R, so it cannot blow up at grazing angles.
-  const float rootO = smithRoot(wo, alpha), rootI = smithRoot(wi, alpha);
+  const float rootO = ggxSmithRoot(wo, alpha), rootI = ggxSmithRoot(wi, alpha);
   const float g2OverG1 = wi.z * (wo.z + rootO) / (rootO * wi.z + rootI * wo.z);
   return BsdfSample{wi, reflectance * g2OverG1, pdf(wo, wi, false), false};
 }
@@ -58,7 +55,7 @@ float ggxD(const Vec3& m, float alpha) {
 // G1 = 1 / (1 + Λ(w)) = 2 cos θ / (cos θ + root); zero for directions below the macrosurface.
 float ggxSmithG1(const Vec3& w, float alpha) {
   if (w.z <= 0) return 0.0f;
-  return 2.0f * w.z / (w.z + smithRoot(w, alpha));
+  return 2.0f * w.z / (w.z + ggxSmithRoot(w, alpha));
 }
 
 // Heitz 2018, listing 1: stretch wo to the α = 1 configuration, where the visible microfacets

@@ -19,6 +19,8 @@ constexpr float kMinGgxAlpha = 1e-4f;
 // GGX distribution with isotropic α, in the local frame.
 float ggxD(const Vec3& m, float alpha);
 float ggxSmithG1(const Vec3& w, float alpha);
+// |cos θ| (1 + 2Λ(w)) = √(α² (x² + y²) + z²), from which every Smith term is a ratio (glossy.cpp).
+float ggxSmithRoot(const Vec3& w, float alpha);
 // Heitz 2018, "Sampling the GGX Distribution of Visible Normals": a microfacet normal m drawn with
 // density D_wo(m) = G1(wo) max(0, wo·m) D(m) / wo.z.
 Vec3 sampleGgxVisibleNormal(const Vec3& wo, float alpha, Point2 u);

@@ -2,7 +2,8 @@
 // material may emit: emission is the radiance leaving the front face (the side its
 // counter-clockwise winding faces; a sphere's outside), read by the area light it makes
 // (lights/light.h). Reflection is two-sided. The scattering functions are each kind's own
-// (diffuse.h, mirror.h, dielectric.h, glossy.h); bsdf.h dispatches to them.
+// (diffuse.h, mirror.h, dielectric.h, glossy.h, metallic_roughness.h, rough_dielectric.h); bsdf.h
+// dispatches to them.
 //
 // Adding a material kind: its header (parameters, read(), eval/pdf/sample — see scattering.h),
 // one entry in MaterialKind below, its test. The scene loader and the BSDF find it from here.
@@ -19,15 +20,25 @@
 #include "strata/materials/glossy.h"
 #include "strata/materials/metallic_roughness.h"
 #include "strata/materials/mirror.h"
+#include "strata/materials/rough_dielectric.h"
 
 namespace strata {
 
-using MaterialKind = std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial,
-                                  GlossyMaterial, MetallicRoughnessMaterial>;
+using MaterialKind =
+    std::variant<DiffuseMaterial, MirrorMaterial, DielectricMaterial, GlossyMaterial,
+                 MetallicRoughnessMaterial, RoughDielectricMaterial>;
 
 // KHR_texture_transform of one texture reference: uv' = T · R · S · uv with T the offset, R the
 // rotation by r (clockwise in uv: u' = cos r · u + sin r · v, v' = −sin r · u + cos r · v) and S
 // the scale, as the 2 × 3 matrix m: u' = m0 u + m1 v + m2, v' = m3 u + m4 v + m5.
+// Beer–Lambert: the fraction of radiance left after `distance` through a medium that absorbs
+// σ_a per unit length, exp(−σ_a d) per channel; a channel with σ_a = 0 keeps all of it (also
+// over an infinite distance, where the product σ_a d would be 0 · ∞).
+inline Color beerLambertTransmittance(const Color& absorption, float distance) {
+  auto channel = [&](float sigma) { return sigma > 0 ? std::exp(-sigma * distance) : 1.0f; };
+  return {channel(absorption.x), channel(absorption.y), channel(absorption.z)};
+}
+
 struct UvTransform {
   float m[6] = {1, 0, 0, 0, 1, 0};
   bool identity = true;
@@ -68,6 +79,11 @@ struct Material {
   MaterialKind kind = DiffuseMaterial{};
   Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
   MaterialTextures textures;
+  // The absorption coefficient σ_a (per unit length, per channel) of the medium behind the
+  // surface, inside the closed mesh it bounds (glTF's KHR_materials_volume); 0: none. A path that
+  // refracts in through the front face travels in it until it refracts out through a surface
+  // with a medium of its own (integrators/path_integrator.cpp; media do not nest).
+  Color absorption{0.0f};
 
   bool isEmissive() const { return !isBlack(emission); }
   bool isSpecular() const {

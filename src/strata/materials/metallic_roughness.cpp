@@ -7,12 +7,9 @@
 namespace strata {
 namespace {
 
-// glTF's dielectric: ior 1.5, F0 = ((ior − 1) / (ior + 1))².
-constexpr float kDielectricF0 = 0.04f;
-// The cosine-weighted hemispherical average of Schlick's F_d: 2∫₀¹ (1 − μ)⁵ μ dμ = 2 B(2, 6)
-// = 1/21, so F̄_d = F0 + (1 − F0)/21, and 1 − F̄_d is the fraction of the base's Lambertian
-// exitance that crosses the interface outwards.
-constexpr float kDiffuseExitTransmittance = (1 - kDielectricF0) * (1 - 1.0f / 21);
+// The cosine-weighted hemispherical average of Schlick's (1 − μ)⁵: 2∫₀¹ (1 − μ)⁵ μ dμ = 2 B(2, 6)
+// = 1/21, so F̄_d = F0 + (F90 − F0)/21.
+constexpr float kSchlickCosineMean = 1.0f / 21;
 // The smallest probability either lobe is chosen with while it has any weight (header).
 constexpr float kMinLobeProbability = 0.1f;
 
@@ -22,14 +19,20 @@ float schlickWeight(float cosTheta) {
   return m2 * m2 * m;
 }
 
-float dielectricTransmittance(float cosTheta) {
-  return (1 - kDielectricF0) * (1 - schlickWeight(cosTheta));
-}
-
 }  // namespace
 
-Color schlickFresnel(const Color& f0, float cosTheta) {
-  return f0 + (Color(1.0f) - f0) * schlickWeight(cosTheta);
+Color schlickFresnel(const Color& f0, float cosTheta, const Color& f90) {
+  return f0 + (f90 - f0) * schlickWeight(cosTheta);
+}
+
+// 1 − F_d(cos θ): the fraction that crosses the dielectric's interface into the base.
+Color MetallicRoughnessMaterial::dielectricTransmittance(float cosTheta) const {
+  return Color(1.0f) - schlickFresnel(dielectricF0, cosTheta, Color(dielectricF90));
+}
+
+// 1 − F̄_d: the fraction of the base's Lambertian exitance that crosses the interface outwards.
+Color MetallicRoughnessMaterial::diffuseExitTransmittance() const {
+  return Color(1.0f) - dielectricF0 - (Color(dielectricF90) - dielectricF0) * kSchlickCosineMean;
 }
 
 GlossyMaterial MetallicRoughnessMaterial::specularLobe() const {
@@ -37,14 +40,18 @@ GlossyMaterial MetallicRoughnessMaterial::specularLobe() const {
 }
 
 Color MetallicRoughnessMaterial::specularF0() const {
-  return (1 - metallic) * Color(kDielectricF0) + metallic * baseColor;
+  return (1 - metallic) * dielectricF0 + metallic * baseColor;
+}
+
+Color MetallicRoughnessMaterial::specularF90() const {
+  return Color((1 - metallic) * dielectricF90 + metallic);
 }
 
 float MetallicRoughnessMaterial::specularProbability(const Vec3& wo) const {
   const float d =
-      luminance(diffuseColor()) * dielectricTransmittance(wo.z) * kDiffuseExitTransmittance;
+      luminance(diffuseColor() * dielectricTransmittance(wo.z) * diffuseExitTransmittance());
   if (!(d > 0)) return 1.0f;
-  const float s = luminance(schlickFresnel(specularF0(), wo.z));
+  const float s = luminance(schlickFresnel(specularF0(), wo.z, specularF90()));
   return std::clamp(s / (s + d), kMinLobeProbability, 1 - kMinLobeProbability);
 }
 
@@ -57,8 +64,8 @@ Color MetallicRoughnessMaterial::eval(const Vec3& wo, const Vec3& wi, bool) cons
   if (wo.z <= 0 || wi.z <= 0) return Color(0.0f);
   const Vec3 h = normalize(wo + wi);
   const Color specular =
-      schlickFresnel(specularF0(), dot(wo, h)) * specularLobe().eval(wo, wi, true);
-  const float diffuse = kInvPi * dielectricTransmittance(wo.z) * dielectricTransmittance(wi.z);
+      schlickFresnel(specularF0(), dot(wo, h), specularF90()) * specularLobe().eval(wo, wi, true);
+  const Color diffuse = kInvPi * dielectricTransmittance(wo.z) * dielectricTransmittance(wi.z);
   return specular + diffuseColor() * diffuse;
 }
 

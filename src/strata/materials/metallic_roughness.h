@@ -4,12 +4,18 @@
 //   base_color [r, g, b] in [0, 1]
 //   metallic in [0, 1]
 //   roughness in [0, 1]: glTF's perceptual roughness; GGX α = roughness² (at least kMinGgxAlpha)
+// and, from glTF only (KHR_materials_ior, KHR_materials_specular), the dielectric's Fresnel
+//   dielectricF0 [r, g, b] in [0, 1]: min(((ior − 1)/(ior + 1))² specularColor, 1) specular
+//     (0.04 by default: ior 1.5, specular 1, white)
+//   dielectricF90 in [0, 1]: specularFactor (1 by default)
+// F_d = F0 + (F90 − F0)(1 − cos)⁵ per channel; every use of F_d below is with these (the
+// constants quoted are for the defaults).
 //
 // f(wo, wi) = F(wo·h) f_ggx + (1 − metallic) base / π · (1 − F_d(cos θo)) (1 − F_d(cos θi))
 // - f_ggx = D G2 / (4 cos θo cos θi): the glossy kind's lobe with R = 1 (GGX D of Walter et al.
 //   2007, the height-correlated Smith G2 of Heitz 2014, visible-normal sampling of Heitz 2018).
 // - F: Schlick 1994, F0 + (1 − F0)(1 − cos)⁵ with F0 = mix(0.04, base, metallic); F_d: the same
-//   with the dielectric's F0 = ((1.5 − 1) / (1.5 + 1))² = 0.04. glTF's material is
+//   with the dielectric's F0 = ((1.5 − 1) / (1.5 + 1))² = 0.04 and F90 = 1. glTF's material is
 //   mix(dielectric_brdf, metal_brdf, metallic), and Schlick is linear in F0, so the two specular
 //   terms (1 − m) F_d f_ggx + m F_base f_ggx are exactly the one F f_ggx above.
 //
@@ -23,7 +29,7 @@
 // internal reflections dropped, like the coupled diffuse terms of Shirley et al. 1997 and
 // Ashikhmin & Shirley 2000 without their renormalising constants. It is reciprocal (symmetric in
 // wo and wi), and its albedo is closed-form: (1 − F_d(cos θo)) (1 − F̄_d), where
-// F̄_d = 2∫₀¹ F_d(μ) μ dμ = F0 + (1 − F0)/21.
+// F̄_d = 2∫₀¹ F_d(μ) μ dμ = F0 + (F90 − F0)/21.
 //
 // Why ρ ≤ 1 everywhere. ρ is linear in metallic (a mix of two BRDFs) and, per channel, in the
 // base colour; bilinear, it peaks at a corner of the parameter square. The metal corners reflect
@@ -55,8 +61,8 @@
 
 namespace strata {
 
-// Schlick 1994: F0 + (1 − F0)(1 − cos θ)⁵, cos θ clamped to [0, 1].
-Color schlickFresnel(const Color& f0, float cosTheta);
+// Schlick 1994: F0 + (F90 − F0)(1 − cos θ)⁵, cos θ clamped to [0, 1].
+Color schlickFresnel(const Color& f0, float cosTheta, const Color& f90 = Color(1.0f));
 
 struct MetallicRoughnessMaterial {
   static constexpr std::string_view kName = "metallic_roughness";
@@ -69,6 +75,8 @@ struct MetallicRoughnessMaterial {
   Color baseColor{1.0f};
   float metallic = 1;
   float roughness = 1;  // perceptual: α = roughness²
+  Color dielectricF0{0.04f};
+  float dielectricF90 = 1;
 
   void applyTextures(const TextureValues& t) {
     baseColor = baseColor * t.baseColor;
@@ -86,6 +94,9 @@ struct MetallicRoughnessMaterial {
   // The specular lobe without its Fresnel factor: R = 1, α = max(roughness², kMinGgxAlpha).
   GlossyMaterial specularLobe() const;
   Color specularF0() const;
+  Color specularF90() const;
+  Color dielectricTransmittance(float cosTheta) const;
+  Color diffuseExitTransmittance() const;
   Color diffuseColor() const { return (1 - metallic) * baseColor; }
   // p_s, the probability that sample() draws from the specular lobe; depends on wo only through
   // cos θo = wo.z.

@@ -52,8 +52,9 @@ bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, 
 
 // glTF extensions strata reads; a file that requires another cannot be rendered as meant.
 constexpr const char* kSupportedExtensions[] = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-    "KHR_materials_ior",   "KHR_materials_specular",          "KHR_texture_transform"};
+    "KHR_lights_punctual",  "KHR_materials_emissive_strength", "KHR_materials_transmission",
+    "KHR_materials_ior",    "KHR_materials_specular",          "KHR_materials_volume",
+    "KHR_texture_transform"};
 // Node trees deeper than this are refused (the traversal recurses once per level).
 constexpr int kMaxNodeDepth = 256;
 
@@ -463,6 +464,87 @@ class GltfReader {
     return v;
   }
 
+  // KHR_materials_specular and KHR_materials_ior: the dielectric part's Fresnel,
+  // F0 = min(((ior − 1)/(ior + 1))² specularColorFactor, 1) specularFactor and F90 =
+  // specularFactor (the extension's dielectric_brdf). Its textures are not read (warned).
+  void specular(const tinygltf::ExtensionMap& ext, const std::string& extensions, double ior,
+                MetallicRoughnessMaterial& mr) {
+    const double f0 = ((ior - 1) / (ior + 1)) * ((ior - 1) / (ior + 1));
+    const std::string place = extensions + "KHR_materials_specular";
+    const auto it = ext.find("KHR_materials_specular");
+    std::array<double, 3> colour = {1, 1, 1};
+    double factor = 1;
+    if (it != ext.end()) {
+      const tinygltf::Value& v = it->second;
+      if (!v.IsObject()) fail(place, "must be an object");
+      if (v.Has("specularFactor")) {
+        if (!v.Get("specularFactor").IsNumber())
+          fail(place + ".specularFactor", "must be a number");
+        factor =
+            checked(v.Get("specularFactor").GetNumberAsDouble(), 0, 1, place + ".specularFactor");
+      }
+      if (v.Has("specularColorFactor")) {
+        const tinygltf::Value& c = v.Get("specularColorFactor");
+        if (!c.IsArray() || c.ArrayLen() != 3)
+          fail(place + ".specularColorFactor", "must be 3 numbers");
+        for (int k = 0; k < 3; ++k) {
+          if (!c.Get(k).IsNumber()) fail(place + ".specularColorFactor", "must be 3 numbers");
+          colour[size_t(k)] = checked(c.Get(k).GetNumberAsDouble(), 0, kMaxSceneValue,
+                                      place + ".specularColorFactor");
+        }
+      }
+      for (const char* texture : {"specularTexture", "specularColorTexture"})
+        if (v.Has(texture))
+          warn(place + ": " + texture + " ignored (its factor is used everywhere)");
+    }
+    auto channel = [&](size_t c) { return float(std::min(f0 * colour[c], 1.0) * factor); };
+    mr.dielectricF0 = Color(channel(0), channel(1), channel(2));
+    mr.dielectricF90 = float(factor);
+  }
+
+  // KHR_materials_volume (at `place`): the absorption coefficient of Beer–Lambert's law,
+  // σ_a = −ln(attenuationColor) / attenuationDistance per channel, for light travelling inside
+  // the mesh. The thickness is the mesh's own (a path tracer measures it along each ray), so
+  // thicknessFactor only says whether there is a volume: 0 is the extension's thin-walled case,
+  // no medium. attenuationDistance defaults to +∞ (nothing absorbed); zero, negative or non-finite
+  // distances are refused. An attenuationColor channel of 0 absorbs all (σ_a = FLT_MAX).
+  Color volumeAbsorption(const tinygltf::ExtensionMap& extensions, const std::string& place) {
+    const auto it = extensions.find("KHR_materials_volume");
+    if (it == extensions.end()) return Color(0.0f);
+    const tinygltf::Value& volume = it->second;
+    if (!volume.IsObject()) fail(place, "must be an object");
+    auto number = [&](const char* key, double fallback) {
+      if (!volume.Has(key)) return fallback;
+      if (!volume.Get(key).IsNumber()) fail(place + "." + key, "must be a number");
+      return volume.Get(key).GetNumberAsDouble();
+    };
+    const double thickness =
+        checked(number("thicknessFactor", 0), 0, kMaxSceneValue, place + ".thicknessFactor");
+    const bool hasDistance = volume.Has("attenuationDistance");
+    const double distance = number("attenuationDistance", 0);
+    if (hasDistance && !(distance > 0 && distance <= kMaxSceneValue))
+      fail(place + ".attenuationDistance",
+           "is " + std::to_string(distance) +
+               ": must be a positive distance (leave it out for no absorption)");
+    std::array<float, 3> colour = {1, 1, 1};
+    if (volume.Has("attenuationColor")) {
+      const tinygltf::Value& c = volume.Get("attenuationColor");
+      if (!c.IsArray() || c.ArrayLen() != 3) fail(place + ".attenuationColor", "must be 3 numbers");
+      for (int k = 0; k < 3; ++k) {
+        if (!c.Get(k).IsNumber()) fail(place + ".attenuationColor", "must be 3 numbers");
+        colour[size_t(k)] =
+            float(checked(c.Get(k).GetNumberAsDouble(), 0, 1, place + ".attenuationColor"));
+      }
+    }
+    if (volume.Has("thicknessTexture"))
+      warn(place + ": thicknessTexture ignored (the mesh's own thickness is used)");
+    if (thickness == 0 || !hasDistance) return Color(0.0f);
+    auto sigma = [&](float c) {
+      return c > 0 ? float(-std::log(double(c)) / distance) : std::numeric_limits<float>::max();
+    };
+    return {sigma(colour[0]), sigma(colour[1]), sigma(colour[2])};
+  }
+
   // glTF's default material (§3.9.6) for primitives without one: white, metallic 1, roughness 1.
   uint32_t materialFor(int index, const std::string& place) {
     if (index == -1)
@@ -496,23 +578,42 @@ class GltfReader {
         float(checked(pbr.metallicFactor, 0, 1, place + ".pbrMetallicRoughness.metallicFactor"));
     mr.roughness =
         float(checked(pbr.roughnessFactor, 0, 1, place + ".pbrMetallicRoughness.roughnessFactor"));
-    const double transmission =
-        extensionNumber(g.extensions, "KHR_materials_transmission", "transmissionFactor", 0);
-    if (transmission > 0) {
-      const double ior = extensionNumber(g.extensions, "KHR_materials_ior", "ior", 1.5);
-      m.kind =
-          DielectricMaterial{float(checked(ior, 1, 4, place + ".extensions.KHR_materials_ior"))};
+    const std::string extensions = place + ".extensions.";
+    const double ior = checked(extensionNumber(g.extensions, "KHR_materials_ior", "ior", 1.5), 1, 4,
+                               extensions + "KHR_materials_ior.ior");
+    const double transmission = checked(
+        extensionNumber(g.extensions, "KHR_materials_transmission", "transmissionFactor", 0), 0, 1,
+        extensions + "KHR_materials_transmission.transmissionFactor");
+    const Color absorption = volumeAbsorption(g.extensions, extensions + "KHR_materials_volume");
+    if (transmission > 0 && mr.metallic < 1) {
+      // KHR_materials_transmission replaces the dielectric's diffuse base by refraction, tinted by
+      // the base colour; a metal does not transmit. Roughness 0 (which no texture can raise) is
+      // smooth glass, and so is ior 1, where every microfacet passes light straight on.
+      if (mr.roughness == 0 || ior == 1)
+        m.kind = DielectricMaterial{float(ior), mr.baseColor};
+      else
+        m.kind = RoughDielectricMaterial{mr.roughness * mr.roughness, float(ior), mr.baseColor};
       if (transmission < 1)
         warn(place + ": transmissionFactor " + std::to_string(transmission) +
              " rendered as fully transmissive glass");
-    } else if (mr.metallic == 0 &&
-               extensionNumber(g.extensions, "KHR_materials_specular", "specularFactor", 1) == 0) {
+      if (mr.metallic > 0)
+        warn(place + ": metallicFactor " + std::to_string(mr.metallic) +
+             " of a transmissive material ignored (rendered as glass)");
+      if (auto it = g.extensions.find("KHR_materials_transmission");
+          it->second.Has("transmissionTexture"))
+        warn(place + ": transmissionTexture ignored (the factor is used everywhere)");
+      m.absorption = absorption;
+    } else {
+      specular(g.extensions, extensions, ior, mr);
       // A dielectric without its specular layer is exactly Lambertian (how strata's own diffuse
       // materials are written as glTF: scripts/make-gltf-scenes.py).
-      m.kind = DiffuseMaterial{mr.baseColor};
-    } else {
-      m.kind = mr;
+      if (mr.metallic == 0 && mr.dielectricF90 == 0)
+        m.kind = DiffuseMaterial{mr.baseColor};
+      else
+        m.kind = mr;
     }
+    if (!isBlack(absorption) && !m.as<DielectricMaterial>() && !m.as<RoughDielectricMaterial>())
+      warn(place + ": KHR_materials_volume ignored on a material that does not transmit");
     MaterialTextures& maps = m.textures;
     maps.alpha = float(base[3]);
     maps.baseColor = textureFor(pbr.baseColorTexture, true,

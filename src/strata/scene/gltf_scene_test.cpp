@@ -515,3 +515,78 @@ TEST(Gltf, TextureTransformOffsetsWhereTheTexelsLand) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// ---- Transmission, ior, volume, specular ------------------------------------------------------
+
+// One triangle drawn four times, each with a material of its own (scene materials follow the
+// order primitives first use them).
+std::string writeMaterialsGltf(const std::string& materials) {
+  const std::string dir = test::makeTempDir();
+  const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  test::writeFile(dir + "/tri.bin", std::string(reinterpret_cast<const char*>(tri), sizeof tri));
+  std::string primitives;
+  for (int m = 0; m < 4; ++m)
+    primitives += std::string(m ? ", " : "") + R"({"attributes": {"POSITION": 0}, "material": )" +
+                  std::to_string(m) + "}";
+  test::writeFile(dir + "/m.gltf", R"({
+ "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+ "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
+                    "KHR_materials_specular"],
+ "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [)" + primitives +
+                                       R"(]}],
+ "materials": [)" + materials + R"(],
+ "buffers": [{"uri": "tri.bin", "byteLength": 36}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]
+})");
+  return dir + "/m.gltf";
+}
+
+TEST(Gltf, TransmissionIorVolumeAndSpecularBecomeTheirMaterials) {
+  const Scene scene = loadSceneByPathOrName(writeMaterialsGltf(R"(
+  {"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.4, 1], "metallicFactor": 0,
+                            "roughnessFactor": 0.5},
+   "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1},
+                  "KHR_materials_ior": {"ior": 1.4},
+                  "KHR_materials_volume": {"thicknessFactor": 1, "attenuationDistance": 2,
+                                           "attenuationColor": [0.5, 0.25, 1]}}},
+  {"pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 1, 1], "metallicFactor": 0,
+                            "roughnessFactor": 0},
+   "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}},
+  {"pbrMetallicRoughness": {"metallicFactor": 0.25},
+   "extensions": {"KHR_materials_ior": {"ior": 2},
+                  "KHR_materials_specular": {"specularFactor": 0.5,
+                                             "specularColorFactor": [20, 1, 0.5]}}},
+  {"pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0.3},
+   "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1},
+                  "KHR_materials_volume": {"thicknessFactor": 0, "attenuationDistance": 1}}})"));
+  ASSERT_EQ(scene.materials.size(), 4u);
+  // Rough glass: α = roughness², tinted by the base colour; σ_a = −ln(colour) / distance.
+  const auto* frosted = scene.materials[0].as<RoughDielectricMaterial>();
+  ASSERT_TRUE(frosted);
+  EXPECT_FLOAT_EQ(frosted->roughness, 0.25f);
+  EXPECT_FLOAT_EQ(frosted->ior, 1.4f);
+  expectNear(frosted->tint, {0.8f, 0.6f, 0.4f});
+  expectNear(scene.materials[0].absorption,
+             {float(std::log(2.0) / 2), float(std::log(4.0) / 2), 0});
+  // Roughness 0: the smooth dielectric, tinted, at glTF's default ior.
+  const auto* clear = scene.materials[1].as<DielectricMaterial>();
+  ASSERT_TRUE(clear);
+  EXPECT_FLOAT_EQ(clear->ior, 1.5f);
+  expectNear(clear->tint, {0.5f, 1, 1});
+  // F0 = min(((ior − 1)/(ior + 1))² colour, 1) · factor = min(colour / 9, 1) / 2; F90 = factor.
+  const auto* specular = scene.materials[2].as<MetallicRoughnessMaterial>();
+  ASSERT_TRUE(specular);
+  expectNear(specular->dielectricF0, {0.5f, 1 / 18.0f, 1 / 36.0f});
+  EXPECT_FLOAT_EQ(specular->dielectricF90, 0.5f);
+  // thicknessFactor 0 is the thin-walled case: no medium.
+  ASSERT_TRUE(scene.materials[3].as<RoughDielectricMaterial>());
+  EXPECT_TRUE(isBlack(scene.materials[3].absorption));
+}
+
+}  // namespace
+}  // namespace strata
