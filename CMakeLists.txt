@@ -23,6 +23,7 @@ find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)  # gzip'd PLY meshes (scene/ply_mesh.cpp)
 find_library(STB_LIBRARY NAMES stb REQUIRED)  # Debian's libstb-dev ships the implementations
 
 # Built-in scenes: every file under scenes/ compiled into the binary.
@@ -72,7 +73,7 @@ set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_O
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-          CLI11::CLI11 fmt::fmt ${STB_LIBRARY})
+          CLI11::CLI11 fmt::fmt ${STB_LIBRARY} ZLIB::ZLIB)
 
 add_executable(strata src/strata/cli/main.cpp)
 target_link_libraries(strata PRIVATE strata_lib)

@@ -50,7 +50,8 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
       shutterOpen_(desc.shutterOpen),
       shutterLength_(desc.shutterClose - desc.shutterOpen),
       width_(width),
-      height_(height) {}
+      height_(height),
+      mirrored_(desc.mirrored) {}
 
 Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
   const float time = shutterOpen_ + sample.time * shutterLength_;
@@ -58,7 +59,7 @@ Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
   const Point2 u = sample.film;
   const float sx =
       (2.0f * (static_cast<float>(pixel.x) + u.x) / static_cast<float>(width_) - 1.0f) *
-      tanHalfFovY_ * aspect_;
+      tanHalfFovY_ * aspect_ * (mirrored_ ? -1.0f : 1.0f);
   const float sy =
       (1.0f - 2.0f * (static_cast<float>(pixel.y) + u.y) / static_cast<float>(height_)) *
       tanHalfFovY_;

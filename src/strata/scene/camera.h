@@ -1,18 +1,19 @@
 // Perspective camera, a pinhole or a thin lens. Convention (docs/scene-format.md): forward =
 // normalize(look_at − position), right = normalize(cross(forward, up)), image row 0 is the top,
-// fov_y is vertical. The thin lens (aperture radius A > 0) is a disk of radius A around the
-// position, perpendicular to forward, sampled by the concentric map (Shirley & Chiu 1997) from
-// the sample's lens dimensions; every ray through film point x passes through the point the
-// pinhole ray through x meets on the plane in focus (at focus_distance along forward), so that
-// plane is sharp and everything else is blurred by a disk of confusion.
+// fov_y is vertical; a mirrored camera (CameraDesc::mirrored) flips right. The thin lens (aperture
+// radius A > 0) is a disk of radius A around the position, perpendicular to forward, sampled by the
+// concentric map (Shirley & Chiu 1997) from the sample's lens dimensions; every ray through film
+// point x passes through the point the pinhole ray through x meets on the plane in focus (at
+// focus_distance along forward), so that plane is sharp and everything else is blurred by a disk of
+// confusion.
 //
 // Motion blur: a ray's time is open + u·(close − open) for the sample's time dimension u (the
 // shutter of scene.h). A moving camera (desc.end) interpolates position, look_at and up linearly
 // to that time and builds its frame there; the focus distance stays the one of time 0.
 #pragma once
 
-#include "strata/core/vec.h"
 #include "strata/core/ray.h"
+#include "strata/core/vec.h"
 #include "strata/samplers/sampler.h"  // CameraSample
 #include "strata/scene/scene.h"
 
@@ -45,6 +46,7 @@ class Camera {
   std::optional<CameraPose> startPose_, endPose_;  // set when the camera moves
   float tanHalfFovY_, aspect_, apertureRadius_, focusDistance_, shutterOpen_, shutterLength_;
   int width_, height_;
+  bool mirrored_;
 };
 
 }  // namespace strata

@@ -21,6 +21,7 @@
 #include "strata/scene/json_reader.h"
 #include "strata/scene/many_lights.h"
 #include "strata/scene/obj_mesh.h"
+#include "strata/scene/pbrt_scene.h"
 #include "strata/scene/printable.h"
 #include "strata/textures/texture.h"
 
@@ -424,8 +425,9 @@ class HashingFileSource : public FileSource {
 Scene loadScene(const FileSource& files, const std::string& path) {
   try {
     const HashingFileSource hashing(files);
-    Scene scene =
-        isGltfPath(path) ? loadGltfAsScene(hashing, path) : loadSceneUnchecked(hashing, path);
+    Scene scene = isGltfPath(path)   ? loadGltfAsScene(hashing, path)
+                  : isPbrtPath(path) ? loadPbrtScene(hashing, path)
+                                     : loadSceneUnchecked(hashing, path);
     scene.contentHash = hashing.hash;
     return scene;
   } catch (const InputError& e) {

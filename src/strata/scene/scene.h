@@ -42,6 +42,10 @@ struct CameraDesc {
   std::optional<CameraPose> end =
       std::nullopt;                         // the pose at time 1; none: the camera stands still
   float shutterOpen = 0, shutterClose = 1;  // 0 ≤ open ≤ close ≤ 1
+  // The image mirrored left to right: right = up × forward instead of forward × up. A pbrt-v4
+  // camera space is left-handed, and a file that does not flip it (pbrt-v4's `Scale -1 1 1`
+  // idiom) renders mirrored in pbrt (scene/pbrt_scene.h); scene files cannot set it.
+  bool mirrored = false;
 };
 
 // Storage for vectors whose blocks are each followed by kPadding readable (zeroed) bytes: Embree
