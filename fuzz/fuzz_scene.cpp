@@ -12,12 +12,14 @@
 //   ----
 //   newmtl red / Kd …                                                     → mesh.mtl
 //
-// Part 1 is scene.json (the file loaded). Part 2, when present, is served for mesh.obj and for
-// any other path ending in ".obj", ".gltf" or ".glb"; part 3 likewise for ".mtl", ".bin", ".png"
-// and ".hdr" (so the built-in scenes, whose meshes have other names, are seeds as they are, and
-// a glTF's buffer or image is part 3). Separators after the second belong to the
-// MTL. A file whose part is absent does not exist ("no such file"); a path ending in "/" or "."
-// is a directory. Seeds: scripts/fuzz-smoke.sh assembles them from scenes/ and tests/corpus*.
+// Part 1 is scene.json (the file loaded) — or, when the input begins with the line "pbrt", the rest
+// of that part is scene.pbrt, a pbrt-v4 file (scene/pbrt_scene.h), whose PLY meshes (".ply") and
+// included files (any other ".pbrt") are part 2. Part 2, when present, is served for mesh.obj and
+// for any other path ending in ".obj", ".gltf" or ".glb"; part 3 likewise for ".mtl", ".bin",
+// ".png" and ".hdr" (so the built-in scenes, whose meshes have other names, are seeds as they are,
+// and a glTF's buffer or image is part 3). Separators after the second belong to the MTL. A file
+// whose part is absent does not exist ("no such file"); a path ending in "/" or "." is a directory.
+// Seeds: scripts/fuzz-smoke.sh assembles them from scenes/ and tests/corpus*.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +45,7 @@ using strata::InputError;
 class MemoryFileSource : public strata::FileSource {
  public:
   std::string scene;
+  bool pbrt = false;
   std::optional<std::string> obj, mtl;
 
   std::string read(const std::string& path) const override {
@@ -53,8 +56,11 @@ class MemoryFileSource : public strata::FileSource {
       return normal.size() >= suffix.size() &&
              normal.compare(normal.size() - suffix.size(), suffix.size(), suffix) == 0;
     };
-    if (normal == "scene.json") return scene;
-    if ((endsWith(".obj") || endsWith(".gltf") || endsWith(".glb")) && obj) return *obj;
+    if (normal == (pbrt ? "scene.pbrt" : "scene.json")) return scene;
+    if ((endsWith(".obj") || endsWith(".gltf") || endsWith(".glb") || endsWith(".ply") ||
+         endsWith(".pbrt")) &&
+        obj)
+      return *obj;
     if ((endsWith(".mtl") || endsWith(".bin") || endsWith(".png") || endsWith(".hdr")) && mtl)
       return *mtl;
     throw InputError(path, "", "no such file");
@@ -78,6 +84,10 @@ MemoryFileSource split(std::string_view data) {
   parts.emplace_back(data.substr(start));
   MemoryFileSource files;
   files.scene = parts[0];
+  if (files.scene.starts_with("pbrt\n")) {
+    files.pbrt = true;
+    files.scene.erase(0, 5);
+  }
   if (parts.size() > 1) files.obj = parts[1];
   if (parts.size() > 2) files.mtl = parts[2];
   return files;
@@ -189,7 +199,7 @@ void checkMessage(const std::string& what) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const MemoryFileSource files = split(std::string_view(reinterpret_cast<const char*>(data), size));
   try {
-    const strata::Scene scene = strata::loadScene(files, "scene.json");
+    const strata::Scene scene = strata::loadScene(files, files.pbrt ? "scene.pbrt" : "scene.json");
     checkScene(scene);
   } catch (const InputError& e) {
     checkMessage(e.what());  // expected: bad input, reported as one line

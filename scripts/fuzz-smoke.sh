@@ -45,6 +45,22 @@ for dir in scenes/*/ tests/corpus/*/ tests/corpus-valid/*/; do
     fi
   } >"$seeds/seed-$(printf '%03d' "$n")"
 done
+# pbrt-v4 seeds: "pbrt", the scene.pbrt, "----", its first PLY (or included .pbrt).
+for dir in scenes/*/ tests/pbrt/*/ tests/corpus/*/ tests/corpus-valid/*/; do
+  scene="${dir}scene.pbrt"
+  [ -f "$scene" ] || continue
+  part=$(find "$dir" -maxdepth 1 -type f \( -name '*.ply' -o \( -name '*.pbrt' ! -name scene.pbrt \) \) |
+    LC_ALL=C sort | sed -n 1p)
+  n=$((n + 1))
+  {
+    printf 'pbrt\n'
+    cat "$scene"
+    if [ -n "$part" ]; then
+      printf '\n----\n'
+      cat "$part"
+    fi
+  } >"$seeds/seed-$(printf '%03d' "$n")"
+done
 echo "fuzz-smoke: $n seeds; fuzzing for $seconds s"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}

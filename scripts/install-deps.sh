@@ -13,6 +13,7 @@ packages=(
   libtinyobjloader-dev # OBJ/MTL meshes
   libtinygltf-dev      # glTF 2.0 scenes
   nlohmann-json3-dev   # scene files
+  zlib1g-dev           # gzip'd PLY meshes of pbrt-v4 scenes
   libcli11-dev         # command line
   libfmt-dev           # formatting
   libgtest-dev         # unit tests

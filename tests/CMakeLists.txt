@@ -8,7 +8,8 @@ file(GLOB_RECURSE STRATA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src
 add_executable(strata_tests ${STRATA_TEST_SOURCES} support/chi2.cpp support/stats.cpp support/render.cpp
                support/sky.cpp support/analytic_lights.cpp)
 target_include_directories(strata_tests PRIVATE "${CMAKE_SOURCE_DIR}")
-target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json
+                      ZLIB::ZLIB)  # ZLIB: the PLY test gzips its input
 target_compile_definitions(strata_tests PRIVATE
   STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_BINARY="$<TARGET_FILE:strata>")
 add_dependencies(strata_tests strata)

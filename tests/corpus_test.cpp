@@ -118,6 +118,11 @@ void expectRejected(const std::string& scenePath, const std::string& expected) {
   fs::remove_all(tmp);
 }
 
+// The file a case runs: its scene.pbrt when it has one (a pbrt-v4 case), else scene.json.
+std::string caseScene(const std::string& dir) {
+  return fs::exists(dir + "/scene.pbrt") ? dir + "/scene.pbrt" : dir + "/scene.json";
+}
+
 class Corpus : public testing::TestWithParam<std::string> {};
 
 TEST_P(Corpus, ExitsWithCode2AndOneLineNamingTheFileAndThePlace) {
@@ -127,7 +132,7 @@ TEST_P(Corpus, ExitsWithCode2AndOneLineNamingTheFileAndThePlace) {
   // The expect line begins with the offending file relative to the case folder; strata names
   // it by its path, which here is the folder's path followed by that.
   const std::vector<std::string> before = entries(dir);
-  expectRejected(dir + "/scene.json", dir + "/" + expected);
+  expectRejected(caseScene(dir), dir + "/" + expected);
   EXPECT_EQ(entries(dir), before) << "the case folder changed";
 }
 
@@ -140,7 +145,7 @@ TEST_P(CorpusValid, RendersWithExitCode0) {
   const std::string expected = expectation(dir);  // a warning it must print, if any
   const std::string tmp = test::makeTempDir();
   // Not --quiet: the skipped-triangle warning is only printed without it.
-  const CliResult r = run({"render", dir + "/scene.json", "-o", tmp + "/out.exr"});
+  const CliResult r = run({"render", caseScene(dir), "-o", tmp + "/out.exr"});
   EXPECT_EQ(r.code, kExitOk) << "stderr: " << r.err;
   if (expected.empty())
     EXPECT_EQ(r.err.find("strata:"), std::string::npos) << "stderr: " << r.err;

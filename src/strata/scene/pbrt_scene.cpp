@@ -162,6 +162,13 @@ class PbrtParams {
   std::vector<PbrtParam> list_;
 };
 
+// Every radiance, intensity and irradiance stays within ±kMaxSceneValue (scale × power × colour
+// could overflow a float; a NaN can only be 0 × ∞, a channel of colour 0).
+Color bounded(const Color& c) {
+  auto one = [](float x) { return std::isnan(x) ? 0.0f : std::min(x, float(kMaxSceneValue)); };
+  return {one(c.x), one(c.y), one(c.z)};
+}
+
 // A named spectrum texture, reduced to what a strata material can take: a constant colour times
 // an optional image (Scene::textures) with its uv transform.
 struct ColorTexture {
@@ -1009,7 +1016,7 @@ class PbrtImporter {
       if (type == "point") {
         e.kind = PunctualEmitter::Kind::Point;
         // pbrt-v4: power Φ sets the intensity to Φ / 4π (times the spectrum's colour).
-        e.intensity = power > 0 ? I * (power / (4 * kPi)) : I;
+        e.intensity = bounded(power > 0 ? I * (power / (4 * kPi)) : I);
         scene_.lights.push_back(PointLightDesc{{e}});
         return;
       }
@@ -1033,10 +1040,11 @@ class PbrtImporter {
         // pbrt-v4's SpotLight::Create: k_e = 2π ((1 − cos start) + (cos start − cos end) / 2).
         const float cosEnd = std::cos(e.outerConeRadians), cosStart = std::cos(e.innerConeRadians);
         const float ke = 2 * kPi * ((1 - cosStart) + (cosStart - cosEnd) / 2);
-        e.intensity = I * (power / ke);
+        e.intensity = ke > 0 ? bounded(I * (power / ke)) : Color(float(kMaxSceneValue));
       } else {
         e.intensity = I;
       }
+      e.intensity = bounded(e.intensity);
       scene_.lights.push_back(SpotLightDesc{{e}});
       return;
     }
@@ -1049,7 +1057,7 @@ class PbrtImporter {
       PunctualEmitter e;
       e.kind = PunctualEmitter::Kind::Directional;
       e.direction = normalize(d);
-      e.intensity = illuminance > 0 ? L * illuminance : L;
+      e.intensity = bounded(illuminance > 0 ? L * illuminance : L);
       scene_.lights.push_back(DirectionalLightDesc{{e}});
       return;
     }
@@ -1065,7 +1073,7 @@ class PbrtImporter {
         warn("portal", tokenFile_, directivePlace_,
              "infinite light portals are not read (ignored)");
       p.find("portal");
-      EnvironmentDesc sky(L);
+      EnvironmentDesc sky(bounded(L));
       scene_.lights.push_back(sky);
       return;
     }
@@ -1105,7 +1113,7 @@ class PbrtImporter {
     Color L = a.L * a.scale;
     // pbrt-v4's DiffuseAreaLight::Create: power Φ sets L to Φ / (π · area · sides).
     if (a.power > 0 && area > 0) L = L * float(a.power / (kPi * area * (a.twoSided ? 2 : 1)));
-    return min(L, Color(float(kMaxSceneValue)));
+    return bounded(L);
   }
 
   // A shape's mesh in object space, as spans of what its reader holds (a PLY file's vertices are
