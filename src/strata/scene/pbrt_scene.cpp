@@ -17,6 +17,7 @@
 #include "strata/samplers/registry.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
+#include "strata/scene/pbrt_sky.h"
 #include "strata/scene/pbrt_spectrum.h"
 #include "strata/scene/pbrt_tokenizer.h"
 #include "strata/scene/pbrt_transform.h"
@@ -1062,17 +1063,16 @@ class PbrtImporter {
       return;
     }
     if (type == "infinite") {
-      if (p.has("filename"))
-        fail(t, "LightSource \"infinite\": image maps are not read yet (give a constant \"L\")");
+      if (p.has("portal"))
+        warn("portal", tokenFile_, directivePlace_,
+             "infinite light portals are not read (ignored)");
+      p.find("portal");
+      if (p.has("filename")) return imageSky(t, p, scale);
       Color L = color(p, "L", Color(1.0f), ColorUse::Emission) * scale;
       // pbrt-v4: illuminance E sets the constant sky to E / π (the illuminance it gives an
       // unoccluded upward surface).
       const float illuminance = float(p.number("illuminance", -1, -1, kMaxSceneValue));
       if (illuminance > 0) L = L * (illuminance / kPi);
-      if (p.has("portal"))
-        warn("portal", tokenFile_, directivePlace_,
-             "infinite light portals are not read (ignored)");
-      p.find("portal");
       EnvironmentDesc sky(bounded(L));
       scene_.lights.push_back(sky);
       return;
@@ -1081,6 +1081,39 @@ class PbrtImporter {
                 "\": not supported (strata reads point, spot, distant and "
                 "infinite lights; goniometric and projection lights are "
                 "refused)");
+  }
+
+  // An infinite light's image map (scene/pbrt_sky.h), its scale baked into the texels.
+  void imageSky(const PbrtToken& t, const PbrtParams& p, float scale) {
+    const std::string path = resolveRelative(mainPath_, *p.string("filename"));
+    std::string bytes;
+    try {
+      bytes = files_.read(path);
+    } catch (const InputError& e) {
+      fail(t, std::string("LightSource \"infinite\": cannot read the map: ") + e.what());
+    }
+    const TextureImage source = decodeSceneTexture(
+        std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()), path, true,
+        false, texels_);
+    if (source.width != source.height)
+      warn("latlong", tokenFile_, directivePlace_,
+           "LightSource \"infinite\": a map that is not square is read as pbrt-v3's lat-long "
+           "map (pbrt-v4's are square equal-area maps)");
+    if (p.has("illuminance"))
+      warn("illuminance-map", tokenFile_, directivePlace_,
+           "LightSource \"infinite\": \"illuminance\" of an image map is not read (ignored)");
+    p.find("illuminance");
+    if (p.has("L"))
+      warn("L-map", tokenFile_, directivePlace_,
+           "LightSource \"infinite\": \"L\" beside a map is not read (pbrt-v4 refuses both)");
+    p.find("L");
+    TextureImage sky = pbrtSkyToEquirectangular(source, state_.ctm);
+    for (Rgba& texel : sky.texels) texel.rgb = bounded(texel.rgb * scale);
+    EnvironmentDesc desc(Color(1.0f));
+    // u repeats around the sphere; v stops at the poles (as EnvironmentDesc::read makes maps).
+    desc.map = std::make_shared<const Texture>(std::move(sky), TextureWrap::Repeat,
+                                               TextureWrap::ClampToEdge);
+    scene_.lights.push_back(desc);
   }
 
   // ---- Shapes -----------------------------------------------------------------------------------
