@@ -1329,6 +1329,15 @@ class PbrtImporter {
     TriangleMesh& mesh = scene_.mesh;
     const uint32_t base = uint32_t(mesh.positions.size());
     const uint32_t normalBase = uint32_t(mesh.normals.size()), uvBase = uint32_t(mesh.uvs.size());
+    // Reserved up front: a large PLY otherwise spends most of its load in regrowing copies.
+    const size_t triangleCount = local.triangles.size() + 2 * local.quads.size();
+    mesh.positions.reserve(base + local.positions.size());
+    mesh.normals.reserve(normalBase + local.normals.size());
+    mesh.uvs.reserve(uvBase + local.uvs.size());
+    mesh.triangles.reserve(mesh.size() + triangleCount);
+    mesh.materialIds.reserve(mesh.size() + triangleCount);
+    if (!local.normals.empty()) mesh.normalIndices.reserve(mesh.size() + triangleCount);
+    if (!local.uvs.empty()) mesh.uvIndices.reserve(mesh.size() + triangleCount);
     for (const Vec3& p : local.positions) mesh.positions.push_back(m.point(p));
     for (const Vec3& n : local.normals) {
       const Vec3 w = m.normal(n);
