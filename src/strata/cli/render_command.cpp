@@ -196,6 +196,11 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
   j["rays_per_second"] = stats.rays / stats.seconds;
   j["skipped_degenerate_triangles"] = scene.skippedDegenerateTriangles;
   j["dropped_samples"] = stats.droppedSamples;
+  if (settings.guiding) {
+    j["guiding_training_seconds"] = stats.guidingTrainingSeconds;
+    j["guide_bytes"] = stats.guideBytes;
+    j["guide_leaves"] = stats.guideLeaves;
+  }
   writeFileAtomically(path, j.dump(2) + "\n");
 }
 

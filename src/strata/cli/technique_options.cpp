@@ -94,6 +94,11 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
       "Russian roulette: unbiased throughput-based termination after 3 bounces (default: the "
       "preset's: off for reference, on for the others)");
   app->add_flag("--no-rr", t.noRussianRoulette, "no Russian roulette")->excludes(rr);
+  CLI::Option* guiding = app->add_flag(
+      "--guiding", t.guiding,
+      "path guiding: directions mixed half and half with an SD-tree (Mueller et al. 2017) "
+      "learned in the first 5 passes (31 spp), which count in the image; default off");
+  app->add_flag("--no-guiding", t.noGuiding, "no path guiding (the default)")->excludes(guiding);
 }
 
 Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
@@ -104,6 +109,8 @@ Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   if (t.noNee) s.nee = false;
   if (t.russianRoulette) s.russianRoulette = true;
   if (t.noRussianRoulette) s.russianRoulette = false;
+  if (t.guiding) s.guiding = true;
+  if (t.noGuiding) s.guiding = false;
   s.mis = t.mis.value_or(s.mis);
   s.lightSelect = t.lightSelect.value_or(s.lightSelect);
   s.risSource = t.risSource.value_or(s.risSource);
@@ -124,7 +131,8 @@ void warnIneffective(const Settings& s, const TechniqueArgs& t) {
       {"ris_weight", t.risWeight.has_value()},
       {"triangle_sampling", t.triangleSampling.has_value()},
       {"env_sampling", t.envSampling.has_value()},
-      {"rr", t.russianRoulette}};
+      {"rr", t.russianRoulette},
+      {"guiding", t.guiding}};
   for (const IneffectiveSetting& setting : ineffectiveSettings(s))
     for (const auto& [flag, wasGiven] : given)
       if (flag == setting.name && wasGiven) {

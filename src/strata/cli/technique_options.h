@@ -20,6 +20,7 @@ struct TechniqueArgs {
   std::optional<RisWeight> risWeight;
   bool russianRoulette = false, noRussianRoulette = false;
   bool nee = false, noNee = false;
+  bool guiding = false, noGuiding = false;
   std::optional<MisMode> mis;
   std::optional<DirectionSampling> directions;
   std::optional<TriangleSampling> triangleSampling;

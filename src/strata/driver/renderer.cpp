@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "strata/core/hash.h"
+#include "strata/driver/guiding_training.h"
 #include "strata/integrators/path_integrator.h"
 
 namespace strata {
@@ -92,7 +94,7 @@ AnySampler makeSampler(const Settings& s, uint32_t replicate) {
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
                    RenderProgress* progress, uint32_t replicate) {
   const Settings& settings = scene.settings();
-  const PathIntegrator integrator(scene);
+  PathIntegrator integrator(scene);
   const AnySampler sampler = makeSampler(settings, replicate);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -121,17 +123,26 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
   counters.firstDropped.pixels = uint64_t(width) * height;
   RenderStats stats;
   stats.threads = threads;
+  std::optional<GuidingTraining> guiding;
+  if (settings.guiding) {
+    guiding.emplace(scene);
+    arena.execute([&] { guiding->catchUp(film, integrator, sampler); });
+  }
   int done = static_cast<int>(film.minSamples());
   double secondsPerSpp = 0;  // the last full pass's, for sizing the next one to the budget
   for (int pass = 0; done < settings.spp && !stopRequested() && !budgetSpent; ++pass) {
     const double now = elapsed();
-    const int samples =
-        budget > 0 ? plannedSamplesInPass(pass, done, settings.spp, options.maxSamplesPerPass,
-                                          budget - now, secondsPerSpp)
-                   : samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
+    int samples = budget > 0
+                      ? plannedSamplesInPass(pass, done, settings.spp, options.maxSamplesPerPass,
+                                             budget - now, secondsPerSpp)
+                      : samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
     if (samples == 0) {
       budgetSpent = true;
       break;
+    }
+    if (guiding) {
+      samples = guiding->capSamples(done, samples);
+      guiding->prepare(integrator, done);
     }
     stats.lastPassStartSeconds = now;
     const uint64_t target = uint64_t(done) + uint64_t(samples);
@@ -147,6 +158,7 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
     secondsPerSpp = (elapsed() - now) / samples;
     done = static_cast<int>(film.minSamples());
     if (progress) progress->sppDone = done;
+    if (guiding) guiding->afterPass(done, elapsed());
     if (options.afterPass) options.afterPass(film);
   }
   stats.interrupted = stopRequested() && done < settings.spp;
@@ -161,6 +173,11 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
     const uint64_t key = counters.firstDropped.key.load();
     stats.firstDroppedPixel = key % (uint64_t(width) * height);
     stats.firstDroppedSample = key / (uint64_t(width) * height);
+  }
+  if (guiding) {
+    stats.guidingTrainingSeconds = guiding->trainingSeconds();
+    stats.guideBytes = guiding->treeBytes();
+    stats.guideLeaves = guiding->treeLeaves();
   }
   stats.seconds = elapsed();
   return stats;

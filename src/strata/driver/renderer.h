@@ -54,6 +54,10 @@ struct RenderStats {
   bool budgetExhausted = false;  // stopped by the time budget before reaching spp
   uint64_t droppedSamples = 0;   // non-finite or negative radiance samples, never added to the film
   uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
+  // Path guiding (driver/guiding_training.h): seconds until training ended (0: it did not), and
+  // the SD-tree's memory and spatial leaves.
+  double guidingTrainingSeconds = 0;
+  size_t guideBytes = 0, guideLeaves = 0;
 };
 
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.

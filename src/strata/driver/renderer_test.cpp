@@ -181,5 +181,25 @@ TEST(Renderer, EverySamplerIsBitIdenticalForAnyThreadCount) {
   }
 }
 
+// Path guiding's trees are integer sums (guiding/sd_tree.h): a guided render past its training is
+// bit-identical for any thread count too — and differs from the unguided one (guiding acts).
+TEST(Renderer, GuidedImageIsBitIdenticalForAnyThreadCount) {
+  Scene scene = loadSceneByPathOrName("cornell-box");
+  scene.settings.width = 24;
+  scene.settings.height = 20;
+  Settings settings = test::presetSettings(scene, "mis");
+  settings.maxDepth = 8;
+  settings.guiding = true;
+  const auto one = test::renderScene(scene, settings, 40, 1, 3);
+  const auto two = test::renderScene(scene, settings, 40, 2, 3);
+  const auto three = test::renderScene(scene, settings, 40, 3, 3);
+  EXPECT_EQ(one.film.meanRgb(), two.film.meanRgb());
+  EXPECT_EQ(one.film.meanRgb(), three.film.meanRgb());
+  EXPECT_EQ(one.film.varianceOfMeanRgb(), three.film.varianceOfMeanRgb());
+  EXPECT_GT(one.stats.guideBytes, 0u);
+  settings.guiding = false;
+  EXPECT_NE(test::renderScene(scene, settings, 40, 2, 3).film.meanRgb(), one.film.meanRgb());
+}
+
 }  // namespace
 }  // namespace strata

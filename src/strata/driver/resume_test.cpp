@@ -33,23 +33,25 @@ bool identical(const Film& a, const Film& b) {
                      a.pixels().size() * sizeof(PixelStats)) == 0;
 }
 
-TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
+// Stops a render of `finalSpp` in the middle of a pass (the top rows at `aheadSpp` samples, the
+// rest at `spp`), resumes it through a checkpoint file, and checks it against an uninterrupted one.
+void expectMidPassResumeBitIdentical(bool guiding, int spp, int aheadSpp, int finalSpp) {
   Scene scene = loadSceneByPathOrName("cornell-spheres");
   scene.settings.width = 20;
   scene.settings.height = 18;
   Settings settings = test::presetSettings(scene, "mis");
   settings.seed = 5;
-  auto renderTo = [&](Film& film, int spp) {
-    settings.spp = spp;
+  settings.guiding = guiding;
+  auto renderTo = [&](Film& film, int target) {
+    settings.spp = target;
     return render(RenderScene(scene, settings), film, RenderControl());
   };
   Film straight(20, 18);
-  renderTo(straight, 11);
+  renderTo(straight, finalSpp);
 
-  // A film stopped in the middle of a pass: the top rows have 7 samples, the rest 3.
   Film partial(20, 18), ahead(20, 18);
-  renderTo(partial, 3);
-  renderTo(ahead, 7);
+  renderTo(partial, spp);
+  renderTo(ahead, aheadSpp);
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 20; ++x) partial.at(x, y) = ahead.at(x, y);
 
@@ -60,11 +62,22 @@ TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
   Film resumed(20, 18);
   loadCheckpoint(dir + "/ck", resumed, identity);
   EXPECT_TRUE(identical(resumed, partial));
-  const RenderStats stats = renderTo(resumed, 11);
-  EXPECT_EQ(stats.samples, uint64_t(20 * 8 * 4 + 20 * 10 * 8));  // only the missing samples
+  const RenderStats stats = renderTo(resumed, finalSpp);
+  // Only the missing samples are added (a guided resume's replayed training samples are not).
+  EXPECT_EQ(stats.samples,
+            uint64_t(20 * 8 * (finalSpp - aheadSpp) + 20 * 10 * (finalSpp - spp)));
   EXPECT_TRUE(identical(resumed, straight));
   // The test can fail: an unresumed film differs.
   EXPECT_FALSE(identical(ahead, straight));
+}
+
+TEST(Resume, MidPassStopAndResumeIsBitIdentical) { expectMidPassResumeBitIdentical(false, 3, 7, 11); }
+
+// Path guiding (driver/guiding_training.h): stopped inside training iteration 2, resumed past the
+// training's end. The checkpoint holds no tree: the resume replays the training samples the film
+// holds, which rebuilds the trees exactly.
+TEST(Resume, GuidedMidTrainingStopAndResumeIsBitIdentical) {
+  expectMidPassResumeBitIdentical(true, 3, 7, 40);
 }
 
 // A refusal names the first setting that differs with both values, or else the scene.
@@ -140,6 +153,7 @@ TEST(Resume, IdentityCoversEverySettingButSpp) {
       {"triangle_sampling", [](Settings& s) { s.triangleSampling = TriangleSampling::Spherical; }},
       {"env_sampling", [](Settings& s) { s.envSampling = EnvironmentSampling::Uniform; }},
       {"rr", [](Settings& s) { s.russianRoulette = !s.russianRoulette; }},
+      {"guiding", [](Settings& s) { s.guiding = !s.guiding; }},
   };
   std::vector<std::string> listed, described;
   for (const auto& [name, change] : changes) {

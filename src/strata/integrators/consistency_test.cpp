@@ -1,5 +1,5 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// converges to the reference. On ten small scenes (one under a constant sky, two in motion, two
+// (and each of those presets with path guiding) converges to the reference. On ten small scenes (one under a constant sky, two in motion, two
 // from glTF with textures, one of those under an environment map) each configuration's image is
 // compared with a reference render (independent seed) block by block: z =
 // (mean_t − mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
@@ -152,6 +152,13 @@ std::vector<Config> configs() {
                    s = withPreset(s, "reference");
                    s.russianRoulette = true;
                  }});
+  // Path guiding with every preset (guiding/guided_mixture.h): the mixture's density in the
+  // throughput and in both MIS weights, over trees trained in the render's first 31 spp.
+  for (const Preset& preset : integratorPresets())
+    out.push_back({std::string(preset.name) + "-guided", [name = preset.name](Settings& s) {
+                     s = withPreset(s, name);
+                     s.guiding = true;
+                   }});
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "strata/guiding/guided_mixture.h"
 #include "strata/integrators/ris.h"
 #include "strata/materials/bsdf.h"
 #include "strata/materials/textured.h"
@@ -50,18 +51,39 @@ struct PathIntegrator::Vertex {
   LightSampleContext ctx;
   bool specularBounce = false;  // the continuation was a delta lobe: NEE could not compete
   float directionPdf = 0;       // solid-angle pdf of the continuation direction
+  GuideMixture guide;           // path guiding's share of the continuation (none: no guide)
 };
+
+namespace {
+// What path guiding learns from a vertex (guiding/sd_tree.h): where, which way the path left,
+// the density it was sampled with, the throughput after it, and the estimate before the rest of
+// the path added to it — so that (final estimate − estimateBefore) / throughputAfter is the
+// radiance the path found arriving along that direction.
+struct GuideRecord {
+  Vec3 p, wi;
+  float pdf;
+  Color throughputAfter, estimateBefore;
+};
+// Vertices past this many are not recorded (they only shape the guide, never the image).
+constexpr int kMaxGuideRecords = 32;
+}  // namespace
 
 float PathIntegrator::misWeight(float pdfThis, float pdfOther) const {
   return settings_.mis == MisMode::Power ? powerHeuristic(pdfThis, pdfOther)
                                          : balanceHeuristic(pdfThis, pdfOther);
 }
 
-// The density with which the path itself would have chosen local direction wi at v.
-float PathIntegrator::continuationPdf(const Vertex& v, const Vec3& wi) const {
+// The density of the path's own strategy (uniform or BSDF) for local direction wi at v.
+float PathIntegrator::ownDirectionPdf(const Vertex& v, const Vec3& wi) const {
   if (settings_.directions == DirectionSampling::Uniform)
     return wi.z > 0 ? pdfUniformHemisphere(wi) : 0.0f;
   return v.bsdf.pdf(v.wo, wi);
+}
+
+// The density with which the path itself would have chosen local direction wi at v: its own
+// strategy's, mixed with the guide's where there is one (guiding/guided_mixture.h).
+float PathIntegrator::continuationPdf(const Vertex& v, const Vec3& wi) const {
+  return v.guide.pdf(v.frame.toWorld(wi), ownDirectionPdf(v, wi));
 }
 
 // THE NEE RULE (lecture slides 28–29), in one place: how much of the emission that a path finds
@@ -149,6 +171,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
   SurfaceInteraction hits[2];
   std::optional<Vertex> slots[2];
   const Vertex* previous = nullptr;
+  GuideRecord records[kMaxGuideRecords];
+  int recordCount = 0;
   auto addEmission = [&](const Light& light, const Color& Le, const Vec3& pLight,
                          TraceVertex* record) {
     const float w = previous ? emissionWeight(*previous, light, ray.direction, pLight) : 1.0f;
@@ -194,24 +218,37 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
       if (record) record->directLight = direct;
     }
 
-    // Continue the path.
+    // Continue the path: the guide's direction with probability α (where there is a guide), else
+    // the path's own; either way weighted by the mixture's density (guiding/guided_mixture.h).
+    if (guide_ && !v.bsdf.isSpecular()) v.guide = GuideMixture(&guide_->leafAt(hit.p).sampling);
     const Point2 uDirection = sampler.get2D(dim.bsdfDirection);
-    Vec3 wi;
-    if (v.bsdf.isSpecular() || settings_.directions == DirectionSampling::Bsdf) {
-      const std::optional<BsdfSample> bs =
-          v.bsdf.sample(v.wo, uDirection, sampler.get1D(dim.bsdfLobe));
-      if (!bs) break;
-      wi = bs->wi;
-      throughput *= bs->weight;
-      etaScale *= bs->eta * bs->eta;
-      v.specularBounce = bs->specular;
-      v.directionPdf = bs->pdf;
+    float uLobe = sampler.get1D(dim.bsdfLobe);
+    Vec3 wi, wiWorld;
+    if (v.guide.picksGuide(uLobe)) {
+      wiWorld = v.guide.guide->sample(uDirection);
+      wi = v.frame.toLocal(wiWorld);
+      v.directionPdf = continuationPdf(v, wi);
+      throughput *= v.bsdf.eval(v.wo, wi) * (std::fabs(wi.z) / v.directionPdf);
     } else {
-      wi = sampleUniformHemisphere(uDirection);
-      v.directionPdf = pdfUniformHemisphere(wi);
-      throughput *= v.bsdf.eval(v.wo, wi) * (wi.z / v.directionPdf);
+      float ownPdf;
+      if (v.bsdf.isSpecular() || settings_.directions == DirectionSampling::Bsdf) {
+        const std::optional<BsdfSample> bs = v.bsdf.sample(v.wo, uDirection, uLobe);
+        if (!bs) break;
+        wi = bs->wi;
+        throughput *= bs->weight;
+        etaScale *= bs->eta * bs->eta;
+        v.specularBounce = bs->specular;
+        ownPdf = bs->pdf;
+      } else {
+        wi = sampleUniformHemisphere(uDirection);
+        ownPdf = pdfUniformHemisphere(wi);
+        throughput *= v.bsdf.eval(v.wo, wi) * (wi.z / ownPdf);
+      }
+      wiWorld = v.frame.toWorld(wi);
+      v.directionPdf = v.specularBounce ? ownPdf : v.guide.pdf(wiWorld, ownPdf);
+      // The own strategy's weight f cos θ / p_own, re-weighted to the mixture's density.
+      if (!v.specularBounce && v.guide.guide) throughput *= ownPdf / v.directionPdf;
     }
-    const Vec3 wiWorld = v.frame.toWorld(wi);
     if (!v.leavesAsSampled(wi, wiWorld)) break;
 
     if (record) {
@@ -228,9 +265,21 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     }
     if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
+    if (recorder_ && !v.specularBounce && recordCount < kMaxGuideRecords)
+      records[recordCount++] = {hit.p, wiWorld, v.directionPdf, throughput, estimate};
     ray = Ray{hit.spawnOrigin(wiWorld), wiWorld};
     ray.time = hit.time;
     previous = &v;
+  }
+  // Path guiding's training (Müller et al. 2017, §4): each vertex's incident radiance estimate
+  // over the density its direction was drawn with, an estimate of ∫ L_i over the quadtree cell.
+  for (int i = 0; i < recordCount; ++i) {
+    const GuideRecord& r = records[i];
+    const Color found = estimate - r.estimateBefore;
+    const Color& t = r.throughputAfter;
+    const Color li(t.x > 0 ? found.x / t.x : 0, t.y > 0 ? found.y / t.y : 0,
+                   t.z > 0 ? found.z / t.z : 0);
+    recorder_->record(r.p, r.wi, double(luminance(li)) / r.pdf);
   }
   return estimate;
 }

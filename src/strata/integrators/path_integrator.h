@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "strata/guiding/sd_tree.h"
 #include "strata/render/render_scene.h"
 #include "strata/samplers/registry.h"
 
@@ -43,6 +44,14 @@ struct PathCounters {
 class PathIntegrator {
  public:
   explicit PathIntegrator(const RenderScene& scene) : scene_(scene), settings_(scene.settings()) {}
+
+  // Path guiding (guiding/sd_tree.h; settings.guiding): the tree whose sampling quadtrees the
+  // continuation directions mix with (null: none yet), and the tree that the radiance each path
+  // finds is recorded into (null: not a training iteration). Set between passes, never during one.
+  void setGuide(const SdTree* sampling, SdTree* recording) {
+    guide_ = sampling;
+    recorder_ = recording;
+  }
 
   // Samples [first, last) of `pixel`, in index order, each handed to sink(index, radiance).
   void samplePixel(const AnySampler& sampler, Point2i pixel, uint64_t first, uint64_t last,
@@ -74,9 +83,12 @@ class PathIntegrator {
                        const Vec3& pLight) const;
   float misWeight(float pdfThis, float pdfOther) const;
   float continuationPdf(const Vertex& v, const Vec3& wiLocal) const;
+  float ownDirectionPdf(const Vertex& v, const Vec3& wiLocal) const;
 
   const RenderScene& scene_;
   const Settings& settings_;
+  const SdTree* guide_ = nullptr;
+  SdTree* recorder_ = nullptr;
 };
 
 }  // namespace strata

@@ -22,6 +22,7 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
       {"triangle_sampling", str(nameOf(kTriangleSamplingNames, s.triangleSampling))},
       {"env_sampling", str(nameOf(kEnvironmentSamplingNames, s.envSampling))},
       {"rr", s.russianRoulette},
+      {"guiding", s.guiding},
   };
 }
 
@@ -40,6 +41,9 @@ std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   // never reaches.
   if (s.russianRoulette && s.maxDepth <= 2)
     none.push_back({"rr", "at max_depth 2 or less (roulette starts at the third vertex)"});
+  // Guiding mixes into the continuation, which max_depth 0 never samples.
+  if (s.guiding && s.maxDepth == 0)
+    none.push_back({"guiding", "at max_depth 0 (no path continues)"});
   return none;
 }
 

@@ -100,6 +100,10 @@ struct Settings {
   TriangleSampling triangleSampling = TriangleSampling::Area;
   EnvironmentSampling envSampling = EnvironmentSampling::Importance;
   bool russianRoulette = true;  // unbiased throughput-based termination after 3 bounces
+  // Path guiding (guiding/sd_tree.h, driver/guiding_training.h): continuation directions mixed
+  // with an SD-tree trained during the render's first passes. Off in every preset (measured:
+  // README "Path guiding").
+  bool guiding = false;
 };
 
 // One setting as it is written out: name (as on the command line, with '_' for '-') and value.

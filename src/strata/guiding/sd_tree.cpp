@@ -1,0 +1,215 @@
+#include "strata/guiding/sd_tree.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace strata {
+
+namespace {
+
+constexpr double kOneBelow = 1.0 - 1.0 / (uint64_t(1) << 53);  // the largest double below 1
+
+double clampUnit(double x) { return std::clamp(x, 0.0, kOneBelow); }
+
+// The quadrant of the unit square that (x, y) lies in (bit 0: right half, bit 1: upper half), and
+// (x, y) rescaled into that quadrant.
+int quadrantOf(double& x, double& y) {
+  const int q = (x >= 0.5 ? 1 : 0) + (y >= 0.5 ? 2 : 0);
+  x = clampUnit(2 * x - (q & 1));
+  y = clampUnit(2 * y - (q >> 1));
+  return q;
+}
+
+void atomicAdd(uint64_t& target, uint64_t value) {
+  std::atomic_ref<uint64_t>(target).fetch_add(value, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+Point2 directionToSquare(const Vec3& w) {
+  const double cosTheta = std::clamp(double(w.z), -1.0, 1.0);
+  double phi = std::atan2(double(w.y), double(w.x));
+  if (phi < 0) phi += 2 * std::numbers::pi;
+  return {float(clampUnit((cosTheta + 1) / 2)), float(clampUnit(phi / (2 * std::numbers::pi)))};
+}
+
+Vec3 squareToDirection(double u, double v) {
+  const double cosTheta = 2 * u - 1;
+  const double sinTheta = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
+  const double phi = 2 * std::numbers::pi * v;
+  return {float(sinTheta * std::cos(phi)), float(sinTheta * std::sin(phi)), float(cosTheta)};
+}
+
+DirectionalQuadtree::DirectionalQuadtree() : nodes_(1) {}
+
+void DirectionalQuadtree::record(const Vec3& w, double value) {
+  if (!(value > 0) || !std::isfinite(value)) return;
+  const uint64_t units =
+      uint64_t(std::min(value * kFixedPointScale, double(kMaxRecordUnits)) + 0.5);
+  const Point2 s = directionToSquare(w);
+  double x = s.x, y = s.y;
+  for (uint32_t node = 0;;) {
+    const int q = quadrantOf(x, y);
+    if (nodes_[node].child[q] == 0) return atomicAdd(nodes_[node].energy[q], units);
+    node = nodes_[node].child[q];
+  }
+}
+
+void DirectionalQuadtree::finishRecords() {
+  // Children come after their parents, so walking backwards sums every child before its parent.
+  for (size_t n = nodes_.size(); n-- > 0;)
+    for (int q = 0; q < 4; ++q)
+      if (const uint32_t c = nodes_[n].child[q]) {
+        const uint64_t* e = nodes_[c].energy;
+        nodes_[n].energy[q] = e[0] + e[1] + e[2] + e[3];
+      }
+}
+
+uint64_t DirectionalQuadtree::total() const {
+  const uint64_t* e = nodes_[0].energy;
+  return e[0] + e[1] + e[2] + e[3];
+}
+
+// Subdivides out's node `outNode` where the old tree's energy there (oldEnergy, per quadrant; of
+// old node `oldNode`, or −1 where the old tree had a leaf) exceeds the split fraction.
+void DirectionalQuadtree::refineInto(DirectionalQuadtree& out, uint32_t outNode, int oldNode,
+                                     double oldEnergy[4], double treeEnergy, int depth) const {
+  for (int q = 0; q < 4; ++q) {
+    if (depth >= kMaxQuadtreeDepth || oldEnergy[q] <= kDirectionalSplitFraction * treeEnergy)
+      continue;
+    const uint32_t child = uint32_t(out.nodes_.size());
+    out.nodes_.emplace_back();
+    out.nodes_[outNode].child[q] = child;
+    const int oldChild =
+        oldNode >= 0 && nodes_[oldNode].child[q] ? int(nodes_[oldNode].child[q]) : -1;
+    double childEnergy[4];
+    for (int c = 0; c < 4; ++c)
+      childEnergy[c] = oldChild >= 0 ? double(nodes_[oldChild].energy[c]) : oldEnergy[q] / 4;
+    refineInto(out, child, oldChild, childEnergy, treeEnergy, depth + 1);
+  }
+}
+
+DirectionalQuadtree DirectionalQuadtree::refined() const {
+  DirectionalQuadtree out;
+  const double treeEnergy = double(total());
+  if (!(treeEnergy > 0)) {
+    // Nothing was learned: keep the structure, with the energies cleared.
+    out.nodes_ = nodes_;
+    for (Node& n : out.nodes_) std::fill(std::begin(n.energy), std::end(n.energy), 0);
+    return out;
+  }
+  double rootEnergy[4];
+  for (int q = 0; q < 4; ++q) rootEnergy[q] = double(nodes_[0].energy[q]);
+  refineInto(out, 0, 0, rootEnergy, treeEnergy, 1);
+  return out;
+}
+
+// Each level picks a column by its share of the node's energy, then a quadrant of that column by
+// its share of the column's, reusing the two numbers rescaled (so the square's stratification is
+// kept down to the leaf); the point is uniform inside the leaf.
+Vec3 DirectionalQuadtree::sample(Point2 u) const {
+  double x = u.x, y = u.y, originX = 0, originY = 0, size = 1;
+  for (uint32_t node = 0;;) {
+    const uint64_t* e = nodes_[node].energy;
+    const double left = double(e[0] + e[2]), right = double(e[1] + e[3]);
+    const double pLeft = left / (left + right);
+    const int col = x < pLeft ? 0 : 1;
+    x = clampUnit(col == 0 ? x / pLeft : (x - pLeft) / (1 - pLeft));
+    const double bottom = double(e[col]), top = double(e[col + 2]);
+    const double pBottom = bottom / (bottom + top);
+    const int row = y < pBottom ? 0 : 1;
+    y = clampUnit(row == 0 ? y / pBottom : (y - pBottom) / (1 - pBottom));
+    size *= 0.5;
+    originX += col * size;
+    originY += row * size;
+    const uint32_t child = nodes_[node].child[col + 2 * row];
+    if (child == 0) return squareToDirection(originX + size * x, originY + size * y);
+    node = child;
+  }
+}
+
+// The square's density at the leaf holding w is Π 4 · e_quadrant / e_node over the levels above
+// it; over the sphere that is divided by the map's Jacobian 4π.
+float DirectionalQuadtree::pdf(const Vec3& w) const {
+  const Point2 s = directionToSquare(w);
+  double x = s.x, y = s.y, density = 1;
+  for (uint32_t node = 0;;) {
+    const uint64_t* e = nodes_[node].energy;
+    const uint64_t sum = e[0] + e[1] + e[2] + e[3];
+    if (sum == 0) return 0;
+    const int q = quadrantOf(x, y);
+    density *= 4 * double(e[q]) / double(sum);
+    if (nodes_[node].child[q] == 0 || density == 0) break;
+    node = nodes_[node].child[q];
+  }
+  return float(density / (4 * std::numbers::pi));
+}
+
+SdTree::SdTree(Vec3 lower, Vec3 upper)
+    : lower_(lower), extent_(upper - lower), nodes_(1), leaves_(1) {
+  // A flat scene (a plane) still needs a box with volume to normalise into.
+  for (float* e : {&extent_.x, &extent_.y, &extent_.z}) *e = std::max(*e, 1e-6f);
+}
+
+size_t SdTree::leafIndex(const Vec3& p) const {
+  double q[3];
+  for (int a = 0; a < 3; ++a) q[a] = clampUnit((double(p[a]) - lower_[a]) / extent_[a]);
+  uint32_t node = 0;
+  for (int depth = 0; nodes_[node].child[0] != 0; ++depth) {
+    const int axis = depth % 3;
+    const int side = q[axis] >= 0.5 ? 1 : 0;
+    q[axis] = clampUnit(2 * q[axis] - side);
+    node = nodes_[node].child[side];
+  }
+  return nodes_[node].leaf;
+}
+
+void SdTree::record(const Vec3& p, const Vec3& w, double value) {
+  Leaf& leaf = leaves_[leafIndex(p)];
+  atomicAdd(leaf.records, 1);
+  leaf.building.record(w, value);
+}
+
+// A leaf with more records than the threshold becomes two, each with a copy of its quadtrees and
+// half its records (the paper's assumption that they spread evenly), split again if still above.
+void SdTree::split(uint32_t node, uint64_t threshold) {
+  const uint32_t leaf = nodes_[node].leaf;
+  if (leaves_[leaf].records <= threshold) return;
+  leaves_[leaf].records /= 2;
+  const uint32_t second = uint32_t(leaves_.size());
+  Leaf copy = leaves_[leaf];
+  leaves_.push_back(std::move(copy));
+  const uint32_t a = uint32_t(nodes_.size());
+  nodes_.resize(nodes_.size() + 2);
+  nodes_[a].leaf = leaf;
+  nodes_[a + 1].leaf = second;
+  nodes_[node].child[0] = a;
+  nodes_[node].child[1] = a + 1;
+  split(a, threshold);
+  split(a + 1, threshold);
+}
+
+void SdTree::finishIteration(int iteration) {
+  for (Leaf& leaf : leaves_) {
+    leaf.building.finishRecords();
+    leaf.sampling = leaf.building;
+    leaf.building = leaf.sampling.refined();
+  }
+  const auto threshold = uint64_t(kSpatialSplitFactor * std::sqrt(std::ldexp(1.0, iteration)));
+  // Only the nodes that are leaves now (split appends its new nodes after these).
+  const size_t nodes = nodes_.size();
+  for (uint32_t n = 0; n < nodes; ++n)
+    if (nodes_[n].child[0] == 0) split(n, threshold);
+  for (Leaf& leaf : leaves_) leaf.records = 0;
+}
+
+size_t SdTree::bytes() const {
+  size_t total = nodes_.size() * sizeof(Node) + leaves_.size() * sizeof(Leaf);
+  for (const Leaf& leaf : leaves_) total += leaf.sampling.bytes() + leaf.building.bytes();
+  return total;
+}
+
+}  // namespace strata
