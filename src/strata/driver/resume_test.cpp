@@ -64,14 +64,15 @@ void expectMidPassResumeBitIdentical(bool guiding, int spp, int aheadSpp, int fi
   EXPECT_TRUE(identical(resumed, partial));
   const RenderStats stats = renderTo(resumed, finalSpp);
   // Only the missing samples are added (a guided resume's replayed training samples are not).
-  EXPECT_EQ(stats.samples,
-            uint64_t(20 * 8 * (finalSpp - aheadSpp) + 20 * 10 * (finalSpp - spp)));
+  EXPECT_EQ(stats.samples, uint64_t(20 * 8 * (finalSpp - aheadSpp) + 20 * 10 * (finalSpp - spp)));
   EXPECT_TRUE(identical(resumed, straight));
   // The test can fail: an unresumed film differs.
   EXPECT_FALSE(identical(ahead, straight));
 }
 
-TEST(Resume, MidPassStopAndResumeIsBitIdentical) { expectMidPassResumeBitIdentical(false, 3, 7, 11); }
+TEST(Resume, MidPassStopAndResumeIsBitIdentical) {
+  expectMidPassResumeBitIdentical(false, 3, 7, 11);
+}
 
 // Path guiding (driver/guiding_training.h): stopped inside training iteration 2, resumed past the
 // training's end. The checkpoint holds no tree: the resume replays the training samples the film

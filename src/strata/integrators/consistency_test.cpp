@@ -1,12 +1,12 @@
 // Every technique is unbiased: each preset × light selection × MIS heuristic × triangle sampling
-// (and each of those presets with path guiding) converges to the reference. On ten small scenes (one under a constant sky, two in motion, two
-// from glTF with textures, one of those under an environment map) each configuration's image is
-// compared with a reference render (independent seed) block by block: z =
-// (mean_t − mean_r) / √(Var_t + Var_r) with both variances measured from the samples, against a
-// Šidák-corrected threshold over every comparison in this file. Deliberately wrong light samplers
-// must fail the same test: one whose probabilities claim 2 % more than it picks (under NEE: every
-// NEE estimate 2 % low), and one that tells MIS the light-pdf without the selection probability (a
-// classic MIS bug).
+// (and each of those presets with path guiding) converges to the reference. On ten small scenes
+// (one under a constant sky, two in motion, two from glTF with textures, one of those under an
+// environment map) each configuration's image is compared with a reference render (independent
+// seed) block by block: z = (mean_t − mean_r) / √(Var_t + Var_r) with both variances measured from
+// the samples, against a Šidák-corrected threshold over every comparison in this file. Deliberately
+// wrong light samplers must fail the same test: one whose probabilities claim 2 % more than it
+// picks (under NEE: every NEE estimate 2 % low), and one that tells MIS the light-pdf without the
+// selection probability (a classic MIS bug).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -104,6 +104,7 @@ const TestScene& sceneNamed(std::string_view name) {
 struct Config {
   std::string name;
   std::function<void(Settings&)> apply;
+  int sppFactor = 1;  // the scene's testSpp times this
 };
 
 std::vector<Config> configs() {
@@ -153,12 +154,19 @@ std::vector<Config> configs() {
                    s.russianRoulette = true;
                  }});
   // Path guiding with every preset (guiding/guided_mixture.h): the mixture's density in the
-  // throughput and in both MIS weights, over trees trained in the render's first 31 spp.
+  // throughput and in both MIS weights, over trees trained in the render's first 31 spp. Without
+  // NEE, small bright lights are found only by the path, and the guide (one spatial leaf on these
+  // small films) takes half of the directions that found them: the estimate is unbiased (the mean
+  // of 24 seeds of glossy_two_lights' brightest block is 0.00426 against the reference's 0.00439)
+  // but so skewed at 1024 spp that most renders fall short by |z| ≈ 7, so those two get 4× the
+  // samples.
   for (const Preset& preset : integratorPresets())
-    out.push_back({std::string(preset.name) + "-guided", [name = preset.name](Settings& s) {
+    out.push_back({std::string(preset.name) + "-guided",
+                   [name = preset.name](Settings& s) {
                      s = withPreset(s, name);
                      s.guiding = true;
-                   }});
+                   },
+                   preset.nee ? 1 : 4});
   return out;
 }
 
@@ -190,7 +198,7 @@ TEST_P(Consistency, EveryConfigurationConvergesToTheReference) {
     Settings s = scene.settings;
     cfg.apply(s);
     s.sampler = "independent";  // the z-test takes the film's s²/n: independent samples
-    const auto img = test::renderScene(scene, s, ts.testSpp, 0, 1);
+    const auto img = test::renderScene(scene, s, ts.testSpp * cfg.sppFactor, 0, 1);
     std::string where;
     const double worst = maxBlockZ(img.film, ref.film, &where);
     EXPECT_LT(worst, z) << ts.name << " / " << cfg.name << ": |z| = " << worst << " at " << where;

@@ -210,6 +210,10 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     Vertex& v =
         slots[depth & 1].emplace(hit, -ray.direction, scene_.scene().textures, settings_.nee);
 
+    // Where path guiding has learned something, the continuation mixes with it (below): NEE's MIS
+    // weight must see the mixture's density too.
+    if (guide_ && !v.bsdf.isSpecular()) v.guide = GuideMixture(&guide_->leafAt(hit.p).sampling);
+
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {
       const Color direct = throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
@@ -220,7 +224,6 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
 
     // Continue the path: the guide's direction with probability α (where there is a guide), else
     // the path's own; either way weighted by the mixture's density (guiding/guided_mixture.h).
-    if (guide_ && !v.bsdf.isSpecular()) v.guide = GuideMixture(&guide_->leafAt(hit.p).sampling);
     const Point2 uDirection = sampler.get2D(dim.bsdfDirection);
     float uLobe = sampler.get1D(dim.bsdfLobe);
     Vec3 wi, wiWorld;
