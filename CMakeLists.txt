@@ -24,6 +24,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_library(STB_LIBRARY NAMES stb REQUIRED)  # Debian's libstb-dev ships the implementations
+# Optional: with MPI (Debian's libopenmpi-dev), `mpirun -n K strata render|study` spreads the work
+# over K processes; without it strata builds and runs as one process, as ever.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API; not the deprecated C++ bindings
+find_package(MPI COMPONENTS CXX)
 
 # Built-in scenes: every file under scenes/ compiled into the binary.
 file(GLOB_RECURSE STRATA_SCENE_FILES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenes/*")
@@ -69,6 +73,13 @@ set_source_files_properties(src/strata/cli/study_command.cpp PROPERTIES
 # The light BVH evaluates four children at once (lights/light_bvh.cpp): without errno to set,
 # std::sqrt of four floats is one sqrtps (the values are the same).
 set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Every MPI call is in distributed/mpi.cpp: only it sees MPI's headers and the switch, so the other
+# files' flags (and their ccache entries) do not depend on whether MPI is installed.
+if(MPI_CXX_FOUND)
+  set_source_files_properties(src/strata/distributed/mpi.cpp PROPERTIES
+    INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}" COMPILE_DEFINITIONS "STRATA_WITH_MPI=1;${MPI_CXX_COMPILE_DEFINITIONS}")
+  target_link_libraries(strata_lib PRIVATE ${MPI_CXX_LIBRARIES})
+endif()
 target_link_libraries(strata_lib
   PUBLIC embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

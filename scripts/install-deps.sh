@@ -21,6 +21,8 @@ packages=(
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
   python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
+  openmpi-bin          # mpirun: `mpirun -n K strata render` and its tests (distributed/)
+  libopenmpi-dev       # MPI's headers and library (CMake builds strata with MPI when found)
   "$@"
 )
 

@@ -12,6 +12,12 @@ target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt
 target_compile_definitions(strata_tests PRIVATE
   STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_BINARY="$<TARGET_FILE:strata>")
 add_dependencies(strata_tests strata)
+# The mpirun tests (distributed/distributed_render_test.cpp) run when strata is built with MPI;
+# only that file sees the launcher's path, so the others' flags stay as they are.
+if(MPI_CXX_FOUND)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/strata/distributed/distributed_render_test.cpp
+    PROPERTIES COMPILE_DEFINITIONS STRATA_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(strata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The real process, as a user runs it: exit codes and the one-line error.

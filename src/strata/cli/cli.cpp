@@ -14,11 +14,13 @@
 
 #include "strata/cli/command_docs.h"
 #include "strata/cli/mc_command.h"
+#include "strata/cli/merge_command.h"
 #include "strata/cli/output_path.h"
 #include "strata/cli/render_command.h"
 #include "strata/cli/study_command.h"
 #include "strata/cli/verify_command.h"
 #include "strata/core/error.h"
+#include "strata/distributed/mpi.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
 #include "strata/scene/builtin_scenes.h"
@@ -162,6 +164,8 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
   addVerifyCommand(app, verifyArgs);
   StudyArgs studyArgs;
   addStudyCommand(app, studyArgs);
+  MergeArgs mergeArgs;
+  addMergeCommand(app, mergeArgs);
 
   std::string docsKind;
   app.add_subcommand("docs",
@@ -233,15 +237,26 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
     }
     if (app.got_subcommand("mc")) return mcCommand(mcArgs);
     if (app.got_subcommand("verify")) return verifyCommand(verifyArgs);
+    // Render and study run across the processes of an mpirun job (distributed/): MPI is
+    // finalised after a command every rank finished; an error leaves without it, and mpirun ends
+    // the job with that exit code.
+    auto acrossRanks = [](const auto& command) {
+      if (mpi::launchedAsOneOfMany()) mpi::init();
+      const int code = command();
+      if (code == kExitOk || code == kExitInterrupted) mpi::finalize();
+      return code;
+    };
     if (app.got_subcommand("study")) {
       for (int i = 0; i < argc; ++i) studyArgs.commandLine += (i ? " " : "") + std::string(argv[i]);
-      return studyCommand(studyArgs);
+      return acrossRanks([&] { return studyCommand(studyArgs); });
     }
+    if (app.got_subcommand("merge")) return mergeCommand(mergeArgs);
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
-    return renderCommand(args, start);
+    return acrossRanks([&] { return renderCommand(args, start); });
   } catch (const InputError& e) {
-    fmt::print(stderr, "strata: error: {}\n", e.what());
+    // Every rank of an mpirun job meets the same bad input: rank 0 says it.
+    if (mpi::rank() == 0) fmt::print(stderr, "strata: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "strata: internal error: {}\n", e.what());

@@ -15,9 +15,12 @@
 #include "strata/cli/signals.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
+#include "strata/distributed/distributed_render.h"
+#include "strata/distributed/mpi.h"
 #include "strata/driver/checkpoint.h"
 #include "strata/driver/renderer.h"
 #include "strata/driver/replicates.h"
+#include "strata/driver/sample_merge.h"
 #include "strata/image/image.h"
 #include "strata/integrators/path_integrator.h"
 #include "strata/scene/loader.h"
@@ -261,6 +264,25 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   load.loadSeconds = secondsSince(loadStart);
   load.triangles = loaded.mesh.size();
   const Settings settings = resolveSettings(loaded, args);
+  // Under mpirun every rank loads the scene and builds its own ray-query structure; rank 0 alone
+  // checks and writes the outputs, the checkpoint and the stats (distributed/).
+  const bool acrossRanks = mpi::size() > 1, leader = mpi::rank() == 0;
+  if (acrossRanks && args.replicates > 1)
+    throw InputError("--replicates", "", "renders one process at a time: run it without mpirun");
+  if (acrossRanks && !args.debugPixel.empty())
+    throw InputError("--debug-pixel", "", "replays one sample: run it without mpirun");
+  if (!leader) {
+    const RenderScene scene(std::move(loaded), settings);
+    const SampleRange range =
+        args.sampleRange.empty()
+            ? SampleRange{0, uint64_t(settings.spp)}
+            : parseSampleRange(args.sampleRange, settings.spp, "--sample-range");
+    RenderControl control;
+    control.threads = args.threads.value_or(0);
+    control.stop = &gStopRequested;
+    const SignalGuard signals;
+    return serveRenderAcrossRanks(scene, range, control) ? kExitInterrupted : kExitOk;
+  }
   MadeDirectory outDir;
   if (args.outputs.empty() && args.debugPixel.empty())
     args.outputs = defaultOutputs(loaded, outDir);
@@ -281,6 +303,11 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   load.buildSeconds = secondsSince(buildStart);
   if (!args.debugPixel.empty()) return debugSampleCommand(scene, args);
   const Settings& s = scene.settings();
+  const std::optional<SampleRange> range =
+      args.sampleRange.empty()
+          ? std::nullopt
+          : std::optional(parseSampleRange(args.sampleRange, s.spp, "--sample-range"));
+  const uint64_t sppRendered = range ? range->end - range->begin : uint64_t(s.spp);
 
   Film film(s.width, s.height);
   const RenderIdentity identity = renderIdentity(scene.scene(), s);
@@ -314,7 +341,7 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
       lastCheckpoint = now;
     };
   RenderProgress progress;
-  progress.samplesTotal = uint64_t(s.width) * s.height * s.spp * uint64_t(args.replicates);
+  progress.samplesTotal = uint64_t(s.width) * s.height * sppRendered * uint64_t(args.replicates);
   progress.samplesDone = film.minSamples() * uint64_t(s.width) * s.height;
   progress.sppDone = int(film.minSamples());
   progress.timeBudgetSeconds = control.timeBudgetSeconds;
@@ -336,6 +363,11 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
       film = std::move(r.film);
       stats = r.stats;
       replicates = r.replicates;
+    } else if (acrossRanks) {
+      stats = renderAcrossRanks(scene, film, range.value_or(SampleRange{0, uint64_t(s.spp)}),
+                                control, &progress);
+    } else if (range) {
+      stats = renderSampleRange(scene, film, *range, control, &progress);
     } else {
       stats = render(scene, film, control, &progress);
     }
@@ -348,6 +380,7 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
 
   Image image = imageFromFilm(film);
   image.metadata = imageMetadata(scene.scene(), s, stats, replicates, sppRequested(s, args));
+  if (range) markPartialRender(image, film, *range, s.spp, renderFingerprint(scene.scene(), s));
   for (const std::string& out : args.outputs) writeImage(image, out, args.display);
 
   const double total = secondsSince(start);
@@ -363,8 +396,10 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
         "{:.2f} s, {:.2f} M samples/s, {:.2f} M rays/s; {:.1f} MB peak resident -> {}\n",
         scene.scene().name, load.triangles, load.loadSeconds, load.buildSeconds, s.width, s.height,
         stats.spp, replicates > 1 ? fmt::format(" x {} replicates", replicates) : "", s.integrator,
-        stats.threads, stats.seconds, stats.samples / stats.seconds * 1e-6,
-        stats.rays / stats.seconds * 1e-6, load.peakResidentBytes * 1e-6, outs);
+        acrossRanks ? fmt::format("{} processes x {}", mpi::size(), stats.threads)
+                    : std::to_string(stats.threads),
+        stats.seconds, stats.samples / stats.seconds * 1e-6, stats.rays / stats.seconds * 1e-6,
+        load.peakResidentBytes * 1e-6, outs);
   }
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
@@ -461,6 +496,17 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
       ->excludes(resume)
       ->excludes("--checkpoint")
       ->excludes("--time-budget");
+  render
+      ->add_option("--sample-range", args.sampleRange,
+                   "render only sample indices A:B (A inclusive, B exclusive) of every pixel of "
+                   "the --spp render, for 'strata merge': the sampler indexes the whole render's "
+                   "sequence, and the EXR records the range, the spp and the render's fingerprint "
+                   "and holds each pixel's sample count")
+      ->excludes(resume)
+      ->excludes("--checkpoint")
+      ->excludes("--time-budget")
+      ->excludes("--replicates")
+      ->excludes(debugPixel);
   return render;
 }
 

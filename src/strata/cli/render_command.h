@@ -31,6 +31,7 @@ struct RenderArgs {
   std::vector<int> debugPixel;
   std::optional<int64_t> debugSample;
   int replicates = 1;
+  std::string sampleRange;  // "A:B" (--sample-range); empty: the whole render
   DisplayTransform display;  // the PNGs' exposure and tone curve
 };
 

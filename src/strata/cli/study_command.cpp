@@ -7,9 +7,11 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -21,6 +23,8 @@
 #include "strata/cli/technique_options.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/error.h"
+#include "strata/distributed/distributed_render.h"
+#include "strata/distributed/mpi.h"
 #include "strata/driver/checkpoint.h"
 #include "strata/driver/renderer.h"
 #include "strata/image/compare.h"
@@ -137,6 +141,7 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
                      int maxDepth) {
   const Scene& scene = base.scene();
   if (!args.referencePath.empty()) {
+    if (mpi::rank() != 0) return {};  // rank 0's is broadcast (studyCommand)
     Image ref = readExr(args.referencePath);
     if (ref.width != width || ref.height != height)
       throw InputError(args.referencePath, "",
@@ -162,19 +167,57 @@ Image referenceImage(const StudyArgs& args, const RenderScene& base, int width, 
   s.width = width, s.height = height, s.spp = args.referenceSpp, s.seed = 1'000'003;
   const std::string path = args.outDir + fmt::format("/ground-truth-{:016x}-{}spp.exr",
                                                      renderFingerprint(scene, s), s.spp);
-  if (fs::exists(path)) return readExr(path);
-  fmt::print(stderr,
-             "study: the ground truth (the reference technique mis, independent, {} spp)…\n",
-             s.spp);
+  // Under mpirun rank 0 alone reads and writes files; every rank renders the ground truth.
+  const bool acrossRanks = mpi::size() > 1, leader = mpi::rank() == 0;
+  std::vector<char> cached(1, leader && fs::exists(path));
+  if (acrossRanks) mpi::broadcast(cached, 0);
+  if (cached[0]) return leader ? readExr(path) : Image{};
+  if (leader)
+    fmt::print(stderr,
+               "study: the ground truth (the reference technique mis, independent, {} spp)…\n",
+               s.spp);
   const RenderScene rs(base, s);
-  Film film(width, height);
   RenderControl control;
+  control.threads = args.lab.threads.value_or(0);
   control.stop = &gStopRequested;
-  const RenderStats stats = render(rs, film, control);
+  if (!leader) {
+    if (serveRenderAcrossRanks(rs, {0, uint64_t(s.spp)}, control))
+      throw std::runtime_error("interrupted");
+    return {};
+  }
+  Film film(width, height);
+  const RenderStats stats = acrossRanks ? renderAcrossRanks(rs, film, {0, uint64_t(s.spp)}, control)
+                                        : render(rs, film, control);
   if (stats.interrupted) throw std::runtime_error("interrupted");
   const Image image = imageFromFilm(film);
   writeImage(image, path);
   return image;
+}
+
+// Rank 0's image on every rank (the ground truth every row is judged against).
+void broadcastImage(Image& image) {
+  std::vector<char> bytes;
+  if (mpi::rank() == 0) {
+    const uint64_t header[3] = {uint64_t(image.width), uint64_t(image.height),
+                                uint64_t(image.variance.size())};
+    bytes.resize(sizeof header + (image.rgb.size() + image.variance.size()) * sizeof(float));
+    std::memcpy(bytes.data(), header, sizeof header);
+    std::memcpy(bytes.data() + sizeof header, image.rgb.data(), image.rgb.size() * sizeof(float));
+    std::memcpy(bytes.data() + sizeof header + image.rgb.size() * sizeof(float),
+                image.variance.data(), image.variance.size() * sizeof(float));
+  }
+  mpi::broadcast(bytes, 0);
+  if (mpi::rank() == 0) return;
+  uint64_t header[3];
+  std::memcpy(header, bytes.data(), sizeof header);
+  image = Image{};
+  image.width = int(header[0]), image.height = int(header[1]);
+  image.rgb.resize(size_t(header[0] * header[1] * 3));
+  image.variance.resize(size_t(header[2]));
+  std::memcpy(image.rgb.data(), bytes.data() + sizeof header, image.rgb.size() * sizeof(float));
+  std::memcpy(image.variance.data(),
+              bytes.data() + sizeof header + image.rgb.size() * sizeof(float),
+              image.variance.size() * sizeof(float));
 }
 
 }  // namespace
@@ -309,9 +352,15 @@ struct StudyRender {
   bool interrupted;
   std::string row;
   double relMse, seconds;
+  Image image;
 };
+void writeRowImages(const StudyArgs& args, const Technique& t, const Image& image,
+                    const Image& groundTruth) {
+  writeImage(image, args.outDir + "/images/" + t.slug + ".png");
+  writeImage(relMseHeatmap(image, groundTruth), args.outDir + "/images/" + t.slug + "-error.png");
+}
 StudyRender renderRow(const StudyArgs& args, const RenderScene& base, const Technique& t,
-                      const Budget& b, int seed, const Image& groundTruth, bool writeImages) {
+                      const Budget& b, int seed, const Image& groundTruth) {
   Settings s = t.settings;
   s.seed = seed;
   s.spp = b.time ? kMaxSpp : int(b.value);
@@ -325,7 +374,7 @@ StudyRender renderRow(const StudyArgs& args, const RenderScene& base, const Tech
   const RenderScene rs(base, s);
   Film film(s.width, s.height);
   const RenderStats stats = render(rs, film, control);
-  if (stats.interrupted) return {true, "", 0, 0};
+  if (stats.interrupted) return {true, "", 0, 0, {}};
   const Image image = imageFromFilm(film);
   const DebiasedError e = debiasedError(image, groundTruth);
   const double efficiency = e.relMse > 0 && stats.seconds > 0 ? 1 / (e.relMse * stats.seconds) : 0;
@@ -334,12 +383,7 @@ StudyRender renderRow(const StudyArgs& args, const RenderScene& base, const Tech
                                 stats.seconds, stats.samples, e.mse, e.relMse, efficiency);
   for (const SettingValue& c : describeSettings(s))
     if (isSettingColumn(c)) row += "," + settingText(c);
-  // The images first: the row is the mark of a finished render.
-  if (writeImages) {
-    writeImage(image, args.outDir + "/images/" + t.slug + ".png");
-    writeImage(relMseHeatmap(image, groundTruth), args.outDir + "/images/" + t.slug + "-error.png");
-  }
-  return {false, row, e.relMse, stats.seconds};
+  return {false, row, e.relMse, stats.seconds, image};
 }
 
 void appendRow(const std::string& csvPath, const std::string& row) {
@@ -365,18 +409,107 @@ int runReport(const StudyArgs& args, size_t total) {
   return kExitOk;
 }
 
+// One render of the study, in the order of the loops (technique, budget, seed).
+struct Job {
+  const Technique* technique;
+  const Budget* budget;
+  int seed;
+  bool writesImages;  // the largest budget's first seed shows its images
+};
+
+// Rank 0's bookkeeping of finished rows: appended to results.csv in the jobs' order (a row the
+// order has not reached yet waits), with the progress line.
+struct RowLog {
+  const StudyArgs& args;
+  const std::vector<Job>& jobs;
+  const Image& groundTruth;
+  std::string csvPath;
+  size_t total, finished;
+  size_t next = 0, renderedNow = 0;
+  double renderSeconds = 0;
+  std::map<size_t, StudyRender> waiting;
+
+  void add(size_t job, StudyRender r) {
+    if (jobs[job].writesImages) writeRowImages(args, *jobs[job].technique, r.image, groundTruth);
+    waiting.emplace(job, std::move(r));
+    for (auto it = waiting.find(next); it != waiting.end(); it = waiting.find(++next)) {
+      appendRow(csvPath, it->second.row);
+      report(jobs[next], it->second);
+      waiting.erase(it);
+    }
+  }
+  // An interrupted study keeps every finished row, in order but with gaps.
+  void flush() {
+    for (auto& [job, r] : waiting) {
+      appendRow(csvPath, r.row);
+      report(jobs[job], r);
+    }
+    waiting.clear();
+  }
+  void report(const Job& j, const StudyRender& r) {
+    ++finished, ++renderedNow;
+    renderSeconds += r.seconds;
+    const double eta = renderSeconds / double(renderedNow) * double(total - finished);
+    fmt::print(stderr, "study {} {}/{}  {}  {} {}  seed {}: relMSE {:.4g} ({:.2f} s)  ETA {}\n",
+               progressBar(finished, total), finished, total, j.technique->label, j.budget->text(),
+               j.budget->time ? "s" : "spp", j.seed, r.relMse, r.seconds, duration(eta));
+  }
+};
+
+// A row rendered by another rank, for rank 0: job, interrupted, relMSE, seconds, the row and
+// (for the rows that show them) the image.
+constexpr int kRowTag = 11, kRankFinishedTag = 12;
+std::vector<char> encodeRow(size_t job, const StudyRender& r, bool withImage) {
+  std::vector<char> bytes;
+  auto put = [&](const void* p, size_t n) {
+    const size_t at = bytes.size();
+    bytes.resize(at + n);
+    if (n > 0) std::memcpy(bytes.data() + at, p, n);
+  };
+  const uint64_t header[4] = {job, r.interrupted, r.row.size(), withImage ? r.image.rgb.size() : 0};
+  put(header, sizeof header);
+  put(&r.relMse, sizeof r.relMse);
+  put(&r.seconds, sizeof r.seconds);
+  put(r.row.data(), r.row.size());
+  if (withImage) put(r.image.rgb.data(), r.image.rgb.size() * sizeof(float));
+  return bytes;
+}
+std::pair<size_t, StudyRender> decodeRow(const std::vector<char>& bytes, int width, int height) {
+  uint64_t header[4];
+  size_t at = 0;
+  auto get = [&](void* p, size_t n) {
+    if (at + n > bytes.size()) throw std::runtime_error("a truncated row between ranks");
+    std::memcpy(p, bytes.data() + at, n);
+    at += n;
+  };
+  get(header, sizeof header);
+  StudyRender r{header[1] != 0, std::string(header[2], '\0'), 0, 0, {}};
+  get(&r.relMse, sizeof r.relMse);
+  get(&r.seconds, sizeof r.seconds);
+  get(r.row.data(), r.row.size());
+  if (header[3] > 0) {
+    r.image.width = width, r.image.height = height;
+    r.image.rgb.resize(header[3]);
+    get(r.image.rgb.data(), header[3] * sizeof(float));
+  }
+  return {size_t(header[0]), std::move(r)};
+}
+
 }  // namespace
 
 int studyCommand(const StudyArgs& args) {
   if (args.spp.empty() && args.times.empty())
     throw InputError("--spp/--time", "", "give the budgets: --spp 1,4,16 or --time 0.5,1,2");
+  // Under mpirun (distributed/) every rank loads the scene and renders; rank 0 alone reads and
+  // writes the study's directory and prints.
+  const bool acrossRanks = mpi::size() > 1, leader = mpi::rank() == 0;
   const Scene scene = loadSceneByPathOrName(args.lab.scene);
-  makeStudyDirectory(args);
+  if (leader) makeStudyDirectory(args);
   const std::vector<Budget> budgets = studyBudgets(args);
   const std::vector<Technique> techniques = studyTechniques(scene, args, budgets);
-  checkIdentity(args, scene, techniques);
+  if (leader) checkIdentity(args, scene, techniques);
   const Settings& front = techniques.front().settings;
-  if (args.referencePath.empty() && !args.spp.empty() &&
+  if (leader && args.referencePath.empty() && !args.spp.empty() &&
       args.referenceSpp <= *std::max_element(args.spp.begin(), args.spp.end()))
     fmt::print(stderr,
                "strata: warning: --reference-spp {}: the ground truth has no more samples than the "
@@ -392,49 +525,81 @@ int studyCommand(const StudyArgs& args) {
     groundTruth = referenceImage(args, base, front.width, front.height, front.maxDepth);
   } catch (const std::runtime_error& e) {
     if (!gStopRequested) throw;
-    fmt::print(stderr,
-               "study: interrupted while rendering the ground truth; nothing else was done\n");
+    if (leader)
+      fmt::print(stderr,
+                 "study: interrupted while rendering the ground truth; nothing else was done\n");
     return kExitInterrupted;
   }
-  writeImage(groundTruth, args.outDir + "/images/ground-truth.png");
+  if (acrossRanks) broadcastImage(groundTruth);
+  if (leader) writeImage(groundTruth, args.outDir + "/images/ground-truth.png");
 
   const std::string csvPath = args.outDir + "/results.csv";
-  const FinishedRows previous = finishedRows(csvPath);
-  const std::set<std::string>& done = previous.keys;
-  writeFileAtomically(csvPath,
-                      provenance(args) + csvHeader(techniques.front()) + "\n" + previous.lines);
-
-  const size_t total = techniques.size() * budgets.size() * size_t(args.seeds);
-  size_t finished = 0, renderedNow = 0;
-  double renderSeconds = 0;
+  std::vector<Job> jobs;
   for (const Technique& t : techniques)
     for (const Budget& b : budgets)
-      for (int seed = 1; seed <= args.seeds; ++seed) finished += done.count(rowKey(t, b, seed));
-  if (finished > 0)
-    fmt::print(stderr, "study: {} of {} renders already done, continuing\n", finished, total);
+      for (int seed = 1; seed <= args.seeds; ++seed)
+        jobs.push_back({&t, &b, seed, &b == &budgets.back() && seed == 1});
+  // The jobs not yet in results.csv, by rank 0's reading of it.
+  std::vector<char> todo(jobs.size(), 1);
+  size_t finished = 0;
+  if (leader) {
+    const FinishedRows previous = finishedRows(csvPath);
+    writeFileAtomically(csvPath,
+                        provenance(args) + csvHeader(techniques.front()) + "\n" + previous.lines);
+    for (size_t j = 0; j < jobs.size(); ++j)
+      if (previous.keys.count(rowKey(*jobs[j].technique, *jobs[j].budget, jobs[j].seed)))
+        todo[j] = 0, ++finished;
+    if (finished > 0)
+      fmt::print(stderr, "study: {} of {} renders already done, continuing\n", finished,
+                 jobs.size());
+  }
+  if (acrossRanks) mpi::broadcast(todo, 0);
+  std::vector<size_t> open;
+  for (size_t j = 0; j < jobs.size(); ++j)
+    if (todo[j]) open.push_back(j);
 
-  for (const Technique& t : techniques)
-    for (const Budget& b : budgets)
-      for (int seed = 1; seed <= args.seeds; ++seed) {
-        if (done.count(rowKey(t, b, seed))) continue;
-        const StudyRender r =
-            renderRow(args, base, t, b, seed, groundTruth, &b == &budgets.back() && seed == 1);
-        if (r.interrupted) {
-          fmt::print(stderr,
-                     "\nstudy: interrupted; {} of {} renders are in {} — rerun the same command "
-                     "to continue\n",
-                     finished, total, csvPath);
-          return kExitInterrupted;
-        }
-        appendRow(csvPath, r.row);
-        ++finished, ++renderedNow;
-        renderSeconds += r.seconds;
-        const double eta = renderSeconds / double(renderedNow) * double(total - finished);
-        fmt::print(stderr, "study {} {}/{}  {}  {} {}  seed {}: relMSE {:.4g} ({:.2f} s)  ETA {}\n",
-                   progressBar(finished, total), finished, total, t.label, b.text(),
-                   b.time ? "s" : "spp", seed, r.relMse, r.seconds, duration(eta));
-      }
-  return args.noReport ? kExitOk : runReport(args, total);
+  // Rank r renders the open jobs r, r + K, r + 2K, …; the others send their rows to rank 0.
+  const int ranks = mpi::size(), rank = mpi::rank();
+  std::vector<Job> openJobs;
+  for (size_t j : open) openJobs.push_back(jobs[j]);
+  RowLog rows{args, openJobs, groundTruth, csvPath, jobs.size(), finished, 0, 0, 0, {}};
+  bool interrupted = false;
+  int ranksFinished = 1;
+  auto receive = [&](const mpi::Message& m) {
+    if (m.tag == kRankFinishedTag) {
+      ++ranksFinished;
+      return;
+    }
+    auto [job, r] = decodeRow(m.bytes, front.width, front.height);
+    if (r.interrupted) return;
+    rows.add(job, std::move(r));
+  };
+  for (size_t k = size_t(rank); k < openJobs.size() && !interrupted; k += size_t(ranks)) {
+    const Job& j = openJobs[k];
+    StudyRender r = renderRow(args, base, *j.technique, *j.budget, j.seed, groundTruth);
+    interrupted = r.interrupted;
+    if (!leader) {
+      mpi::send(0, kRowTag, encodeRow(k, r, j.writesImages));
+      continue;
+    }
+    if (!interrupted) rows.add(k, std::move(r));
+    while (std::optional<mpi::Message> m = acrossRanks ? mpi::poll() : std::nullopt) receive(*m);
+  }
+  if (!leader) {
+    mpi::send(0, kRankFinishedTag, {});
+    return interrupted ? kExitInterrupted : kExitOk;
+  }
+  while (ranksFinished < ranks) receive(mpi::receive(mpi::kAnyRank));
+  interrupted = interrupted || gStopRequested;
+  rows.flush();
+  if (interrupted) {
+    fmt::print(stderr,
+               "\nstudy: interrupted; {} of {} renders are in {} — rerun the same command to "
+               "continue\n",
+               rows.finished, jobs.size(), csvPath);
+    return kExitInterrupted;
+  }
+  return args.noReport ? kExitOk : runReport(args, jobs.size());
 }
 
 }  // namespace strata

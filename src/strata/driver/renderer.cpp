@@ -11,7 +11,6 @@
 #include <cmath>
 
 #include "strata/core/hash.h"
-#include "strata/integrators/path_integrator.h"
 
 namespace strata {
 
@@ -48,8 +47,9 @@ struct PassCounters {
   FirstDropped firstDropped;
 };
 
-// Brings every pixel of the tile up to `target` samples, each from its own next sample index.
-void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t target,
+// Brings every pixel of the tile up to `target` samples, each from its own next sample index;
+// the film's sample n is the sequence's sample `first` + n (a sample range, renderSampleRange).
+void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t first, uint64_t target,
                 const PathIntegrator& integrator, const AnySampler& sampler, Film& film,
                 PassCounters& pass, RenderProgress* progress) {
   PathCounters counters;
@@ -72,7 +72,8 @@ void renderTile(const tbb::blocked_range2d<int>& tile, int width, uint64_t targe
     for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
       pixelIndex = uint64_t(y) * width + x;
       pixel = &film.at(x, y);
-      integrator.samplePixel(sampler, {x, y}, pixel->nextSample(), target, counters, sink);
+      integrator.samplePixel(sampler, {x, y}, first + pixel->nextSample(), first + target, counters,
+                             sink);
     }
   pass.rays += counters.rays;
   pass.shadowRays += counters.shadowRays;
@@ -91,7 +92,15 @@ AnySampler makeSampler(const Settings& s, uint32_t replicate) {
 
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
                    RenderProgress* progress, uint32_t replicate) {
+  return renderSampleRange(scene, film, {0, uint64_t(scene.settings().spp)}, options, progress,
+                           replicate);
+}
+
+RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange range,
+                              const RenderControl& options, RenderProgress* progress,
+                              uint32_t replicate) {
   const Settings& settings = scene.settings();
+  const int spp = int(range.end - range.begin);
   const PathIntegrator integrator(scene);
   const AnySampler sampler = makeSampler(settings, replicate);
   const auto start = std::chrono::steady_clock::now();
@@ -123,12 +132,12 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
   stats.threads = threads;
   int done = static_cast<int>(film.minSamples());
   double secondsPerSpp = 0;  // the last full pass's, for sizing the next one to the budget
-  for (int pass = 0; done < settings.spp && !stopRequested() && !budgetSpent; ++pass) {
+  for (int pass = 0; done < spp && !stopRequested() && !budgetSpent; ++pass) {
     const double now = elapsed();
-    const int samples =
-        budget > 0 ? plannedSamplesInPass(pass, done, settings.spp, options.maxSamplesPerPass,
-                                          budget - now, secondsPerSpp)
-                   : samplesInPass(pass, done, settings.spp, options.maxSamplesPerPass);
+    const int samples = budget > 0
+                            ? plannedSamplesInPass(pass, done, spp, options.maxSamplesPerPass,
+                                                   budget - now, secondsPerSpp)
+                            : samplesInPass(pass, done, spp, options.maxSamplesPerPass);
     if (samples == 0) {
       budgetSpent = true;
       break;
@@ -140,7 +149,8 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
             if (tileMayStart())
-              renderTile(tile, width, target, integrator, sampler, film, counters, progress);
+              renderTile(tile, width, range.begin, target, integrator, sampler, film, counters,
+                         progress);
           },
           tbb::simple_partitioner());
     });
@@ -149,8 +159,8 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
     if (progress) progress->sppDone = done;
     if (options.afterPass) options.afterPass(film);
   }
-  stats.interrupted = stopRequested() && done < settings.spp;
-  stats.budgetExhausted = budgetSpent && done < settings.spp;
+  stats.interrupted = stopRequested() && done < spp;
+  stats.budgetExhausted = budgetSpent && done < spp;
   stats.spp = done;
   stats.sppMax = static_cast<int>(film.maxSamples());
   stats.samples = counters.samples;
@@ -164,6 +174,26 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
   }
   stats.seconds = elapsed();
   return stats;
+}
+
+std::vector<Tile> filmTiles(int width, int height) {
+  constexpr int kTile = 16;
+  std::vector<Tile> tiles;
+  for (int y = 0; y < height; y += kTile)
+    for (int x = 0; x < width; x += kTile)
+      tiles.push_back({x, y, std::min(x + kTile, width), std::min(y + kTile, height)});
+  return tiles;
+}
+
+TileRenderer::TileRenderer(const RenderScene& scene, SampleRange range, uint32_t replicate)
+    : integrator_(scene), sampler_(makeSampler(scene.settings(), replicate)), first_(range.begin) {}
+
+TileCounts TileRenderer::render(const Tile& tile, uint64_t target, Film& film) const {
+  PassCounters pass;
+  pass.firstDropped.pixels = uint64_t(film.width()) * film.height();
+  renderTile(tbb::blocked_range2d<int>(tile.y0, tile.y1, tile.x0, tile.x1), film.width(), first_,
+             target, integrator_, sampler_, film, pass, nullptr);
+  return {pass.samples, pass.rays, pass.shadowRays, pass.dropped, pass.firstDropped.key.load()};
 }
 
 }  // namespace strata

@@ -17,8 +17,10 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "strata/image/film.h"
+#include "strata/integrators/path_integrator.h"
 #include "strata/render/render_scene.h"
 #include "strata/samplers/registry.h"
 
@@ -76,5 +78,44 @@ AnySampler makeSampler(const Settings& settings, uint32_t replicate = 0);
 // random numbers of `replicate`.
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& control,
                    RenderProgress* progress = nullptr, uint32_t replicate = 0);
+
+// Sample indices [begin, end) of every pixel of a render of settings().spp samples.
+struct SampleRange {
+  uint64_t begin = 0, end = 0;
+};
+
+// Like render(), but the film's sample n of a pixel is sample range.begin + n of the whole
+// render's sequence, and the film is brought up to range.end − range.begin samples. The sampler
+// is configured for the whole render (its spp: zsobol's and stratified's points depend on it), so
+// the films of disjoint ranges together hold exactly the samples of the whole render
+// (`strata render --sample-range`, `strata merge`).
+RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange range,
+                              const RenderControl& control, RenderProgress* progress = nullptr,
+                              uint32_t replicate = 0);
+
+// For renderers that hand tiles out themselves (distributed/): the film's 16×16 tiles, rows of
+// tiles from the top, and one tile brought up to a number of samples — the very work render()'s
+// passes do, so a pixel's samples are the same numbers added in the same order.
+struct Tile {
+  int x0, y0, x1, y1;  // pixels [x0, x1) × [y0, y1)
+};
+std::vector<Tile> filmTiles(int width, int height);
+
+struct TileCounts {
+  uint64_t samples = 0, rays = 0, shadowRays = 0, dropped = 0;
+  uint64_t firstDroppedKey = UINT64_MAX;  // sample index × pixels + pixel of the first dropped
+};
+
+class TileRenderer {
+ public:
+  TileRenderer(const RenderScene& scene, SampleRange range, uint32_t replicate = 0);
+  // Brings every pixel of `tile` in `film` up to `target` samples of the range.
+  TileCounts render(const Tile& tile, uint64_t target, Film& film) const;
+
+ private:
+  PathIntegrator integrator_;
+  AnySampler sampler_;
+  uint64_t first_;
+};
 
 }  // namespace strata

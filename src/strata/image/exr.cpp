@@ -1,5 +1,6 @@
 // OpenEXR behind one file. Layout: channels R, G, B (float32, linear) and, when present, the layer
-// "variance" (variance.R/G/B: the variance of each pixel's mean, i.e. its squared standard error).
+// "variance" (variance.R/G/B: the variance of each pixel's mean, i.e. its squared standard error)
+// and, for partial renders (`--sample-range`), "count" (uint32: the samples in each pixel's mean).
 // strata's metadata (every setting, spp reached, seconds, …) goes into typed attributes
 // "strata:KEY": int, float or string.
 #include <OpenEXR/ImfChannelList.h>
@@ -30,6 +31,12 @@ namespace {
 constexpr const char* kChannels[3] = {"R", "G", "B"};
 constexpr const char* kVarianceChannels[3] = {"variance.R", "variance.G", "variance.B"};
 constexpr const char* kMetadataPrefix = "strata:";
+constexpr const char* kCountChannel = "count";
+
+void insertCountSlice(Imf::FrameBuffer& fb, const uint32_t* base, int width) {
+  fb.insert(kCountChannel,
+            Imf::Slice(Imf::UINT, (char*)base, sizeof(uint32_t), sizeof(uint32_t) * size_t(width)));
+}
 
 void insertSlices(Imf::FrameBuffer& fb, const char* const names[3], const float* base, int width) {
   const size_t xStride = 3 * sizeof(float), yStride = xStride * size_t(width);
@@ -70,6 +77,7 @@ void writeExr(const Image& image, const std::string& path) {
       if (withVariance)
         for (const char* name : kVarianceChannels)
           header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+      if (!image.count.empty()) header.channels().insert(kCountChannel, Imf::Channel(Imf::UINT));
       for (const auto& [key, value] : image.metadata) {
         const std::string name = kMetadataPrefix + key;
         if (const int* i = std::get_if<int>(&value)) header.insert(name, Imf::IntAttribute(*i));
@@ -82,6 +90,7 @@ void writeExr(const Image& image, const std::string& path) {
       Imf::FrameBuffer fb;
       insertSlices(fb, kChannels, image.rgb.data(), image.width);
       if (withVariance) insertSlices(fb, kVarianceChannels, image.variance.data(), image.width);
+      if (!image.count.empty()) insertCountSlice(fb, image.count.data(), image.width);
       // strata opens the file, so that a failure names the OS's reason and not the temporary
       // name (OpenEXR's message would).
       auto failed = [&] {
@@ -115,6 +124,9 @@ Image readExr(const std::string& path) {
     image.rgb.assign(size_t(image.width) * image.height * 3, 0.0f);
     const bool withVariance = file.header().channels().findChannel(kVarianceChannels[0]) != nullptr;
     if (withVariance) image.variance.assign(image.rgb.size(), 0.0f);
+    const Imf::Channel* count = file.header().channels().findChannel(kCountChannel);
+    if (count && count->type == Imf::UINT)
+      image.count.assign(size_t(image.width) * image.height, 0);
 
     // The frame buffer is addressed in data-window coordinates, hence the shifted base pointer.
     const ptrdiff_t shift = (ptrdiff_t(dw.min.y) * image.width + dw.min.x) * 3;
@@ -122,6 +134,7 @@ Image readExr(const std::string& path) {
     insertSlices(fb, kChannels, image.rgb.data() - shift, image.width);
     if (withVariance)
       insertSlices(fb, kVarianceChannels, image.variance.data() - shift, image.width);
+    if (!image.count.empty()) insertCountSlice(fb, image.count.data() - shift / 3, image.width);
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
 

@@ -3,6 +3,7 @@
 // Every writer writes a temporary file beside the target and renames it: never a half-written file.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <variant>
@@ -21,6 +22,7 @@ struct Image {
   std::vector<float> rgb;       // linear, row 0 at the top, 3 floats a pixel
   std::vector<float> variance;  // variance of each pixel's mean, same layout; may be empty
   std::map<std::string, MetadataValue> metadata;  // EXR header attributes "strata:KEY"
+  std::vector<uint32_t> count;  // samples in each pixel's mean, 1 a pixel; may be empty (EXR only)
 };
 
 // A film's pixel means and the variances of those means (no metadata).

@@ -360,12 +360,12 @@ std::string pngBytes(const Image& image, const std::string& dir, const std::stri
 // `emissiveExtensions`: the emissive texture reference's "extensions" object, if any.
 QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
   const std::string dir = test::makeTempDir();
-  Image emissive{12, 8, std::vector<float>(12 * 8 * 3), {}, {}};
+  Image emissive{12, 8, std::vector<float>(12 * 8 * 3), {}, {}, {}};
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 12; ++x)
       for (int c = 0; c < 3; ++c)
         emissive.rgb[size_t(3 * (y * 12 + x) + c)] = kBlockColours[(y / 4) * 3 + x / 4][c];
-  Image normal{1, 1, std::vector<float>(3), {}, {}};
+  Image normal{1, 1, std::vector<float>(3), {}, {}, {}};
   for (int c = 0; c < 3; ++c) normal.rgb[size_t(c)] = srgbToLinear(kNormalBytes[c] / 255.0f);
   const std::string emissivePng = pngBytes(emissive, dir, "e.png");
   const std::string normalPng = pngBytes(normal, dir, "n.png");

@@ -41,7 +41,7 @@ const Color kBlocks[6] = {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1),
                           Color(1, 1, 0), Color(0, 1, 1), Color(1, 0, 1)};
 void writeBlocksPng(const std::string& path, const std::function<Color(int block)>& colour) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  Image image{12, 8, std::vector<float>(12 * 8 * 3), {}, {}};
+  Image image{12, 8, std::vector<float>(12 * 8 * 3), {}, {}, {}};
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 12; ++x)
       for (int c = 0; c < 3; ++c)
