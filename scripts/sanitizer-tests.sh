@@ -8,7 +8,8 @@
 # test per scene) and its twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
 # moving triangle's χ², `strata verify` on the Cornell box and its inconclusive case: they converge estimators to
 # references) — Signals and TimeBudget (real signals and wall-clock budgets,
-# whose timing ASan distorts), and install.relocatable (UBSan's checks carry the source files'
+# whose timing ASan distorts), the mpirun tests (Mpi*: Open MPI's allocations still held at exit
+# are leaks to LeakSanitizer, and each launch costs seconds; the merge of sample ranges runs here), and install.relocatable (UBSan's checks carry the source files'
 # paths, which the test rightly refuses in an installed binary; make test runs it on Release).
 # Every other test runs; the slowest, LightChi2's grazing spherical
 # triangle, takes about 11 s.
@@ -18,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.'}
+exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|Mpi|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.'}
 
 start=$(date +%s)
 JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests

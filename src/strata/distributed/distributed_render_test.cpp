@@ -55,7 +55,6 @@ pid_t spawnMpirun(int ranks, const std::vector<std::string>& args) {
 int mpirun(int ranks, const std::vector<std::string>& args) {
   return test::waitExitCode(spawnMpirun(ranks, args));
 }
-#endif
 
 std::string bytesOf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -68,6 +67,7 @@ void expectSamePixels(const std::string& a, const std::string& b) {
   EXPECT_TRUE(x.rgb == y.rgb) << a << " vs " << b;
   EXPECT_TRUE(x.variance == y.variance) << a << " vs " << b;
 }
+#endif
 
 class MpiRender : public testing::TestWithParam<SamplerInfo> {};
 
@@ -177,6 +177,7 @@ TEST(MpiRenderBudget, ATimeBudgetEndsTheRenderWithAnImage) {
 #endif
 }
 
+#ifdef STRATA_MPIEXEC
 // results.csv without its provenance comments and with the timing columns (seconds, efficiency)
 // blanked: what must be the same whatever the number of processes.
 std::string rowsWithoutTimings(const std::string& path) {
@@ -197,6 +198,8 @@ std::string rowsWithoutTimings(const std::string& path) {
   }
   return out;
 }
+
+#endif
 
 TEST(MpiStudy, RowsAreTheOneProcessStudysApartFromTimings) {
 #ifndef STRATA_MPIEXEC

@@ -52,20 +52,35 @@ int size() {
   return n;
 }
 
-void send(int to, int tag, const std::vector<char>& bytes) {
-  MPI_Send(bytes.data(), int(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+namespace {
+// Waits for `request` with short sleeps: MPI's own waits (and its blocking calls) spin.
+void await(MPI_Request& request) {
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(kPollInterval);
+  }
 }
 
-namespace {
 Message receiveProbed(const MPI_Status& status) {
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
   Message m{status.MPI_SOURCE, status.MPI_TAG, std::vector<char>(size_t(count))};
-  MPI_Recv(m.bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
+  MPI_Request request;
+  MPI_Irecv(m.bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+            &request);
+  await(request);
   return m;
 }
 }  // namespace
+
+// Not MPI_Send: a blocking send of a large message spins on its core until the receiver takes it
+// (rank 0 does between its own tiles), which cost a two-rank render 60 % more CPU time.
+void send(int to, int tag, const std::vector<char>& bytes) {
+  MPI_Request request;
+  MPI_Isend(bytes.data(), int(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request);
+  await(request);
+}
 
 std::optional<Message> poll() {
   int flag = 0;

@@ -23,6 +23,7 @@ struct Message {
   int from = 0, tag = 0;
   std::vector<char> bytes;
 };
+// Returns once `bytes` may be reused, waiting with short sleeps (as receive does).
 void send(int to, int tag, const std::vector<char>& bytes);
 // The next message from any rank, if one has arrived.
 std::optional<Message> poll();
