@@ -36,7 +36,7 @@ add_custom_command(
   COMMENT "Embedding built-in scenes")
 
 file(GLOB_RECURSE STRATA_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/strata/*.cpp")
-list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp)$")
+list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp|/view/.*)$")
 
 add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
 set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
@@ -77,6 +77,19 @@ target_link_libraries(strata_lib
 add_executable(strata src/strata/cli/main.cpp)
 target_link_libraries(strata PRIVATE strata_lib)
 
+# The live viewer (`strata view`, issue 26) is a program of its own, strata-view, so that strata
+# itself never links against a display: `strata view` execs it from beside itself. SDL2 is in
+# view/sdl_window.cpp alone; the rest of view/ (the session, the camera moves, the loop) is a
+# library the tests link too.
+find_package(SDL2 REQUIRED)
+file(GLOB STRATA_VIEW_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/strata/view/*.cpp")
+list(FILTER STRATA_VIEW_SOURCES EXCLUDE REGEX "(_test\\.cpp|/view_main\\.cpp|/sdl_window\\.cpp)$")
+add_library(strata_view_lib STATIC ${STRATA_VIEW_SOURCES})
+target_link_libraries(strata_view_lib PUBLIC strata_lib PRIVATE CLI11::CLI11 fmt::fmt)
+add_executable(strata-view src/strata/view/view_main.cpp src/strata/view/sdl_window.cpp)
+target_link_libraries(strata-view PRIVATE strata_view_lib SDL2::SDL2)
+add_dependencies(strata strata-view)
+
 # `make install` (PREFIX): the binary, the scripts it runs, the docs, the man page and the bash and
 # zsh completions (generated from the command definitions by `strata docs`). Relocatable: the binary finds
 # its scripts in ../share/strata/scripts beside itself (cli/python_script.h), so the prefix and
@@ -85,7 +98,7 @@ add_custom_command(TARGET strata POST_BUILD
   COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DOUT=${CMAKE_BINARY_DIR}/share
           -P ${CMAKE_SOURCE_DIR}/cmake/CommandDocs.cmake
   COMMENT "The man page and shell completions (strata docs)")
-install(TARGETS strata RUNTIME DESTINATION bin)
+install(TARGETS strata strata-view RUNTIME DESTINATION bin)
 install(FILES ${CMAKE_BINARY_DIR}/share/man/man1/strata.1 DESTINATION share/man/man1)
 install(FILES ${CMAKE_BINARY_DIR}/share/bash-completion/completions/strata
         DESTINATION share/bash-completion/completions)

@@ -21,6 +21,10 @@ packages=(
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
   python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
+  libsdl2-dev          # strata-view, the live viewer's window (`strata view`)
+  xvfb                 # the viewer's tests: a virtual X server
+  xdotool              # the viewer's tests: keys sent to its window
+  x11-apps             # the viewer's tests: xwd reads the window's pixels
   "$@"
 )
 

@@ -8,7 +8,7 @@ file(GLOB_RECURSE STRATA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src
 add_executable(strata_tests ${STRATA_TEST_SOURCES} support/chi2.cpp support/stats.cpp support/render.cpp
                support/sky.cpp support/analytic_lights.cpp)
 target_include_directories(strata_tests PRIVATE "${CMAKE_SOURCE_DIR}")
-target_link_libraries(strata_tests PRIVATE strata_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(strata_tests PRIVATE strata_lib strata_view_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(strata_tests PRIVATE
   STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_BINARY="$<TARGET_FILE:strata>")
 add_dependencies(strata_tests strata)
@@ -33,3 +33,22 @@ add_test(NAME docs.bash_completion_parses
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME house.no_include_runs_upward
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-floors.py ${CMAKE_SOURCE_DIR})
+
+# Without a display, `strata view` says so in one line and exits 2.
+add_test(NAME cli.view_without_display_exits_2
+         COMMAND sh -c "out=$(env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:strata> view cornell-box 2>&1); code=$?; echo \"$out\"; test $code -eq 2 && test $(echo \"$out\" | wc -l) -eq 1 && echo \"$out\" | grep -q '^strata: error: strata view: no display'")
+
+# strata itself links no display library (the lead's rule for issue 26): only strata-view does.
+add_test(NAME house.strata_links_no_display
+         COMMAND sh -c "ldd $<TARGET_FILE:strata> | grep -iE 'sdl|x11|wayland|xcb' && exit 1; ldd $<TARGET_FILE:strata-view> | grep -q libSDL2")
+
+# `strata view` in a real window under Xvfb (tests/view-test.py): after N spp the window's pixels
+# (read from the X server) are exactly `strata render --spp N`'s PNG, before and after a technique
+# key and in split view; the save key writes render's EXR and PNG; relMSE against the same render
+# is 0; Ctrl-C exits 130, closing the window 0. Skipped (77) only where Xvfb is not installed.
+foreach(case switches reference)
+  add_test(NAME view.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/view-test.py
+                   $<TARGET_FILE:strata> ${case} ${CMAKE_CURRENT_BINARY_DIR}/view-${case})
+  set_tests_properties(view.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -13,12 +13,15 @@ mv "$tmp/prefix" "$tmp/moved"
 strata="$tmp/moved/bin/strata"
 # Debug information names the source files on purpose (the sanitizer build's line numbers): the
 # paths that must be absent are those the program itself holds, so grep a copy without it.
-objcopy --strip-debug "$strata" "$tmp/stripped"
-for tree in "$source" "$build"; do
-  if grep -qF "$(realpath "$tree")" "$tmp/stripped"; then
-    echo "install-test: the installed binary holds the path $tree" >&2
-    exit 1
-  fi
+# strata-view, the viewer strata execs from beside itself, is installed beside it.
+for binary in strata strata-view; do
+  objcopy --strip-debug "$tmp/moved/bin/$binary" "$tmp/stripped"
+  for tree in "$source" "$build"; do
+    if grep -qF "$(realpath "$tree")" "$tmp/stripped"; then
+      echo "install-test: the installed $binary holds the path $tree" >&2
+      exit 1
+    fi
+  done
 done
 mkdir "$tmp/work"
 cd "$tmp/work"

@@ -18,6 +18,7 @@
 #include "strata/cli/render_command.h"
 #include "strata/cli/study_command.h"
 #include "strata/cli/verify_command.h"
+#include "strata/cli/view_command.h"
 #include "strata/core/error.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
@@ -146,7 +147,7 @@ std::chrono::steady_clock::time_point processStartTime() {
                    std::chrono::duration<double>(age));
 }
 
-int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
+int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start, ViewRunner view) {
   CLI::App app{"strata — a path tracer for studying variance reduction in Monte Carlo rendering"};
   app.set_version_flag("-V,--version", fmt::format("strata {} (commit {}, {})", STRATA_VERSION,
                                                    STRATA_GIT_COMMIT, STRATA_BUILD_INFO));
@@ -162,6 +163,8 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
   addVerifyCommand(app, verifyArgs);
   StudyArgs studyArgs;
   addStudyCommand(app, studyArgs);
+  ViewArgs viewArgs;
+  addViewCommand(app, viewArgs);
 
   std::string docsKind;
   app.add_subcommand("docs",
@@ -237,6 +240,7 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
       for (int i = 0; i < argc; ++i) studyArgs.commandLine += (i ? " " : "") + std::string(argv[i]);
       return studyCommand(studyArgs);
     }
+    if (app.got_subcommand("view")) return viewCommand(viewArgs, argv, view);
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
     return renderCommand(args, start);

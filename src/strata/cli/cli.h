@@ -20,9 +20,15 @@ inline constexpr int kExitInterrupted = 130;       // 128 + SIGINT, the shell's 
 // /proc/self/stat (in clock ticks, so up to one tick early); now() where that cannot be read.
 std::chrono::steady_clock::time_point processStartTime();
 
+// Runs `strata view` in this process: strata-view's main passes it (cli/view_command.h); strata's
+// own main does not, and `strata view` then execs strata-view.
+struct ViewArgs;
+using ViewRunner = int (*)(ViewArgs& args);
+
 // `start`: when the run began, from which --time-budget and the stats' total_seconds count (main
 // passes processStartTime(); a test calling in-process, the call's own time).
 int runCli(int argc, char** argv,
-           std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
+           std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(),
+           ViewRunner view = nullptr);
 
 }  // namespace strata

@@ -18,14 +18,14 @@ TEST(CommandDocs, EveryCommandAndOptionIsInTheManPageAndTheCompletions) {
   ASSERT_EQ(bash.code, kExitOk) << bash.err;
   ASSERT_EQ(zsh.code, kExitOk) << zsh.err;
   EXPECT_EQ(man.out.rfind(".TH STRATA 1", 0), 0u);
-  for (const char* command : {"render", "scenes", "mc", "verify", "study", "compare", "docs"}) {
+  for (const char* command : {"render", "scenes", "mc", "verify", "study", "compare", "docs", "view"}) {
     EXPECT_NE(man.out.find(std::string(".SS strata ") + command), std::string::npos) << command;
     EXPECT_NE(bash.out.find(std::string("    ") + command + ") opts="), std::string::npos)
         << command;
     EXPECT_NE(zsh.out.find(std::string("    ") + command + ")\n"), std::string::npos) << command;
   }
   for (const char* option : {"--time-budget", "--size", "--exposure", "--tone-map", "--resume",
-                             "--replicates", "--light-select"}) {
+                             "--replicates", "--light-select", "--split", "--reference"}) {
     std::string roff;
     for (const char* c = option; *c; ++c) roff += *c == '-' ? "\\-" : std::string(1, *c);
     EXPECT_NE(man.out.find("\\fB" + roff), std::string::npos) << option;

@@ -28,10 +28,6 @@
 
 namespace strata {
 
-namespace {
-
-// switches, then every switch given on the command line. Warns about given switches that change
-// nothing for the result.
 Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   Settings s = withTechnique(scene, args.technique);
   // A time budget without an explicit --spp renders as many samples as the budget allows.
@@ -55,6 +51,8 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   warnIneffective(s, args.technique);
   return s;
 }
+
+namespace {
 
 // Replays one sample single-threaded and prints each vertex of its path: the same random numbers
 // (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
@@ -93,18 +91,24 @@ struct MadeDirectory {
   }
 };
 
-// out/NAME.exr and out/NAME.png, NAME from the scene file (its folder for scene.json).
+}  // namespace
+
+std::string sceneBaseName(const std::string& sceneName) {
+  const std::filesystem::path path(sceneName);
+  return path.stem().string() == "scene" ? path.parent_path().filename().string()
+                                         : path.stem().string();
+}
+
+namespace {
+
+// out/NAME.exr and out/NAME.png.
 std::vector<std::string> defaultOutputs(const Scene& scene, MadeDirectory& out) {
-  const std::filesystem::path path(scene.name);
-  const std::string base = path.stem().string() == "scene" ? path.parent_path().filename().string()
-                                                           : path.stem().string();
+  const std::string base = sceneBaseName(scene.name);
   out.path = "out";
   out.made = std::filesystem::create_directories(out.path);
   return {"out/" + base + ".exr", "out/" + base + ".png"};
 }
 
-// Every setting, as typed EXR attributes: integers as int, switches as "true"/"false", names as
-// strings; then what the render reached.
 // What the variance layer holds: the film's s²/n, or the spread of independent replicates.
 std::string varianceSource(int replicates) {
   return replicates > 1
@@ -118,6 +122,8 @@ std::optional<int> sppRequested(const Settings& settings, const RenderArgs& args
   if (args.timeBudget > 0 && !args.spp) return std::nullopt;
   return settings.spp;
 }
+
+}  // namespace
 
 std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Settings& settings,
                                                    const RenderStats& stats, int replicates,
@@ -148,6 +154,8 @@ std::map<std::string, MetadataValue> imageMetadata(const Scene& scene, const Set
   m["version"] = std::string(STRATA_VERSION);
   return m;
 }
+
+namespace {
 
 // Where the start-up went and what the process holds: the scene file's reading and decoding
 // (meshes, textures), the render-time scene's build (Embree, lights), and the process's peak
@@ -369,6 +377,41 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   return stats.interrupted ? kExitInterrupted : kExitOk;
 }
 
+void addImageOptions(CLI::App* app, RenderArgs& args, const std::string& sppHelp) {
+  app->add_option("--spp", args.spp, sppHelp)->check(CLI::Range(1, kMaxSpp));
+  CLI::Option* size =
+      app->add_option("--size", args.size,
+                      "the film's longer side in pixels, the scene's aspect kept (as verify and "
+                      "study take it)")
+          ->check(CLI::Range(1, kMaxFilmSide));
+  auto side = [&](const std::string& name, std::optional<int>& target, const std::string& other) {
+    app->add_option("--" + name, target,
+                    fmt::format("film {0} in pixels (overrides film.{0}; alone, the {1} follows "
+                                "the scene's aspect)",
+                                name, other))
+        ->check(CLI::Range(1, kMaxFilmSide))
+        ->excludes(size);
+  };
+  side("width", args.width, "height");
+  side("height", args.height, "width");
+  app->add_option("--exposure", args.display.exposure,
+                  "exposure of the PNG in stops: radiance x 2^EV (default 0; the EXR and PFM "
+                  "stay linear)")
+      ->check(CLI::Range(-30.0, 30.0));
+  app->add_option("--tone-map", args.display.curve,
+                  "the PNG's tone curve: clamp (cut at 1, the default) or aces (a filmic curve "
+                  "that rolls highlights off; the EXR and PFM stay linear)")
+      ->transform(choices(kToneCurveNames));
+  addTechniqueOptions(app, args.technique);
+  app->add_option("--seed", args.seed,
+                  "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
+      ->check(CLI::Range(int64_t(0), kMaxSeed));
+  app->add_option("--threads", args.threads,
+                  "worker threads (default: all cores); the image "
+                  "does not depend on it")
+      ->check(CLI::Range(1, 1024));
+}
+
 CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
   CLI::App* render = app.add_subcommand("render", "render a scene file or a built-in scene");
   render
@@ -380,45 +423,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args) {
       "output image, by extension: .exr (linear float RGB + variance layer + "
       "metadata), .png (sRGB; --exposure, --tone-map), .pfm; repeat for several. Default: "
       "out/NAME.exr and out/NAME.png");
-  render->add_option("--spp", args.spp, "samples per pixel (overrides the scene's render.spp)")
-      ->check(CLI::Range(1, kMaxSpp));
-  CLI::Option* size =
-      render
-          ->add_option("--size", args.size,
-                       "the film's longer side in pixels, the scene's aspect kept (as verify and "
-                       "study take it)")
-          ->check(CLI::Range(1, kMaxFilmSide));
-  auto side = [&](const std::string& name, std::optional<int>& target, const std::string& other) {
-    render
-        ->add_option("--" + name, target,
-                     fmt::format("film {0} in pixels (overrides film.{0}; alone, the {1} follows "
-                                 "the scene's aspect)",
-                                 name, other))
-        ->check(CLI::Range(1, kMaxFilmSide))
-        ->excludes(size);
-  };
-  side("width", args.width, "height");
-  side("height", args.height, "width");
-  render
-      ->add_option("--exposure", args.display.exposure,
-                   "exposure of the PNG in stops: radiance x 2^EV (default 0; the EXR and PFM "
-                   "stay linear)")
-      ->check(CLI::Range(-30.0, 30.0));
-  render
-      ->add_option("--tone-map", args.display.curve,
-                   "the PNG's tone curve: clamp (cut at 1, the default) or aces (a filmic curve "
-                   "that rolls highlights off; the EXR and PFM stay linear)")
-      ->transform(choices(kToneCurveNames));
-  addTechniqueOptions(render, args.technique);
-  render
-      ->add_option("--seed", args.seed,
-                   "random seed, 0 to 2147483647 (overrides render.seed; default 0)")
-      ->check(CLI::Range(int64_t(0), kMaxSeed));
-  render
-      ->add_option("--threads", args.threads,
-                   "worker threads (default: all cores); the image "
-                   "does not depend on it")
-      ->check(CLI::Range(1, 1024));
+  addImageOptions(render, args, "samples per pixel (overrides the scene's render.spp)");
   render->add_option("--stats", args.statsPath,
                      "write every setting of the render, timings and counts as JSON "
                      "(render_seconds, samples, rays, …)");

@@ -172,6 +172,32 @@ std::vector<std::vector<std::string>> varyProduct(const std::vector<std::string>
   return out;
 }
 
+std::vector<std::string> techniqueFlags(const TechniqueArgs& t) {
+  std::vector<std::string> f;
+  auto option = [&](const char* flag, const auto& value) {
+    if (value) f.insert(f.end(), {flag, fmt::format("{}", *value)});
+  };
+  auto named = [&](const char* flag, const auto& value, const auto& names) {
+    if (value) f.insert(f.end(), {flag, std::string(nameOf(names, *value))});
+  };
+  option("--max-depth", t.maxDepth);
+  option("--integrator", t.integrator);
+  option("--sampler", t.sampler);
+  if (t.nee) f.push_back("--nee");
+  if (t.noNee) f.push_back("--no-nee");
+  named("--mis", t.mis, kMisModeNames);
+  option("--light-select", t.lightSelect);
+  option("--ris-source", t.risSource);
+  option("--ris-candidates", t.risCandidates);
+  named("--ris-weight", t.risWeight, kRisWeightNames);
+  named("--directions", t.directions, kDirectionSamplingNames);
+  named("--triangle-sampling", t.triangleSampling, kTriangleSamplingNames);
+  named("--env-sampling", t.envSampling, kEnvironmentSamplingNames);
+  if (t.russianRoulette) f.push_back("--rr");
+  if (t.noRussianRoulette) f.push_back("--no-rr");
+  return f;
+}
+
 std::string flagsLabel(const std::vector<std::string>& flags) {
   std::string s;
   for (const std::string& f : flags) s += (s.empty() ? "" : " ") + f;

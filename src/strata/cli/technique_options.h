@@ -59,6 +59,10 @@ std::vector<std::vector<std::string>> varyAxisFlags(const std::string& axis);
 // The cartesian product of --vary axes as flag lists, the first axis slowest; {{}} for no axes.
 std::vector<std::vector<std::string>> varyProduct(const std::vector<std::string>& axes);
 
+// The flags that parse into t (parseTechniqueFlags' inverse), in addTechniqueOptions' order:
+// what a technique is on a command line.
+std::vector<std::string> techniqueFlags(const TechniqueArgs& t);
+
 // The flags as typed ("--integrator nee --sampler sobol"), or "(the scene's defaults)".
 std::string flagsLabel(const std::vector<std::string>& flags);
 

@@ -93,30 +93,36 @@ bool varianceIsErrorBar(const Image& image) {
   return independent || replicated;
 }
 
-Image relMseHeatmap(const Image& test, const Image& reference) {
-  checkSameSize(test, reference, "test");
+std::array<float, 3> relMseColour(double relMse) {
   constexpr std::array<std::array<float, 3>, 6> kStops = {{{0, 0, 0},
                                                            {0.1f, 0.1f, 0.6f},
                                                            {0.7f, 0.1f, 0.6f},
                                                            {1.0f, 0.5f, 0.1f},
                                                            {1.0f, 0.9f, 0.2f},
                                                            {1, 1, 1}}};
+  // log10 from −4 to 1 onto the colour stops.
+  const double s =
+      std::clamp((std::log10(std::max(relMse, 1e-12)) + 4.0) / 5.0, 0.0, 1.0) * (kStops.size() - 1);
+  const size_t i = std::min<size_t>(size_t(s), kStops.size() - 2);
+  const float f = float(s - i);
+  std::array<float, 3> out;
+  for (int c = 0; c < 3; ++c) {
+    // The PNG writer applies the sRGB curve; undo it roughly so the stops look as designed.
+    const float v = kStops[i][c] * (1 - f) + kStops[i + 1][c] * f;
+    out[c] = std::pow(v, 2.2f);
+  }
+  return out;
+}
+
+Image relMseHeatmap(const Image& test, const Image& reference) {
+  checkSameSize(test, reference, "test");
   Image out;
   out.width = test.width;
   out.height = test.height;
   out.rgb.resize(test.rgb.size());
   for (size_t p = 0; p < size_t(test.width) * test.height; ++p) {
-    const double e = pixelRelMse(test, reference, p);
-    // log10 from −4 to 1 onto the colour stops.
-    const double s =
-        std::clamp((std::log10(std::max(e, 1e-12)) + 4.0) / 5.0, 0.0, 1.0) * (kStops.size() - 1);
-    const size_t i = std::min<size_t>(size_t(s), kStops.size() - 2);
-    const float f = float(s - i);
-    for (int c = 0; c < 3; ++c) {
-      // The PNG writer applies the sRGB curve; undo it roughly so the stops look as designed.
-      const float v = kStops[i][c] * (1 - f) + kStops[i + 1][c] * f;
-      out.rgb[3 * p + c] = std::pow(v, 2.2f);
-    }
+    const std::array<float, 3> colour = relMseColour(pixelRelMse(test, reference, p));
+    for (int c = 0; c < 3; ++c) out.rgb[3 * p + c] = colour[c];
   }
   return out;
 }

@@ -47,7 +47,9 @@ DebiasedError debiasedError(const Image& test, const Image& reference,
 bool varianceIsErrorBar(const Image& image);
 
 // Per-pixel relMSE (averaged over channels) as a false-colour image on a log scale from
-// 1e-4 (black) to 10 (white) through blue, magenta, orange and yellow.
+// 1e-4 (black) to 10 (white) through blue, magenta, orange and yellow: relMseColour of each
+// pixel's, a linear RGB colour (the PNG writer's sRGB curve then gives the stops' look).
+std::array<float, 3> relMseColour(double relMse);
 Image relMseHeatmap(const Image& test, const Image& reference);
 
 }  // namespace strata

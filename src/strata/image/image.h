@@ -3,6 +3,7 @@
 // Every writer writes a temporary file beside the target and renames it: never a half-written file.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <variant>
@@ -34,6 +35,10 @@ std::string lowercaseExtension(const std::string& path);
 void writeImage(const Image& image, const std::string& path, const DisplayTransform& display = {});
 // Reads an EXR written by strata (or any RGB EXR); throws InputError naming the file.
 Image readExr(const std::string& path);
+
+// What a PNG of the image holds: 8-bit sRGB after `display`, 3 bytes a pixel, row 0 at the top
+// (the live viewer shows these same bytes).
+std::vector<uint8_t> displayBytes(const Image& image, const DisplayTransform& display = {});
 
 void writeExr(const Image& image, const std::string& path);
 void writePng(const Image& image, const std::string& path, const DisplayTransform& display = {});

@@ -39,12 +39,16 @@ RenderScene::RenderScene(Scene scene, const Settings& settings,
 RenderScene::RenderScene(const RenderScene& base, const Settings& settings)
     : RenderScene(base.scene_, settings, base.accel_, {}) {}
 
+RenderScene::RenderScene(const RenderScene& base, const Settings& settings,
+                         const CameraDesc& camera)
+    : RenderScene(base.scene_, settings, base.accel_, {}, &camera) {}
+
 RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& settings,
                          std::shared_ptr<const Accel> accel,
-                         const LightSamplerFactory& lightSampler)
+                         const LightSamplerFactory& lightSampler, const CameraDesc* camera)
     : scene_(std::move(shared)),
       settings_(settings),
-      camera_(scene_->camera, settings.width, settings.height),
+      camera_(camera ? *camera : scene_->camera, settings.width, settings.height),
       accel_(accel ? std::move(accel) : std::make_shared<const Accel>(scene_)),
       triangleLights_(scene_->mesh.size(), nullptr),
       sphereLights_(scene_->spheres.size(), nullptr) {

@@ -18,9 +18,9 @@
 #include "strata/geometry/interaction.h"
 #include "strata/lights/light.h"
 #include "strata/lights/light_sampler.h"
-#include "strata/settings/settings.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/scene.h"
+#include "strata/settings/settings.h"
 
 namespace strata {
 
@@ -36,6 +36,8 @@ class RenderScene {
   // another seed or spp): the lights and the light sampler follow `settings`; the scene and the
   // Embree scene are shared, not copied or rebuilt (they depend on no setting).
   RenderScene(const RenderScene& base, const Settings& settings);
+  // The same under another camera (the live viewer's orbit): the camera depends on no geometry.
+  RenderScene(const RenderScene& base, const Settings& settings, const CameraDesc& camera);
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
 
@@ -54,7 +56,8 @@ class RenderScene {
 
  private:
   RenderScene(std::shared_ptr<const Scene> scene, const Settings& settings,
-              std::shared_ptr<const Accel> accel, const LightSamplerFactory& lightSampler);
+              std::shared_ptr<const Accel> accel, const LightSamplerFactory& lightSampler,
+              const CameraDesc* camera = nullptr);
 
   std::shared_ptr<const Scene> scene_;  // shared with the accel, which reads its buffers
   Settings settings_;
