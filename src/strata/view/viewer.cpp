@@ -417,10 +417,14 @@ int Viewer::run() {
     }
     if (complete && !announced_ &&
         std::all_of(frames.begin(), frames.end(), [](const auto& f) { return f->done; })) {
-      std::string what;
-      for (size_t k = 0; k < frames.size(); ++k)
+      std::string what, rates;
+      for (size_t k = 0; k < frames.size(); ++k) {
+        const ViewFrame& f = *frames[k];
         what += fmt::format("{}{}", k ? "; " : "", flagsLabel(techniqueFlags(sides_[k].technique)));
-      fmt::print("strata view: reached {} spp: {}\n", frames[0]->spp, what);
+        rates += fmt::format("{}{:.2f} s, {:.3f} M samples/s", k ? "; " : "", f.seconds,
+                             f.samples() / f.seconds * 1e-6);
+      }
+      fmt::print("strata view: reached {} spp: {} ({})\n", frames[0]->spp, what, rates);
       announced_ = true;
     }
     std::fflush(stdout);
