@@ -3,7 +3,7 @@
 
 1. latency: `strata view cornell-box --size 512 --timings`, keys 3 and 4 (nee, mis) in turn, each
    after the last one's first frame: the viewer's own count of milliseconds from SDL's key event
-   to the first frame of the new settings on screen (median, min, max);
+   to the first tiles and to the first full frame (1 spp) of the new settings on screen;
 2. overhead: samples/s of the viewer reaching --spp against `strata render` of the same film and
    spp, alternating, RUNS each (medians);
 3. the split-view screenshot: reference | mis at equal time, SECONDS of viewing, written as a PNG.
@@ -50,19 +50,22 @@ def main():
         v = vt.Viewer(strata, ["cornell-box", "--size", "512", "--timings"], env)
         v.window()
         time.sleep(2)
-        latencies = []
+        latencies, full = [], []
         for i in range(12):
             v.key("3" if i % 2 == 0 else "4")
             line = v.wait_line("strata view: ")
             while "ms from the input" not in line:
                 line = v.wait_line("strata view: ")
-            latencies.append(float(line.split()[2]))
+            numbers = re.findall(r"(\d+) ms", line)
+            latencies.append(float(numbers[0]))
+            full.append(float(numbers[1]))
             time.sleep(0.5)
         v.proc.terminate()
         v.proc.wait()
-        print(f"key -> first frame of the new settings, 512^2, 2 threads: median "
-              f"{statistics.median(latencies):.0f} ms, min {min(latencies):.0f}, max "
-              f"{max(latencies):.0f} ({len(latencies)} keys: {', '.join(f'{x:.0f}' for x in latencies)})")
+        for name, values in (("first tiles", latencies), ("first full frame", full)):
+            print(f"key -> {name} of the new settings on screen, 512^2: median "
+                  f"{statistics.median(values):.0f} ms, min {min(values):.0f}, max "
+                  f"{max(values):.0f} ({', '.join(f'{x:.0f}' for x in values)})")
 
         # 2. Overhead: samples/s at 512^2, 32 spp.
         viewer_rates, render_rates = [], []

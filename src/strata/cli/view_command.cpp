@@ -36,7 +36,8 @@ void addViewCommand(CLI::App& app, ViewArgs& args) {
                    "and the error map (key e)");
   view->add_flag("--timings", args.timings,
                  "print, for every change that restarts the render, the milliseconds from the "
-                 "input event to the first frame of the new settings on screen");
+                 "input event to the first tiles of the new settings on screen and to their "
+                 "first full frame");
 }
 
 int viewCommand(ViewArgs& args, char** argv, ViewRunner runner) {

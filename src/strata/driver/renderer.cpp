@@ -139,8 +139,11 @@ RenderStats render(const RenderScene& scene, Film& film, const RenderControl& op
       tbb::parallel_for(
           tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
           [&](const tbb::blocked_range2d<int>& tile) {
-            if (tileMayStart())
-              renderTile(tile, width, target, integrator, sampler, film, counters, progress);
+            if (!tileMayStart()) return;
+            renderTile(tile, width, target, integrator, sampler, film, counters, progress);
+            if (options.afterTile)
+              options.afterTile(film, tile.cols().begin(), tile.rows().begin(), tile.cols().end(),
+                                tile.rows().end());
           },
           tbb::simple_partitioner());
     });

@@ -31,6 +31,10 @@ struct RenderControl {
   double timeBudgetSeconds = 0;                // 0: none; else the render ends by it (above)
   const std::atomic<bool>* stop = nullptr;     // set by a signal handler: abandon remaining tiles
   std::function<void(const Film&)> afterPass;  // e.g. periodic checkpoints
+  // Called on the thread that rendered a tile, right after it: the pixels [x0, x1) × [y0, y1) are
+  // final for this pass (the live viewer's first frame of new settings, shown tile by tile).
+  // Tiles finish concurrently: the callee synchronises.
+  std::function<void(const Film&, int x0, int y0, int x1, int y1)> afterTile;
 };
 
 // Live counters another thread may read while rendering (progress display).

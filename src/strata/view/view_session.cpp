@@ -56,6 +56,8 @@ void ViewSession::work() {
     double seconds = 0;  // render time since the restart
     bool shown = false;  // a frame of it is published
   };
+  // Per side: the last full frame published, the ground the next restart's tiles cover.
+  std::vector<std::shared_ptr<const ViewFrame>> lastFrames;
   std::vector<Side> sides;
   std::vector<double> secondsPerSpp;  // per side, kept across restarts: the next pass's size
   uint64_t built = 0;
@@ -75,6 +77,7 @@ void ViewSession::work() {
         sides.push_back(
             {std::make_unique<RenderScene>(base_, s, camera_), Film(s.width, s.height)});
       secondsPerSpp.resize(std::max(secondsPerSpp.size(), sides.size()), 0.0);
+      lastFrames.resize(std::max(lastFrames.size(), sides.size()));
       continue;  // the restart may have finished nothing: wait for work again
     }
     stop_ = false;
@@ -93,6 +96,9 @@ void ViewSession::work() {
     const Clock::time_point sliceStart = Clock::now();
     Clock::time_point lastFrame = sliceStart, passStart = sliceStart;
     uint64_t sppBefore = side.film.minSamples();
+    std::mutex tileMutex;  // tiles finish concurrently
+    Image tiles;
+    Clock::time_point lastTiles = sliceStart;
     control.afterPass = [&](const Film& film) {
       const Clock::time_point now = Clock::now();
       const uint64_t spp = film.minSamples();
@@ -108,7 +114,9 @@ void ViewSession::work() {
         frame->seconds = side.seconds + secondsBetween(sliceStart, now);
         frame->generation = built;
         frame->done = done;
+        std::lock_guard tileLock(tileMutex);
         std::lock_guard guard(mutex_);
+        lastFrames[k] = frame;
         if (generation_ == built) frames_[k] = std::move(frame);
         side.shown = true;
         lastFrame = Clock::now();
@@ -117,6 +125,34 @@ void ViewSession::work() {
       sppBefore = spp;
       passStart = Clock::now();
     };
+    // Until a full frame of this restart is shown, finished tiles are shown over the last image.
+    if (!side.shown) {
+      if (lastFrames[k]) {
+        tiles.rgb = lastFrames[k]->image.rgb;
+      } else {
+        tiles.rgb.assign(size_t(settings.width) * settings.height * 3, 0.0f);
+      }
+      tiles.width = settings.width;
+      tiles.height = settings.height;
+      control.afterTile = [&](const Film& film, int x0, int y0, int x1, int y1) {
+        std::lock_guard tileLock(tileMutex);
+        if (side.shown) return;
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x)
+            for (int c = 0; c < 3; ++c)
+              tiles.rgb[3 * (size_t(y) * settings.width + x) + c] = float(film.at(x, y).mean[c]);
+        const Clock::time_point now = Clock::now();
+        if (secondsBetween(lastTiles, now) < kTileFrameSeconds) return;
+        lastTiles = now;
+        auto frame = std::make_shared<ViewFrame>();
+        frame->image = tiles;
+        frame->seconds = side.seconds + secondsBetween(sliceStart, now);
+        frame->generation = built;
+        frame->partial = true;
+        std::lock_guard guard(mutex_);
+        if (generation_ == built) frames_[k] = std::move(frame);
+      };
+    }
     render(*side.scene, side.film, control);
     side.seconds += secondsBetween(sliceStart, Clock::now());
     lock.lock();

@@ -8,8 +8,9 @@
 // ended after the first pass past kSliceSeconds; in split view the side with the less render time
 // gets the next slice, so both get the same time (equal-time comparison). After a pass (the only
 // moment the film is consistent) it publishes the film's mean as a frame, at most every
-// kFrameSeconds. restart() sets the renderer's stop flag, which it checks before every tile, and
-// the worker starts over with the new settings.
+// kFrameSeconds; during a restart's first pass it publishes the tiles finished so far every
+// kTileFrameSeconds (ViewFrame::partial). restart() sets the renderer's stop flag, which it checks
+// before every tile, and the worker starts over with the new settings.
 #pragma once
 
 #include <atomic>
@@ -31,12 +32,16 @@ struct ViewFrame {
   double seconds = 0;       // render time of this side since the restart
   uint64_t generation = 0;  // the restart it belongs to (ViewSession::restart's number)
   bool done = false;        // reached the settings' spp: nothing more is rendered
+  // The first pass of a restart, shown tile by tile: its tiles finished so far over the last
+  // image (spp 0). Without them a key's effect would wait for a whole spp of the film.
+  bool partial = false;
   uint64_t samples() const { return uint64_t(spp) * image.width * image.height; }
 };
 
 class ViewSession {
  public:
-  static constexpr double kPassSeconds = 0.05, kSliceSeconds = 0.2, kFrameSeconds = 0.1;
+  static constexpr double kPassSeconds = 0.05, kSliceSeconds = 0.2, kFrameSeconds = 0.1,
+                          kTileFrameSeconds = 0.03;
 
   // `base`'s scene and ray-query structure are shared by every restart's render scenes.
   ViewSession(const RenderScene& base, int threads);

@@ -168,6 +168,7 @@ class Viewer {
   uint64_t generation_ = 0;
   Clock::time_point causeTime_;  // of the input that made generation_
   bool timingPending_ = false, announced_ = false;
+  std::optional<double> firstTilesMs_;  // of the restart timingPending_ waits for
   std::string message_;  // a refused switch, shown in the title until the next change
 };
 
@@ -177,6 +178,7 @@ void Viewer::restart(const InputEvent* cause) {
   generation_ = session_->restart(settings, camera_);
   announced_ = false;
   timingPending_ = cause != nullptr && args_.timings;
+  firstTilesMs_.reset();
   if (cause) causeTime_ = cause->time;
 }
 
@@ -287,7 +289,10 @@ void Viewer::save() {
     std::filesystem::create_directories("out");
   }
   for (size_t k = 0; k < frames.size(); ++k) {
-    if (!frames[k]) continue;
+    if (!frames[k] || frames[k]->partial) {
+      fmt::print(stderr, "strata: view: nothing to save yet: the first pass is not finished\n");
+      continue;
+    }
     const ViewFrame& f = *frames[k];
     RenderStats stats;
     stats.spp = stats.sppMax = f.spp;
@@ -357,7 +362,8 @@ std::string Viewer::title(const std::vector<std::shared_ptr<const ViewFrame>>& f
     t += sides_.size() == 2 ? (k == 0 ? " | A" : " | B") : " |";
     if (sides_.size() == 2 && k == active_) t += "*";
     t += ": " + flagsLabel(techniqueFlags(sides_[k].technique));
-    if (k < frames.size() && frames[k]) {
+    if (k < frames.size() && frames[k] && frames[k]->partial) t += " | first pass: tiles";
+    if (k < frames.size() && frames[k] && !frames[k]->partial) {
       const ViewFrame& f = *frames[k];
       t += fmt::format(" | {} spp{}, {:.2f} M samples/s, {:.1f} s", f.spp, f.done ? " (done)" : "",
                        f.seconds > 0 ? f.samples() / f.seconds * 1e-6 : 0.0, f.seconds);
@@ -407,12 +413,21 @@ int Viewer::run() {
     window.setTitle(title(frames));
     shown = frames;
     displayDirty_ = false;
+    const auto ms = [&] {
+      return std::chrono::duration<double, std::milli>(Clock::now() - causeTime_).count();
+    };
+    if (timingPending_ && !firstTilesMs_ &&
+        std::any_of(frames.begin(), frames.end(),
+                    [&](const auto& f) { return f && f->generation == generation_; }))
+      firstTilesMs_ = ms();
     const bool complete = std::all_of(frames.begin(), frames.end(), [&](const auto& f) {
-      return f && f->generation == generation_;
+      return f && f->generation == generation_ && !f->partial;
     });
     if (complete && timingPending_) {
-      fmt::print("strata view: {:.0f} ms from the input to the first frame of the new settings\n",
-                 std::chrono::duration<double, std::milli>(Clock::now() - causeTime_).count());
+      fmt::print(
+          "strata view: {:.0f} ms from the input to the first tiles of the new settings on "
+          "screen, {:.0f} ms to the first full frame\n",
+          firstTilesMs_.value_or(ms()), ms());
       timingPending_ = false;
     }
     if (complete && !announced_ &&
