@@ -24,6 +24,10 @@ packages=(
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
   openmpi-bin          # mpirun: `mpirun -n K strata render` and its tests (distributed/)
   libopenmpi-dev       # MPI's headers and library (CMake builds strata with MPI when found)
+  libsdl2-dev          # strata-view, the live viewer's window (`strata view`)
+  xvfb                 # the viewer's tests: a virtual X server
+  xdotool              # the viewer's tests: keys sent to its window
+  x11-apps             # the viewer's tests: xwd reads the window's pixels
   "$@"
 )
 

@@ -19,6 +19,7 @@
 #include "strata/cli/render_command.h"
 #include "strata/cli/study_command.h"
 #include "strata/cli/verify_command.h"
+#include "strata/cli/view_command.h"
 #include "strata/core/error.h"
 #include "strata/distributed/mpi.h"
 #include "strata/image/compare.h"
@@ -148,7 +149,7 @@ std::chrono::steady_clock::time_point processStartTime() {
                    std::chrono::duration<double>(age));
 }
 
-int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
+int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start, ViewRunner view) {
   CLI::App app{"strata — a path tracer for studying variance reduction in Monte Carlo rendering"};
   app.set_version_flag("-V,--version", fmt::format("strata {} (commit {}, {})", STRATA_VERSION,
                                                    STRATA_GIT_COMMIT, STRATA_BUILD_INFO));
@@ -166,6 +167,8 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
   addStudyCommand(app, studyArgs);
   MergeArgs mergeArgs;
   addMergeCommand(app, mergeArgs);
+  ViewArgs viewArgs;
+  addViewCommand(app, viewArgs);
 
   std::string docsKind;
   app.add_subcommand("docs",
@@ -251,6 +254,7 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
       return acrossRanks([&] { return studyCommand(studyArgs); });
     }
     if (app.got_subcommand("merge")) return mergeCommand(mergeArgs);
+    if (app.got_subcommand("view")) return viewCommand(viewArgs, argv, view);
     if (app.got_subcommand("compare"))
       return compareCommand(compareTest, compareReference, heatmapPath);
     return acrossRanks([&] { return renderCommand(args, start); });
