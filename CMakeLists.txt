@@ -13,6 +13,9 @@ option(STRATA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STRATA_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(STRATA_BUILD_FUZZ "Build the libFuzzer scene-loader harness (clang; see fuzz/)" OFF)
 option(STRATA_UNITY_LIB "Compile strata_lib as a unity build (scripts/sanitizer-tests.sh)" OFF)
+option(STRATA_BUILD_PYTHON "Build the Python module (python/) when pybind11 and Python are found" ON)
+set(STRATA_PYTHON "/usr/bin/python3" CACHE FILEPATH
+    "The Python the module is built and tested for (Debian's: its numpy and pytest)")
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
 find_package(embree 3 REQUIRED)
@@ -40,6 +43,9 @@ list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp)$")
 
 add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
 set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
+# Position-independent, so that the Python module (a shared object) can link it; measured to
+# cost the renderer nothing (README "Python (issue 27)").
+set_target_properties(strata_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # A unity build compiles the headers the CLI files share (CLI11, nlohmann/json: most of the
 # library's compile time) once per batch of files rather than once per file. Off by default: it
 # hides a missing include and recompiles a whole batch for one edited file.
@@ -103,4 +109,14 @@ if(STRATA_BUILD_BENCH)
 endif()
 if(STRATA_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(STRATA_BUILD_PYTHON)
+  # pybind11's own FindPythonLibsNew reads PYTHON_EXECUTABLE.
+  set(PYTHON_EXECUTABLE "${STRATA_PYTHON}")
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found (Debian: pybind11-dev python3-dev): no Python module")
+  endif()
 endif()

@@ -7,17 +7,13 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "strata/cli/command_docs.h"
-#include "strata/cli/mc_command.h"
+#include "strata/cli/command_line.h"
 #include "strata/cli/output_path.h"
-#include "strata/cli/render_command.h"
-#include "strata/cli/study_command.h"
-#include "strata/cli/verify_command.h"
 #include "strata/core/error.h"
 #include "strata/image/compare.h"
 #include "strata/image/image.h"
@@ -51,19 +47,18 @@ void warnIfOtherScenes(const Image& a, const std::string& aPath, const Image& b,
 int compareCommand(const std::string& testPath, const std::string& referencePath,
                    const std::string& heatmapPath) {
   if (!heatmapPath.empty()) checkOutputPath(heatmapPath, {".png"});
-  Image test = readExr(testPath), reference = readExr(referencePath);
+  const Image test = readExr(testPath), reference = readExr(referencePath);
   warnIfOtherScenes(test, testPath, reference, referencePath);
   // A variance layer that is not an error bar gives no z: the error of that image is unknown.
   for (const auto& [image, path] : {std::pair{&test, testPath}, {&reference, referencePath}})
-    if (!image->variance.empty() && !varianceIsErrorBar(*image)) {
+    if (varianceMisleads(*image)) {
       fmt::print(stderr,
                  "strata: warning: {}: its variance layer is s^2/n of a correlated sampler (see "
                  "strata:variance), not an error bar; no z-scores (render it with --replicates)\n",
                  path);
-      test.variance.clear();
-      reference.variance.clear();
+      break;
     }
-  const ImageComparison c = compareImages(test, reference, testPath);
+  const ImageComparison c = compareWithHonestZ(test, reference, testPath);
   fmt::print("MSE     {:.6g}\n", c.mse);
   fmt::print("relMSE  {:.6g}   (mean of (t-r)^2 / (r^2 + {}))\n", c.relMse, kRelMseEpsilon);
   fmt::print("bias    R {:+.6g}  G {:+.6g}  B {:+.6g}   (mean of t-r)\n", c.bias[0], c.bias[1],
@@ -81,46 +76,6 @@ int compareCommand(const std::string& testPath, const std::string& referencePath
         heatmapPath);
   }
   return kExitOk;
-}
-
-// CLI11's messages in strata's words, each naming the flag, the value and what is allowed
-// (issue 23: "The following arguments were not expected: 1 --max-depth", "abc not in range",
-// "Check maybe value in {none->0,…} OR {0,1,2} FAILED").
-std::string parseErrorText(const CLI::ParseError& e, const std::string& command) {
-  const std::string what = e.what();
-  std::smatch m;
-  static const std::regex range(R"((\S+): Value (.*) not in range (\S+) to (\S+))");
-  static const std::regex members(R"((\S+): (.*) not in \{(.*)\})");
-  static const std::regex mapped(R"((\S+): Check (.*) value in \{(.*)\} OR \{.*\} FAILED)");
-  static const std::regex missing(R"((\S+): \d+ required \S+ (?:in \[(.*)\] )?missing)");
-  static const std::regex extras(R"(The following arguments? (?:was|were) not expected: (.*))");
-  if (std::regex_match(what, m, range))
-    return fmt::format("{}: must be a number from {} to {}, got '{}'", m[1].str(), m[3].str(),
-                       m[4].str(), printable(m[2].str()));
-  if (std::regex_match(what, m, members) || std::regex_match(what, m, mapped)) {
-    std::string allowed;  // "none->0,balance->1" or "mis,nee": the names
-    std::stringstream list(m[3].str());
-    for (std::string item; std::getline(list, item, ',');)
-      allowed += (allowed.empty() ? "" : ", ") + item.substr(0, item.find("->"));
-    return fmt::format("{}: unknown value '{}' (allowed: {})", m[1].str(), printable(m[2].str()),
-                       allowed);
-  }
-  if (std::regex_match(what, m, missing))
-    return fmt::format(
-        "{}: needs a value{}", m[1].str(),
-        m[2].matched ? " (from " + std::regex_replace(m[2].str(), std::regex(" - "), " to ") + ")"
-                     : "");
-  if (std::regex_match(what, m, extras)) {
-    // CLI11 lists them last first.
-    std::vector<std::string> words;
-    std::stringstream list(m[1].str());
-    for (std::string w; list >> w;) words.insert(words.begin(), w);
-    std::string text;
-    for (const std::string& w : words) text += (text.empty() ? "'" : " '") + printable(w) + "'";
-    return fmt::format("unexpected argument{} {} (see 'strata {}--help')",
-                       words.size() > 1 ? "s" : "", text, command.empty() ? "" : command + " ");
-  }
-  return printable(what);
 }
 
 }  // namespace
@@ -152,34 +107,8 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
                                                    STRATA_GIT_COMMIT, STRATA_BUILD_INFO));
   app.require_subcommand(1);
 
-  RenderArgs args;
-  addRenderCommand(app, args);
-
-  app.add_subcommand("scenes", "list the built-in scenes");
-  McArgs mcArgs;
-  addMcCommand(app, mcArgs);
-  VerifyArgs verifyArgs;
-  addVerifyCommand(app, verifyArgs);
-  StudyArgs studyArgs;
-  addStudyCommand(app, studyArgs);
-
-  std::string docsKind;
-  app.add_subcommand("docs",
-                     "print the man page (man) or a shell completion script (bash, zsh), "
-                     "generated from these command definitions; make install installs them")
-      ->add_option("kind", docsKind, "man | bash | zsh")
-      ->required()
-      ->check(CLI::IsMember({"man", "bash", "zsh"}));
-
-  std::string compareTest, compareReference, heatmapPath;
-  CLI::App* compare = app.add_subcommand(
-      "compare",
-      "compare an EXR with a reference EXR: MSE, relMSE = mean (t-r)^2/(r^2+0.01), per-channel "
-      "mean bias and its z-score (when the test image carries a variance layer)");
-  compare->add_option("test", compareTest, "the image under test (.exr)")->required();
-  compare->add_option("reference", compareReference, "the reference image (.exr)")->required();
-  compare->add_option("--heatmap", heatmapPath,
-                      "write the per-pixel relMSE as a false-colour PNG (log scale 1e-4..10)");
+  CommandArgs args;
+  addCommands(app, args);
 
   // CLI11 would answer a mistyped command with "A subcommand is required".
   std::string commands;
@@ -225,21 +154,22 @@ int runCli(int argc, char** argv, std::chrono::steady_clock::time_point start) {
       return kExitOk;
     }
     if (app.got_subcommand("docs")) {
-      if (docsKind == "man")
+      if (args.docsKind == "man")
         fmt::print("{}", manPage(app, std::string("strata ") + STRATA_VERSION));
-      if (docsKind == "bash") fmt::print("{}", bashCompletion(app, builtinSceneNames()));
-      if (docsKind == "zsh") fmt::print("{}", zshCompletion(app, builtinSceneNames()));
+      if (args.docsKind == "bash") fmt::print("{}", bashCompletion(app, builtinSceneNames()));
+      if (args.docsKind == "zsh") fmt::print("{}", zshCompletion(app, builtinSceneNames()));
       return kExitOk;
     }
-    if (app.got_subcommand("mc")) return mcCommand(mcArgs);
-    if (app.got_subcommand("verify")) return verifyCommand(verifyArgs);
+    if (app.got_subcommand("mc")) return mcCommand(args.mc);
+    if (app.got_subcommand("verify")) return verifyCommand(args.verify);
     if (app.got_subcommand("study")) {
-      for (int i = 0; i < argc; ++i) studyArgs.commandLine += (i ? " " : "") + std::string(argv[i]);
-      return studyCommand(studyArgs);
+      for (int i = 0; i < argc; ++i)
+        args.study.commandLine += (i ? " " : "") + std::string(argv[i]);
+      return studyCommand(args.study);
     }
     if (app.got_subcommand("compare"))
-      return compareCommand(compareTest, compareReference, heatmapPath);
-    return renderCommand(args, start);
+      return compareCommand(args.compareTest, args.compareReference, args.heatmapPath);
+    return renderCommand(args.render, start);
   } catch (const InputError& e) {
     fmt::print(stderr, "strata: error: {}\n", e.what());
     return kExitBadInput;

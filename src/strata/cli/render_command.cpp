@@ -28,10 +28,6 @@
 
 namespace strata {
 
-namespace {
-
-// switches, then every switch given on the command line. Warns about given switches that change
-// nothing for the result.
 Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   Settings s = withTechnique(scene, args.technique);
   // A time budget without an explicit --spp renders as many samples as the budget allows.
@@ -55,6 +51,8 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
   warnIneffective(s, args.technique);
   return s;
 }
+
+namespace {
 
 // Replays one sample single-threaded and prints each vertex of its path: the same random numbers
 // (seed, pixel, sample index) as in the render, so a firefly or a NaN can be examined.
@@ -199,11 +197,61 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
   writeFileAtomically(path, j.dump(2) + "\n");
 }
 
+// A finite number of seconds, > 0 (`strictlyPositive`) or ≥ 0, refused with a message that says
+// so (CLI11's PositiveNumber prints its range as "0.000000 to 1.797…e308").
+CLI::Validator seconds(bool strictlyPositive) {
+  const std::string bound = strictlyPositive ? "> 0" : ">= 0";
+  return CLI::Validator(
+      [=](std::string& value) {
+        double s = 0;
+        const bool ok = CLI::detail::lexical_cast(value, s) && std::isfinite(s) &&
+                        (strictlyPositive ? s > 0 : s >= 0);
+        return ok ? std::string() : "must be a number of seconds " + bound + ", got " + value;
+      },
+      "SECONDS " + bound);
+}
+
+}  // namespace
+
+RenderControl renderControl(const RenderArgs& args, std::chrono::steady_clock::time_point start,
+                            const std::atomic<bool>* stop) {
+  RenderControl control;
+  control.threads = args.threads.value_or(0);
+  // The budget is the run's, from its start: loading and the ray-query structure come out of it
+  // (at least a nanosecond is left, so that a budget start-up spent renders nothing rather than
+  // without a limit).
+  if (args.timeBudget > 0)
+    control.timeBudgetSeconds = std::max(1e-9, args.timeBudget - secondsSince(start));
+  control.stop = stop;
+  return control;
+}
+
+RenderResult renderImage(const RenderScene& scene, const RenderArgs& args, Film film,
+                         const RenderControl& control, RenderProgress* progress) {
+  RenderResult r{std::move(film), {}, {}, 1};
+  if (args.replicates > 1) {
+    ReplicatedRender replicated = renderReplicates(scene, args.replicates, control, progress);
+    r.film = std::move(replicated.film);
+    r.stats = replicated.stats;
+    r.replicates = replicated.replicates;
+  } else {
+    r.stats = render(scene, r.film, control, progress);
+  }
+  r.image = imageFromFilm(r.film);
+  r.image.metadata = imageMetadata(scene.scene(), scene.settings(), r.stats, r.replicates,
+                                   sppRequested(scene.settings(), args));
+  return r;
+}
+
 // Reads the settings the render used (the RenderScene's: the loaded Scene keeps its file's).
-void printWarnings(const RenderScene& render, const RenderStats& stats, const RenderArgs& args) {
+void printWarnings(const RenderScene& render, const RenderResult& result, const RenderArgs& args) {
   const Scene& scene = render.scene();
   const Settings& settings = render.settings();
+  const RenderStats& stats = result.stats;
   const int width = settings.width;
+  if (result.replicates < args.replicates)
+    fmt::print(stderr, "strata: warning: {} of {} replicates finished; {}\n", result.replicates,
+               args.replicates, varianceSource(result.replicates));
   if (stats.interrupted)
     fmt::print(stderr, "strata: interrupted: writing the image of {} spp{}\n", stats.spp,
                stats.sppMax > stats.spp ? fmt::format(" ({} in some pixels)", stats.sppMax) : "");
@@ -237,22 +285,6 @@ void printWarnings(const RenderScene& render, const RenderStats& stats, const Re
                "estimation (integrator {})\n",
                deltaLights, settings.integrator);
 }
-
-// A finite number of seconds, > 0 (`strictlyPositive`) or ≥ 0, refused with a message that says
-// so (CLI11's PositiveNumber prints its range as "0.000000 to 1.797…e308").
-CLI::Validator seconds(bool strictlyPositive) {
-  const std::string bound = strictlyPositive ? "> 0" : ">= 0";
-  return CLI::Validator(
-      [=](std::string& value) {
-        double s = 0;
-        const bool ok = CLI::detail::lexical_cast(value, s) && std::isfinite(s) &&
-                        (strictlyPositive ? s > 0 : s >= 0);
-        return ok ? std::string() : "must be a number of seconds " + bound + ", got " + value;
-      },
-      "SECONDS " + bound);
-}
-
-}  // namespace
 
 int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start) {
   LoadStats load;
@@ -293,16 +325,7 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
                  args.resumePath, film.minSamples(), s.spp);
   }
 
-  RenderControl control;
-  control.threads = args.threads.value_or(0);
-  // The budget is the run's, from the process's start: loading and the ray-query structure
-  // come out of it (at least a nanosecond is left, so that a budget start-up spent renders
-  // nothing rather than without a limit).
-  if (args.timeBudget > 0)
-    control.timeBudgetSeconds = std::max(
-        1e-9, args.timeBudget -
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  control.stop = &gStopRequested;
+  RenderControl control = renderControl(args, start, &gStopRequested);
   auto lastCheckpoint = std::chrono::steady_clock::now();
   if (!checkpointPath.empty())
     control.afterPass = [&](const Film& f) {
@@ -327,28 +350,15 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   if (!checkpointPath.empty()) temporaries.push_back(temporaryPathFor(checkpointPath));
   const SignalGuard signals(std::move(temporaries));
 
-  RenderStats stats;
-  int replicates = 1;
-  {
+  const RenderResult result = [&] {
     ProgressReporter reporter(progress, ProgressReporter::modeFor(args.quiet));
-    if (args.replicates > 1) {
-      ReplicatedRender r = renderReplicates(scene, args.replicates, control, &progress);
-      film = std::move(r.film);
-      stats = r.stats;
-      replicates = r.replicates;
-    } else {
-      stats = render(scene, film, control, &progress);
-    }
-  }
-  if (replicates < args.replicates)
-    fmt::print(stderr, "strata: warning: {} of {} replicates finished; {}\n", replicates,
-               args.replicates, varianceSource(replicates));
-  if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, film, identity);
-  printWarnings(scene, stats, args);
-
-  Image image = imageFromFilm(film);
-  image.metadata = imageMetadata(scene.scene(), s, stats, replicates, sppRequested(s, args));
-  for (const std::string& out : args.outputs) writeImage(image, out, args.display);
+    return renderImage(scene, args, std::move(film), control, &progress);
+  }();
+  const RenderStats& stats = result.stats;
+  const int replicates = result.replicates;
+  if (!checkpointPath.empty()) saveCheckpoint(checkpointPath, result.film, identity);
+  printWarnings(scene, result, args);
+  for (const std::string& out : args.outputs) writeImage(result.image, out, args.display);
 
   const double total = secondsSince(start);
   load.peakResidentBytes = peakResidentBytes();

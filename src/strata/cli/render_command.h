@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "strata/cli/technique_options.h"
+#include "strata/driver/renderer.h"
+#include "strata/image/image.h"
 #include "strata/image/tone_map.h"
 
 namespace strata {
@@ -34,9 +37,37 @@ struct RenderArgs {
   DisplayTransform display;  // the PNGs' exposure and tone curve
 };
 
-// The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's
-
 CLI::App* addRenderCommand(CLI::App& app, RenderArgs& args);
+
+// The steps of a render that the command and the Python module (python/) share, so that a render
+// from Python is the command's render: the same settings, image and metadata.
+
+// The render's settings: the scene's (film, spp, seed, sampler, max depth), then the preset's
+// switches, then every switch given. Throws InputError for a film or spp the settings refuse;
+// warns about given switches that change nothing for the result.
+Settings resolveSettings(const Scene& scene, const RenderArgs& args);
+
+// Threads and the time budget (counted from `start`) of the arguments; `stop` ends the render
+// after the tiles in flight.
+RenderControl renderControl(const RenderArgs& args, std::chrono::steady_clock::time_point start,
+                            const std::atomic<bool>* stop);
+
+// `film` (empty, or a resumed render's) brought up to the settings' spp, or args.replicates
+// independent replicates; the image with every setting as metadata, as the EXR carries it.
+struct RenderResult {
+  Film film;
+  Image image;
+  RenderStats stats;
+  int replicates = 1;  // finished
+};
+RenderResult renderImage(const RenderScene& scene, const RenderArgs& args, Film film,
+                         const RenderControl& control, RenderProgress* progress = nullptr);
+
+// The warnings of a finished render on stderr: interrupted, dropped samples, replicates missing,
+// and (unless --quiet) the scene's: degenerate triangles, the loader's, no light, invisible
+// punctual lights.
+void printWarnings(const RenderScene& scene, const RenderResult& result, const RenderArgs& args);
+
 // `start`: when the process began, for the stats' total_seconds.
 int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start);
 

@@ -93,6 +93,18 @@ bool varianceIsErrorBar(const Image& image) {
   return independent || replicated;
 }
 
+bool varianceMisleads(const Image& image) {
+  return !image.variance.empty() && !varianceIsErrorBar(image);
+}
+
+ImageComparison compareWithHonestZ(Image test, Image reference, const std::string& testName) {
+  if (varianceMisleads(test) || varianceMisleads(reference)) {
+    test.variance.clear();
+    reference.variance.clear();
+  }
+  return compareImages(test, reference, testName);
+}
+
 Image relMseHeatmap(const Image& test, const Image& reference) {
   checkSameSize(test, reference, "test");
   constexpr std::array<std::array<float, 3>, 6> kStops = {{{0, 0, 0},

@@ -46,6 +46,12 @@ DebiasedError debiasedError(const Image& test, const Image& reference,
 // render is not (driver/replicates.h); nor is a layer whose origin is not recorded.
 bool varianceIsErrorBar(const Image& image);
 
+// compareImages as `strata compare` reports it: z-scores only when every variance layer given is
+// an error bar (varianceIsErrorBar) — a correlated sampler's s²/n gives z-scores that mean nothing.
+bool varianceMisleads(const Image& image);  // a variance layer that is no error bar
+ImageComparison compareWithHonestZ(Image test, Image reference,
+                                   const std::string& testName = "test");
+
 // Per-pixel relMSE (averaged over channels) as a false-colour image on a log scale from
 // 1e-4 (black) to 10 (white) through blue, magenta, orange and yellow.
 Image relMseHeatmap(const Image& test, const Image& reference);
