@@ -52,6 +52,13 @@ std::string keywordOf(std::string option) {
   return option;
 }
 
+// Whether `name` is the "off" of another option ("no-nee" of "nee"; "no-report" is its own).
+bool isNegation(const std::vector<CommandOption>& options, const std::string& name) {
+  return name.rfind("no-", 0) == 0 &&
+         std::any_of(options.begin(), options.end(),
+                     [&](const CommandOption& o) { return o.name == name.substr(3); });
+}
+
 // The command line's message with each option named as its keyword: "--spp: must be …" →
 // "spp: must be …", "--no-nee" → "nee=False".
 std::string inKeywords(std::string message, const std::string& command) {
@@ -64,7 +71,7 @@ std::string inKeywords(std::string message, const std::string& command) {
       message.replace(at, from.size(), to);
   };
   for (const CommandOption& o : options)
-    if (o.name.rfind("no-", 0) == 0)
+    if (isNegation(options, o.name))
       replaceAll("--" + o.name, keywordOf(o.name.substr(3)) + "=False");
   for (const CommandOption& o : options) replaceAll("--" + o.name, keywordOf(o.name));
   const std::string prefix = "command line: ";
@@ -89,10 +96,10 @@ std::vector<std::string> flagsOf(const py::kwargs& kwargs, const std::string& co
     std::string name = keyword;
     std::replace(name.begin(), name.end(), '_', '-');
     const CommandOption* option = find(name);
-    if (!option || name.rfind("no-", 0) == 0) {
+    if (!option || isNegation(options, name)) {
       std::string known;
       for (const CommandOption& o : options)
-        if (!excluded.count(o.name) && o.name.rfind("no-", 0) != 0)
+        if (!excluded.count(o.name) && !isNegation(options, o.name))
           known += (known.empty() ? "" : ", ") + keywordOf(o.name);
       throw py::value_error(caller + ": unknown keyword '" + keyword + "' (keywords: " + known +
                             ")");
@@ -511,8 +518,9 @@ PYBIND11_MODULE(_core, m) {
   m.def("_study", &pyStudy, py::arg("scene"));
   m.def("render_keywords", [] {
     std::vector<std::string> out;
-    for (const CommandOption& o : commandOptions("render"))
-      if (!kNotRenderKeywords.count(o.name) && o.name.rfind("no-", 0) != 0)
+    const std::vector<CommandOption> options = commandOptions("render");
+    for (const CommandOption& o : options)
+      if (!kNotRenderKeywords.count(o.name) && !isNegation(options, o.name))
         out.push_back(keywordOf(o.name));
     return out;
   });

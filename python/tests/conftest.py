@@ -31,7 +31,7 @@ def sphere_scene(albedo=(0.7, 0.7, 0.7), sky=(1.0, 1.0, 1.0)):
         "camera": {"type": "perspective", "position": [0, 0, 4], "look_at": [0, 0, 0],
                    "up": [0, 1, 0], "fov_y": 40},
         "film": {"width": 24, "height": 16},
-        "render": {"spp": 4},
+        "render": {"spp": 4, "max_depth": 8},
         "environment": {"radiance": list(sky)},
         "materials": {"grey": {"type": "diffuse", "albedo": list(albedo)}},
         "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "grey"}],

@@ -91,7 +91,7 @@ std::vector<CommandOption> commandOptions(const std::string& command) {
   for (const CLI::Option* option : app.get_subcommand(command)->get_options()) {
     const std::vector<std::string>& names = option->get_lnames();
     if (names.empty() || names[0] == "help") continue;
-    out.push_back({names[0], option->get_type_size_max() > 0});
+    out.push_back({names[0], option->get_expected_max() > 0});
   }
   return out;
 }
