@@ -20,6 +20,7 @@
 
 #include "strata/cli/cli.h"
 #include "strata/cli/command_line.h"
+#include "strata/cli/python_script.h"
 #include "strata/cli/signals.h"
 #include "strata/core/error.h"
 #include "strata/experiments/verification_renders.h"
@@ -516,6 +517,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("mc", &pyMc, py::arg("experiment"));
   m.def("verify", &pyVerify, py::arg("scene"));
   m.def("_study", &pyStudy, py::arg("scene"));
+  m.def("_add_script_place", &addScriptPlace, py::arg("directory"));
   m.def("render_keywords", [] {
     std::vector<std::string> out;
     const std::vector<CommandOption> options = commandOptions("render");

@@ -20,6 +20,10 @@ packages=(
   clang                # scripts/sanitizer-build.sh: ASan/UBSan tests, libFuzzer harness (fuzz/)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang (only recommended by clang)
   python3-matplotlib   # every plot: the studies', `strata mc`'s and `strata study`'s (scripts/*.py)
+  pybind11-dev         # the Python module (python/)
+  python3-dev          # the Python module's headers and libpython
+  python3-numpy        # the Python module's arrays (Image.rgb, .variance)
+  python3-pytest       # the Python module's tests (python/tests, run by CTest)
   chromium             # the test that opens `strata study`'s index.html in a real (headless) browser
   "$@"
 )

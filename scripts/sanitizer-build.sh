@@ -26,5 +26,6 @@ cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDe
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO='-O2 -gline-tables-only -DNDEBUG' \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
   -DSTRATA_BUILD_TESTS=ON -DSTRATA_BUILD_FUZZ=ON -DSTRATA_BUILD_BENCH=OFF -DSTRATA_UNITY_LIB=ON \
+  -DSTRATA_BUILD_PYTHON=OFF \
   >/dev/null
 cmake --build "$build" -j "${JOBS:-2}" --target "$@"

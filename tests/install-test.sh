@@ -14,11 +14,15 @@ strata="$tmp/moved/bin/strata"
 # Debug information names the source files on purpose (the sanitizer build's line numbers): the
 # paths that must be absent are those the program itself holds, so grep a copy without it.
 objcopy --strip-debug "$strata" "$tmp/stripped"
+module=$(find "$tmp/moved/lib" -name '_core*.so' 2>/dev/null | head -n 1)
+[ -n "$module" ] && objcopy --strip-debug "$module" "$tmp/module-stripped"
 for tree in "$source" "$build"; do
-  if grep -qF "$(realpath "$tree")" "$tmp/stripped"; then
-    echo "install-test: the installed binary holds the path $tree" >&2
-    exit 1
-  fi
+  for file in "$tmp/stripped" ${module:+"$tmp/module-stripped"}; do
+    if grep -qF "$(realpath "$tree")" "$file"; then
+      echo "install-test: the installed $file holds the path $tree" >&2
+      exit 1
+    fi
+  done
 done
 mkdir "$tmp/work"
 cd "$tmp/work"
@@ -32,4 +36,14 @@ test -s "$tmp/moved/share/doc/strata/README.md"
 test -s "$tmp/moved/share/man/man1/strata.1"
 test -s "$tmp/moved/share/bash-completion/completions/strata"
 test -s "$tmp/moved/share/zsh/site-functions/_strata"
-echo "install-test: installed, moved, ran mc -o and study"
+# The Python module, where it was built: Debian's python3 imports it from the prefix's
+# dist-packages, and strata.study finds the report script in the moved prefix.
+if [ -n "$module" ]; then
+  PYTHONPATH=$(dirname "$(dirname "$module")") /usr/bin/python3 -c "
+import strata
+assert strata.render('cornell-box', size=8, spp=1).spp == 1
+strata.study('cornell-box', 'py-study', size=8, spp=[1], seeds=1, reference_spp=4,
+             vary=['integrator=mis'])" >/dev/null 2>&1
+  test -s py-study/report.md
+fi
+echo "install-test: installed, moved, ran mc -o and study${module:+, and the Python module}"

@@ -23,7 +23,14 @@ import os as _os
 
 from ._core import (Image, RenderInterrupted, Scene, SceneError, compare, load, mc, read_exr,
                     render, render_keywords, verify)
-from ._core import _study
+from ._core import _add_script_place, _study
+
+# strata.study's report runs scripts/study-report.py, found in share/strata/scripts: from the
+# build tree's python/strata two folders up (build/share), from PREFIX/lib/python3.X/
+# dist-packages/strata four (PREFIX/share).
+_here = _os.path.dirname(_os.path.abspath(__file__))
+for _up in ("../..", "../../../.."):
+    _add_script_place(_os.path.normpath(_os.path.join(_here, _up, "share/strata/scripts")))
 
 __all__ = ["Image", "RenderInterrupted", "Scene", "SceneError", "compare", "load", "mc",
            "read_exr", "render", "render_keywords", "study", "verify"]

@@ -44,6 +44,8 @@ def test_renders_do_not_leak():
     rss_growth = resident_bytes() - rss_before
     tracemalloc.stop()
     # A leak of a tenth of what each render leaves would grow by RENDERS / 10 renders' worth.
+    print(f"traced growth {traced_growth} B (one render {python_bytes} B), resident growth "
+          f"{rss_growth} B (one render {native_bytes} B)")
     assert python_bytes > 0 and native_bytes > 0
     assert traced_growth < RENDERS / 10 * python_bytes, (traced_growth, python_bytes)
     assert rss_growth < RENDERS / 10 * native_bytes, (rss_growth, native_bytes)

@@ -20,13 +20,23 @@ namespace strata {
 
 namespace fs = std::filesystem;
 
+namespace {
+std::vector<fs::path>& extraScriptPlaces() {
+  static std::vector<fs::path> places;
+  return places;
+}
+}  // namespace
+
+void addScriptPlace(const std::string& directory) { extraScriptPlaces().push_back(directory); }
+
 std::string scriptPath(const std::string& name) {
   std::error_code ec;
+  std::vector<fs::path> places = extraScriptPlaces();
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  std::vector<fs::path> places;
   if (!ec) {
     const fs::path dir = exe.parent_path();
-    places = {dir.parent_path() / "share/strata/scripts", dir / "share/strata/scripts"};
+    places.push_back(dir.parent_path() / "share/strata/scripts");
+    places.push_back(dir / "share/strata/scripts");
   }
   std::string looked;
   for (const fs::path& place : places) {

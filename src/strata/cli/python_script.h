@@ -23,6 +23,10 @@ namespace strata {
 // The path of scripts/`name`; throws InputError naming the places looked in when it is in none.
 std::string scriptPath(const std::string& name);
 
+// Another place scriptPath looks in, first: the Python module's (python/strata/__init__.py), whose
+// process is python3, so that the scripts are not beside /proc/self/exe.
+void addScriptPlace(const std::string& directory);
+
 // The script stopped for the user's Ctrl-C (killed by SIGINT, or its own exit 130).
 struct ScriptInterrupted : InputError {
   using InputError::InputError;
