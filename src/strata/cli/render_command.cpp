@@ -51,6 +51,12 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
     throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
                      fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
   }
+  // Guiding trains on the render's first sample indices (driver/guiding_training.h), which a
+  // sample range without them, or another rank's share of the tiles, does not see.
+  if (s.guiding && !args.sampleRange.empty())
+    throw InputError("--guiding", "", "trains on the whole render: it cannot take --sample-range");
+  if (s.guiding && mpi::size() > 1)
+    throw InputError("--guiding", "", "trains in one process: run it without mpirun");
   warnIneffective(s, args.technique);
   return s;
 }
