@@ -32,6 +32,12 @@ Rendered renderScene(const Scene& scene, Settings settings, int spp, int threads
   return r;
 }
 
+BlockZTest misBlockZTest(const Scene& scene, const Film& reference, int spp, int block,
+                         int64_t seed) {
+  return blockZTest(renderScene(scene, presetSettings(scene, "mis"), spp, 0, seed).film, reference,
+                    block);
+}
+
 Estimate imageMean(const Film& film, int c) {
   double sum = 0, var = 0;
   const double n = double(film.width()) * film.height();

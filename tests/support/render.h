@@ -6,11 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "strata/image/film.h"
-#include "strata/render/render_scene.h"
 #include "strata/driver/renderer.h"
-#include "strata/settings/settings.h"
+#include "strata/image/film.h"
+#include "strata/lab/statistics.h"
+#include "strata/render/render_scene.h"
 #include "strata/scene/scene.h"
+#include "strata/settings/settings.h"
 
 namespace strata::test {
 
@@ -28,6 +29,12 @@ Settings presetSettings(const Scene& scene, const std::string& preset);
 // Renders `scene` as the CLI does (RenderScene + render), with `settings` at spp and seed.
 Rendered renderScene(const Scene& scene, Settings settings, int spp, int threads = 0,
                      int64_t seed = 0, const RenderScene::LightSamplerFactory& lightSampler = {});
+
+// `scene` under the `mis` preset (presetSettings) at `spp` and `seed` against `reference`, in
+// `block` × `block` pixel blocks (lab/statistics.h's blockZTest): how two loaders' scenes are
+// shown to render one image.
+BlockZTest misBlockZTest(const Scene& scene, const Film& reference, int spp, int block,
+                         int64_t seed);
 
 // Mean over all pixels and channel `c`, with the variance of that mean from the per-pixel
 // variances (pixels are independent: Var(mean) = Σ Var(pixel) / N²).

@@ -309,11 +309,9 @@ void expectSameImage(const std::string& jsonPath, const std::string& pbrtPath, i
     s->settings.maxDepth = 6;
   }
   EXPECT_EQ(json.settings.width, pbrt.settings.width);
-  const int block = 4;
   const Film reference = test::renderScene(json, test::presetSettings(json, "mis"), spp, 0, 1).film;
   auto worst = [&](const Scene& scene) {
-    const Film film = test::renderScene(scene, test::presetSettings(scene, "mis"), spp, 0, 2).film;
-    const BlockZTest z = blockZTest(film, reference, block);
+    const BlockZTest z = test::misBlockZTest(scene, reference, spp, 4, 2);
     return std::pair{std::fabs(z.worstZ), z.comparisons};
   };
   const auto [honest, comparisons] = worst(pbrt);
