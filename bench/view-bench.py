@@ -4,7 +4,7 @@
 1. latency: `strata view cornell-box --size 512 --timings`, keys 3 and 4 (nee, mis) in turn, each
    after the last one's first frame: the viewer's own count of milliseconds from SDL's key event
    to the first tiles and to the first full frame (1 spp) of the new settings on screen;
-2. overhead: samples/s of the viewer reaching --spp against `strata render` of the same film and
+2. overhead: samples/s of the viewer reaching --spp 16 at 256² against `strata render` of the same film and
    spp, alternating, RUNS each (medians);
 3. the split-view screenshot: reference | mis at equal time, SECONDS of viewing, written as a PNG.
 
@@ -67,20 +67,20 @@ def main():
                   f"{statistics.median(values):.0f} ms, min {min(values):.0f}, max "
                   f"{max(values):.0f} ({', '.join(f'{x:.0f}' for x in values)})")
 
-        # 2. Overhead: samples/s at 512^2, 32 spp.
+        # 2. Overhead: samples/s at 256^2, 16 spp.
         viewer_rates, render_rates = [], []
         for _ in range(runs):
-            v = vt.Viewer(strata, ["cornell-box", "--size", "512", "--spp", "32"], env)
-            line = v.wait_line("strata view: reached 32 spp")
+            v = vt.Viewer(strata, ["cornell-box", "--size", "256", "--spp", "16"], env)
+            line = v.wait_line("strata view: reached 16 spp")
             viewer_rates.append(float(re.search(r"([\d.]+) M samples/s", line).group(1)))
             v.proc.terminate()
             v.proc.wait()
-            r = subprocess.run([strata, "render", "cornell-box", "--size", "512", "--spp", "32",
+            r = subprocess.run([strata, "render", "cornell-box", "--size", "256", "--spp", "16",
                                 "-o", os.path.join(work, "r.exr")], capture_output=True, text=True,
                                check=True).stdout
             render_rates.append(float(re.search(r"([\d.]+) M samples/s", r).group(1)))
         vm, rm = statistics.median(viewer_rates), statistics.median(render_rates)
-        print(f"cornell-box mis 512^2 32 spp, M samples/s: viewer {vm:.3f} {viewer_rates}, render "
+        print(f"cornell-box mis 256^2 16 spp, M samples/s: viewer {vm:.3f} {viewer_rates}, render "
               f"{rm:.3f} {render_rates}: the viewer at {100 * vm / rm:.1f} % of render")
 
         # 3. The screenshot.

@@ -63,6 +63,19 @@ T nextAfter(const std::vector<T>& list, const T& current) {
   return it == list.end() || it + 1 == list.end() ? list.front() : *(it + 1);
 }
 
+// A switch given as its flag pair (--nee / --no-nee).
+void setSwitch(bool& on, bool& off, bool value) {
+  on = value;
+  off = !value;
+}
+
+template <class Infos>
+std::vector<std::string> namesOf(const Infos& infos) {
+  std::vector<std::string> names;
+  for (const auto& info : infos) names.emplace_back(info.name);
+  return names;
+}
+
 // The technique after key `key` on a side whose settings are `s`, or none for a key that is not
 // a technique switch.
 std::optional<TechniqueArgs> switched(int key, TechniqueArgs t, const Settings& s) {
@@ -78,32 +91,26 @@ std::optional<TechniqueArgs> switched(int key, TechniqueArgs t, const Settings& 
       return preset;
     }
     case 'n':
-      t.nee = !s.nee;
-      t.noNee = s.nee;
+      setSwitch(t.nee, t.noNee, !s.nee);
       return t;
     case 'm':
       t.mis = nextAfter<MisMode>({MisMode::None, MisMode::Balance, MisMode::Power}, s.mis);
       return t;
     case 'l': {
-      std::vector<std::string> names;
-      for (const LightSamplerInfo& info : lightSamplerInfos()) names.emplace_back(info.name);
+      std::vector<std::string> names = namesOf(lightSamplerInfos());
       names.emplace_back(kRisLightSelect);
       t.lightSelect = nextAfter(names, s.lightSelect);
       return t;
     }
-    case 'q': {
-      std::vector<std::string> names;
-      for (const SamplerInfo& info : samplerInfos()) names.emplace_back(info.name);
-      t.sampler = nextAfter(names, s.sampler);
+    case 'q':
+      t.sampler = nextAfter(namesOf(samplerInfos()), s.sampler);
       return t;
-    }
     case '+':
     case '-':
       t.maxDepth = std::clamp(s.maxDepth + (key == '+' ? 1 : -1), 0, kMaxDepth);
       return t;
     case 'r':
-      t.russianRoulette = !s.russianRoulette;
-      t.noRussianRoulette = s.russianRoulette;
+      setSwitch(t.russianRoulette, t.noRussianRoulette, !s.russianRoulette);
       return t;
     case 'v':
       t.envSampling = s.envSampling == EnvironmentSampling::Importance
