@@ -8,7 +8,7 @@
    spp, alternating, RUNS each (medians);
 3. the split-view screenshot: reference | mis at equal time, SECONDS of viewing, written as a PNG.
 
-Usage: view-bench.py STRATA OUT_PNG [RUNS=3] [SECONDS=6]
+Usage: view-bench.py STRATA OUT_PNG [RUNS=3] [SECONDS=30]
 """
 import importlib.util
 import os
@@ -38,7 +38,7 @@ def write_png(path, width, height, rgb):
 def main():
     strata, out_png = sys.argv[1:3]
     runs = int(sys.argv[3]) if len(sys.argv) > 3 else 3
-    seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 6
+    seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 30
     work = tempfile.mkdtemp()
     read_fd, write_fd = os.pipe()
     xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "1024x768x24",
@@ -84,7 +84,7 @@ def main():
               f"{rm:.3f} {render_rates}: the viewer at {100 * vm / rm:.1f} % of render")
 
         # 3. The screenshot.
-        v = vt.Viewer(strata, ["cornell-box", "--size", "384", "--integrator", "reference",
+        v = vt.Viewer(strata, ["cornell-box", "--size", "256", "--integrator", "reference",
                                "--split", "--integrator mis"], env)
         v.window()
         time.sleep(seconds)
