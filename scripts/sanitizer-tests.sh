@@ -9,7 +9,9 @@
 # moving triangle's χ², `strata verify` on the Cornell box and its inconclusive case: they converge estimators to
 # references) — Signals and TimeBudget (real signals and wall-clock budgets,
 # whose timing ASan distorts), and install.relocatable (UBSan's checks carry the source files'
-# paths, which the test rightly refuses in an installed binary; make test runs it on Release).
+# paths, which the test rightly refuses in an installed binary; make test runs it on Release), and
+# the live viewer's window tests (view.*: SDL's and libX11's own allocations at exit are not
+# strata's to fix, and were not tried under LeakSanitizer; make test runs them on Release).
 # Every other test runs; the slowest, LightChi2's grazing spherical
 # triangle, takes about 11 s.
 # Idempotent: configure and build only redo what changed. Needs clang (scripts/install-deps.sh).
@@ -18,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.'}
+exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.|^view\.'}
 
 start=$(date +%s)
 JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests
