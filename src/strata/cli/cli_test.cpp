@@ -255,10 +255,9 @@ TEST(Cli, MessagesANewUserMeets) {
 
   const CliResult unknown = run({"nosuch"});
   EXPECT_EQ(unknown.code, kExitBadInput);
-  EXPECT_NE(
-      unknown.err.find(
-          "unknown command 'nosuch' (commands: render, scenes, mc, verify, study, docs, compare)"),
-      std::string::npos)
+  EXPECT_NE(unknown.err.find("unknown command 'nosuch' (commands: render, scenes, mc, verify, "
+                             "study, view, docs, compare)"),
+            std::string::npos)
       << unknown.err;
 }
 
