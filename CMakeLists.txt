@@ -43,9 +43,12 @@ list(FILTER STRATA_SOURCES EXCLUDE REGEX "(_test\\.cpp|/cli/main\\.cpp)$")
 
 add_library(strata_lib STATIC ${STRATA_SOURCES} "${EMBEDDED_SCENES_CPP}")
 set_target_properties(strata_lib PROPERTIES OUTPUT_NAME strata)
-# Position-independent, so that the Python module (a shared object) can link it; measured to
-# cost the renderer nothing (README "Python (issue 27)").
+# Position-independent, so that the Python module (a shared object) can link it. Without semantic
+# interposition: -fPIC alone lets any exported function be replaced at load time, so GCC stops
+# inlining and cloning them within their own file; strata is not a library anyone interposes.
+# Measured in README "Python (issue 27)".
 set_target_properties(strata_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(strata_lib PRIVATE -fno-semantic-interposition)
 # A unity build compiles the headers the CLI files share (CLI11, nlohmann/json: most of the
 # library's compile time) once per batch of files rather than once per file. Off by default: it
 # hides a missing include and recompiles a whole batch for one edited file.

@@ -317,10 +317,6 @@ py::list pyMc(const std::string& experiment, const py::kwargs& kwargs) {
   return rows;
 }
 
-const char* verdictName(Verdict v) {
-  return v == Verdict::Pass ? "PASS" : v == Verdict::Fail ? "FAIL" : "INCONCLUSIVE";
-}
-
 py::list pyVerify(const py::object& sceneArg, const py::kwargs& kwargs) {
   const VerifyArgs args =
       parseKeywords("verify", {"scene"}, kwargs, {"inject-bias"}, "strata.verify").verify;

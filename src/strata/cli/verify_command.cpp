@@ -19,10 +19,6 @@ namespace {
 
 constexpr char kChannels[] = "RGB";
 
-const char* verdictName(Verdict v) {
-  return v == Verdict::Pass ? "PASS" : v == Verdict::Fail ? "FAIL" : "INCONCLUSIVE";
-}
-
 std::string comparisonText(const BlockComparison& c) {
   const std::string where =
       c.blockX < 0 ? std::string("the image") : fmt::format("({}, {})", c.blockX, c.blockY);

@@ -9,6 +9,10 @@
 
 namespace strata {
 
+const char* verdictName(Verdict v) {
+  return v == Verdict::Pass ? "PASS" : v == Verdict::Fail ? "FAIL" : "INCONCLUSIVE";
+}
+
 namespace {
 
 // What one block and channel of a Renders adds up to; sums, so that blocks join into the image.

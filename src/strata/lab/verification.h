@@ -64,6 +64,7 @@ struct BlockComparison {
 };
 
 enum class Verdict { Pass, Fail, Inconclusive };
+const char* verdictName(Verdict v);  // PASS, FAIL, INCONCLUSIVE
 
 struct TechniqueVerdict {
   std::string label;
