@@ -47,6 +47,10 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The type of strata.RenderInterrupted (a KeyboardInterrupt raised from Python's error, never
+// thrown in C++).
+struct RenderInterruptedTag {};
+
 // A keyword's name for an option's ("light-select" → "light_select").
 std::string keywordOf(std::string option) {
   std::replace(option.begin(), option.end(), '-', '_');
@@ -125,6 +129,17 @@ std::vector<std::string> flagsOf(const py::kwargs& kwargs, const std::string& co
   return flags;
 }
 
+// `work()`, whose InputError — a value the command refuses — becomes a ValueError in the
+// keywords' names.
+template <class Work>
+auto checkedAs(const std::string& command, Work work) {
+  try {
+    return work();
+  } catch (const InputError& e) {
+    throw py::value_error(inKeywords(e.what(), command));
+  }
+}
+
 // Parses the command with `positionals` and the keywords' flags; bad values raise ValueError in
 // the keywords' names.
 CommandArgs parseKeywords(const std::string& command, const std::vector<std::string>& positionals,
@@ -134,13 +149,11 @@ CommandArgs parseKeywords(const std::string& command, const std::vector<std::str
   words.insert(words.end(), positionals.begin(), positionals.end());
   const std::vector<std::string> flags = flagsOf(kwargs, command, excluded, caller);
   words.insert(words.end(), flags.begin(), flags.end());
-  CommandArgs args;
-  try {
+  return checkedAs(command, [&] {
+    CommandArgs args;
     parseCommandLine(words, args);
-  } catch (const InputError& e) {
-    throw py::value_error(inKeywords(e.what(), command));
-  }
-  return args;
+    return args;
+  });
 }
 
 // Runs `work` on a thread of its own with the GIL released, so that other Python threads run,
@@ -259,12 +272,8 @@ py::object pyRender(const py::object& sceneArg, const py::kwargs& kwargs) {
       parseKeywords("render", {"scene"}, kwargs, kNotRenderKeywords, "strata.render");
   const RenderArgs& args = parsed.render;
   const PyScene scene = sceneOf(sceneArg);
-  Settings settings;
-  try {
-    settings = resolveSettings(scene.scene(), args);
-  } catch (const InputError& e) {
-    throw py::value_error(inKeywords(e.what(), "render"));
-  }
+  const Settings settings =
+      checkedAs("render", [&] { return resolveSettings(scene.scene(), args); });
   std::atomic<bool> stop{false};
   const RenderControl control = renderControl(args, start, &stop);
   auto rendered = runReleasingGil(
@@ -321,12 +330,7 @@ py::list pyVerify(const py::object& sceneArg, const py::kwargs& kwargs) {
   const VerifyArgs args =
       parseKeywords("verify", {"scene"}, kwargs, {"inject-bias"}, "strata.verify").verify;
   const PyScene scene = sceneOf(sceneArg);
-  VerifyPlan plan;
-  try {
-    plan = verifyPlan(scene.scene(), args);
-  } catch (const InputError& e) {
-    throw py::value_error(inKeywords(e.what(), "verify"));
-  }
+  const VerifyPlan plan = checkedAs("verify", [&] { return verifyPlan(scene.scene(), args); });
   // renderVerification has no stop: a Ctrl-C is raised when its renders are done.
   std::atomic<bool> unused{false};
   auto run = runReleasingGil(
@@ -412,8 +416,8 @@ PYBIND11_MODULE(_core, m) {
   using namespace strata;
   m.doc() = "strata's C++ library; see the package strata";
   py::register_exception<SceneError>(m, "SceneError", PyExc_ValueError);
-  static py::exception<std::exception> renderInterrupted(m, "RenderInterrupted",
-                                                         PyExc_KeyboardInterrupt);
+  static py::exception<RenderInterruptedTag> renderInterrupted(m, "RenderInterrupted",
+                                                               PyExc_KeyboardInterrupt);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
