@@ -7,8 +7,8 @@ from conftest import SOURCE_DIR
 
 def test_the_docs_example_runs(tmp_path):
     plot = tmp_path / "error.png"
-    p = subprocess.run([sys.executable, SOURCE_DIR / "docs" / "python-example.py", "--size", "24",
-                        "--max-spp", "16", "--reference-spp", "512", "-o", plot],
+    p = subprocess.run([sys.executable, SOURCE_DIR / "docs" / "python-example.py", "--size", "16",
+                        "--max-spp", "16", "--reference-spp", "256", "-o", plot],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
