@@ -69,7 +69,7 @@ def main():
             d = os.path.join(studies, f"{name}-{kind}")
             if not os.path.exists(os.path.join(d, "results.csv")):
                 continue
-            techniques, _ = report.load(d)
+            techniques, _, _ = report.load(d)  # (techniques, budget kind, provenance)
             summary = report.summarise(techniques)
             strip_name = f"gallery/{name}-equal-{kind}.png"
             strip(d, summary, os.path.join(docs, strip_name))

@@ -249,6 +249,9 @@ TEST(Cli, MessagesANewUserMeets) {
       run({"render", "furnace", "--debug-pixel", "1", "1", "--debug-sample", "-1"});
   EXPECT_EQ(sample.code, kExitBadInput);
   EXPECT_NE(sample.err.find("--debug-sample"), std::string::npos) << sample.err;
+  const CliResult guided = run({"render", "furnace", "--guiding", "--debug-pixel", "1", "1"});
+  EXPECT_EQ(guided.code, kExitBadInput);
+  EXPECT_NE(guided.err.find("cannot replay a guided sample"), std::string::npos) << guided.err;
   const CliResult resume = run({"render", "furnace", "--quiet", "--resume", dir + "/none.ckpt"});
   EXPECT_EQ(resume.code, kExitBadInput);
   EXPECT_NE(resume.err.find("none.ckpt: no such checkpoint file"), std::string::npos) << resume.err;

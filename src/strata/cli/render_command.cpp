@@ -64,6 +64,12 @@ int debugSampleCommand(const RenderScene& scene, const RenderArgs& args) {
   if (x < 0 || y < 0 || x >= s.width || y >= s.height)
     throw InputError("--debug-pixel", "",
                      fmt::format("pixel {} {} is outside the {}x{} film", x, y, s.width, s.height));
+  // A guided sample's path depends on the trees learned from every pixel's earlier samples
+  // (driver/guiding_training.h), which one replayed sample does not have.
+  if (s.guiding)
+    throw InputError("--debug-pixel", "",
+                     "cannot replay a guided sample (its guide is trained over the whole image); "
+                     "drop --guiding");
   const uint64_t index = uint64_t(args.debugSample.value_or(0));
   std::vector<TraceVertex> trace;
   const Color L = PathIntegrator(scene).replaySample(makeSampler(s), {x, y}, index, trace);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <thread>
 #include <vector>
@@ -107,24 +108,30 @@ std::optional<Vec3> mixtureSample(const GuideMixture& mix, const Bsdf& bsdf, Poi
   return s->wi;
 }
 
-TEST(GuideMixture, SamplesFollowTheMixturePdf) {
+// The mixture of a trained guide and a diffuse BSDF, sampled and judged against `claimedPdf`
+// (the guide's pdf at w, the BSDF's pdf at w).
+test::Chi2Result mixtureAgainst(
+    const std::function<double(float, float, const GuideMixture&, const Vec3&)>& claimedPdf) {
   const DirectionalQuadtree guide = trained(4, 50'000, 4);
   const GuideMixture mix(&guide);
   const Bsdf bsdf(MaterialKind{DiffuseMaterial{Color(0.8f)}}, true);
-  const auto r = test::chi2TestDirections(
+  return test::chi2TestDirections(
       [&](Point2 u) { return mixtureSample(mix, bsdf, u); },
-      [&](const Vec3& w) { return mix.pdf(w, bsdf.pdf(Vec3(0, 0, 1), w)); }, alignedBins());
+      [&](const Vec3& w) { return claimedPdf(guide.pdf(w), bsdf.pdf(Vec3(0, 0, 1), w), mix, w); },
+      alignedBins());
+}
+
+TEST(GuideMixture, SamplesFollowTheMixturePdf) {
+  const auto r = mixtureAgainst([](float, float pdfBsdf, const GuideMixture& mix, const Vec3& w) {
+    return mix.pdf(w, pdfBsdf);
+  });
   EXPECT_TRUE(r.passes(kAlpha)) << r.describe();
 }
 
 // The wrong twin: both strategies' densities at full weight, the selection probability ignored.
 TEST(GuideMixture, APdfIgnoringTheSelectionProbabilityIsRejected) {
-  const DirectionalQuadtree guide = trained(4, 50'000, 4);
-  const GuideMixture mix(&guide);
-  const Bsdf bsdf(MaterialKind{DiffuseMaterial{Color(0.8f)}}, true);
-  const auto r = test::chi2TestDirections(
-      [&](Point2 u) { return mixtureSample(mix, bsdf, u); },
-      [&](const Vec3& w) { return guide.pdf(w) + bsdf.pdf(Vec3(0, 0, 1), w); }, alignedBins());
+  const auto r = mixtureAgainst([](float pdfGuide, float pdfBsdf, const GuideMixture&,
+                                   const Vec3&) { return pdfGuide + pdfBsdf; });
   EXPECT_FALSE(r.passes(kAlpha)) << r.describe();
 }
 
