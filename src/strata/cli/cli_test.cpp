@@ -257,7 +257,7 @@ TEST(Cli, MessagesANewUserMeets) {
   EXPECT_EQ(unknown.code, kExitBadInput);
   EXPECT_NE(
       unknown.err.find(
-          "unknown command 'nosuch' (commands: render, scenes, mc, verify, study, docs, compare)"),
+          "unknown command 'nosuch' (commands: render, scenes, mc, verify, study, merge, docs, compare)"),
       std::string::npos)
       << unknown.err;
 }

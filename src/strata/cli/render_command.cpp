@@ -55,7 +55,7 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
     throw InputError(args.spp ? "--spp" : scene.name, args.spp ? "" : "render.spp",
                      fmt::format("{} spp: the {} sampler {}", s.spp, s.sampler, *problem));
   }
-  warnIneffective(s, args.technique);
+  if (mpi::rank() == 0) warnIneffective(s, args.technique);  // once per mpirun job, not per rank
   return s;
 }
 

@@ -107,9 +107,11 @@ RenderStats renderAcrossRanks(const RenderScene& scene, Film& film, SampleRange 
   const int ranks = mpi::size();
   const int spp = int(range.end - range.begin);
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return secondsSince(start); };
   Threads threads(options.threads);
   const double budget = options.timeBudgetSeconds;
-  bool budgetSpent = false, remoteStop = false;
+  std::atomic<bool> budgetSpent{false};
+  bool remoteStop = false;
   auto stopRequested = [&] { return remoteStop || (options.stop && options.stop->load()); };
   // Checked before a batch is handed out and before each of rank 0's own tiles.
   auto mayStart = [&] {
@@ -124,9 +126,9 @@ RenderStats renderAcrossRanks(const RenderScene& scene, Film& film, SampleRange 
 
   TileCounts counts;
   std::vector<int> workerThreads(size_t(ranks), 1);
-  std::vector<std::vector<uint32_t>> batchOf(
-      static_cast<size_t>(ranks));  // the tiles out at each rank
-  std::vector<int> idle;            // ranks whose request waits for the next pass (or the end)
+  // The tiles out at each rank, and the ranks whose request waits for the next pass (or the end).
+  std::vector<std::vector<uint32_t>> batchOf(static_cast<size_t>(ranks));
+  std::vector<int> idle;
   // A rank's results: its tiles' state back into the film.
   auto apply = [&](const mpi::Message& m) {
     Reader r{m.bytes};
@@ -145,85 +147,67 @@ RenderStats renderAcrossRanks(const RenderScene& scene, Film& film, SampleRange 
 
   RenderStats stats;
   stats.threads = threads.count;
-  int done = int(film.minSamples());
-  double secondsPerSpp = 0;
-  for (int pass = 0; done < spp && !stopRequested() && !budgetSpent; ++pass) {
-    const double now = secondsSince(start);
-    const int samples = budget > 0
-                            ? plannedSamplesInPass(pass, done, spp, options.maxSamplesPerPass,
-                                                   budget - now, secondsPerSpp)
-                            : samplesInPass(pass, done, spp, options.maxSamplesPerPass);
-    if (samples == 0) {
-      budgetSpent = true;
-      break;
-    }
-    stats.lastPassStartSeconds = now;
-    const uint64_t target = uint64_t(done) + uint64_t(samples);
-    std::deque<uint32_t> queue;
-    for (uint32_t i = 0; i < tiles.size(); ++i) queue.push_back(i);
-    int outstanding = 0;
-    // Guided batches: a share of what is left, at least one tile per thread of the rank.
-    auto assign = [&](int rank) {
-      if (queue.empty() || !mayStart()) {
-        idle.push_back(rank);
-        return;
-      }
-      const size_t n = std::min(
-          queue.size(), std::max(size_t(workerThreads[size_t(rank)]), queue.size() / (2 * ranks)));
-      Writer w;
-      w.put(target);
-      w.put(budget > 0 ? budget - secondsSince(start) : -1.0);
-      w.put(uint32_t(n));
-      for (size_t i = 0; i < n; ++i) {
-        const uint32_t index = queue.front();
-        queue.pop_front();
-        batchOf[size_t(rank)].push_back(index);
-        w.put(index);
-        putTile(w, film, tiles[index]);
-      }
-      mpi::send(rank, kWorkTag, w.bytes);
-      ++outstanding;
-    };
-    std::vector<int> waiting;
-    waiting.swap(idle);
-    for (int rank : waiting) assign(rank);
-    for (;;) {
-      while (std::optional<mpi::Message> m = mpi::poll()) {
-        if (!batchOf[size_t(m->from)].empty()) --outstanding;
-        apply(*m);
-        assign(m->from);
-      }
-      if (!queue.empty() && mayStart()) {
-        std::vector<uint32_t> mine;
-        while (!queue.empty() && mine.size() < size_t(threads.count)) {
-          mine.push_back(queue.front());
-          queue.pop_front();
+  runPasses(
+      film, spp, options, progress, elapsed, stopRequested, budgetSpent,
+      [&](uint64_t target) {
+        std::deque<uint32_t> queue;
+        for (uint32_t i = 0; i < tiles.size(); ++i) queue.push_back(i);
+        int outstanding = 0;
+        // Guided batches: a share of what is left, at least one tile per thread of the rank.
+        auto assign = [&](int rank) {
+          if (queue.empty() || !mayStart()) {
+            idle.push_back(rank);
+            return;
+          }
+          const size_t n = std::min(queue.size(), std::max(size_t(workerThreads[size_t(rank)]),
+                                                           queue.size() / (2 * ranks)));
+          Writer w;
+          w.put(target);
+          w.put(budget > 0 ? budget - secondsSince(start) : -1.0);
+          w.put(uint32_t(n));
+          for (size_t i = 0; i < n; ++i) {
+            const uint32_t index = queue.front();
+            queue.pop_front();
+            batchOf[size_t(rank)].push_back(index);
+            w.put(index);
+            putTile(w, film, tiles[index]);
+          }
+          mpi::send(rank, kWorkTag, w.bytes);
+          ++outstanding;
+        };
+        std::vector<int> waiting;
+        waiting.swap(idle);
+        for (int rank : waiting) assign(rank);
+        for (;;) {
+          while (std::optional<mpi::Message> m = mpi::poll()) {
+            if (!batchOf[size_t(m->from)].empty()) --outstanding;
+            apply(*m);
+            assign(m->from);
+          }
+          if (!queue.empty() && mayStart()) {
+            std::vector<uint32_t> mine;
+            while (!queue.empty() && mine.size() < size_t(threads.count)) {
+              mine.push_back(queue.front());
+              queue.pop_front();
+            }
+            TileCounts local;
+            renderBatch(renderer, tiles, mine, target, film, threads, tileMayStart, local);
+            addCounts(counts, local);
+            if (progress) progress->samplesDone += local.samples;
+          } else if (outstanding == 0) {
+            break;
+          } else {
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+          }
         }
-        TileCounts local;
-        renderBatch(renderer, tiles, mine, target, film, threads, tileMayStart, local);
-        addCounts(counts, local);
-        if (progress) progress->samplesDone += local.samples;
-      } else if (outstanding == 0) {
-        break;
-      } else {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-      }
-    }
-    secondsPerSpp = (secondsSince(start) - now) / samples;
-    done = int(film.minSamples());
-    if (progress) progress->sppDone = done;
-    if (options.afterPass) options.afterPass(film);
-  }
+      },
+      stats);
   // Every rank is told the render is done, once its request is in (a rank rank 0 never needed
   // may still be loading the scene).
   for (int rank = 1; rank < ranks; ++rank) {
     if (std::find(idle.begin(), idle.end(), rank) == idle.end()) apply(mpi::receive(rank));
     mpi::send(rank, kDoneTag, {});
   }
-  stats.interrupted = stopRequested() && done < spp;
-  stats.budgetExhausted = budgetSpent && done < spp;
-  stats.spp = done;
-  stats.sppMax = int(film.maxSamples());
   stats.samples = counts.samples;
   stats.rays = counts.rays;
   stats.shadowRays = counts.shadowRays;

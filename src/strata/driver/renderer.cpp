@@ -28,6 +28,14 @@ int plannedSamplesInPass(int passIndex, int done, int target, int maxPerPass, do
   return fit < wanted ? int(fit) : wanted;
 }
 
+int samplesInPass(int passIndex, int done, int target, const RenderControl& control,
+                  double elapsedSeconds, double secondsPerSpp) {
+  return control.timeBudgetSeconds > 0
+             ? plannedSamplesInPass(passIndex, done, target, control.maxSamplesPerPass,
+                                    control.timeBudgetSeconds - elapsedSeconds, secondsPerSpp)
+             : samplesInPass(passIndex, done, target, control.maxSamplesPerPass);
+}
+
 namespace {
 
 // The dropped sample with the smallest (sample index, pixel) — deterministic whatever the threads.
@@ -90,6 +98,32 @@ AnySampler makeSampler(const Settings& s, uint32_t replicate) {
   return makeSampler(s.sampler, {seed, s.spp, {s.width, s.height}});
 }
 
+void runPasses(Film& film, int spp, const RenderControl& control, RenderProgress* progress,
+               const std::function<double()>& elapsed, const std::function<bool()>& stopRequested,
+               std::atomic<bool>& budgetSpent, const std::function<void(uint64_t)>& renderPass,
+               RenderStats& stats) {
+  int done = static_cast<int>(film.minSamples());
+  double secondsPerSpp = 0;  // the last full pass's, for sizing the next one to the budget
+  for (int pass = 0; done < spp && !stopRequested() && !budgetSpent; ++pass) {
+    const double now = elapsed();
+    const int samples = samplesInPass(pass, done, spp, control, now, secondsPerSpp);
+    if (samples == 0) {
+      budgetSpent = true;
+      break;
+    }
+    stats.lastPassStartSeconds = now;
+    renderPass(uint64_t(done) + uint64_t(samples));
+    secondsPerSpp = (elapsed() - now) / samples;
+    done = static_cast<int>(film.minSamples());
+    if (progress) progress->sppDone = done;
+    if (control.afterPass) control.afterPass(film);
+  }
+  stats.interrupted = stopRequested() && done < spp;
+  stats.budgetExhausted = budgetSpent && done < spp;
+  stats.spp = done;
+  stats.sppMax = static_cast<int>(film.maxSamples());
+}
+
 RenderStats render(const RenderScene& scene, Film& film, const RenderControl& options,
                    RenderProgress* progress, uint32_t replicate) {
   return renderSampleRange(scene, film, {0, uint64_t(scene.settings().spp)}, options, progress,
@@ -130,39 +164,21 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
   counters.firstDropped.pixels = uint64_t(width) * height;
   RenderStats stats;
   stats.threads = threads;
-  int done = static_cast<int>(film.minSamples());
-  double secondsPerSpp = 0;  // the last full pass's, for sizing the next one to the budget
-  for (int pass = 0; done < spp && !stopRequested() && !budgetSpent; ++pass) {
-    const double now = elapsed();
-    const int samples = budget > 0
-                            ? plannedSamplesInPass(pass, done, spp, options.maxSamplesPerPass,
-                                                   budget - now, secondsPerSpp)
-                            : samplesInPass(pass, done, spp, options.maxSamplesPerPass);
-    if (samples == 0) {
-      budgetSpent = true;
-      break;
-    }
-    stats.lastPassStartSeconds = now;
-    const uint64_t target = uint64_t(done) + uint64_t(samples);
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
-          [&](const tbb::blocked_range2d<int>& tile) {
-            if (tileMayStart())
-              renderTile(tile, width, range.begin, target, integrator, sampler, film, counters,
-                         progress);
-          },
-          tbb::simple_partitioner());
-    });
-    secondsPerSpp = (elapsed() - now) / samples;
-    done = static_cast<int>(film.minSamples());
-    if (progress) progress->sppDone = done;
-    if (options.afterPass) options.afterPass(film);
-  }
-  stats.interrupted = stopRequested() && done < spp;
-  stats.budgetExhausted = budgetSpent && done < spp;
-  stats.spp = done;
-  stats.sppMax = static_cast<int>(film.maxSamples());
+  runPasses(
+      film, spp, options, progress, elapsed, stopRequested, budgetSpent,
+      [&](uint64_t target) {
+        arena.execute([&] {
+          tbb::parallel_for(
+              tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
+              [&](const tbb::blocked_range2d<int>& tile) {
+                if (tileMayStart())
+                  renderTile(tile, width, range.begin, target, integrator, sampler, film, counters,
+                             progress);
+              },
+              tbb::simple_partitioner());
+        });
+      },
+      stats);
   stats.samples = counters.samples;
   stats.rays = counters.rays;
   stats.shadowRays = counters.shadowRays;

@@ -68,6 +68,21 @@ int samplesInPass(int passIndex, int done, int target, int maxPerPass);
 int plannedSamplesInPass(int passIndex, int done, int target, int maxPerPass, double secondsLeft,
                          double secondsPerSpp);
 
+// Pass k's samples under `control`: plannedSamplesInPass with the budget's seconds left after
+// `elapsedSeconds` when it has one, else samplesInPass.
+int samplesInPass(int passIndex, int done, int target, const RenderControl& control,
+                  double elapsedSeconds, double secondsPerSpp);
+
+// render()'s progressive passes, for renderers that do a pass's work elsewhere (distributed/):
+// each pass sized by samplesInPass; renderPass(target) brings the film's pixels up to `target`
+// samples as far as the stop and the budget let it (it may set budgetSpent); then the progress
+// and afterPass — until `spp`, stopRequested() or the budget. Sets stats' spp, sppMax,
+// lastPassStartSeconds, interrupted and budgetExhausted.
+void runPasses(Film& film, int spp, const RenderControl& control, RenderProgress* progress,
+               const std::function<double()>& elapsed, const std::function<bool()>& stopRequested,
+               std::atomic<bool>& budgetSpent, const std::function<void(uint64_t)>& renderPass,
+               RenderStats& stats);
+
 // The sampler the settings name, configured with their spp and resolution and with the seed of
 // `replicate`: replicate 0 is the settings' seed itself, replicate k > 0 a hash of (seed, k) —
 // an independent re-randomisation (new scrambles, permutations and random numbers) of the same
