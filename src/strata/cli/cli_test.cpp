@@ -259,7 +259,7 @@ TEST(Cli, MessagesANewUserMeets) {
   const CliResult unknown = run({"nosuch"});
   EXPECT_EQ(unknown.code, kExitBadInput);
   EXPECT_NE(unknown.err.find("unknown command 'nosuch' (commands: render, scenes, mc, verify, "
-                             "study, view, docs, compare)"),
+                             "study, merge, view, docs, compare)"),
             std::string::npos)
       << unknown.err;
 }

@@ -57,7 +57,7 @@ Settings resolveSettings(const Scene& scene, const RenderArgs& args) {
     throw InputError("--guiding", "", "trains on the whole render: it cannot take --sample-range");
   if (s.guiding && mpi::size() > 1)
     throw InputError("--guiding", "", "trains in one process: run it without mpirun");
-  warnIneffective(s, args.technique);
+  if (mpi::rank() == 0) warnIneffective(s, args.technique);  // once per mpirun job, not per rank
   return s;
 }
 
