@@ -912,11 +912,13 @@ TEST(Bsdf, DielectricFurnaceConservesEnergy) {
 // ---------------------------------------------------------------------------------------------
 // glTF's KHR_materials_specular: the metallic-roughness kind with another dielectric F0 and F90
 
+// F0 = f0 · f90 (f0 ≤ 1, so min() leaves it), F90 = f90.
 MetallicRoughnessMaterial withSpecular(Color base, float metallic, float roughness, Color f0,
                                        float f90) {
   MetallicRoughnessMaterial k{base, metallic, roughness};
-  k.dielectricF0 = f0;
-  k.dielectricF90 = f90;
+  k.specularColor = f0;
+  k.specular = f90;
+  EXPECT_EQ(k.dielectricF0(), f0 * f90);
   return k;
 }
 

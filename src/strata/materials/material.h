@@ -62,15 +62,19 @@ struct MaterialTextures {
   int normal = kNone;             // tangent-space normal map
   int emission = kNone;           // × emission (sRGB-decoded)
   int alphaMap = kNone;           // its alpha × α (MTL's map_d: a coverage map of its own)
+  int specular = kNone;           // its alpha × specular (glTF's KHR_materials_specular)
+  int specularColor = kNone;      // × specular colour (sRGB-decoded)
   float normalScale = 1;          // scales the map's x and y
   float alpha = 1;                // base colour's alpha factor
   float alphaCutoff = -1;         // alpha mode MASK: cut out where α < cutoff; < 0: opaque
   // Each texture's uv transform (the base colour's also places the alpha it holds).
-  UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv, alphaMapUv;
+  UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv, alphaMapUv, specularUv,
+      specularColorUv;
 
   bool any() const {
     return baseColor != kNone || metallicRoughness != kNone || normal != kNone ||
-           emission != kNone || alphaMap != kNone || alphaCutoff >= 0;
+           emission != kNone || alphaMap != kNone || specular != kNone || specularColor != kNone ||
+           alphaCutoff >= 0;
   }
 };
 

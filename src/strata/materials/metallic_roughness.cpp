@@ -27,12 +27,12 @@ Color schlickFresnel(const Color& f0, float cosTheta, const Color& f90) {
 
 // 1 − F_d(cos θ): the fraction that crosses the dielectric's interface into the base.
 Color MetallicRoughnessMaterial::dielectricTransmittance(float cosTheta) const {
-  return Color(1.0f) - schlickFresnel(dielectricF0, cosTheta, Color(dielectricF90));
+  return Color(1.0f) - schlickFresnel(dielectricF0(), cosTheta, Color(specular));
 }
 
 // 1 − F̄_d: the fraction of the base's Lambertian exitance that crosses the interface outwards.
 Color MetallicRoughnessMaterial::diffuseExitTransmittance() const {
-  return Color(1.0f) - dielectricF0 - (Color(dielectricF90) - dielectricF0) * kSchlickCosineMean;
+  return Color(1.0f) - dielectricF0() - (Color(specular) - dielectricF0()) * kSchlickCosineMean;
 }
 
 GlossyMaterial MetallicRoughnessMaterial::specularLobe() const {
@@ -40,11 +40,11 @@ GlossyMaterial MetallicRoughnessMaterial::specularLobe() const {
 }
 
 Color MetallicRoughnessMaterial::specularF0() const {
-  return (1 - metallic) * dielectricF0 + metallic * baseColor;
+  return (1 - metallic) * dielectricF0() + metallic * baseColor;
 }
 
 Color MetallicRoughnessMaterial::specularF90() const {
-  return Color((1 - metallic) * dielectricF90 + metallic);
+  return Color((1 - metallic) * specular + metallic);
 }
 
 float MetallicRoughnessMaterial::specularProbability(const Vec3& wo) const {

@@ -5,11 +5,12 @@
 //   metallic in [0, 1]
 //   roughness in [0, 1]: glTF's perceptual roughness; GGX α = roughness² (at least kMinGgxAlpha)
 // and, from glTF only (KHR_materials_ior, KHR_materials_specular), the dielectric's Fresnel
-//   dielectricF0 [r, g, b] in [0, 1]: min(((ior − 1)/(ior + 1))² specularColor, 1) specular
-//     (0.04 by default: ior 1.5, specular 1, white)
-//   dielectricF90 in [0, 1]: specularFactor (1 by default)
-// F_d = F0 + (F90 − F0)(1 − cos)⁵ per channel; every use of F_d below is with these (the
-// constants quoted are for the defaults).
+//   specularColor [r, g, b] ≥ 0: ((ior − 1)/(ior + 1))² × specularColorFactor × its texture
+//     (0.04 by default: ior 1.5, white)
+//   specular in [0, 1]: specularFactor × its texture's alpha (1 by default)
+// as the extension defines them: the dielectric's F0 = min(specularColor, 1) specular and
+// F90 = specular, F_d = F0 + (F90 − F0)(1 − cos)⁵ per channel; every use of F_d below is with
+// these (the constants quoted are for the defaults).
 //
 // f(wo, wi) = F(wo·h) f_ggx + (1 − metallic) base / π · (1 − F_d(cos θo)) (1 − F_d(cos θi))
 // - f_ggx = D G2 / (4 cos θo cos θi): the glossy kind's lobe with R = 1 (GGX D of Walter et al.
@@ -75,13 +76,15 @@ struct MetallicRoughnessMaterial {
   Color baseColor{1.0f};
   float metallic = 1;
   float roughness = 1;  // perceptual: α = roughness²
-  Color dielectricF0{0.04f};
-  float dielectricF90 = 1;
+  Color specularColor{0.04f};
+  float specular = 1;
 
   void applyTextures(const TextureValues& t) {
     baseColor = baseColor * t.baseColor;
     metallic *= t.metallic;
     roughness *= t.roughness;
+    specularColor = specularColor * t.specularColor;
+    specular *= t.specular;
   }
   // Only where the specular lobe takes ≥ 90 % of the samples (metals, grazing dielectrics): the
   // lobe term would starve a plastic's diffuse lobe of the lights away from the mirror direction.
@@ -95,6 +98,7 @@ struct MetallicRoughnessMaterial {
   GlossyMaterial specularLobe() const;
   Color specularF0() const;
   Color specularF90() const;
+  Color dielectricF0() const { return min(specularColor, Color(1.0f)) * specular; }
   Color dielectricTransmittance(float cosTheta) const;
   Color diffuseExitTransmittance() const;
   Color diffuseColor() const { return (1 - metallic) * baseColor; }

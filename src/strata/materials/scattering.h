@@ -42,6 +42,9 @@ struct BsdfSample {
 struct TextureValues {
   Color baseColor{1.0f};
   float metallic = 1, roughness = 1;
+  // KHR_materials_specular: specularColorTexture's RGB (sRGB-decoded), specularTexture's alpha.
+  Color specularColor{1.0f};
+  float specular = 1;
 };
 
 // Mirror reflection of w about the normal m (both pointing away from the surface).

@@ -19,11 +19,15 @@ MaterialKind scatteringAt(const Material& material, TextureList textures, Point2
                           const Color& vertexColor) {
   const MaterialTextures& maps = material.textures;
   if (maps.baseColor == MaterialTextures::kNone &&
-      maps.metallicRoughness == MaterialTextures::kNone && vertexColor == Color(1.0f))
+      maps.metallicRoughness == MaterialTextures::kNone &&
+      maps.specular == MaterialTextures::kNone && maps.specularColor == MaterialTextures::kNone &&
+      vertexColor == Color(1.0f))
     return material.kind;
   const Color mr = lookup(textures, maps.metallicRoughness, maps.metallicRoughnessUv, uv).rgb;
   const TextureValues values{
-      lookup(textures, maps.baseColor, maps.baseColorUv, uv).rgb * vertexColor, mr.z, mr.y};
+      lookup(textures, maps.baseColor, maps.baseColorUv, uv).rgb * vertexColor, mr.z, mr.y,
+      lookup(textures, maps.specularColor, maps.specularColorUv, uv).rgb,
+      lookup(textures, maps.specular, maps.specularUv, uv).a};
   MaterialKind kind = material.kind;
   std::visit(
       [&](auto& k) {

@@ -464,11 +464,28 @@ class GltfReader {
     return v;
   }
 
+  // A texture reference inside an extension (tinygltf leaves those as JSON values).
+  tinygltf::TextureInfo textureInfo(const tinygltf::Value& v, const std::string& place) const {
+    if (!v.IsObject() || !v.Has("index") || !v.Get("index").IsInt())
+      fail(place, "must be a texture reference with an integer index");
+    tinygltf::TextureInfo info;
+    info.index = v.Get("index").GetNumberAsInt();
+    if (v.Has("texCoord")) {
+      if (!v.Get("texCoord").IsInt()) fail(place + ".texCoord", "must be an integer");
+      info.texCoord = v.Get("texCoord").GetNumberAsInt();
+    }
+    if (v.Has("extensions") && v.Get("extensions").IsObject())
+      for (const std::string& key : v.Get("extensions").Keys())
+        info.extensions[key] = v.Get("extensions").Get(key);
+    return info;
+  }
+
   // KHR_materials_specular and KHR_materials_ior: the dielectric part's Fresnel,
-  // F0 = min(((ior − 1)/(ior + 1))² specularColorFactor, 1) specularFactor and F90 =
-  // specularFactor (the extension's dielectric_brdf). Its textures are not read (warned).
+  // F0 = min(((ior − 1)/(ior + 1))² specularColorFactor × specularColorTexture, 1) specularFactor
+  // × specularTexture's alpha, F90 = specularFactor × specularTexture's alpha (the extension's
+  // dielectric_brdf; metallic_roughness.h).
   void specular(const tinygltf::ExtensionMap& ext, const std::string& extensions, double ior,
-                MetallicRoughnessMaterial& mr) {
+                MetallicRoughnessMaterial& mr, MaterialTextures& maps) {
     const double f0 = ((ior - 1) / (ior + 1)) * ((ior - 1) / (ior + 1));
     const std::string place = extensions + "KHR_materials_specular";
     const auto it = ext.find("KHR_materials_specular");
@@ -493,13 +510,18 @@ class GltfReader {
                                       place + ".specularColorFactor");
         }
       }
-      for (const char* texture : {"specularTexture", "specularColorTexture"})
-        if (v.Has(texture))
-          warn(place + ": " + texture + " ignored (its factor is used everywhere)");
+      if (v.Has("specularTexture"))
+        maps.specular =
+            textureFor(textureInfo(v.Get("specularTexture"), place + ".specularTexture"), false,
+                       place + ".specularTexture", maps.specularUv);
+      if (v.Has("specularColorTexture"))
+        maps.specularColor =
+            textureFor(textureInfo(v.Get("specularColorTexture"), place + ".specularColorTexture"),
+                       true, place + ".specularColorTexture", maps.specularColorUv);
     }
-    auto channel = [&](size_t c) { return float(std::min(f0 * colour[c], 1.0) * factor); };
-    mr.dielectricF0 = Color(channel(0), channel(1), channel(2));
-    mr.dielectricF90 = float(factor);
+    auto channel = [&](size_t c) { return float(f0 * colour[c]); };
+    mr.specularColor = Color(channel(0), channel(1), channel(2));
+    mr.specular = float(factor);
   }
 
   // KHR_materials_volume (at `place`): the absorption coefficient of Beer–Lambert's law,
@@ -585,10 +607,13 @@ class GltfReader {
         extensionNumber(g.extensions, "KHR_materials_transmission", "transmissionFactor", 0), 0, 1,
         extensions + "KHR_materials_transmission.transmissionFactor");
     const Color absorption = volumeAbsorption(g.extensions, extensions + "KHR_materials_volume");
-    if (transmission > 0 && mr.metallic < 1) {
+    // A metal does not transmit: metallic 1 everywhere (the factor, no texture to lower it) stays
+    // metal; any other metallic is ignored with a warning (a kind cannot vary per texel).
+    const bool metal = mr.metallic == 1 && pbr.metallicRoughnessTexture.index < 0;
+    if (transmission > 0 && !metal) {
       // KHR_materials_transmission replaces the dielectric's diffuse base by refraction, tinted by
-      // the base colour; a metal does not transmit. Roughness 0 (which no texture can raise) is
-      // smooth glass, and so is ior 1, where every microfacet passes light straight on.
+      // the base colour. Roughness 0 (which no texture can raise) is smooth glass, and so is
+      // ior 1, where every microfacet passes light straight on.
       if (mr.roughness == 0 || ior == 1)
         m.kind = DielectricMaterial{float(ior), mr.baseColor};
       else
@@ -604,10 +629,10 @@ class GltfReader {
         warn(place + ": transmissionTexture ignored (the factor is used everywhere)");
       m.absorption = absorption;
     } else {
-      specular(g.extensions, extensions, ior, mr);
+      specular(g.extensions, extensions, ior, mr, m.textures);
       // A dielectric without its specular layer is exactly Lambertian (how strata's own diffuse
       // materials are written as glTF: scripts/make-gltf-scenes.py).
-      if (mr.metallic == 0 && mr.dielectricF90 == 0)
+      if (mr.metallic == 0 && mr.specular == 0)
         m.kind = DiffuseMaterial{mr.baseColor};
       else
         m.kind = mr;

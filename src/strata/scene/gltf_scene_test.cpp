@@ -252,6 +252,24 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   plain.kind = DiffuseMaterial{Color(0.5f)};
   EXPECT_EQ(std::get<DiffuseMaterial>(scatteringAt(plain, {}, {0, 0}, Color(0.5f, 1, 0))).albedo,
             Color(0.25f, 0.5f, 0.0f));
+  // KHR_materials_specular: the specular texture's alpha × specular, the specular colour
+  // texture's RGB × specular colour; F0 = min(specular colour, 1) × specular.
+  const std::vector<std::shared_ptr<const Texture>> specularTextures = {
+      std::make_shared<const Texture>(Texture::constant({Color(0.1f), 0.5f})),
+      std::make_shared<const Texture>(Texture::constant({Color(2.0f, 0.5f, 0.25f), 1}))};
+  Material glint;
+  glint.kind = MetallicRoughnessMaterial{Color(0.5f), 0, 0.8f, Color(0.04f), 1};
+  glint.textures.specular = 0;
+  const auto halved = std::get<MetallicRoughnessMaterial>(scatteringAt(glint, specularTextures, {}));
+  EXPECT_EQ(halved.specular, 0.5f);
+  EXPECT_EQ(halved.specularColor, Color(0.04f));
+  glint.textures.specular = MaterialTextures::kNone;
+  glint.textures.specularColor = 1;
+  const auto coloured =
+      std::get<MetallicRoughnessMaterial>(scatteringAt(glint, specularTextures, {}));
+  EXPECT_EQ(coloured.specular, 1.0f);
+  EXPECT_EQ(coloured.specularColor, Color(0.08f, 0.02f, 0.01f));
+  EXPECT_EQ(coloured.baseColor, Color(0.5f));
 }
 
 // An emission texture: the light's radiance is looked up at each sample's uv, and its power is
@@ -581,8 +599,8 @@ TEST(Gltf, TransmissionIorVolumeAndSpecularBecomeTheirMaterials) {
   // F0 = min(((ior − 1)/(ior + 1))² colour, 1) · factor = min(colour / 9, 1) / 2; F90 = factor.
   const auto* specular = scene.materials[2].as<MetallicRoughnessMaterial>();
   ASSERT_TRUE(specular);
-  expectNear(specular->dielectricF0, {0.5f, 1 / 18.0f, 1 / 36.0f});
-  EXPECT_FLOAT_EQ(specular->dielectricF90, 0.5f);
+  expectNear(specular->dielectricF0(), {0.5f, 1 / 18.0f, 1 / 36.0f});
+  EXPECT_FLOAT_EQ(specular->specular, 0.5f);
   // thicknessFactor 0 is the thin-walled case: no medium.
   ASSERT_TRUE(scene.materials[3].as<RoughDielectricMaterial>());
   EXPECT_TRUE(isBlack(scene.materials[3].absorption));
