@@ -57,9 +57,10 @@ struct PathIntegrator::Vertex {
   Bsdf bsdf;
   Vec3 wo;  // local, towards the previous vertex
   LightSampleContext ctx;
-  bool specularBounce = false;    // the continuation was a delta lobe: NEE could not compete
-  float directionPdf = 0;         // solid-angle pdf of the continuation direction
-  Color arrivalAbsorption{0.0f};  // σ_a of the medium the path arrived in (KHR_materials_volume)
+  bool specularBounce = false;  // the continuation was a delta lobe: NEE could not compete
+  float directionPdf = 0;       // solid-angle pdf of the continuation direction
+  // σ_a of the medium the path arrived in (KHR_materials_volume).
+  Color arrivalAbsorption{0.0f};
 };
 
 float PathIntegrator::misWeight(float pdfThis, float pdfOther) const {

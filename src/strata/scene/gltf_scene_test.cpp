@@ -260,7 +260,8 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   Material glint;
   glint.kind = MetallicRoughnessMaterial{Color(0.5f), 0, 0.8f, Color(0.04f), 1};
   glint.textures.specular = 0;
-  const auto halved = std::get<MetallicRoughnessMaterial>(scatteringAt(glint, specularTextures, {}));
+  const auto halved =
+      std::get<MetallicRoughnessMaterial>(scatteringAt(glint, specularTextures, {}));
   EXPECT_EQ(halved.specular, 0.5f);
   EXPECT_EQ(halved.specularColor, Color(0.04f));
   glint.textures.specular = MaterialTextures::kNone;
