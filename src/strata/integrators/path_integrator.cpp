@@ -58,10 +58,11 @@ struct PathIntegrator::Vertex {
   Bsdf bsdf;
   Vec3 wo;  // local, towards the previous vertex
   LightSampleContext ctx;
-  bool specularBounce = false;    // the continuation was a delta lobe: NEE could not compete
-  float directionPdf = 0;         // solid-angle pdf of the continuation direction
-  Color arrivalAbsorption{0.0f};  // σ_a of the medium the path arrived in (KHR_materials_volume)
-  GuideMixture guide;             // path guiding's share of the continuation (none: no guide)
+  bool specularBounce = false;  // the continuation was a delta lobe: NEE could not compete
+  float directionPdf = 0;       // solid-angle pdf of the continuation direction
+  // σ_a of the medium the path arrived in (KHR_materials_volume).
+  Color arrivalAbsorption{0.0f};
+  GuideMixture guide;  // path guiding's share of the continuation (none: no guide)
 };
 
 namespace {
