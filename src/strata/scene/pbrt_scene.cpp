@@ -946,9 +946,13 @@ class PbrtImporter {
             "through, the slab's reflection is left out)");
         m.kind = DielectricMaterial{1.0f};
       } else {
-        if (alphaOf(p, "", 0) > 0)
-          approximate("rough dielectric rendered smooth (strata's dielectric is smooth)");
-        m.kind = DielectricMaterial{e};
+        const float alpha = alphaOf(p, "", 0);
+        if (alpha > 1) approximate("GGX α above 1 clamped to 1 (strata's rough dielectric's range)");
+        // Below kMinGgxAlpha (and at η = 1, where refraction is a delta) the surface is smooth.
+        if (alpha >= kMinGgxAlpha && e != 1)
+          m.kind = RoughDielectricMaterial{std::min(alpha, 1.0f), e, Color(1.0f)};
+        else
+          m.kind = DielectricMaterial{e};
       }
     } else if (type == "coateddiffuse") {
       const ColorTexture r = reflectance(p, "reflectance", Color(0.5f));
