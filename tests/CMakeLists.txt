@@ -26,6 +26,10 @@ add_test(NAME cli.version COMMAND strata --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^strata [0-9]+\\.[0-9]+")
 add_test(NAME cli.bad_input_exits_2
          COMMAND sh -c "$<TARGET_FILE:strata> render does-not-exist.json; test $? -eq 2")
+# Path guiding trains on the whole render's first samples: a sample range is refused (exit 2, the
+# reason), not rendered unguided under metadata that says guided.
+add_test(NAME cli.guiding_refuses_a_sample_range
+         COMMAND sh -c "out=$($<TARGET_FILE:strata> render cornell-box --size 8 --spp 2 --guiding --sample-range 0:1 -o \"$(mktemp -d)/x.exr\" 2>&1); test $? -eq 2 && echo \"$out\" | grep -q 'cannot take --sample-range'")
 
 # `make install` into a temporary prefix, which is then moved: the installed binary runs the
 # plot and report scripts (`mc -o`, `study`) from beside itself, with no path of this tree in it.

@@ -27,6 +27,8 @@ CASES = {
     "triangle_sampling": ("spherical", {"triangle_sampling": "spherical"}),
     "env_sampling": ("uniform", {"env_sampling": "uniform"}),
     "rr": (False, {"rr": "false"}),
+    "guiding": (True, {"guiding": "true"}),
+    "sample_range": ("1:2", {"sample_range": "1:2", "spp_total": 2}),
     "seed": (7, {"seed": 7}),
     "replicates": (2, {"replicates": 2}),
     "time_budget": (30, {}),  # checked below: no spp_requested, the budget's own spp
@@ -41,7 +43,7 @@ def test_every_keyword_is_covered():
 
 def test_every_command_line_option_is_a_keyword_or_left_out_on_purpose():
     left_out = {"output", "stats", "checkpoint", "checkpoint_every", "resume", "debug_pixel",
-                "debug_sample", "exposure", "tone_map", "no_nee", "no_rr"}
+                "debug_sample", "exposure", "tone_map", "no_nee", "no_rr", "no_guiding"}
     options = set(strata._core.command_options("render"))
     assert options == set(strata.render_keywords()) | left_out
 
