@@ -1019,7 +1019,16 @@ TEST(Bsdf, RoughDielectricIsReciprocal) {
       const Color f = kind.eval(wo, s->wi, c.entering);
       if (s->wi.z > 0) {
         ++reflections;
-        EXPECT_TRUE(relativelyClose(kind.eval(s->wi, wo, c.entering).x, f.x, kRoundingTolerance))
+        // Near the critical angle Fresnel's slope grows as 1/g, g² = 1 − n²(1 − (wo·h)²) (n: the
+        // index of wo's side over the other's), so the rounding difference of wo·h and wi·h is
+        // amplified by n²(wo·h)²/g (20× at 1 % of g² from total internal reflection).
+        const float n = c.entering ? 1 / c.ior : c.ior;
+        const float cosH = dot(wo, normalize(wo + s->wi));
+        const float g2 = 1 - n * n * (1 - cosH * cosH);
+        const float amplification =
+            std::max(1.0f, n * n * cosH * cosH / std::sqrt(std::max(std::fabs(g2), 1e-12f)));
+        EXPECT_TRUE(relativelyClose(kind.eval(s->wi, wo, c.entering).x, f.x,
+                                    kRoundingTolerance * amplification))
             << c.name;
       } else {
         ++refractions;
