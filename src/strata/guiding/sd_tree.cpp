@@ -148,16 +148,30 @@ float DirectionalQuadtree::pdf(const Vec3& w) const {
   return float(density / (4 * std::numbers::pi));
 }
 
-SdTree::SdTree(Vec3 lower, Vec3 upper)
-    : lower_(lower), extent_(upper - lower), nodes_(1), leaves_(1) {
+SdTree::SdTree(Vec3 lower, Vec3 upper, double splitFactor)
+    : lower_(lower),
+      extent_(upper - lower),
+      splitFactor_(splitFactor),
+      nodes_(kNormalClasses),
+      leaves_(kNormalClasses) {
   // A flat scene (a plane) still needs a box with volume to normalise into.
   for (float* e : {&extent_.x, &extent_.y, &extent_.z}) *e = std::max(*e, 1e-6f);
+  for (uint32_t c = 0; c < kNormalClasses; ++c) nodes_[c].leaf = c;
 }
 
-size_t SdTree::leafIndex(const Vec3& p) const {
+namespace {
+// 2 · (the normal's dominant axis) + (1 if it points down that axis).
+uint32_t normalClass(const Vec3& n) {
+  const float ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+  const int axis = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+  return uint32_t(2 * axis + (n[axis] < 0 ? 1 : 0));
+}
+}  // namespace
+
+size_t SdTree::leafIndex(const Vec3& p, const Vec3& n) const {
   double q[3];
   for (int a = 0; a < 3; ++a) q[a] = clampUnit((double(p[a]) - lower_[a]) / extent_[a]);
-  uint32_t node = 0;
+  uint32_t node = normalClass(n);
   for (int depth = 0; nodes_[node].child[0] != 0; ++depth) {
     const int axis = depth % 3;
     const int side = q[axis] >= 0.5 ? 1 : 0;
@@ -167,10 +181,13 @@ size_t SdTree::leafIndex(const Vec3& p) const {
   return nodes_[node].leaf;
 }
 
-void SdTree::record(const Vec3& p, const Vec3& w, double value) {
-  Leaf& leaf = leaves_[leafIndex(p)];
+void SdTree::record(const Record& r) {
+  Leaf& leaf = leaves_[leafIndex(r.p, r.n)];
   atomicAdd(leaf.records, 1);
-  leaf.building.record(w, value);
+  leaf.building.record(r.w, r.radiance / r.pdf);
+  if (leaf.recordScale > 0 && leaf.sampling.hasEnergy())
+    leaf.selection.record(r.vertexClass, r.bsdfCosine * r.radiance, r.pdfOwn,
+                          leaf.sampling.pdf(r.w), r.pdf, leaf.recordScale);
 }
 
 // A leaf with more records than the threshold becomes two, each with a copy of its quadtrees and
@@ -195,10 +212,12 @@ void SdTree::split(uint32_t node, uint64_t threshold) {
 void SdTree::finishIteration(int iteration) {
   for (Leaf& leaf : leaves_) {
     leaf.building.finishRecords();
+    leaf.selection.learn();
+    leaf.recordScale = leaf.records > 0 ? leaf.building.energy() / double(leaf.records) : 0;
     leaf.sampling = leaf.building;
     leaf.building = leaf.sampling.refined();
   }
-  const auto threshold = uint64_t(kSpatialSplitFactor * std::sqrt(std::ldexp(1.0, iteration)));
+  const auto threshold = uint64_t(splitFactor_ * std::sqrt(std::ldexp(1.0, iteration)));
   // Only the nodes that are leaves now (split appends its new nodes after these).
   const size_t nodes = nodes_.size();
   for (uint32_t n = 0; n < nodes; ++n)

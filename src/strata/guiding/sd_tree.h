@@ -13,7 +13,16 @@
 // kDirectionalSplitFraction of its tree's energy is subdivided, at most kMaxQuadtreeDepth
 // levels; the energy of a quadrant that had no children is taken as spread evenly over them),
 // and splits spatial leaves that received more than kSpatialSplitFactor · sqrt(2^k) records in
-// iteration k (2^k samples per pixel), halving along x, y, z in turn.
+// iteration k (2^k samples per pixel), halving along x, y, z in turn. Each leaf also learns the
+// selection probability its mixture will use (guiding/selection_probability.h).
+//
+// The spatial key includes the surface's orientation: six spatial trees, one per dominant axis
+// and sign of the normal on the side the path arrives from (kNormalClasses). Surfaces facing
+// apart — a floor and the ceiling above it, both in one leaf of a coarse tree — see their light
+// from opposite hemispheres; in one quadtree the ceiling's bright incident light (from a lamp
+// below it) would draw the floor's guided directions into the floor. (Müller 2017's tree is
+// spatial only; its films of a million pixels split space finely enough that few leaves hold
+// both. At 128² a leaf spans floor to ceiling.)
 //
 // Determinism: a record's value is added as a fixed-point integer (kFixedPointScale) with an
 // atomic add, and record counts likewise, so the trees after an iteration are the same whatever
@@ -29,6 +38,7 @@
 #include <vector>
 
 #include "strata/core/vec.h"
+#include "strata/guiding/selection_probability.h"
 
 namespace strata {
 
@@ -58,6 +68,7 @@ class DirectionalQuadtree {
 
   // Sampling (after finishRecords): false when the tree holds no energy (nothing to sample).
   bool hasEnergy() const { return total() > 0; }
+  double energy() const { return double(total()) / kFixedPointScale; }  // the records' sum
   Vec3 sample(Point2 u) const;
   float pdf(const Vec3& w) const;  // solid angle
 
@@ -78,18 +89,35 @@ class DirectionalQuadtree {
 class SdTree {
  public:
   static constexpr double kSpatialSplitFactor = 12000;
+  static constexpr int kNormalClasses = 6;
 
-  // A single spatial leaf over [lower, upper] with uniform quadtrees.
-  SdTree(Vec3 lower, Vec3 upper);
+  // One spatial leaf over [lower, upper] per normal class, with uniform quadtrees; leaves split
+  // above splitFactor · sqrt(2^k) records (the paper's c, or one scaled to the film: see
+  // driver/guiding_training.h).
+  SdTree(Vec3 lower, Vec3 upper, double splitFactor = kSpatialSplitFactor);
 
-  // The leaf containing p (points outside the bounds are clamped onto them).
   struct Leaf {
     DirectionalQuadtree sampling, building;
-    uint64_t records = 0;  // this iteration's, added atomically
+    SelectionProbability selection;
+    uint64_t records = 0;     // this iteration's, added atomically
+    double recordScale = 0;   // the mean record value of the iteration before (selection's scale)
   };
-  const Leaf& leafAt(const Vec3& p) const { return leaves_[leafIndex(p)]; }
-  // Training: one record of the radiance arriving at p from w over the density w was sampled by.
-  void record(const Vec3& p, const Vec3& w, double value);
+  // The leaf containing p for a surface of normal n (points outside the bounds are clamped onto
+  // them).
+  const Leaf& leafAt(const Vec3& p, const Vec3& n) const { return leaves_[leafIndex(p, n)]; }
+
+  // What a path vertex tells the training: the radiance arriving at p along w, and how w was
+  // sampled there.
+  struct Record {
+    Vec3 p, n, w;        // where, the normal on the arriving side, towards the light
+    double radiance;     // the estimate of L_i(p, w) (luminance)
+    double pdf;          // the density w was drawn with
+    double pdfOwn;       // the path's own strategy's density at w
+    double bsdfCosine;   // f(wo, w) |cos θ| (luminance)
+    int vertexClass;     // SelectionProbability's class of the vertex
+  };
+  // Training: radiance / pdf into the leaf's building quadtree, and the selection statistics.
+  void record(const Record& r);
 
   // After iteration `iteration` (which took 2^iteration samples per pixel): the records become
   // the sampling distribution, and the structure is refined for the next iteration (above).
@@ -103,10 +131,11 @@ class SdTree {
     uint32_t child[2] = {0, 0};  // 0: a leaf
     uint32_t leaf = 0;           // the leaf's index into leaves_, when a leaf
   };
-  size_t leafIndex(const Vec3& p) const;
+  size_t leafIndex(const Vec3& p, const Vec3& n) const;
   void split(uint32_t node, uint64_t threshold);
   Vec3 lower_, extent_;
-  std::vector<Node> nodes_;
+  double splitFactor_;
+  std::vector<Node> nodes_;  // nodes_[c] is normal class c's root
   std::vector<Leaf> leaves_;
 };
 

@@ -2,7 +2,9 @@
 // so does the one-sample mixture with a BSDF, whose twin — a pdf that ignores the selection
 // probability α — the same test rejects. Training learns (the trained guide estimates the known
 // integral with less variance than uniform sampling), and its result does not depend on the order
-// records arrive in; the spatial tree splits where the records are.
+// records arrive in; the spatial tree splits where the records are, and keeps surfaces facing apart
+// in different leaves. The learned selection probability estimates each candidate's second moment
+// (z-tested) and picks the best; its twin ignoring the records' density is rejected.
 #include "strata/guiding/sd_tree.h"
 
 #include <gtest/gtest.h>
@@ -66,9 +68,9 @@ TEST(DirectionalQuadtree, SquareMapRoundTrips) {
 
 TEST(DirectionalQuadtree, UntrainedHasNoEnergy) {
   EXPECT_FALSE(DirectionalQuadtree().hasEnergy());
-  EXPECT_EQ(GuideMixture(nullptr).guide, nullptr);
+  EXPECT_EQ(GuideMixture(nullptr, 0.5f).guide, nullptr);
   const DirectionalQuadtree empty;
-  EXPECT_EQ(GuideMixture(&empty).guide, nullptr);  // nothing to sample: the own strategy alone
+  EXPECT_EQ(GuideMixture(&empty, 0.5f).guide, nullptr);  // nothing to sample: the own strategy alone
 }
 
 TEST(DirectionalQuadtree, TrainedSamplesFollowItsPdf) {
@@ -108,12 +110,13 @@ std::optional<Vec3> mixtureSample(const GuideMixture& mix, const Bsdf& bsdf, Poi
   return s->wi;
 }
 
-// The mixture of a trained guide and a diffuse BSDF, sampled and judged against `claimedPdf`
-// (the guide's pdf at w, the BSDF's pdf at w).
+// The mixture of a trained guide and a diffuse BSDF with selection probability α, sampled and
+// judged against `claimedPdf` (the guide's pdf at w, the BSDF's pdf at w).
 test::Chi2Result mixtureAgainst(
-    const std::function<double(float, float, const GuideMixture&, const Vec3&)>& claimedPdf) {
+    const std::function<double(float, float, const GuideMixture&, const Vec3&)>& claimedPdf,
+    float alpha = SelectionProbability::kInitialSelectionProbability) {
   const DirectionalQuadtree guide = trained(4, 50'000, 4);
-  const GuideMixture mix(&guide);
+  const GuideMixture mix(&guide, alpha);
   const Bsdf bsdf(MaterialKind{DiffuseMaterial{Color(0.8f)}}, true);
   return test::chi2TestDirections(
       [&](Point2 u) { return mixtureSample(mix, bsdf, u); },
@@ -133,6 +136,118 @@ TEST(GuideMixture, APdfIgnoringTheSelectionProbabilityIsRejected) {
   const auto r = mixtureAgainst([](float pdfGuide, float pdfBsdf, const GuideMixture&,
                                    const Vec3&) { return pdfGuide + pdfBsdf; });
   EXPECT_FALSE(r.passes(kAlpha)) << r.describe();
+}
+
+// Every learned candidate α samples by the mixture's pdf at that α…
+TEST(GuideMixture, SamplesFollowTheMixturePdfAtEveryCandidateAlpha) {
+  for (const float alpha : SelectionProbability::kCandidates) {
+    const auto r = mixtureAgainst(
+        [](float, float pdfBsdf, const GuideMixture& mix, const Vec3& w) {
+          return mix.pdf(w, pdfBsdf);
+        },
+        alpha);
+    EXPECT_TRUE(r.passes(kAlpha)) << "alpha " << alpha << ": " << r.describe();
+  }
+}
+
+// …and the twin that keeps Müller's fixed 0.5 in the pdf while the leaf samples with its learned
+// α = 1/4 is rejected.
+TEST(GuideMixture, APdfAtTheFixedAlphaInsteadOfTheLearnedOneIsRejected) {
+  const auto r = mixtureAgainst(
+      [](float pdfGuide, float pdfBsdf, const GuideMixture&, const Vec3&) {
+        return 0.5 * pdfGuide + 0.5 * pdfBsdf;
+      },
+      0.25f);
+  EXPECT_FALSE(r.passes(kAlpha)) << r.describe();
+}
+
+TEST(GuideMixture, AlphaZeroIsTheOwnStrategyAlone) {
+  const DirectionalQuadtree guide = trained(2, 10'000, 4);
+  EXPECT_EQ(GuideMixture(&guide, 0.0f).guide, nullptr);
+  EXPECT_EQ(GuideMixture(&guide, 0.0f).pdf(kAxis, 0.25f), 0.25f);
+}
+
+// The learned selection probability (guiding/selection_probability.h). Integrand g = target on
+// the sphere, own strategy uniform, guide trained on target; the records are drawn from the
+// α = 1/2 mixture (what a training iteration samples with). Each candidate's recorded second
+// moment is z-tested against ∫ g² / p_α dω by quadrature over the quadtree-aligned grid (exact
+// for the guide's cells; target is smooth), the standard error from the terms' own sample
+// variance; |z| < 4 (two-sided 6·10⁻⁵ per candidate under the CLT: the terms are bounded, since
+// q ≥ p_uniform / 2 and p_α ≥ p_uniform / 4). learn() then picks the candidate the quadrature
+// says is best. The twin — records that give the own strategy's density as q, ignoring that the
+// mixture drew them — is rejected by the same z-test.
+struct MomentCheck {
+  double worstZ = 0;
+  float learned = -1, best = -1;
+};
+MomentCheck checkSecondMoments(bool forgetTheMixtureDensity) {
+  const DirectionalQuadtree guide = trained(4, 50'000, 8);
+  const GuideMixture drawing(&guide, 0.5f);
+  const double pUniform = 1 / (4 * std::numbers::pi), scale = 100;
+  constexpr size_t kCandidates = SelectionProbability::kCandidates.size();
+  SelectionProbability selection;
+  std::vector<double> sum(kCandidates), sumSq(kCandidates);
+  RandomStream rng(9, 0, 0);
+  const int n = 200'000;
+  for (int i = 0; i < n; ++i) {
+    float u = rng.get1D();
+    const Point2 uw = rng.get2D();
+    const Vec3 w = drawing.picksGuide(u) ? guide.sample(uw) : sampleUniformSphere(uw);
+    const double q = drawing.pdf(w, float(pUniform)), g = target(w);
+    selection.record(0, g, pUniform, guide.pdf(w), forgetTheMixtureDensity ? pUniform : q, scale);
+    for (size_t c = 0; c < kCandidates; ++c) {
+      const double a = SelectionProbability::kCandidates[c];
+      const double t = g * g / ((a * guide.pdf(w) + (1 - a) * pUniform) * q * scale * scale);
+      sum[c] += t;
+      sumSq[c] += t * t;
+    }
+  }
+  MomentCheck out;
+  double bestMoment = HUGE_VAL;
+  const int m = 512;
+  for (size_t c = 0; c < kCandidates; ++c) {
+    const double a = SelectionProbability::kCandidates[c];
+    double exact = 0;
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j) {
+        const Vec3 w = squareToDirection((i + 0.5) / m, (j + 0.5) / m);
+        const double t = target(w), dw = 4 * std::numbers::pi / (double(m) * m);
+        exact += t * t / ((a * guide.pdf(w) + (1 - a) * pUniform) * scale * scale) * dw;
+      }
+    const double mean = sum[c] / n, variance = (sumSq[c] / n - mean * mean) / (n - 1);
+    out.worstZ = std::max(out.worstZ, std::fabs(selection.secondMoment(0, c) - exact) /
+                                          std::sqrt(variance));
+    if (exact < bestMoment) bestMoment = exact, out.best = float(a);
+  }
+  selection.learn();
+  out.learned = selection.alpha(0);
+  return out;
+}
+
+TEST(SelectionProbability, RecordsEstimateEachCandidatesSecondMomentAndLearnTheBest) {
+  const MomentCheck r = checkSecondMoments(false);
+  EXPECT_LT(r.worstZ, 4);
+  EXPECT_EQ(r.learned, r.best);
+  EXPECT_GT(r.learned, 0.0f);  // the guide, trained on this very integrand, helps
+  EXPECT_EQ(SelectionProbability().alpha(1), SelectionProbability::kInitialSelectionProbability);
+}
+
+TEST(SelectionProbability, RecordsIgnoringTheMixtureDensityAreRejected) {
+  EXPECT_GT(checkSecondMoments(true).worstZ, 4);
+}
+
+// A guide that knows nothing of the integrand (uniform, against a BSDF-like own strategy that
+// samples g exactly) is learned away: α = 0, the own strategy alone.
+TEST(SelectionProbability, AGuideThatDoesNotHelpIsLearnedAway) {
+  SelectionProbability selection;
+  RandomStream rng(10, 0, 0);
+  for (int i = 0; i < 10'000; ++i) {
+    const Vec3 w = sampleCosineHemisphere(rng.get2D());
+    const double own = pdfCosineHemisphere(w);
+    selection.record(0, own, own, 1 / (4 * std::numbers::pi), own, 1.0);
+  }
+  selection.learn();
+  EXPECT_EQ(selection.alpha(0), 0.0f);
 }
 
 // Integer sums commute: records delivered by two threads in another order give the same tree.
@@ -162,6 +277,8 @@ TEST(DirectionalQuadtree, TheTreeDoesNotDependOnTheRecordsOrder) {
   EXPECT_EQ(inOrder.refined().nodeCount(), threaded.refined().nodeCount());
 }
 
+const Vec3 kUp(0, 0, 1);
+
 // Records only in the half x < 1/2 of the box, more than c·sqrt(2^0): the root leaf splits, and the
 // half with the records learns their direction.
 TEST(SdTree, SplitsWhereTheRecordsAre) {
@@ -170,15 +287,42 @@ TEST(SdTree, SplitsWhereTheRecordsAre) {
   const int records = int(2.5 * SdTree::kSpatialSplitFactor);
   for (int i = 0; i < records; ++i) {
     const Point2 a = rng.get2D();
-    tree.record(Vec3(0.5f * a.x, a.y, rng.get1D()), kAxis, 1.0);
+    tree.record({Vec3(0.5f * a.x, a.y, rng.get1D()), kUp, kAxis, 1.0, 1.0, 1.0, 1.0, 0});
   }
   tree.finishIteration(0);
-  EXPECT_GT(tree.leafCount(), 1u);
-  const SdTree::Leaf& with = tree.leafAt(Vec3(0.25f, 0.5f, 0.5f));
-  EXPECT_NE(&with, &tree.leafAt(Vec3(0.75f, 0.5f, 0.5f)));
+  EXPECT_GT(tree.leafCount(), size_t(SdTree::kNormalClasses));
+  const SdTree::Leaf& with = tree.leafAt(Vec3(0.25f, 0.5f, 0.5f), kUp);
+  EXPECT_NE(&with, &tree.leafAt(Vec3(0.75f, 0.5f, 0.5f), kUp));
   ASSERT_TRUE(with.sampling.hasEnergy());
   EXPECT_GT(with.sampling.pdf(kAxis), with.sampling.pdf(-kAxis));
   EXPECT_GT(tree.bytes(), 0u);
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// A floor and a ceiling at the same place (normals +z and −z) learn apart: the floor's light from
+// above, the ceiling's from below; a tilted normal keeps its dominant axis's class.
+TEST(SdTree, SurfacesFacingApartLearnApart) {
+  SdTree tree(Vec3(0.0f), Vec3(1.0f));
+  const Vec3 p(0.5f), up(0, 0, 1), down(0, 0, -1);
+  RandomStream rng(11, 0, 0);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 above = sampleCosineHemisphere(rng.get2D());
+    tree.record({p, up, above, 1.0, 1.0, 1.0, 1.0, 0});
+    tree.record({p, down, -above, 40.0, 1.0, 1.0, 1.0, 0});
+  }
+  tree.finishIteration(0);
+  const SdTree::Leaf& floor = tree.leafAt(p, up);
+  const SdTree::Leaf& ceiling = tree.leafAt(p, down);
+  ASSERT_NE(&floor, &ceiling);
+  EXPECT_EQ(&floor, &tree.leafAt(p, normalize(Vec3(0.3f, -0.4f, 0.8f))));
+  EXPECT_GT(floor.sampling.pdf(up), 0.0f);
+  EXPECT_EQ(floor.sampling.pdf(down), 0.0f);
+  EXPECT_EQ(ceiling.sampling.pdf(up), 0.0f);
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ struct PathIntegrator::Vertex {
   // σ_a of the medium the path arrived in (KHR_materials_volume).
   Color arrivalAbsorption{0.0f};
   GuideMixture guide;  // path guiding's share of the continuation (none: no guide)
+  int guideClass = 0;  // its selection probability's vertex class (guiding/selection_probability.h)
 };
 
 namespace {
@@ -71,8 +72,9 @@ namespace {
 // the path added to it — so that (final estimate − estimateBefore) / throughputAfter is the
 // radiance the path found arriving along that direction.
 struct GuideRecord {
-  Vec3 p, wi;
-  float pdf;
+  Vec3 p, n, wi;
+  float pdf, pdfOwn, bsdfCosine;
+  int vertexClass;
   Color throughputAfter, estimateBefore;
 };
 // Vertices past this many are not recorded (they only shape the guide, never the image).
@@ -232,7 +234,11 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
 
     // Where path guiding has learned something, the continuation mixes with it (below): NEE's MIS
     // weight must see the mixture's density too.
-    if (guide_ && !v.bsdf.isSpecular()) v.guide = GuideMixture(&guide_->leafAt(hit.p).sampling);
+    if (guide_ && !v.bsdf.isSpecular()) {
+      v.guideClass = hit.material->glossyLobeAlpha(v.wo.z) ? 1 : 0;
+      const SdTree::Leaf& leaf = guide_->leafAt(hit.p, v.frame.n);
+      v.guide = GuideMixture(&leaf.sampling, leaf.selection.alpha(v.guideClass));
+    }
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
     if (settings_.nee && !v.bsdf.isSpecular()) {
@@ -247,13 +253,16 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     const Point2 uDirection = sampler.get2D(dim.bsdfDirection);
     float uLobe = sampler.get1D(dim.bsdfLobe);
     Vec3 wi, wiWorld;
+    float ownPdf, bsdfCosine;  // the own strategy's density and f |cos θ| along wi (training's)
     if (v.guide.picksGuide(uLobe)) {
       wiWorld = v.guide.guide->sample(uDirection);
       wi = v.frame.toLocal(wiWorld);
-      v.directionPdf = continuationPdf(v, wi);
-      throughput *= v.bsdf.eval(v.wo, wi) * (std::fabs(wi.z) / v.directionPdf);
+      ownPdf = ownDirectionPdf(v, wi);
+      v.directionPdf = v.guide.pdf(wiWorld, ownPdf);
+      const Color f = v.bsdf.eval(v.wo, wi);
+      bsdfCosine = luminance(f) * std::fabs(wi.z);
+      throughput *= f * (std::fabs(wi.z) / v.directionPdf);
     } else {
-      float ownPdf;
       if (v.bsdf.isSpecular() || settings_.directions == DirectionSampling::Bsdf) {
         const std::optional<BsdfSample> bs = v.bsdf.sample(v.wo, uDirection, uLobe);
         if (!bs) break;
@@ -262,10 +271,13 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
         etaScale *= bs->eta * bs->eta;
         v.specularBounce = bs->specular;
         ownPdf = bs->pdf;
+        bsdfCosine = luminance(bs->weight) * ownPdf;
       } else {
         wi = sampleUniformHemisphere(uDirection);
         ownPdf = pdfUniformHemisphere(wi);
-        throughput *= v.bsdf.eval(v.wo, wi) * (wi.z / ownPdf);
+        const Color f = v.bsdf.eval(v.wo, wi);
+        bsdfCosine = luminance(f) * wi.z;
+        throughput *= f * (wi.z / ownPdf);
       }
       wiWorld = v.frame.toWorld(wi);
       v.directionPdf = v.specularBounce ? ownPdf : v.guide.pdf(wiWorld, ownPdf);
@@ -290,7 +302,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
     if (recorder_ && !v.specularBounce && recordCount < kMaxGuideRecords)
-      records[recordCount++] = {hit.p, wiWorld, v.directionPdf, throughput, estimate};
+      records[recordCount++] = {hit.p,    v.frame.n,     wiWorld,    v.directionPdf, ownPdf,
+                                bsdfCosine, v.guideClass, throughput, estimate};
     ray = Ray{hit.spawnOrigin(wiWorld), wiWorld};
     ray.time = hit.time;
     previous = &v;
@@ -303,7 +316,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     const Color& t = r.throughputAfter;
     const Color li(t.x > 0 ? found.x / t.x : 0, t.y > 0 ? found.y / t.y : 0,
                    t.z > 0 ? found.z / t.z : 0);
-    recorder_->record(r.p, r.wi, double(luminance(li)) / r.pdf);
+    recorder_->record({r.p, r.n, r.wi, double(luminance(li)), double(r.pdf), double(r.pdfOwn),
+                       double(r.bsdfCosine), r.vertexClass});
   }
   return estimate;
 }

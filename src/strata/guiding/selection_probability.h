@@ -1,0 +1,59 @@
+// Path guiding's learned selection probability α: the guide's share of the one-sample mixture
+// p_α = α p_guide + (1 − α) p_own (guiding/guided_mixture.h), one α per spatial leaf of the
+// SD-tree and per vertex class, fixed for a training iteration (so the mixture's pdf stays exact:
+// α is a function of the vertex and of the iterations before, never of the sample's own numbers).
+//
+// Rule: for iteration k + 1, the candidate α (kCandidates) whose mixture minimises the second
+// moment of the direction estimator g / p_α, g = f · |cos θ| · L_i (luminance), estimated from
+// iteration k's records by importance reweighting: ∫ g² / p_α dω = E_q[g² / (p_α q)], q the
+// density the record's direction was drawn with. This is the criterion whose gradient Müller
+// 2019 ("Practical Path Guiding in Production", §10: a learned BSDF sampling fraction) descends;
+// with a few candidates a comparison of sums finds it, and the sums can stay integers. p_guide is
+// iteration k's guide (the one that samples in k + 1 is only known once k has ended): a guide that
+// is still improving is judged a little harshly, which errs towards the BSDF. α = 1 is no
+// candidate: the own strategy must keep covering the integrand where the guide has no energy.
+// Ties go to the smaller α (a guided vertex costs more: the guide's pdf at NEE's MIS weight).
+//
+// Vertex classes (kClasses): 0, the BSDF is diffuse-dominated (Material::glossyLobeAlpha has no
+// lobe); 1, a glossy lobe dominates its sampling. They share a leaf but rarely a best α: a narrow
+// lobe sampled by half of the guide's coarse cells loses half its samples (veach-mis), a diffuse
+// surface gains from the guide where the light comes from a small part of its hemisphere.
+// A class without records in an iteration keeps its α; every class starts at
+// kInitialSelectionProbability, Müller 2017's fixed 0.5.
+//
+// Determinism: each term is added as a fixed-point integer (kFixedPointScale, atomic adds) of
+// g² / (p_α q) divided by the leaf's scale² (the mean record of the iteration before: it keeps the
+// terms near 1 whatever the scene's units), so the sums do not depend on the order of the records.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace strata {
+
+class SelectionProbability {
+ public:
+  static constexpr int kClasses = 2;
+  static constexpr std::array<float, 4> kCandidates{0.0f, 0.25f, 0.5f, 0.75f};
+  static constexpr float kInitialSelectionProbability = 0.5f;
+  static constexpr double kFixedPointScale = double(1 << 20);
+  static constexpr uint64_t kMaxTermUnits = uint64_t(1) << 40;  // 2^20 s terms: 2^60 < 2^64
+
+  float alpha(int vertexClass) const { return alpha_[vertexClass]; }
+
+  // One record: g = f |cos θ| L_i, the own strategy's and the guide's pdfs at its direction, q the
+  // density it was sampled with, scale the leaf's normaliser (> 0). Safe from many threads.
+  void record(int vertexClass, double g, double pdfOwn, double pdfGuide, double q, double scale);
+  // This iteration's estimate of candidate c's ∫ g² / p_α dω / scale² (its mean term).
+  double secondMoment(int vertexClass, size_t candidate) const;
+  // After the iteration: each class with records takes the α of the smallest sum; sums cleared.
+  void learn();
+
+ private:
+  float alpha_[kClasses] = {kInitialSelectionProbability, kInitialSelectionProbability};
+  uint64_t sums_[kClasses][kCandidates.size()] = {};
+  uint64_t records_[kClasses] = {};
+};
+
+}  // namespace strata
