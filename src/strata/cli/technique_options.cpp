@@ -96,8 +96,9 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
   app->add_flag("--no-rr", t.noRussianRoulette, "no Russian roulette")->excludes(rr);
   CLI::Option* guiding = app->add_flag(
       "--guiding", t.guiding,
-      "path guiding: directions mixed half and half with an SD-tree (Mueller et al. 2017) "
-      "learned in the first 5 passes (31 spp), which count in the image; default off");
+      "path guiding: directions mixed with an SD-tree (Mueller et al. 2017) learned in the "
+      "first 5 passes (31 spp), which count in the image, at a share (0 to 3/4) each tree leaf "
+      "learns; default off");
   app->add_flag("--no-guiding", t.noGuiding, "no path guiding (the default)")->excludes(guiding);
 }
 

@@ -148,12 +148,8 @@ float DirectionalQuadtree::pdf(const Vec3& w) const {
   return float(density / (4 * std::numbers::pi));
 }
 
-SdTree::SdTree(Vec3 lower, Vec3 upper, double splitFactor)
-    : lower_(lower),
-      extent_(upper - lower),
-      splitFactor_(splitFactor),
-      nodes_(kNormalClasses),
-      leaves_(kNormalClasses) {
+SdTree::SdTree(Vec3 lower, Vec3 upper)
+    : lower_(lower), extent_(upper - lower), nodes_(kNormalClasses), leaves_(kNormalClasses) {
   // A flat scene (a plane) still needs a box with volume to normalise into.
   for (float* e : {&extent_.x, &extent_.y, &extent_.z}) *e = std::max(*e, 1e-6f);
   for (uint32_t c = 0; c < kNormalClasses; ++c) nodes_[c].leaf = c;
@@ -217,7 +213,7 @@ void SdTree::finishIteration(int iteration) {
     leaf.sampling = leaf.building;
     leaf.building = leaf.sampling.refined();
   }
-  const auto threshold = uint64_t(splitFactor_ * std::sqrt(std::ldexp(1.0, iteration)));
+  const auto threshold = uint64_t(kSpatialSplitFactor * std::sqrt(std::ldexp(1.0, iteration)));
   // Only the nodes that are leaves now (split appends its new nodes after these).
   const size_t nodes = nodes_.size();
   for (uint32_t n = 0; n < nodes; ++n)

@@ -91,10 +91,8 @@ class SdTree {
   static constexpr double kSpatialSplitFactor = 12000;
   static constexpr int kNormalClasses = 6;
 
-  // One spatial leaf over [lower, upper] per normal class, with uniform quadtrees; leaves split
-  // above splitFactor · sqrt(2^k) records (the paper's c, or one scaled to the film: see
-  // driver/guiding_training.h).
-  SdTree(Vec3 lower, Vec3 upper, double splitFactor = kSpatialSplitFactor);
+  // One spatial leaf over [lower, upper] per normal class, with uniform quadtrees.
+  SdTree(Vec3 lower, Vec3 upper);
 
   struct Leaf {
     DirectionalQuadtree sampling, building;
@@ -134,7 +132,6 @@ class SdTree {
   size_t leafIndex(const Vec3& p, const Vec3& n) const;
   void split(uint32_t node, uint64_t threshold);
   Vec3 lower_, extent_;
-  double splitFactor_;
   std::vector<Node> nodes_;  // nodes_[c] is normal class c's root
   std::vector<Leaf> leaves_;
 };
