@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Path guiding's equal-time plot and table from the studies of scripts/guiding-study.sh.
 
-    plot-guiding.py STUDIES_DIR OUT.png
+    plot-guiding.py STUDIES_DIR [STUDIES_DIR…] OUT.png
 
-Each subdirectory of STUDIES_DIR is a `strata study` with the axis guiding=off,on and a time
+Each subdirectory of a STUDIES_DIR is a `strata study` with the axis guiding=off,on and a time
 budget; per scene and budget, the median over seeds of relMSE and of seconds (training
 included) for each technique, drawn against each other (log-log), and printed as a Markdown table
-with the efficiency ratio 1 / (relMSE · s), guided over unguided, at each budget.
+with the efficiency ratio 1 / (relMSE · s), guided over unguided, at each budget. Several
+STUDIES_DIRs (e.g. a longer budget studied apart) are merged scene by scene.
 """
 import csv
 import os
@@ -24,15 +25,21 @@ def rows(path):
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
-def main(studies, out_png):
-    scenes = sorted(d for d in os.listdir(studies) if os.path.exists(os.path.join(studies, d, "results.csv")))
+def main(dirs, out_png):
+    studies = {}
+    for top in dirs:
+        for d in os.listdir(top):
+            if os.path.exists(os.path.join(top, d, "results.csv")):
+                studies.setdefault(d, []).append(os.path.join(top, d, "results.csv"))
+    scenes = sorted(studies)
     fig, axes = plt.subplots(1, len(scenes), figsize=(4 * len(scenes), 3.6), squeeze=False)
     print("| scene | budget | relMSE off | relMSE on | seconds off / on | efficiency on / off |")
     print("|---|---|---|---|---|---|")
     for ax, scene in zip(axes[0], scenes):
         by = {}
-        for r in rows(os.path.join(studies, scene, "results.csv")):
-            by.setdefault((r["technique"], float(r["budget"])), []).append(r)
+        for path in studies[scene]:
+            for r in rows(path):
+                by.setdefault((r["technique"], float(r["budget"])), []).append(r)
         techniques = sorted({t for t, _ in by})
         budgets = sorted({b for _, b in by})
         med = {k: (statistics.median(float(r["relmse"]) for r in v),
@@ -55,4 +62,4 @@ def main(studies, out_png):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1:-1], sys.argv[-1])
