@@ -70,7 +70,8 @@ TEST(DirectionalQuadtree, UntrainedHasNoEnergy) {
   EXPECT_FALSE(DirectionalQuadtree().hasEnergy());
   EXPECT_EQ(GuideMixture(nullptr, 0.5f).guide, nullptr);
   const DirectionalQuadtree empty;
-  EXPECT_EQ(GuideMixture(&empty, 0.5f).guide, nullptr);  // nothing to sample: the own strategy alone
+  EXPECT_EQ(GuideMixture(&empty, 0.5f).guide,
+            nullptr);  // nothing to sample: the own strategy alone
 }
 
 TEST(DirectionalQuadtree, TrainedSamplesFollowItsPdf) {
@@ -141,11 +142,9 @@ TEST(GuideMixture, APdfIgnoringTheSelectionProbabilityIsRejected) {
 // Every learned candidate α samples by the mixture's pdf at that α…
 TEST(GuideMixture, SamplesFollowTheMixturePdfAtEveryCandidateAlpha) {
   for (const float alpha : SelectionProbability::kCandidates) {
-    const auto r = mixtureAgainst(
-        [](float, float pdfBsdf, const GuideMixture& mix, const Vec3& w) {
-          return mix.pdf(w, pdfBsdf);
-        },
-        alpha);
+    const auto r = mixtureAgainst([](float, float pdfBsdf, const GuideMixture& mix,
+                                     const Vec3& w) { return mix.pdf(w, pdfBsdf); },
+                                  alpha);
     EXPECT_TRUE(r.passes(kAlpha)) << "alpha " << alpha << ": " << r.describe();
   }
 }
@@ -153,11 +152,9 @@ TEST(GuideMixture, SamplesFollowTheMixturePdfAtEveryCandidateAlpha) {
 // …and the twin that keeps Müller's fixed 0.5 in the pdf while the leaf samples with its learned
 // α = 1/4 is rejected.
 TEST(GuideMixture, APdfAtTheFixedAlphaInsteadOfTheLearnedOneIsRejected) {
-  const auto r = mixtureAgainst(
-      [](float pdfGuide, float pdfBsdf, const GuideMixture&, const Vec3&) {
-        return 0.5 * pdfGuide + 0.5 * pdfBsdf;
-      },
-      0.25f);
+  const auto r = mixtureAgainst([](float pdfGuide, float pdfBsdf, const GuideMixture&,
+                                   const Vec3&) { return 0.5 * pdfGuide + 0.5 * pdfBsdf; },
+                                0.25f);
   EXPECT_FALSE(r.passes(kAlpha)) << r.describe();
 }
 
@@ -215,8 +212,8 @@ MomentCheck checkSecondMoments(bool forgetTheMixtureDensity) {
         exact += t * t / ((a * guide.pdf(w) + (1 - a) * pUniform) * scale * scale) * dw;
       }
     const double mean = sum[c] / n, variance = (sumSq[c] / n - mean * mean) / (n - 1);
-    out.worstZ = std::max(out.worstZ, std::fabs(selection.secondMoment(0, c) - exact) /
-                                          std::sqrt(variance));
+    out.worstZ =
+        std::max(out.worstZ, std::fabs(selection.secondMoment(0, c) - exact) / std::sqrt(variance));
     if (exact < bestMoment) bestMoment = exact, out.best = float(a);
   }
   selection.learn();

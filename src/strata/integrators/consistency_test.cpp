@@ -154,12 +154,13 @@ std::vector<Config> configs() {
                    s.russianRoulette = true;
                  }});
   // Path guiding with every preset (guiding/guided_mixture.h): the mixture's density in the
-  // throughput and in both MIS weights, over trees trained in the render's first 31 spp. Without
-  // NEE, small bright lights are found only by the path, and the guide (one spatial leaf on these
-  // small films) takes half of the directions that found them: the estimate is unbiased (the mean
-  // of 24 seeds of glossy_two_lights' brightest block is 0.00426 against the reference's 0.00439)
-  // but so skewed at 1024 spp that most renders fall short by |z| ≈ 7, so those two get 4× the
-  // samples.
+  // throughput and in both MIS weights at each leaf's learned selection probability, over trees
+  // trained in the render's first 31 spp. Without NEE, small bright lights are found only by the
+  // path, and the guide (one spatial leaf per normal class on these small films) takes a share
+  // (half, until a leaf learns another) of the directions that found them: unbiased (with α = ½
+  // everywhere the mean of 24 seeds of glossy_two_lights' brightest block is 0.00426 against the
+  // reference's 0.00439) but so skewed at 1024 spp that most renders fall short by |z| ≈ 7, so
+  // those two get 4× the samples.
   for (const Preset& preset : integratorPresets())
     out.push_back({std::string(preset.name) + "-guided",
                    [name = preset.name](Settings& s) {

@@ -302,7 +302,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
     if (recorder_ && !v.specularBounce && recordCount < kMaxGuideRecords)
-      records[recordCount++] = {hit.p,    v.frame.n,     wiWorld,    v.directionPdf, ownPdf,
+      records[recordCount++] = {hit.p,      v.frame.n,    wiWorld,    v.directionPdf, ownPdf,
                                 bsdfCosine, v.guideClass, throughput, estimate};
     ray = Ray{hit.spawnOrigin(wiWorld), wiWorld};
     ray.time = hit.time;
