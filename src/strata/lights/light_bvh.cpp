@@ -12,13 +12,12 @@ struct LightBvh::BinaryNode {
   LightBounds bounds;
   uint32_t first = 0, second = 0;  // interior: the children; leaf: `first` is the light
   bool leaf = false;
+  uint32_t lightsBelow = 1;
 };
 
 LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<uint32_t> bounded;
   std::vector<LightBounds> bounds(lights_.size());
-  trail_.assign(lights_.size(), 0);
-  inTree_.assign(lights_.size(), false);
   for (const Light* light : lights_) {
     if (const std::optional<LightBounds> b = light->bounds()) {
       bounds[light->index()] = *b;
@@ -31,16 +30,23 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<BinaryNode> binary;
   binary.reserve(2 * bounded.size() - 1);
   buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
-  collapse(binary, 0, 0, 0);
+  std::vector<uint8_t> trail;
+  std::vector<std::vector<uint8_t>> trails(lights_.size());
+  collapse(binary, 0, trail, trails);
   nodes_.shrink_to_fit();
+  trailStart_.assign(1, 0);
+  for (const std::vector<uint8_t>& t : trails) {
+    trailSlots_.insert(trailSlots_.end(), t.begin(), t.end());
+    trailStart_.push_back(uint32_t(trailSlots_.size()));
+  }
 }
 
 namespace {
 
 // Where to cut lights[begin, end) (sorted along the returned axis, in place): the split of 12
 // centroid buckets per axis with the lowest orientation cost (light_bounds.h). Past depth 32, or
-// when every centroid coincides, the median: the binary tree stays within 64 levels, so the
-// four-wide one within the 32 levels of two bits that a trail holds.
+// when every centroid coincides, the median: the binary tree stays within 64 levels (and so does
+// the eight-wide one, whose every level opens at least one binary level).
 size_t chooseSplit(std::vector<uint32_t>& lights, size_t begin, size_t end, int depth,
                    const std::vector<LightBounds>& bounds) {
   auto centroid = [&](uint32_t l) { return (bounds[l].lo + bounds[l].hi) * 0.5f; };
@@ -96,38 +102,37 @@ size_t chooseSplit(std::vector<uint32_t>& lights, size_t begin, size_t end, int 
   return mid;
 }
 
-// ---- the importance of four children at once ------------------------------------------------
+// ---- the importance of eight children at once -----------------------------------------------
 
-// GCC's vector extensions: four floats (one per child) with the usual operators; a comparison
+// GCC's vector extensions: eight floats (one per child) with the usual operators; a comparison
 // gives a lane mask (−1 or 0), `mask ? a : b` selects per lane. Each lane's arithmetic is the
 // scalar IEEE arithmetic, so a lane's importance does not depend on its neighbours.
-using F4 = float __attribute__((vector_size(16)));
-using I4 = int32_t __attribute__((vector_size(16)));
+constexpr int kWidth = LightBvh::kWidth;
+using Floats = float __attribute__((vector_size(4 * kWidth)));
+using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
 
-F4 load(const float (&v)[4]) {
-  F4 r;
+[[gnu::always_inline]] inline Floats load(const float (&v)[kWidth]) {
+  Floats r;
   std::memcpy(&r, v, sizeof r);
   return r;
 }
-F4 splat(float x) { return F4{x, x, x, x}; }
-F4 maxOf(F4 a, F4 b) { return a > b ? a : b; }
-F4 absOf(F4 a) { return a < 0 ? -a : a; }
+[[gnu::always_inline]] inline Floats splat(float x) { return Floats{} + x; }
+[[gnu::always_inline]] inline Floats maxOf(Floats a, Floats b) { return a > b ? a : b; }
+[[gnu::always_inline]] inline Floats absOf(Floats a) { return a < 0 ? -a : a; }
 // sqrtps: this file is compiled with -fno-math-errno (CMakeLists.txt), which changes no value.
-F4 sqrtOf(F4 a) {
-  F4 r;
-  for (int i = 0; i < 4; ++i) r[i] = std::sqrt(a[i]);
+[[gnu::always_inline]] inline Floats sqrtOf(Floats a) {
+  Floats r;
+  for (int i = 0; i < kWidth; ++i) r[i] = std::sqrt(a[i]);
   return r;
 }
-// √(1 − c²), the sine of an angle in [0, π] from its cosine.
-F4 sinFromCos(F4 c) { return sqrtOf(maxOf(splat(0), 1 - c * c)); }
 // cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π] — no trigonometry.
-F4 cosOfClampedDifference(F4 cosA, F4 sinA, F4 cosB, F4 sinB) {
+[[gnu::always_inline]] inline Floats cosOfClampedDifference(Floats cosA, Floats sinA, Floats cosB, Floats sinB) {
   return cosA >= cosB ? splat(1) : cosA * cosB + sinA * sinB;
 }
 
 // The shading context as every level of one walk reads it.
 struct Receiver {
-  explicit Receiver(const LightSampleContext& ctx)
+  [[gnu::always_inline]] explicit Receiver(const LightSampleContext& ctx)
       : px(splat(ctx.p.x)),
         py(splat(ctx.p.y)),
         pz(splat(ctx.p.z)),
@@ -142,57 +147,62 @@ struct Receiver {
     const float alpha = std::max(ctx.lobe.alpha, 1e-4f);  // glossy.cpp's smallest α
     invAlpha2 = 1 / (alpha * alpha);
   }
-  F4 px, py, pz, nx, ny, nz, mx, my, mz;
+  Floats px, py, pz, nx, ny, nz, mx, my, mz;
   bool hasNormal, hasLobe;
   float invAlpha2;
 };
 
 // light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded |cos θi| · the
 // glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p. Float
-// arithmetic, five square roots for the four. Rounding can only matter where the true bound is
+// arithmetic, five square roots for the eight. Rounding can only matter where the true bound is
 // within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
 // a small positive importance instead of a false zero.
-[[gnu::always_inline]] inline F4 importance(const LightBvh::Node& node, const Receiver& rx) {
+[[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
-  const F4 phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
-  I4 twoSided;
+  const Floats phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
+  Masks twoSided;
   std::memcpy(&twoSided, node.twoSided, sizeof twoSided);
-  const F4 tx = rx.px - load(node.cx), ty = rx.py - load(node.cy), tz = rx.pz - load(node.cz);
-  const F4 w0 = load(node.wx), w1 = load(node.wy), w2 = load(node.wz);
+  const Floats tx = rx.px - load(node.cx), ty = rx.py - load(node.cy), tz = rx.pz - load(node.cz);
+  const Floats w0 = load(node.wx), w1 = load(node.wy), w2 = load(node.wz);
   // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
   // behind the lowest plane of their box along that normal — exact where the cone bound is loose
   // (a point on the ceiling beside a ceiling light, which the box subtends widely).
-  const F4 along = tx * w0 + ty * w1 + tz * w2;
-  const I4 behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
-  const F4 dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
-  const F4 invDist = dist2 > 0 ? 1 / sqrtOf(dist2) : splat(0);
+  const Floats along = tx * w0 + ty * w1 + tz * w2;
+  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
+  const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
+  // Every cosine below is t · v / |t| for a unit v, and its sine |t × v| / |t| = √(|t|² − (t · v)²)
+  // / |t|: each square root needs only dist2 and a dot product, so they all run side by side with
+  // 1 / |t| instead of after it — a walk is latency-bound (a level's choice waits for its
+  // importances), and this shortens the chain by two square roots.
+  const Floats invDist = dist2 > 0 ? 1 / sqrtOf(dist2) : splat(0);
+  auto sineTimesDist = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // The box's angular radius θb seen from p (all directions when p is inside its bounding sphere).
-  const I4 outside = dist2 > radius2;
-  const F4 sinB = outside ? r * invDist : splat(0);
-  const F4 cosB = outside ? sinFromCos(sinB) : splat(-1);
-  // From the lights towards p (0 where p is the centre: then p is inside the bounding sphere,
-  // cos θb = −1, and every bound below is 1 whatever the direction).
-  const F4 ux = tx * invDist, uy = ty * invDist, uz = tz * invDist;
-  F4 cosW = w0 * ux + w1 * uy + w2 * uz;
-  cosW = twoSided ? absOf(cosW) : cosW;
-  const F4 sinW = sinFromCos(cosW);
+  const Masks outside = dist2 > radius2;
+  const Floats sinB = outside ? r * invDist : splat(0);
+  const Floats cosB = outside ? sineTimesDist(r) * invDist : splat(-1);
+  // The angle θw from the cone's axis to p (0 where p is the centre: then p is inside the bounding
+  // sphere, cos θb = −1, and every bound below is 1 whatever the direction).
+  const Floats cosW = (twoSided ? absOf(along) : along) * invDist;
+  const Floats sinW = sineTimesDist(along) * invDist;
   // θx = max(0, θw − θo − θb), as cosines; sin(θw − θo) by the difference formula.
-  const F4 cosO = load(node.cosThetaO), sinO = load(node.sinThetaO);
-  const I4 insideCone = cosW >= cosO;
-  const F4 cosWo = insideCone ? splat(1) : cosW * cosO + sinW * sinO;
-  const F4 sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
-  const F4 cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
-  const I4 beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
-  F4 result = phi * maxOf(cosX, splat(kSlack)) / maxOf(dist2, radius2);
+  const Floats cosO = load(node.cosThetaO), sinO = load(node.sinThetaO);
+  const Masks insideCone = cosW >= cosO;
+  const Floats cosWo = insideCone ? splat(1) : cosW * cosO + sinW * sinO;
+  const Floats sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
+  const Floats cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
+  const Masks beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
+  Floats result = phi * maxOf(cosX, splat(kSlack)) / maxOf(dist2, radius2);
   if (rx.hasNormal) {
-    const F4 cosI = absOf(ux * rx.nx + uy * rx.ny + uz * rx.nz);
-    result *= maxOf(cosOfClampedDifference(cosI, sinFromCos(cosI), cosB, sinB), splat(kSlack));
+    const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
+    const Floats cosI = absOf(alongN) * invDist, sinI = sineTimesDist(alongN) * invDist;
+    result *= maxOf(cosOfClampedDifference(cosI, sinI, cosB, sinB), splat(kSlack));
   }
   if (rx.hasLobe) {
-    const F4 cosR = -(ux * rx.mx + uy * rx.my + uz * rx.mz);
-    const F4 cosT = cosOfClampedDifference(cosR, sinFromCos(cosR), cosB, sinB);
+    const Floats alongM = tx * rx.mx + ty * rx.my + tz * rx.mz;
+    const Floats cosR = -alongM * invDist, sinR = sineTimesDist(alongM) * invDist;
+    const Floats cosT = cosOfClampedDifference(cosR, sinR, cosB, sinB);
     // D(θ/2) / D(0) = 1 / (cos²(θ/2) + sin²(θ/2) / α²)²  (ggxD in materials/glossy.cpp).
-    const F4 q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) * rx.invAlpha2;
+    const Floats q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) * rx.invAlpha2;
     result *= maxOf(1 / (q * q), splat(kLobeFloor));
   }
   return (phi > 0) & ~behindPlane & ~beyondSpread ? result : splat(0);
@@ -207,35 +217,46 @@ uint32_t LightBvh::buildBinary(std::vector<BinaryNode>& binary, std::vector<uint
   const auto index = uint32_t(binary.size());
   binary.emplace_back();
   if (end - begin == 1) {
-    binary[index] = {bounds[lights[begin]], lights[begin], 0, true};
+    binary[index] = {bounds[lights[begin]], lights[begin], 0, true, 1};
     return index;
   }
   const size_t mid = chooseSplit(lights, begin, end, depth, bounds);
   const uint32_t first = buildBinary(binary, lights, begin, mid, depth + 1, bounds);
   const uint32_t second = buildBinary(binary, lights, mid, end, depth + 1, bounds);
-  binary[index] = {unite(binary[first].bounds, binary[second].bounds), first, second, false};
+  binary[index] = {unite(binary[first].bounds, binary[second].bounds), first, second, false,
+                   binary[first].lightsBelow + binary[second].lightsBelow};
   return index;
 }
 
-uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b, uint64_t trail,
-                            int depth) {
-  depth_ = std::max(depth_, depth + 1);
-  // The children: b's own if b is a leaf (the one-light tree), else each child, or its children.
-  uint32_t slots[4], count = 0;
+uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
+                            std::vector<uint8_t>& trail,
+                            std::vector<std::vector<uint8_t>>& trails) {
+  depth_ = std::max(depth_, int(trail.size()) + 1);
+  // The children: b itself if b is a leaf (the one-light tree), else b's two, then the interior
+  // one with the most lights below opened into its two, in place, until there are eight.
+  uint32_t slots[kWidth], count = 0;
   if (binary[b].leaf) {
     slots[count++] = b;
   } else {
-    for (uint32_t c : {binary[b].first, binary[b].second})
-      if (binary[c].leaf) {
-        slots[count++] = c;
-      } else {
-        slots[count++] = binary[c].first;
-        slots[count++] = binary[c].second;
-      }
+    slots[count++] = binary[b].first;
+    slots[count++] = binary[b].second;
+    while (count < kWidth) {
+      int open = -1;
+      for (int k = 0; k < int(count); ++k)
+        if (!binary[slots[k]].leaf &&
+            (open < 0 || binary[slots[k]].lightsBelow > binary[slots[open]].lightsBelow))
+          open = k;
+      if (open < 0) break;
+      const BinaryNode& opened = binary[slots[open]];
+      std::copy_backward(slots + open + 1, slots + count, slots + count + 1);
+      slots[open] = opened.first;
+      slots[open + 1] = opened.second;
+      ++count;
+    }
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
-  for (uint32_t k = 0; k < 4; ++k) {
+  for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
     if (k >= count) {  // unused: power 0, importance 0
       node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.wx[k] = node.wy[k] = 0;
@@ -264,99 +285,114 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b, u
         l.oneNormal && !l.twoSided
             ? std::fabs(l.w.x) * half.x + std::fabs(l.w.y) * half.y + std::fabs(l.w.z) * half.z
             : -1;
-    const uint64_t childTrail = trail | uint64_t(k) << (2 * depth);
+    trail.push_back(uint8_t(k));
     if (binary[slots[k]].leaf) {
       const uint32_t light = binary[slots[k]].first;
       node.child[k] = light;
       node.leaves |= 1u << k;
-      trail_[light] = childTrail;
-      inTree_[light] = true;
+      trails[light] = trail;
     } else {
-      const uint32_t child = collapse(binary, slots[k], childTrail, depth + 1);
+      const uint32_t child = collapse(binary, slots[k], trail, trails);
       nodes_[index].child[k] = child;  // nodes_ may have moved
     }
+    trail.pop_back();
   }
   return index;
 }
 
 namespace {
 
-// The four importances, compiled twice on x86-64: for AVX2 where the processor has it
-// (three-operand instructions and blends: 166 instructions instead of 279) and for the baseline,
-// chosen at load time. Both are the same IEEE single-precision operations (AVX2 does not enable
-// FMA contraction), so the result — and every image — is the same on either.
+// The probability of each of a node's children at ctx: importance / their sum (≤ 0: no child can
+// light ctx). In double, in slot order — one computation for sample() and pmf() alike.
+struct ChildProbabilities {
+  [[gnu::always_inline]] ChildProbabilities(const LightBvh::Node& node, const Receiver& rx) {
+    const Floats v = importance(node, rx);
+    std::memcpy(imp, &v, sizeof imp);
+    upTo[0] = imp[0];
+    for (int k = 1; k < kWidth; ++k) upTo[k] = upTo[k - 1] + double(imp[k]);
+  }
+  double sum() const { return upTo[kWidth - 1]; }
+  double of(int k) const { return double(imp[k]) / sum(); }
+  float imp[kWidth];
+  double upTo[kWidth];  // Σ imp[0..k]
+};
+
+// The two walks, each compiled twice on x86-64 with the importances inlined: for AVX2 where the
+// processor has it (8-wide registers, three-operand instructions and blends) and for the
+// baseline, chosen at load time. Both are the same IEEE single-precision operations (AVX2 does not
+// enable FMA contraction), so the result — and every image — is the same on either.
 #if defined(__x86_64__)
 #define STRATA_AVX2_CLONE [[gnu::target_clones("avx2", "default")]]
 #else
 #define STRATA_AVX2_CLONE
 #endif
-STRATA_AVX2_CLONE void importances(const LightBvh::Node& node, const Receiver& rx,
-                                   float (&out)[4]) {
-  const F4 v = importance(node, rx);
-  std::memcpy(out, &v, sizeof out);
+
+constexpr uint32_t kNoPick = ~0u;
+
+// sample()'s walk from the root with x ∈ [0, 1): the light index picked (kNoPick: every child of
+// the node reached has importance 0), its probability multiplied into pmf.
+STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Node* nodes, const LightSampleContext& ctx,
+                                      double x, double& pmf) {
+  const Receiver rx(ctx);
+  const LightBvh::Node* node = nodes;
+  for (;;) {
+    const ChildProbabilities p(*node, rx);
+    if (!(p.sum() > 0)) return kNoPick;
+    // The child whose part of [0, sum) holds x · sum: a child of importance 0 has an empty part
+    // and is never chosen, but where x · sum rounds up to the sum, the count gives the last slot
+    // and the last child that can light ctx is taken. x is rescaled to [0, 1) within the part.
+    const double target = x * p.sum();
+    int k = 0;
+    for (int j = 0; j < kWidth - 1; ++j) k += target >= p.upTo[j];
+    while (!(p.imp[k] > 0)) --k;
+    x = std::clamp((target - (k > 0 ? p.upTo[k - 1] : 0.0)) / double(p.imp[k]), 0.0,
+                   std::nextafter(1.0, 0.0));
+    pmf *= p.of(k);
+    if (node->leaves >> k & 1) return node->child[k];
+    node = &nodes[node->child[k]];
+  }
 }
 
-// The probability of each of a node's four children at ctx: importance / their sum (≤ 0: no
-// child can light ctx). In double, in slot order — one computation for sample() and pmf() alike.
-struct ChildProbabilities {
-  ChildProbabilities(const LightBvh::Node& node, const Receiver& rx) {
-    importances(node, rx, imp);
-    upTo[0] = imp[0];
-    for (int k = 1; k < 4; ++k) upTo[k] = upTo[k - 1] + double(imp[k]);
+// pmf()'s walk along a trail of child slots: pmf times the probability of each (0 where one is
+// culled: sample() never picks the light there).
+STRATA_AVX2_CLONE double replayTrail(const LightBvh::Node* nodes, const LightSampleContext& ctx,
+                                     const uint8_t* slot, double pmf) {
+  const Receiver rx(ctx);
+  const LightBvh::Node* node = nodes;
+  for (;; ++slot) {
+    const int k = *slot;
+    const ChildProbabilities p(*node, rx);
+    if (!(p.imp[k] > 0)) return 0;
+    pmf *= p.of(k);
+    if (node->leaves >> k & 1) return pmf;
+    node = &nodes[node->child[k]];
   }
-  double sum() const { return upTo[3]; }
-  double of(int k) const { return double(imp[k]) / sum(); }
-  float imp[4];
-  double upTo[4];  // Σ imp[0..k]
-};
+}
 
 }  // namespace
 
 std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint64_t u) const {
   if (lights_.empty()) return std::nullopt;
   const double pTree = treeProbability();
-  double x = double(u >> 11) * 0x1p-53;  // 53 bits: rescaled at every level
+  const double x = double(u >> 11) * 0x1p-53;  // 53 bits: rescaled at every level
   if (x >= pTree) {
     const double pEach = (1 - pTree) / double(infinite_.size());
     const auto i = std::min(size_t((x - pTree) / pEach), infinite_.size() - 1);
     return SampledLight{infinite_[i], float(pEach)};
   }
-  x /= pTree;
   double pmf = pTree;
-  const Receiver rx(ctx);
-  const Node* node = &nodes_[0];
-  for (;;) {
-    const ChildProbabilities p(*node, rx);
-    if (!(p.sum() > 0)) return std::nullopt;
-    // The child whose part of [0, sum) holds x · sum: a child of importance 0 has an empty part
-    // and is never chosen, but where x · sum rounds up to the sum, the count gives the last slot
-    // and the last child that can light ctx is taken. x is rescaled to [0, 1) within the part.
-    const double target = x * p.sum();
-    int k = (target >= p.upTo[0]) + (target >= p.upTo[1]) + (target >= p.upTo[2]);
-    while (!(p.imp[k] > 0)) --k;
-    x = std::clamp((target - (k > 0 ? p.upTo[k - 1] : 0.0)) / double(p.imp[k]), 0.0,
-                   std::nextafter(1.0, 0.0));
-    pmf *= p.of(k);
-    if (node->leaves >> k & 1) return SampledLight{lights_[node->child[k]], float(pmf)};
-    node = &nodes_[node->child[k]];
-  }
+  const uint32_t light = pickInTree(nodes_.data(), ctx, x / pTree, pmf);
+  if (light == kNoPick) return std::nullopt;
+  return SampledLight{lights_[light], float(pmf)};
 }
 
 float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
   const uint32_t index = light.index();
   if (index >= lights_.size() || lights_[index] != &light) return 0;
-  if (!inTree_[index]) return float((1 - treeProbability()) / double(infinite_.size()));
-  double pmf = treeProbability();
-  const Receiver rx(ctx);
-  const Node* node = &nodes_[0];
-  for (int level = 0;; ++level) {
-    const int k = int(trail_[index] >> (2 * level) & 3);
-    const ChildProbabilities p(*node, rx);
-    if (!(p.imp[k] > 0)) return 0;  // culled: sample() never picks it here
-    pmf *= p.of(k);
-    if (node->leaves >> k & 1) return float(pmf);
-    node = &nodes_[node->child[k]];
-  }
+  if (trailStart_.empty() || trailStart_[index] == trailStart_[index + 1])
+    return float((1 - treeProbability()) / double(infinite_.size()));
+  return float(replayTrail(nodes_.data(), ctx, trailSlots_.data() + trailStart_[index],
+                           treeProbability()));
 }
 
 size_t LightBvh::leafCount() const {
@@ -367,8 +403,8 @@ size_t LightBvh::leafCount() const {
 
 size_t LightBvh::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
-         infinite_.capacity() * sizeof(const Light*) + trail_.capacity() * sizeof(uint64_t) +
-         inTree_.capacity() / 8;
+         infinite_.capacity() * sizeof(const Light*) + trailStart_.capacity() * sizeof(uint32_t) +
+         trailSlots_.capacity();
 }
 
 double LightBvh::treeProbability() const {

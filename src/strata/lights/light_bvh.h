@@ -6,15 +6,17 @@
 // problem the light array cannot see (lecture slide 60). Infinite lights sit beside the tree: each
 // is picked with probability 1/(infinite lights + 1), the tree with the rest.
 //
-// The tree is built binary and then collapsed to four children per node (each node's children are
-// its binary grandchildren, or a child that is a leaf): half the levels, and one node holds its
-// children's bounds side by side (struct of arrays, 240 bytes), so that a level is one contiguous
-// read and the four importances are one pass of 4-wide float arithmetic (GCC vector extensions;
-// light_bvh.cpp). At 16k lights that is 2.75× fewer instructions per pick than the binary walk and
-// 1.6× less time (README "Many lights", issue 24).
+// The tree is built binary and then collapsed to eight children per node: a node starts with its
+// binary node's two children and repeatedly opens the interior child with the most lights below
+// it until it holds eight (or only leaves) — the wide-BVH collapse that keeps the levels few where
+// the SAOH tree is lopsided. One node holds its children's bounds side by side (struct of arrays),
+// so that a level is one contiguous read and the eight importances one pass of 8-wide float
+// arithmetic (GCC vector extensions: one AVX2 instruction per operation, two SSE ones without;
+// light_bvh.cpp), and the whole walk, not only the importances, is compiled for AVX2 and for
+// baseline x86-64 (README "Many lights", issue 24).
 //
-// pmf(ctx, light) replays the walk along the light's stored trail (two bits per level: which
-// child), with the same arithmetic in the same order as sample(), so the probability MIS uses is
+// pmf(ctx, light) replays the walk along the light's stored trail (its child slot at every
+// level), with the same arithmetic in the same order as sample(), so the probability MIS uses is
 // bit for bit the probability of the pick. A node's bound is looser than its children's, so a walk
 // can reach a node whose children all have importance 0 — no light below can contribute — and
 // then the pick fails (nullopt; those lights have pmf 0): the pmfs sum to 1 − P(no pick).
@@ -35,20 +37,22 @@ class LightBvh : public LightSampler {
   std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const override;
   float pmf(const LightSampleContext& ctx, const Light& light) const override;
 
-  size_t nodeCount() const { return nodes_.size(); }  // four-wide nodes
+  static constexpr int kWidth = 8;                    // children per node
+  size_t nodeCount() const { return nodes_.size(); }  // eight-wide nodes
   size_t leafCount() const;                           // lights in the tree, one per leaf
-  int depth() const { return depth_; }                // levels of four-wide nodes
+  int depth() const { return depth_; }                // levels of eight-wide nodes
   size_t memoryBytes() const;                         // the tree, the trails and the light table
 
-  // Four children's bounds as the traversal reads them, struct of arrays: each box as its centre
+  // Eight children's bounds as the traversal reads them, struct of arrays: each box as its centre
   // and bounding sphere, the normal cone with its sine beside its cosine, the emission spread, the
   // power, and the reach of the box along w for the exact plane cull (negative: no cull — two-sided
   // emitters or normals that are not all parallel). An unused slot has power 0.
   struct Node {
-    alignas(16) float cx[4], cy[4], cz[4], radius[4], wx[4], wy[4], wz[4];
-    alignas(16) float cosThetaO[4], sinThetaO[4], cosThetaE[4], phi[4], reach[4];
-    alignas(16) int32_t twoSided[4];  // −1 where the child emits from both sides of its normals
-    uint32_t child[4];                // a node, or a light index where `leaves` has bit k
+    alignas(32) float cx[kWidth], cy[kWidth], cz[kWidth], radius[kWidth];
+    float wx[kWidth], wy[kWidth], wz[kWidth];
+    float cosThetaO[kWidth], sinThetaO[kWidth], cosThetaE[kWidth], phi[kWidth], reach[kWidth];
+    int32_t twoSided[kWidth];  // −1 where the child emits from both sides of its normals
+    uint32_t child[kWidth];    // a node, or a light index where `leaves` has bit k
     uint32_t leaves = 0;
   };
 
@@ -57,9 +61,10 @@ class LightBvh : public LightSampler {
   static uint32_t buildBinary(std::vector<BinaryNode>& binary, std::vector<uint32_t>& lights,
                               size_t begin, size_t end, int depth,
                               const std::vector<LightBounds>& bounds);
-  // Appends the four-wide node whose children are binary node b's children — or, where one is
-  // interior, its two children — and returns its index.
-  uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t b, uint64_t trail, int depth);
+  // Appends the eight-wide node that binary node b opens into (above) and returns its index;
+  // `trail` is b's path of child slots from the root.
+  uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t b, std::vector<uint8_t>& trail,
+                    std::vector<std::vector<uint8_t>>& trails);
 
   // The probability of the tree (vs the infinite lights).
   double treeProbability() const;
@@ -67,8 +72,10 @@ class LightBvh : public LightSampler {
   std::vector<const Light*> lights_;  // by Light::index()
   std::vector<const Light*> infinite_;
   std::vector<Node> nodes_;
-  std::vector<uint64_t> trail_;  // per light index: its child slots, root first (bits 2k, 2k + 1)
-  std::vector<bool> inTree_;     // per light index
+  // Per light index: its child slots, root first, in trailSlots_[trailStart_[i], trailStart_[i+1])
+  // (empty: not in the tree).
+  std::vector<uint32_t> trailStart_;
+  std::vector<uint8_t> trailSlots_;
   int depth_ = 0;
 };
 
