@@ -3,7 +3,7 @@
 // emitters, the cone of their normals (axis w, half-angle θo) widened by the spread of each
 // emitter's emission (θe; π/2 for a Lambertian surface), and their total power φ (luminance).
 //
-// The importance (light_bvh.cpp, four children at a time) is the BVH's guess of the group's
+// The importance (light_bvh.cpp, eight children at a time) is the BVH's guess of the group's
 // contribution at shading point p with normal n: φ · cos θx / d², where θx is the smallest angle
 // the emitters' normals can make with the direction to p — the angle to p, less θo, less the
 // angle θb the box subtends from p — and zero when even that is beyond θe: then no emitter in the

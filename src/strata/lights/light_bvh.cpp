@@ -126,7 +126,8 @@ using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
   return r;
 }
 // cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π] — no trigonometry.
-[[gnu::always_inline]] inline Floats cosOfClampedDifference(Floats cosA, Floats sinA, Floats cosB, Floats sinB) {
+[[gnu::always_inline]] inline Floats cosOfClampedDifference(Floats cosA, Floats sinA, Floats cosB,
+                                                            Floats sinB) {
   return cosA >= cosB ? splat(1) : cosA * cosB + sinA * sinB;
 }
 
@@ -391,8 +392,8 @@ float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
   if (index >= lights_.size() || lights_[index] != &light) return 0;
   if (trailStart_.empty() || trailStart_[index] == trailStart_[index + 1])
     return float((1 - treeProbability()) / double(infinite_.size()));
-  return float(replayTrail(nodes_.data(), ctx, trailSlots_.data() + trailStart_[index],
-                           treeProbability()));
+  return float(
+      replayTrail(nodes_.data(), ctx, trailSlots_.data() + trailStart_[index], treeProbability()));
 }
 
 size_t LightBvh::leafCount() const {
