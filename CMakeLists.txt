@@ -80,9 +80,12 @@ file(CREATE_LINK "${CMAKE_SOURCE_DIR}/scripts" "${CMAKE_BINARY_DIR}/share/strata
 # The study's provenance names the commit too (cli/study_command.cpp).
 set_source_files_properties(src/strata/cli/study_command.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${CMAKE_BINARY_DIR}/generated")
-# The light BVH evaluates four children at once (lights/light_bvh.cpp): without errno to set,
-# std::sqrt of four floats is one sqrtps (the values are the same).
-set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The light BVH evaluates eight children at once (lights/light_bvh.cpp): without errno to set,
+# std::sqrt of eight floats is one vsqrtps (the values are the same). Its 8-float helpers are all
+# inlined, so GCC's note that passing them by value would differ between AVX and baseline code
+# (-Wpsabi) concerns no call that exists.
+set_source_files_properties(src/strata/lights/light_bvh.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-Wno-psabi")
 # Every MPI call is in distributed/mpi.cpp: only it sees MPI's headers and the switch, so the other
 # files' flags (and their ccache entries) do not depend on whether MPI is installed.
 if(MPI_CXX_FOUND)
