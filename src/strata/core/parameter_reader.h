@@ -6,6 +6,7 @@
 // needs no parsing code of its own outside its file.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -36,6 +37,9 @@ class ParameterReader {
   virtual Color color(std::string_view field, float min, float max) const = 0;
   virtual Vec3 vector(std::string_view field, double min, double max) const = 0;
   virtual float number(std::string_view field, double min, double max) const = 0;
+  // The index in `options` of the string the field holds (any other string fails).
+  virtual size_t choice(std::string_view field,
+                        std::initializer_list<std::string_view> options) const = 0;
   // The file the field names; `what` says what it is for the message when it cannot be read
   // ("FIELD: cannot read WHAT: PATH: why").
   virtual NamedFile file(std::string_view field, std::string_view what) const = 0;

@@ -82,13 +82,15 @@ class Light {
 };
 
 // An emissive surface: a one-sided Lambertian emitter whose radiance is its material's emission
-// (the side the geometric normal faces; nothing behind).
+// (the side the geometric normal faces; nothing behind), or a two-sided one
+// (a triangle of a Material::emissionTwoSided material; a sphere's inside never emits).
 // With an emission texture (or an alpha mask) the radiance varies over the surface: `textures`
 // are the scene's, which the material refers to (materials/textured.h).
 class AreaLight : public Light {
  public:
-  AreaLight(const Material& material, uint32_t index, TextureList textures = {})
-      : Light(Type::Area, index), material_(&material), textures_(textures) {}
+  AreaLight(const Material& material, uint32_t index, TextureList textures = {},
+            bool twoSided = false)
+      : Light(Type::Area, index), material_(&material), textures_(textures), twoSided_(twoSided) {}
   // The untextured emission (the material's factor).
   const Color& emission() const { return material_->emission; }
   Color emission(Point2 uv) const { return emissionAt(*material_, textures_, uv); }
@@ -96,8 +98,9 @@ class AreaLight : public Light {
     return material_->textures.emission != MaterialTextures::kNone ||
            material_->textures.alphaCutoff >= 0;
   }
+  bool twoSided() const { return twoSided_; }
   Color L(const Vec3& n, Point2 uv, const Vec3& w) const override {
-    return dot(n, w) > 0 ? emission(uv) : Color(0.0f);
+    return dot(n, w) > 0 || twoSided() ? emission(uv) : Color(0.0f);
   }
 
  protected:
@@ -110,6 +113,7 @@ class AreaLight : public Light {
  private:
   const Material* material_;
   TextureList textures_;
+  bool twoSided_;
 };
 
 }  // namespace strata

@@ -38,6 +38,10 @@ SpotLightDesc SpotLightDesc::read(const ParameterReader& r) {
         std::min(float(r.number("inner_cone_degrees", 0, e.outerConeRadians / kRadiansPerDegree) *
                        kRadiansPerDegree),
                  e.outerConeRadians);
+  if (r.has("falloff"))
+    e.falloff = r.choice("falloff", {"gltf", "smoothstep"}) == 1
+                    ? PunctualEmitter::Falloff::Smoothstep
+                    : PunctualEmitter::Falloff::Gltf;
   return d;
 }
 
@@ -57,6 +61,12 @@ PunctualLight::PunctualLight(const PunctualEmitter& desc, float sceneRadius, uin
 
 float PunctualLight::attenuation(float cosTheta) const {
   if (desc_.kind != PunctualEmitter::Kind::Spot) return 1.0f;
+  if (desc_.falloff == PunctualEmitter::Falloff::Smoothstep) {
+    // pbrt-v4's SmoothStep(cos θ, cos outer, cos inner); equal cones make it a step.
+    if (!(cosInner_ > cosOuter_)) return cosTheta < cosOuter_ ? 0.0f : 1.0f;
+    const float t = std::clamp((cosTheta - cosOuter_) / (cosInner_ - cosOuter_), 0.0f, 1.0f);
+    return t * t * (3 - 2 * t);
+  }
   // KHR_lights_punctual: scale = 1 / max(0.001, cos inner − cos outer), ramp squared.
   const float scale = 1.0f / std::max(0.001f, cosInner_ - cosOuter_);
   const float t = std::clamp((cosTheta - cosOuter_) * scale, 0.0f, 1.0f);
@@ -80,6 +90,9 @@ Color PunctualLight::power() const {
     case PunctualEmitter::Kind::Point:
       return desc_.intensity * (4 * kPi);
     case PunctualEmitter::Kind::Spot: {
+      if (desc_.falloff == PunctualEmitter::Falloff::Smoothstep)
+        return desc_.intensity *
+               (2 * kPi * ((1 - cosInner_) + std::max(0.0f, cosInner_ - cosOuter_) / 2));
       // ∫ attenuation dω = 2π ∫ t(c)² dc over c = cos θ ∈ [cos outer, 1]: the ramp rises over
       // [cos outer, cos inner] (width w, or 0.001 at least) and is 1 beyond, so the integral is
       // 2π (w'/3 + (1 − cos inner)) with w' the part of the ramp that lies within the cone.

@@ -3,7 +3,7 @@
 //   point:       position [x, y, z], intensity [r, g, b] ≥ 0 (W/sr)
 //   spot:        position, direction [x, y, z] (the way the light travels; any length but 0),
 //                intensity, outer_cone_degrees in (0, 90] (default 45), inner_cone_degrees in
-//                [0, outer] (default 0)
+//                [0, outer] (default 0), falloff "gltf" (default) or "smoothstep"
 //   directional: direction, irradiance [r, g, b] ≥ 0 (W/m², on a surface facing the light)
 // Each is a delta light: all its light arrives from one direction, so no BSDF-sampled ray can ever
 // hit it and only NEE finds it. Consequences, all in the integrator's NEE
@@ -15,13 +15,16 @@
 //   with punctual lights renders them only under nee and mis (the CLI warns).
 //
 // Radiometry: point and spot emit radiant intensity I (W/sr), arriving as I/d²; the spot scales
-// it by glTF's angular attenuation, the square of a linear ramp in cos θ from the outer cone (0)
-// to the inner one (1) (KHR_lights_punctual, "Inner and Outer Cone Angles"). A directional light
+// it by an angular attenuation between the outer cone (0) and the inner one (1): glTF's, the
+// square of a linear ramp in cos θ (KHR_lights_punctual, "Inner and Outer Cone Angles"), or
+// pbrt-v4's, the smoothstep t²(3 − 2t) of that ramp (SpotLight::I in pbrt-v4's lights.cpp; the
+// pbrt-v4 reader's choice). A directional light
 // gives irradiance E to a surface facing it. glTF's `range` is ignored: light falls off with the
 // inverse square law everywhere (physically based; the extension allows this).
 //
 // Power (what the light array and BVH weigh it by): 4π·I for a point, the integral of the spot's
-// attenuation over the sphere for a spot, and π·R²·E for a directional light over a scene of
+// attenuation over the sphere for a spot (smoothstep: 2π((1 − cos inner) + (cos inner − cos
+// outer)/2) exactly, as ∫₀¹ t²(3 − 2t) dt = 1/2 — pbrt-v4's SpotLight::Phi), and π·R²·E for a directional light over a scene of
 // bounding radius R (pbrt-v4's DistantLight::Phi).
 #pragma once
 
@@ -37,11 +40,13 @@ namespace strata {
 // What every punctual light is: the spot's cone makes a point light a spot.
 struct PunctualEmitter {
   enum class Kind { Point, Spot, Directional };
+  enum class Falloff { Gltf, Smoothstep };  // the spot's ramp between its cones
   Kind kind = Kind::Point;
   Vec3 position{0.0f};             // point, spot
   Vec3 direction{0.0f, 0.0f, -1};  // spot, directional: unit, the way the light travels
   Color intensity{1.0f};           // I (W/sr) for point and spot, E (W/m²) for directional
   float innerConeRadians = 0, outerConeRadians = kPi / 4;  // spot: full below inner, 0 past outer
+  Falloff falloff = Falloff::Gltf;
 };
 
 // The scene-file kinds share their emitter and its factory; each reads its own fields.
@@ -61,8 +66,9 @@ struct PointLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Point> {
 
 struct SpotLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Spot> {
   static constexpr std::string_view kName = "spot";
-  static constexpr std::array<const char*, 5> kFields = {
-      "position", "direction", "intensity", "outer_cone_degrees", "inner_cone_degrees"};
+  static constexpr std::array<const char*, 6> kFields = {
+      "position",           "direction",          "intensity",
+      "outer_cone_degrees", "inner_cone_degrees", "falloff"};
   static SpotLightDesc read(const ParameterReader& r);
 };
 

@@ -11,8 +11,10 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <variant>
 
+#include "strata/core/error.h"
 #include "strata/lights/light_samplers.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
@@ -54,8 +56,9 @@ double expectedRadiance(const PunctualEmitter& light) {
 PunctualEmitter point(Vec3 p, float intensity) {
   return {PunctualEmitter::Kind::Point, p, Vec3(0, 0, -1), Color(intensity)};
 }
-PunctualEmitter spot(Vec3 p, Vec3 dir, float intensity, float inner, float outer) {
-  return {PunctualEmitter::Kind::Spot, p, normalize(dir), Color(intensity), inner, outer};
+PunctualEmitter spot(Vec3 p, Vec3 dir, float intensity, float inner, float outer,
+                     PunctualEmitter::Falloff falloff = PunctualEmitter::Falloff::Gltf) {
+  return {PunctualEmitter::Kind::Spot, p, normalize(dir), Color(intensity), inner, outer, falloff};
 }
 PunctualEmitter directional(Vec3 dir, float irradiance) {
   return {PunctualEmitter::Kind::Directional, Vec3(0.0f), normalize(dir), Color(irradiance)};
@@ -133,12 +136,60 @@ TEST(PunctualLight, TheSpotIsDarkPastItsOuterConeAndFullWithinItsInnerOne) {
   EXPECT_LT(mid, 1.0f);
 }
 
+// pbrt-v4's spot (SpotLight::I): smoothstep t²(3 − 2t) of t = (cos θ − cos outer)/(cos inner −
+// cos outer). At t = 1/4, 1/2, 3/4 it is 5/32, 1/2, 27/32, where glTF's t² is 1/16, 1/4, 9/16: the
+// values are exact rationals, so the check is to float rounding of t (a few ulp). Equal cones: a
+// step, as pbrt-v4's SmoothStep(x, a, a).
+TEST(PunctualLight, PbrtsSpotFallsOffBySmoothstepBetweenItsCones) {
+  using F = PunctualEmitter::Falloff;
+  const float inner = 0.2f, outer = 0.4f;
+  const PunctualLight pbrt(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, F::Smoothstep), 1.0f);
+  const PunctualLight gltf(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, F::Gltf), 1.0f);
+  const double ci = std::cos(double(inner)), co = std::cos(double(outer));
+  for (auto [t, smooth, squared] : {std::tuple{0.25, 5.0 / 32, 1.0 / 16}, {0.5, 0.5, 0.25},
+                                    {0.75, 27.0 / 32, 9.0 / 16}}) {
+    const float cosTheta = float(co + t * (ci - co));
+    EXPECT_NEAR(pbrt.attenuation(cosTheta), smooth, 1e-5) << t;
+    EXPECT_NEAR(gltf.attenuation(cosTheta), squared, 1e-5) << t;
+  }
+  EXPECT_EQ(pbrt.attenuation(std::cos(0.41f)), 0.0f);
+  EXPECT_EQ(pbrt.attenuation(std::cos(0.19f)), 1.0f);
+  const PunctualLight step(spot({0, 0, 0}, {0, 0, -1}, 1.0f, 0.3f, 0.3f, F::Smoothstep), 1.0f);
+  EXPECT_EQ(step.attenuation(std::cos(0.29f)), 1.0f);
+  EXPECT_EQ(step.attenuation(std::cos(0.31f)), 0.0f);
+}
+
+// A scene file's spot reads "falloff" ("gltf", the default, or "smoothstep") and names the field
+// when it holds anything else.
+TEST(PunctualLight, ASpotsFalloffIsReadAndAnUnknownOneRefused) {
+  const std::string dir = test::makeTempDir();
+  auto scene = [&](const std::string& falloff) {
+    test::writeFile(dir + "/s.json", R"({"lights": [{"type": "spot", "position": [0,1,0],
+      "direction": [0,-1,0], "intensity": [1,1,1], "falloff": ")" + falloff + R"("}]})");
+    return loadSceneByPathOrName(dir + "/s.json");
+  };
+  EXPECT_EQ(std::get<SpotLightDesc>(scene("smoothstep").lights[0]).emitter.falloff,
+            PunctualEmitter::Falloff::Smoothstep);
+  EXPECT_EQ(std::get<SpotLightDesc>(scene("gltf").lights[0]).emitter.falloff,
+            PunctualEmitter::Falloff::Gltf);
+  try {
+    scene("linear");
+    ADD_FAILURE() << "an unknown falloff was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("falloff"), std::string::npos) << e.what();
+  }
+}
+
 // The spot's power is the integral of its attenuation over the sphere: against a midpoint rule in
 // cos θ with n = 200 000 cells, whose error is below (1 − cos outer) h² max|t''| / 24 with
 // t'' = 2 / width² for the squared ramp — far below the 1e-6 relative tolerance, which is float's.
+// Smoothstep's t'' = 6/width² bounds its error the same way.
 TEST(PunctualLight, SpotPowerIsTheIntegralOfItsAttenuation) {
-  for (auto [inner, outer] : {std::pair{0.0f, 0.5f}, {0.3f, 0.31f}, {0.7f, 1.5f}}) {
-    const PunctualLight s(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer), 1.0f);
+  using F = PunctualEmitter::Falloff;
+  for (auto [inner, outer, falloff] :
+       {std::tuple{0.0f, 0.5f, F::Gltf}, {0.3f, 0.31f, F::Gltf}, {0.7f, 1.5f, F::Gltf},
+        {0.0f, 0.5f, F::Smoothstep}, {0.3f, 0.31f, F::Smoothstep}, {0.7f, 1.5f, F::Smoothstep}}) {
+    const PunctualLight s(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, falloff), 1.0f);
     const int n = 200'000;
     const double lo = std::cos(double(outer)), h = (1 - lo) / n;
     double sum = 0;

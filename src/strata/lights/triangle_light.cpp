@@ -60,7 +60,7 @@ std::optional<Vec3d> sampleSphericalTriangle(const Vec3d& a, const Vec3d& b, con
 TriangleLight::TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2,
                              const Material& material, TriangleSampling mode, uint32_t index,
                              TextureList textures, const Uvs& uvs)
-    : AreaLight(material, index, textures),
+    : AreaLight(material, index, textures, material.emissionTwoSided),
       p0_(p0),
       p1_(p1),
       p2_(p2),
@@ -83,11 +83,12 @@ TriangleLight::TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2,
   meanEmission_ = max(sum / float(n * n), emission() * 1e-4f);
 }
 
-// Whether `ref` is on the emitting side of the triangle's plane (strictly).
+// Whether `ref` is on an emitting side of the triangle's plane (strictly off the plane).
 bool TriangleLight::inFront(const Vec3& ref) const {
   const Vec3d p0(p0_);
   const Vec3d ng = cross(Vec3d(p1_) - p0, Vec3d(p2_) - p0);
-  return dot(ng, Vec3d(ref) - p0) > 0;
+  const double side = dot(ng, Vec3d(ref) - p0);
+  return twoSided() ? side != 0 : side > 0;
 }
 
 // tan(Ω/2) = |R₀·(R₁×R₂)| / (r₀r₁r₂ + (R₀·R₁) r₂ + (R₀·R₂) r₁ + (R₁·R₂) r₀),  Rᵢ = pᵢ − ref.
@@ -118,14 +119,14 @@ std::optional<LightLiSample> TriangleLight::finish(const Vec3& ref, const Vec3& 
   const Vec3 d = p - ref;
   const float distance = length(d);
   if (!(distance > 0) || !(pdf > 0) || !std::isfinite(pdf)) return std::nullopt;
-  // Only reached with ref in front of the plane (sampleLi checks), so the emitting side is seen.
+  // Only reached with ref on an emitting side (sampleLi checks), so that side is seen.
   return LightLiSample{emissionAtPoint(p), d / distance, pdf, p, false};
 }
 
 std::optional<LightLiSample> TriangleLight::sampleArea(const Vec3& ref, Point2 u) const {
   const Point2 b = sampleUniformTriangle(u);
   const Vec3 p = p0_ * b.x + p1_ * b.y + p2_ * (1.0f - b.x - b.y);
-  return finish(ref, p, areaToSolidAngle(ref, p, n_, area_, true));
+  return finish(ref, p, areaToSolidAngle(ref, p, n_, area_, !twoSided()));
 }
 
 std::optional<LightLiSample> TriangleLight::sampleSpherical(const Vec3& ref, Point2 u,
@@ -169,7 +170,7 @@ float TriangleLight::pdfLi(const LightSampleContext& ctx, const Vec3&, const Vec
     const double omega = sphericalSolidAngle(ctx.p);
     if (omega > 0) return float(1.0 / omega);
   }
-  return areaToSolidAngle(ctx.p, pLight, n_, area_, true);
+  return areaToSolidAngle(ctx.p, pLight, n_, area_, !twoSided());
 }
 
 Color TriangleLight::emissionAtPoint(const Vec3& p) const {

@@ -1,4 +1,5 @@
-// A triangle of an emissive mesh as a light. Emits from its counter-clockwise side only.
+// A triangle of an emissive mesh as a light. Emits from its counter-clockwise side only, or from
+// both (Material::emissionTwoSided: sampled alike from either side, twice the power).
 //
 // `Area` sampling is uniform on the triangle, converted to solid angle by
 // pdf_ω = pdf_A · d² / |cos θ_light|; `Spherical` (Arvo 1995, "Stratified sampling of spherical
@@ -32,8 +33,8 @@ class TriangleLight : public AreaLight {
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;
-  // Φ = π · A · Le (per channel): a one-sided Lambertian emitter; Le the mean over the triangle.
-  Color power() const override { return meanEmission_ * (kPi * area_); }
+  // Φ = π · A · Le (per channel) a side: a Lambertian emitter; Le the mean over the triangle.
+  Color power() const override { return meanEmission_ * (kPi * area_ * (twoSided() ? 2 : 1)); }
   // The triangle, its normal (a cone of angle 0), Lambertian emission.
   std::optional<LightBounds> bounds() const override {
     LightBounds b;
@@ -41,6 +42,7 @@ class TriangleLight : public AreaLight {
     b.hi = max(p0_, max(p1_, p2_));
     b.w = n_;
     b.oneNormal = true;
+    b.twoSided = twoSided();
     b.phi = luminance(power());
     return b;
   }

@@ -33,7 +33,8 @@ const Chi2Budget kChi2(kAlpha, {"triangle area near", "triangle area far", "tria
                                 "triangle spherical grazing", "triangle area behind",
                                 "triangle spherical behind", "moving triangle at t = 0.6",
                                 "spherical sub-triangles near", "spherical sub-triangles far",
-                                "spherical sub-triangles grazing"});
+                                "spherical sub-triangles grazing", "two-sided area behind",
+                                "two-sided spherical behind"});
 
 // Shading points around the big triangle (its size is ~2), given in canonical coordinates.
 const Vec3 kNear = toWorld(0.13, -0.2, -0.27);  // 0.2 = 0.1 × size in front of it: Ω ≈ 4.6 sr
@@ -47,7 +48,7 @@ const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
 TEST(LightChi2, GeometryKeepsEdgesAwayFromThePoles) {
   const LightDesc l = bigTriangle();
   const Vec3 corners[3] = {l.p0, l.p1, l.p2};
-  for (const Vec3& ref : {kNear, kFar, kGrazing})
+  for (const Vec3& ref : {kNear, kFar, kGrazing, kBehind})
     for (int i = 0; i < 3; ++i) {
       const Vec3 n = normalize(cross(corners[i] - ref, corners[(i + 1) % 3] - ref));
       EXPECT_GE(std::fabs(n.z), 0.4f) << "edge " << i;
@@ -300,6 +301,34 @@ TEST(LightConsistency, SphericalModeFallsBackToAreaForTinySolidAngles) {
     EXPECT_NEAR(s->pdf, 1.0 / omega, 1e-5 / omega);
     expectSampleConsistent(small, *smallSpherical, ref, *s);
   }
+}
+
+// A two-sided emitter (pbrt-v4's twosided area lights, Material::emissionTwoSided) is sampled
+// from behind as from the front: χ² of sampleLi against pdfLi there, every sample succeeding (the
+// pdf integrates to 1), E[1/pdf] = Ω; its radiance is the emission on both sides, its power twice
+// the one-sided π A Le. The one-sided light's emptiness from behind (above) is the twin these
+// must not share.
+LightDesc twoSidedTriangle() {
+  LightDesc l = bigTriangle();
+  l.material.emissionTwoSided = true;
+  return l;
+}
+TEST(LightChi2, TwoSidedTriangleIsSampledFromBehind) {
+  const LightDesc l = twoSidedTriangle();
+  expectChi2Passes("two-sided area behind", l, kBehind, TriangleSampling::Area,
+                   kChi2.caseAlpha("two-sided area behind"), coarseBins());
+  expectChi2Passes("two-sided spherical behind", l, kBehind, TriangleSampling::Spherical,
+                   kChi2.caseAlpha("two-sided spherical behind"), coarseBins());
+  expectMeanInversePdfIsTheSolidAngle(
+      {{"two-sided area behind", l, kBehind, TriangleSampling::Area},
+       {"two-sided spherical behind", l, kBehind, TriangleSampling::Spherical}},
+      kAlpha);
+  const std::unique_ptr<Light> two = makeLight(l, TriangleSampling::Area);
+  const std::unique_ptr<Light> one = makeLight(bigTriangle(), TriangleSampling::Area);
+  const Vec3 n = normalize(cross(l.p1 - l.p0, l.p2 - l.p0));
+  EXPECT_EQ(two->L(n, {0, 0}, -n), l.emission());
+  EXPECT_EQ(one->L(n, {0, 0}, -n), Color(0.0f));
+  EXPECT_EQ(two->power(), one->power() * 2.0f);
 }
 
 // ---- E[1/pdf] = the subtended solid angle ----------------------------------------------------

@@ -861,6 +861,10 @@ TEST(Bsdf, MetallicRoughnessReadsGltfFieldsAndRanges) {
       calls.emplace_back(field, min, max);
       return field == "metallic" ? 0.4f : 0.5f;
     }
+    size_t choice(std::string_view field, std::initializer_list<std::string_view>) const override {
+      ADD_FAILURE() << "a material reads no choice, asked for " << field;
+      return 0;
+    }
     NamedFile file(std::string_view field, std::string_view) const override {
       ADD_FAILURE() << "a material reads no file, asked for " << field;
       return {};

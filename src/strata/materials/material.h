@@ -1,6 +1,7 @@
 // Surface materials as plain data: a name, a kind with its parameters, and the emission. Any
 // material may emit: emission is the radiance leaving the front face (the side its
-// counter-clockwise winding faces; a sphere's outside), read by the area light it makes
+// counter-clockwise winding faces; a sphere's outside), or both faces of a triangle when
+// `emission_two_sided` is set (pbrt-v4's twosided area lights), read by the area light it makes
 // (lights/light.h). Reflection is two-sided. The scattering functions are each kind's own
 // (diffuse.h, mirror.h, dielectric.h, glossy.h, metallic_roughness.h, rough_dielectric.h); bsdf.h
 // dispatches to them.
@@ -82,6 +83,7 @@ struct Material {
   std::string name;
   MaterialKind kind = DiffuseMaterial{};
   Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
+  bool emissionTwoSided = false;  // triangles emit it from both faces (spheres: the outside only)
   MaterialTextures textures;
   // The absorption coefficient σ_a (per unit length, per channel) of the medium behind the
   // surface, inside the closed mesh it bounds (glTF's KHR_materials_volume); 0: none. A path that

@@ -43,14 +43,17 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
       startPose_(desc.end ? std::optional(startPose(desc)) : std::nullopt),
       endPose_(desc.end),
       tanHalfFovY_(std::tan(0.5f * desc.fovYDegrees * kPi / 180.0f)),
-      aspect_(static_cast<float>(width) / static_cast<float>(height)),
+      aspect_(desc.crop ? float(desc.crop->fullWidth) / float(desc.crop->fullHeight)
+                        : float(width) / float(height)),
       apertureRadius_(desc.apertureRadius),
       focusDistance_(desc.focusDistance > 0 ? desc.focusDistance
                                             : length(desc.lookAt - desc.position)),
       shutterOpen_(desc.shutterOpen),
       shutterLength_(desc.shutterClose - desc.shutterOpen),
-      width_(width),
-      height_(height),
+      width_(desc.crop ? desc.crop->fullWidth : width),
+      height_(desc.crop ? desc.crop->fullHeight : height),
+      x0_(desc.crop ? desc.crop->x0 : 0),
+      y0_(desc.crop ? desc.crop->y0 : 0),
       mirrored_(desc.mirrored) {}
 
 Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
@@ -58,10 +61,10 @@ Ray Camera::generateRay(Point2i pixel, const CameraSample& sample) const {
   const Frame f = endPose_ ? frameOf(poseAt(*startPose_, *endPose_, time)) : start_;
   const Point2 u = sample.film;
   const float sx =
-      (2.0f * (static_cast<float>(pixel.x) + u.x) / static_cast<float>(width_) - 1.0f) *
+      (2.0f * (static_cast<float>(pixel.x + x0_) + u.x) / static_cast<float>(width_) - 1.0f) *
       tanHalfFovY_ * aspect_ * (mirrored_ ? -1.0f : 1.0f);
   const float sy =
-      (1.0f - 2.0f * (static_cast<float>(pixel.y) + u.y) / static_cast<float>(height_)) *
+      (1.0f - 2.0f * (static_cast<float>(pixel.y + y0_) + u.y) / static_cast<float>(height_)) *
       tanHalfFovY_;
   Ray ray{f.position, normalize(f.forward + f.right * sx + f.up * sy)};
   if (apertureRadius_ > 0) {

@@ -1,6 +1,7 @@
 // Perspective camera, a pinhole or a thin lens. Convention (docs/scene-format.md): forward =
 // normalize(look_at − position), right = normalize(cross(forward, up)), image row 0 is the top,
-// fov_y is vertical; a mirrored camera (CameraDesc::mirrored) flips right. The thin lens (aperture
+// fov_y is vertical; a mirrored camera (CameraDesc::mirrored) flips right; a cropped one
+// (CameraDesc::crop) sees its window of the whole film. The thin lens (aperture
 // radius A > 0) is a disk of radius A around the position, perpendicular to forward, sampled by the
 // concentric map (Shirley & Chiu 1997) from the sample's lens dimensions; every ray through film
 // point x passes through the point the pinhole ray through x meets on the plane in focus (at
@@ -45,7 +46,8 @@ class Camera {
   Frame start_;
   std::optional<CameraPose> startPose_, endPose_;  // set when the camera moves
   float tanHalfFovY_, aspect_, apertureRadius_, focusDistance_, shutterOpen_, shutterLength_;
-  int width_, height_;
+  int width_, height_;  // the whole film's (CameraDesc::crop)
+  int x0_, y0_;         // the image's corner on it
   bool mirrored_;
 };
 

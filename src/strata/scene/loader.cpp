@@ -134,6 +134,17 @@ class JsonParameterReader : public ParameterReader {
   float number(std::string_view field, double min, double max) const override {
     return static_cast<float>(node_.at(std::string(field)).number(min, max));
   }
+  size_t choice(std::string_view field,
+                std::initializer_list<std::string_view> options) const override {
+    const JsonNode value = node_.at(std::string(field));
+    const std::string& chosen = value.string();
+    std::string list;
+    for (std::string_view o : options) {
+      if (chosen == o) return size_t(&o - options.begin());
+      list += (list.empty() ? "\"" : ", \"") + std::string(o) + "\"";
+    }
+    value.fail("must be one of " + list);
+  }
   NamedFile file(std::string_view field, std::string_view what) const override {
     const JsonNode name = node_.at(std::string(field));
     if (name.string().empty()) name.fail("must name a file");

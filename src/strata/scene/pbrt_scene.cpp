@@ -606,9 +606,6 @@ class PbrtImporter {
       a.scale = float(p.number("scale", 1, 0, kMaxSceneValue));
       a.power = float(p.number("power", -1, -1, kMaxSceneValue));
       a.twoSided = p.boolean("twosided", false);
-      if (a.twoSided)
-        warn("twosided", tokenFile_, directivePlace_,
-             "AreaLightSource \"twosided\": strata's area lights emit from the front face only");
       state_.areaLight = a;
       warnUnused("AreaLightSource \"diffuse\"", p);
       return;
@@ -1030,15 +1027,12 @@ class PbrtImporter {
       e.kind = PunctualEmitter::Kind::Spot;
       e.direction = normalize(to - from);
       float cone = float(p.number("coneangle", 30, 1e-3, 180));
-      const float delta = float(p.number("conedelta", 5, 0, 180));
+      const float delta = float(p.number("conedeltaangle", 5, 0, 180));
       if (cone > 90) {
         warn("cone>90", tokenFile_, directivePlace_, "spot coneangle above 90° clamped to 90°");
         cone = 90;
       }
-      if (delta > 0)
-        warn("spot-falloff", tokenFile_, directivePlace_,
-             "spot light: the falloff between coneangle − conedelta and coneangle is glTF's "
-             "squared linear ramp in cos θ, pbrt-v4's is a smoothstep");
+      e.falloff = PunctualEmitter::Falloff::Smoothstep;
       e.outerConeRadians = cone * kPi / 180;
       e.innerConeRadians = std::max(0.0f, cone - delta) * kPi / 180;
       if (power > 0) {
@@ -1125,7 +1119,7 @@ class PbrtImporter {
   // The material a shape of this state gets: its named or anonymous material (or pbrt-v4's
   // default, diffuse 0.5), with the area light's emission when there is one (one material per
   // such pair).
-  uint32_t materialFor(const GraphicsState& s, const Color& emission) {
+  uint32_t materialFor(const GraphicsState& s, const Color& emission, bool twoSided) {
     int base = s.material;
     if (!s.materialName.empty()) base = namedMaterials_.at(s.materialName);
     if (base < 0) {
@@ -1136,10 +1130,11 @@ class PbrtImporter {
       base = defaultMaterial_;
     }
     if (isBlack(emission)) return uint32_t(base);
-    const auto key = std::make_tuple(base, emission.x, emission.y, emission.z);
+    const auto key = std::make_tuple(base, emission.x, emission.y, emission.z, twoSided);
     if (auto it = emissive_.find(key); it != emissive_.end()) return it->second;
     Material m = scene_.materials[size_t(base)];
     m.emission = emission;
+    m.emissionTwoSided = twoSided;
     m.name += "+emission";
     scene_.materials.push_back(std::move(m));
     return emissive_[key] = uint32_t(scene_.materials.size() - 1);
@@ -1148,7 +1143,9 @@ class PbrtImporter {
     if (!s.areaLight) return Color(0.0f);
     const AreaLight& a = *s.areaLight;
     Color L = a.L * a.scale;
-    // pbrt-v4's DiffuseAreaLight::Create: power Φ sets L to Φ / (π · area · sides).
+    // pbrt-v4's DiffuseAreaLight::Create: power Φ sets L to Φ / (π · area · sides), area that of
+    // one pbrt Shape object: a whole sphere, but each triangle of a mesh (pbrt-v4's scene.cpp
+    // makes one light per triangle), so a mesh of n triangles emits n·Φ.
     if (a.power > 0 && area > 0) L = L * float(a.power / (kPi * area * (a.twoSided ? 2 : 1)));
     return bounded(L);
   }
@@ -1321,7 +1318,10 @@ class PbrtImporter {
     if (!isBlack(emission) && (r.state.reverseOrientation != (m.determinant3() < 0)))
       warn("sphere-inward", r.file, r.place,
            "an emissive sphere with reversed orientation: strata's spheres emit outwards only");
-    sphere.materialId = materialFor(r.state, emission);
+    if (!isBlack(emission) && r.state.areaLight->twoSided)
+      warn("sphere-twosided", r.file, r.place,
+           "a twosided emissive sphere: strata's spheres emit outwards only (the inside is dark)");
+    sphere.materialId = materialFor(r.state, emission, false);
     scene_.spheres.push_back(sphere);
   }
 
@@ -1353,14 +1353,9 @@ class PbrtImporter {
       triangles.push_back({q[0], q[1], q[2]});
       triangles.push_back({q[0], q[2], q[3]});
     }
-    double area = 0;
-    for (const auto& t : triangles) {
-      const Vec3 a = mesh.positions[base + t[0]], b = mesh.positions[base + t[1]],
-                 c = mesh.positions[base + t[2]];
-      const float twice = length(cross(b - a, c - a));
-      if (std::isfinite(twice)) area += 0.5 * twice;
-    }
-    const uint32_t material = materialFor(r.state, emissionOf(r.state, area));
+    const bool twoSided = r.state.areaLight && r.state.areaLight->twoSided;
+    const bool perTriangle = r.state.areaLight && r.state.areaLight->power > 0;
+    uint32_t material = perTriangle ? 0 : materialFor(r.state, emissionOf(r.state, 0), twoSided);
     const bool flip = r.state.reverseOrientation != (m.determinant3() < 0);
     for (const auto& t : triangles) {
       bool swap = flip;
@@ -1370,6 +1365,13 @@ class PbrtImporter {
         const Vec3 n = mesh.normals[normalBase + t[0]] + mesh.normals[normalBase + t[1]] +
                        mesh.normals[normalBase + t[2]];
         swap = dot(cross(b - a, c - a), n) < 0;
+      }
+      if (perTriangle) {
+        const Vec3 a = mesh.positions[base + t[0]], b = mesh.positions[base + t[1]],
+                   c = mesh.positions[base + t[2]];
+        const double area = 0.5 * double(length(cross(b - a, c - a)));
+        material = materialFor(r.state, emissionOf(r.state, std::isfinite(area) ? area : 0),
+                               twoSided);
       }
       const std::array<int, 3> order = swap ? std::array{0, 2, 1} : std::array{0, 1, 2};
       TriangleMesh::CornerAttributes attributes;
@@ -1396,6 +1398,43 @@ class PbrtImporter {
     std::string file, place;
   };
 
+  // pbrt-v4's RGBFilm::Create: "cropwindow" [x0 x1 y0 y1] in [0, 1] (clamped, either order) takes
+  // the pixels [⌈x0·W⌉, ⌈x1·W⌉) × [⌈y0·H⌉, ⌈y1·H⌉); "pixelbounds" [x0 x1 y0 y1] names them, clipped
+  // to the film; the crop window wins when both are given. The image is the window's size, as
+  // pbrt-v4 writes it, seen through the whole film's camera (CameraDesc::crop).
+  void crop(const PbrtParams& p) {
+    Settings& s = scene_.settings;
+    int x0 = 0, x1 = s.width, y0 = 0, y1 = s.height;
+    const PbrtParam* bounds = p.numeric("pixelbounds", {"integer"}, 4);
+    const PbrtParam* window = p.numeric("cropwindow", {"float"}, 4);
+    if (bounds && bounds->numbers.size() != 4) PbrtParams::fail(*bounds, "expected 4 values");
+    if (window && window->numbers.size() != 4) PbrtParams::fail(*window, "expected 4 values");
+    if (window) {
+      if (bounds) warnAt(*bounds, "both pixelbounds and cropwindow given: the crop window is used");
+      const std::vector<double>& c = window->numbers;
+      auto at = [](double a, double b, bool lower, int size) {
+        const double v = std::clamp(lower ? std::min(a, b) : std::max(a, b), 0.0, 1.0);
+        return int(std::ceil(size * v));
+      };
+      x0 = at(c[0], c[1], true, s.width);
+      x1 = at(c[0], c[1], false, s.width);
+      y0 = at(c[2], c[3], true, s.height);
+      y1 = at(c[2], c[3], false, s.height);
+    } else if (bounds) {
+      const std::vector<double>& b = bounds->numbers;
+      x0 = int(std::clamp(b[0], 0.0, double(s.width)));
+      x1 = int(std::clamp(b[1], 0.0, double(s.width)));
+      y0 = int(std::clamp(b[2], 0.0, double(s.height)));
+      y1 = int(std::clamp(b[3], 0.0, double(s.height)));
+    }
+    if (!window && !bounds) return;
+    if (!(x1 > x0 && y1 > y0))
+      PbrtParams::fail(window ? *window : *bounds, "the window holds no pixel of the film");
+    scene_.camera.crop = CameraDesc::Crop{s.width, s.height, x0, y0};
+    s.width = x1 - x0;
+    s.height = y1 - y0;
+  }
+
   void finishCamera() {
     Settings& s = scene_.settings;
     s.width = 1280;
@@ -1412,11 +1451,7 @@ class PbrtImporter {
       if (static_cast<long long>(s.width) * s.height > kMaxFilmPixels)
         throw InputError(film_->file, film_->place,
                          "the film exceeds " + std::to_string(kMaxFilmPixels) + " pixels");
-      if (p.has("cropwindow") || p.has("pixelbounds"))
-        warn("crop", film_->file, film_->place,
-             "Film: cropwindow and pixelbounds are not read (the whole image is rendered)");
-      p.find("cropwindow");
-      p.find("pixelbounds");
+      crop(p);
       if (p.has("filename"))
         warn("filename", film_->file, film_->place,
              "Film \"filename\": strata writes where -o says (ignored)");
@@ -1502,10 +1537,14 @@ class PbrtImporter {
       }
       warnUnused("Camera \"perspective\"", p);
     }
-    // fov spans the shorter image axis (pbrt-v4's PerspectiveCamera); strata's is vertical.
+    // fov spans the shorter axis of the whole film (pbrt-v4's PerspectiveCamera); strata's is
+    // vertical.
     const double halfTan = std::tan(0.5 * fov * kPi / 180);
-    c.fovYDegrees =
-        s.width < s.height ? float(2 * std::atan(halfTan * s.height / s.width) * 180 / kPi) : fov;
+    const int fullWidth = c.crop ? c.crop->fullWidth : s.width;
+    const int fullHeight = c.crop ? c.crop->fullHeight : s.height;
+    c.fovYDegrees = fullWidth < fullHeight
+                        ? float(2 * std::atan(halfTan * fullHeight / fullWidth) * 180 / kPi)
+                        : fov;
     if (!(c.fovYDegrees < 179.9f)) c.fovYDegrees = 179.9f;
     const std::string file = camera_ ? camera_->file : mainPath_;
     const std::string place = camera_ ? camera_->place : "Camera";
@@ -1543,7 +1582,7 @@ class PbrtImporter {
   std::map<std::string, std::vector<ShapeRecord>> objects_;
   std::optional<std::string> currentObject_;
   std::map<std::string, PlyMesh> plyCache_;
-  std::map<std::tuple<int, float, float, float>, uint32_t> emissive_;
+  std::map<std::tuple<int, float, float, float, bool>, uint32_t> emissive_;
   int defaultMaterial_ = -1;
   int64_t texels_ = 0;
   std::set<std::string> warned_;

@@ -13,6 +13,7 @@
 
 #include "strata/core/error.h"
 #include "strata/lab/statistics.h"
+#include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
 #include "strata/scene/pbrt_tokenizer.h"
 #include "strata/scene/pbrt_transform.h"
@@ -295,6 +296,117 @@ TEST(Ply, AsciiBinaryAndGzipGiveTheSameMesh) {
   EXPECT_EQ(error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"),
             "m.ply: header line 5: the header ends before end_header");
   EXPECT_EQ(error(gzip(ascii).substr(0, 20)), "m.ply: truncated gzip data");
+}
+
+// Film "cropwindow" [x0 x1 y0 y1] takes pixels [⌈x0·W⌉, ⌈x1·W⌉) × [⌈y0·H⌉, ⌈y1·H⌉) (pbrt-v4's
+// RGBFilm::Create): on a 40 × 30 film, [0.1 0.55 0.7 0.2] is x [4, 22), y [6, 21) — the y pair
+// given in reverse order. The image is that size, and its camera ray for pixel (x, y) is, bit for
+// bit, the whole film's ray for (x + 4, y + 6). "pixelbounds" names the pixels, clipped to the
+// film; a window without pixels is refused.
+TEST(PbrtScene, CropWindowRendersItsPartOfTheWholeFilm) {
+  const std::string camera =
+      "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"perspective\" \"float fov\" 40\n"
+      "Film \"rgb\" \"integer xresolution\" 40 \"integer yresolution\" 30 ";
+  const Scene whole = load(camera + "\nWorldBegin\n" + kTriangle);
+  const Scene cropped =
+      load(camera + "\"float cropwindow\" [0.1 0.55 0.7 0.2]\nWorldBegin\n" + kTriangle);
+  EXPECT_EQ(cropped.settings.width, 18);
+  EXPECT_EQ(cropped.settings.height, 15);
+  ASSERT_TRUE(cropped.camera.crop);
+  EXPECT_EQ(cropped.camera.crop->fullWidth, 40);
+  EXPECT_EQ(cropped.camera.crop->fullHeight, 30);
+  EXPECT_EQ(cropped.camera.crop->x0, 4);
+  EXPECT_EQ(cropped.camera.crop->y0, 6);
+  EXPECT_EQ(cropped.camera.fovYDegrees, whole.camera.fovYDegrees);  // the whole film's axis
+  const Camera full(whole.camera, 40, 30), part(cropped.camera, 18, 15);
+  for (Point2i p : {Point2i{0, 0}, Point2i{17, 14}, Point2i{5, 9}}) {
+    const CameraSample sample{{0.25f, 0.75f}, {0.5f, 0.5f}, 0};
+    const Ray a = part.generateRay(p, sample), b = full.generateRay({p.x + 4, p.y + 6}, sample);
+    EXPECT_EQ(a.direction, b.direction) << p.x << " " << p.y;
+    EXPECT_EQ(a.origin, b.origin);
+  }
+  const Scene bounds =
+      load(camera + "\"integer pixelbounds\" [30 50 -2 3]\nWorldBegin\n" + kTriangle);
+  EXPECT_EQ(bounds.settings.width, 10);
+  EXPECT_EQ(bounds.settings.height, 3);
+  EXPECT_EQ(bounds.camera.crop->x0, 30);
+  EXPECT_EQ(bounds.camera.crop->y0, 0);
+  EXPECT_FALSE(whole.camera.crop);
+  EXPECT_EQ(loadError(camera + "\"float cropwindow\" [0.5 0.5 0 1]\nWorldBegin\n" + kTriangle),
+            "s.pbrt: line 3, column 62: \"float cropwindow\": the window holds no pixel of the "
+            "film");
+}
+
+// A twosided area light emits from its back face too. A floor point (albedo ρ) below a square
+// light of side 2a at height h that faces away from it (its front face up) receives
+// E = π L F, F the point-to-parallel-square form factor, 4 × the corner rectangle's
+// F(X, Y) = (X/√(1+X²) atan(Y/√(1+X²)) + Y/√(1+Y²) atan(X/√(1+Y²))) / 2π with X = Y = a/h
+// (Howell's catalogue, C-11): the floor's radiance is ρ L F. A 1-pixel camera between them sees
+// only that point; its mean under mis is z-tested against ρ L F with the film's own variance
+// (α = 0.01), and the same light one-sided (pbrt's default) must fail — it leaves the floor dark.
+TEST(PbrtScene, TwoSidedAreaLightsEmitFromTheirBackFaceAsTheFormFactorSays) {
+  auto scene = [](bool twoSided) {
+    return load(std::string("LookAt 0 0.25 0  0 0 0  0 0 1\n"
+                            "Camera \"perspective\" \"float fov\" 0.001\n"
+                            "Film \"rgb\" \"integer xresolution\" 1 \"integer yresolution\" 1\n"
+                            "Integrator \"path\" \"integer maxdepth\" 2\nWorldBegin\n"
+                            "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+                            "Shape \"trianglemesh\" \"point3 P\" [-10 0 -10  -10 0 10  10 0 10  "
+                            "10 0 -10] \"integer indices\" [0 1 2 0 2 3]\n"
+                            "AttributeBegin\nMaterial \"diffuse\" \"rgb reflectance\" [0 0 0]\n"
+                            "AreaLightSource \"diffuse\" \"rgb L\" [2 2 2] \"bool twosided\" ") +
+                (twoSided ? "true" : "false") +
+                "\nShape \"trianglemesh\" \"point3 P\" [-0.5 0.5 -0.5  -0.5 0.5 0.5  0.5 0.5 0.5  "
+                "0.5 0.5 -0.5] \"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n");
+  };
+  const double X = 0.5 / 0.5, s = std::sqrt(1 + X * X);
+  const double F = 4 * (2 * X / s * std::atan(X / s)) / (2 * M_PI);
+  const double expected = 0.5 * 2 * F;
+  const double threshold = zThreshold(0.01);
+  for (bool twoSided : {true, false}) {
+    const Scene sc = scene(twoSided);
+    const auto r = test::renderScene(sc, test::presetSettings(sc, "mis"), 4096);
+    const test::Estimate e = test::imageMean(r.film, 0);
+    const double z = (e.mean - expected) / std::sqrt(e.variance);
+    if (twoSided)
+      EXPECT_LT(std::fabs(z), threshold) << e.mean << " vs " << expected;
+    else
+      EXPECT_GT(std::fabs(z), threshold) << "a one-sided light lit the floor behind it";
+  }
+}
+
+// pbrt-v4 makes one light per triangle of a mesh, each emitting `power` (scene.cpp, per Shape
+// object; DiffuseAreaLight::Create divides by that shape's area and by 2 when twosided): a quad
+// of two triangles of 0.5 m² each with power 6 has L = 6 / (π · 0.5) on both, halved twosided.
+TEST(PbrtScene, AreaLightPowerIsPerTriangleAsPbrtV4MakesIt) {
+  for (bool twoSided : {false, true}) {
+    const Scene s = load(std::string("AreaLightSource \"diffuse\" \"float power\" 6 "
+                                     "\"bool twosided\" ") +
+                         (twoSided ? "true" : "false") +
+                         "\nShape \"trianglemesh\" \"point3 P\" [0 0 0  1 0 0  1 1 0  0 1 0] "
+                         "\"integer indices\" [0 1 2 0 2 3]\n");
+    ASSERT_EQ(s.mesh.size(), 2u);
+    for (uint32_t t = 0; t < 2; ++t) {
+      const Material& m = s.materials[s.mesh.materialIds[t]];
+      expectNear(m.emission, Color(float(6 / (kPi * 0.5 * (twoSided ? 2 : 1)))), 1e-4f);
+      EXPECT_EQ(m.emissionTwoSided, twoSided);
+    }
+  }
+}
+
+// pbrt-v4's spot: "coneangle" is the outer cone, "conedeltaangle" the width of its smoothstep
+// falloff (SpotLight::Create), and `power` divides by 2π((1 − cos start) + (cos start − cos end)/2).
+TEST(PbrtScene, SpotReadsConeDeltaAngleAndFallsOffBySmoothstep) {
+  const Scene s = load(
+      "LightSource \"spot\" \"float coneangle\" 40 \"float conedeltaangle\" 15 "
+      "\"float power\" 10\n" + kTriangle);
+  const PunctualEmitter& e = std::get<SpotLightDesc>(s.lights.at(0)).emitter;
+  EXPECT_EQ(e.falloff, PunctualEmitter::Falloff::Smoothstep);
+  EXPECT_NEAR(e.outerConeRadians, 40 * kPi / 180, 1e-6);
+  EXPECT_NEAR(e.innerConeRadians, 25 * kPi / 180, 1e-6);
+  const double cs = std::cos(25 * M_PI / 180), ce = std::cos(40 * M_PI / 180);
+  expectNear(e.intensity, Color(float(10 / (2 * M_PI * ((1 - cs) + (cs - ce) / 2)))), 1e-5f);
+  for (const std::string& w : s.warnings) EXPECT_EQ(w.find("conedelta"), std::string::npos) << w;
 }
 
 // The scene from .pbrt and from JSON under `mis` (independent samples, other seeds), in 4 × 4

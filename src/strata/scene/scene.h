@@ -46,6 +46,13 @@ struct CameraDesc {
   // camera space is left-handed, and a file that does not flip it (pbrt-v4's `Scale -1 1 1`
   // idiom) renders mirrored in pbrt (scene/pbrt_scene.h); scene files cannot set it.
   bool mirrored = false;
+  // A window of a larger film (pbrt-v4's Film "cropwindow"): the image's pixel (x, y) is pixel
+  // (x0 + x, y0 + y) of a film of fullWidth × fullHeight, whose aspect the field of view spans;
+  // none: the image is the whole film. Scene files cannot set it (scene/pbrt_scene.h).
+  struct Crop {
+    int fullWidth = 1, fullHeight = 1, x0 = 0, y0 = 0;
+  };
+  std::optional<Crop> crop = std::nullopt;
 };
 
 // Storage for vectors whose blocks are each followed by kPadding readable (zeroed) bytes: Embree
