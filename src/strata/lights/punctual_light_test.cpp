@@ -164,7 +164,10 @@ TEST(PunctualLight, PbrtsSpotFallsOffBySmoothstepBetweenItsCones) {
 TEST(PunctualLight, ASpotsFalloffIsReadAndAnUnknownOneRefused) {
   const std::string dir = test::makeTempDir();
   auto scene = [&](const std::string& falloff) {
-    test::writeFile(dir + "/s.json", R"({"lights": [{"type": "spot", "position": [0,1,0],
+    test::writeFile(dir + "/s.json", R"({
+      "camera": {"type": "perspective", "position": [0,1,0], "look_at": [0,0,0], "up": [0,0,1], "fov_y": 1},
+      "film": {"width": 1, "height": 1}, "render": {"spp": 1, "max_depth": 1},
+      "lights": [{"type": "spot", "position": [0,1,0],
       "direction": [0,-1,0], "intensity": [1,1,1], "falloff": ")" + falloff + R"("}]})");
     return loadSceneByPathOrName(dir + "/s.json");
   };

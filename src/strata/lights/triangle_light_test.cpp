@@ -41,6 +41,7 @@ const Vec3 kNear = toWorld(0.13, -0.2, -0.27);  // 0.2 = 0.1 × size in front of
 const Vec3 kFar = toWorld(0.2, -6.0, 0.2);      // 3 × size away: Ω ≈ 0.054 sr
 const Vec3 kGrazing = toWorld(3.0, -0.3, 0.1);  // off to the side, cos θ_light ≈ 0.1: Ω ≈ 0.023 sr
 const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
+const Vec3 kNearBehind = toWorld(0.13, 0.2, -0.27);  // kNear mirrored through the light's plane
 
 // The precondition of the triangle χ² cases (see toWorld): from each shading point, the great
 // circle through every edge stays well away from the bin grid's poles, i.e. the edge's plane
@@ -48,7 +49,7 @@ const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
 TEST(LightChi2, GeometryKeepsEdgesAwayFromThePoles) {
   const LightDesc l = bigTriangle();
   const Vec3 corners[3] = {l.p0, l.p1, l.p2};
-  for (const Vec3& ref : {kNear, kFar, kGrazing, kBehind})
+  for (const Vec3& ref : {kNear, kFar, kGrazing, kNearBehind})
     for (int i = 0; i < 3; ++i) {
       const Vec3 n = normalize(cross(corners[i] - ref, corners[(i + 1) % 3] - ref));
       EXPECT_GE(std::fabs(n.z), 0.4f) << "edge " << i;
@@ -315,13 +316,13 @@ LightDesc twoSidedTriangle() {
 }
 TEST(LightChi2, TwoSidedTriangleIsSampledFromBehind) {
   const LightDesc l = twoSidedTriangle();
-  expectChi2Passes("two-sided area behind", l, kBehind, TriangleSampling::Area,
+  expectChi2Passes("two-sided area behind", l, kNearBehind, TriangleSampling::Area,
                    kChi2.caseAlpha("two-sided area behind"), coarseBins());
-  expectChi2Passes("two-sided spherical behind", l, kBehind, TriangleSampling::Spherical,
+  expectChi2Passes("two-sided spherical behind", l, kNearBehind, TriangleSampling::Spherical,
                    kChi2.caseAlpha("two-sided spherical behind"), coarseBins());
   expectMeanInversePdfIsTheSolidAngle(
-      {{"two-sided area behind", l, kBehind, TriangleSampling::Area},
-       {"two-sided spherical behind", l, kBehind, TriangleSampling::Spherical}},
+      {{"two-sided area behind", l, kNearBehind, TriangleSampling::Area},
+       {"two-sided spherical behind", l, kNearBehind, TriangleSampling::Spherical}},
       kAlpha);
   const std::unique_ptr<Light> two = makeLight(l, TriangleSampling::Area);
   const std::unique_ptr<Light> one = makeLight(bigTriangle(), TriangleSampling::Area);

@@ -139,9 +139,11 @@ class JsonParameterReader : public ParameterReader {
     const JsonNode value = node_.at(std::string(field));
     const std::string& chosen = value.string();
     std::string list;
+    size_t index = 0;
     for (std::string_view o : options) {
-      if (chosen == o) return size_t(&o - options.begin());
+      if (chosen == o) return index;
       list += (list.empty() ? "\"" : ", \"") + std::string(o) + "\"";
+      ++index;
     }
     value.fail("must be one of " + list);
   }

@@ -1081,6 +1081,23 @@ class PbrtImporter {
                 "refused)");
   }
 
+  // pbrt-v4's ImageInfiniteLight::Create with "illuminance": the map's illuminance on a surface
+  // facing the light's +z, Σ Y(texel) cos θ · 2π/N over its upper half's texels (N texels in all) — pbrt-v4's
+  // factor 2π/N is half of an equal-area texel's 4π/N sr, so its maps come out twice as bright as
+  // the illuminance asked for, and strata's the same. For a texel centre (u, v) ∈ [−1, 1]² of the
+  // equal-area square, cos θ = 1 − (|u| + |v|)² where |u| + |v| < 1 (EqualAreaSquareToSphere).
+  static double upperIlluminance(const TextureImage& map) {
+    double sum = 0;
+    const int n = map.width;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const double u = 2 * (x + 0.5) / n - 1, v = 2 * (y + 0.5) / n - 1;
+        const double r = std::fabs(u) + std::fabs(v);
+        if (r < 1) sum += luminance(map.texels[size_t(y) * size_t(n) + size_t(x)].rgb) * (1 - r * r);
+      }
+    return sum * 2 * kPi / (double(n) * n);
+  }
+
   // An infinite light's image map (scene/pbrt_sky.h), its scale baked into the texels.
   void imageSky(const PbrtToken& t, const PbrtParams& p, float scale) {
     const std::string path = resolveRelative(mainPath_, *p.string("filename"));
@@ -1097,10 +1114,12 @@ class PbrtImporter {
       warn("latlong", tokenFile_, directivePlace_,
            "LightSource \"infinite\": a map that is not square is read as pbrt-v3's lat-long "
            "map (pbrt-v4's are square equal-area maps)");
-    if (p.has("illuminance"))
+    const double illuminance = p.number("illuminance", -1, -1, kMaxSceneValue);
+    if (illuminance > 0 && source.width != source.height)
       warn("illuminance-map", tokenFile_, directivePlace_,
-           "LightSource \"infinite\": \"illuminance\" of an image map is not read (ignored)");
-    p.find("illuminance");
+           "LightSource \"infinite\": \"illuminance\" of a lat-long map is not read (ignored)");
+    else if (const double k = upperIlluminance(source); illuminance > 0 && k > 0)
+      scale *= float(illuminance / k);
     if (p.has("L"))
       warn("L-map", tokenFile_, directivePlace_,
            "LightSource \"infinite\": \"L\" beside a map is not read (pbrt-v4 refuses both)");

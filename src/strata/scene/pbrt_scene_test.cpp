@@ -12,6 +12,7 @@
 #include <map>
 
 #include "strata/core/error.h"
+#include "strata/image/image.h"
 #include "strata/lab/statistics.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
@@ -407,6 +408,42 @@ TEST(PbrtScene, SpotReadsConeDeltaAngleAndFallsOffBySmoothstep) {
   const double cs = std::cos(25 * M_PI / 180), ce = std::cos(40 * M_PI / 180);
   expectNear(e.intensity, Color(float(10 / (2 * M_PI * ((1 - cs) + (cs - ce) / 2)))), 1e-5f);
   for (const std::string& w : s.warnings) EXPECT_EQ(w.find("conedelta"), std::string::npos) << w;
+}
+
+// "illuminance" E of an equal-area map scales it as pbrt-v4's ImageInfiniteLight::Create does:
+// by E / k, k = Σ Y cos θ · 2π/N over the upper half's texels. For a uniform map of Y = c the
+// sum of cos θ = 1 − (|u| + |v|)² is N²/4 in the limit (∫ over the diamond |u| + |v| < 1 of
+// 1 − r² is 1 in [−1, 1]², each texel 4/N² of it), so k → c π/2 and the sky's radiance → 2E/π
+// — twice the E/π a uniform sky of illuminance E has, pbrt-v4's factor kept. At N = 64 the
+// texel sum is 1 − 4/N² = 1023/1024 of the limit (summed in double beside this test: the
+// texels on the diamond's edge fall out), so the radiance is 2E/π · 1024/1023 to float rounding.
+// A lat-long map's illuminance warns and leaves the map as it is.
+TEST(PbrtScene, InfiniteMapIlluminanceScalesItAsPbrtV4Does) {
+  const std::string dir = test::makeTempDir();
+  auto write = [&](const std::string& name, int w, int h) {
+    Image map;
+    map.width = w;
+    map.height = h;
+    map.rgb.assign(size_t(3 * w * h), 0.3f);
+    writeExr(map, dir + "/" + name);
+  };
+  write("square.exr", 64, 64);
+  write("latlong.exr", 64, 32);
+  auto sky = [&](const std::string& map) {
+    test::writeFile(dir + "/s.pbrt", "LightSource \"infinite\" \"string filename\" \"" + map +
+                                         "\" \"float illuminance\" 5\n" + kTriangle);
+    return loadScene(DiskFileSource(), dir + "/s.pbrt");
+  };
+  const Scene square = sky("square.exr");
+  const EnvironmentDesc& env = std::get<EnvironmentDesc>(square.lights.at(0));
+  ASSERT_TRUE(env.map);
+  EXPECT_NEAR(env.map->texel(10, 10).rgb.y, 2 * 5 / kPi * 1024 / 1023, 1e-5);
+  const Scene latlong = sky("latlong.exr");
+  EXPECT_NEAR(std::get<EnvironmentDesc>(latlong.lights.at(0)).map->texel(10, 10).rgb.y, 0.3f,
+              1e-6);
+  bool warned = false;
+  for (const std::string& w : latlong.warnings) warned |= w.find("illuminance") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 // The scene from .pbrt and from JSON under `mis` (independent samples, other seeds), in 4 × 4
