@@ -24,8 +24,8 @@
 //
 // Power (what the light array and BVH weigh it by): 4π·I for a point, the integral of the spot's
 // attenuation over the sphere for a spot (smoothstep: 2π((1 − cos inner) + (cos inner − cos
-// outer)/2) exactly, as ∫₀¹ t²(3 − 2t) dt = 1/2 — pbrt-v4's SpotLight::Phi), and π·R²·E for a directional light over a scene of
-// bounding radius R (pbrt-v4's DistantLight::Phi).
+// outer)/2) exactly, as ∫₀¹ t²(3 − 2t) dt = 1/2 — pbrt-v4's SpotLight::Phi), and π·R²·E for a
+// directional light over a scene of bounding radius R (pbrt-v4's DistantLight::Phi).
 #pragma once
 
 #include <array>
@@ -67,8 +67,7 @@ struct PointLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Point> {
 struct SpotLightDesc : PunctualLightDesc<PunctualEmitter::Kind::Spot> {
   static constexpr std::string_view kName = "spot";
   static constexpr std::array<const char*, 6> kFields = {
-      "position",           "direction",          "intensity",
-      "outer_cone_degrees", "inner_cone_degrees", "falloff"};
+      "position", "direction", "intensity", "outer_cone_degrees", "inner_cone_degrees", "falloff"};
   static SpotLightDesc read(const ParameterReader& r);
 };
 

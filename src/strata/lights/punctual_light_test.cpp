@@ -146,8 +146,8 @@ TEST(PunctualLight, PbrtsSpotFallsOffBySmoothstepBetweenItsCones) {
   const PunctualLight pbrt(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, F::Smoothstep), 1.0f);
   const PunctualLight gltf(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, F::Gltf), 1.0f);
   const double ci = std::cos(double(inner)), co = std::cos(double(outer));
-  for (auto [t, smooth, squared] : {std::tuple{0.25, 5.0 / 32, 1.0 / 16}, {0.5, 0.5, 0.25},
-                                    {0.75, 27.0 / 32, 9.0 / 16}}) {
+  for (auto [t, smooth, squared] :
+       {std::tuple{0.25, 5.0 / 32, 1.0 / 16}, {0.5, 0.5, 0.25}, {0.75, 27.0 / 32, 9.0 / 16}}) {
     const float cosTheta = float(co + t * (ci - co));
     EXPECT_NEAR(pbrt.attenuation(cosTheta), smooth, 1e-5) << t;
     EXPECT_NEAR(gltf.attenuation(cosTheta), squared, 1e-5) << t;
@@ -168,7 +168,8 @@ TEST(PunctualLight, ASpotsFalloffIsReadAndAnUnknownOneRefused) {
       "camera": {"type": "perspective", "position": [0,1,0], "look_at": [0,0,0], "up": [0,0,1], "fov_y": 1},
       "film": {"width": 1, "height": 1}, "render": {"spp": 1, "max_depth": 1},
       "lights": [{"type": "spot", "position": [0,1,0],
-      "direction": [0,-1,0], "intensity": [1,1,1], "falloff": ")" + falloff + R"("}]})");
+      "direction": [0,-1,0], "intensity": [1,1,1], "falloff": ")" +
+                                         falloff + R"("}]})");
     return loadSceneByPathOrName(dir + "/s.json");
   };
   EXPECT_EQ(std::get<SpotLightDesc>(scene("smoothstep").lights[0]).emitter.falloff,
@@ -189,9 +190,12 @@ TEST(PunctualLight, ASpotsFalloffIsReadAndAnUnknownOneRefused) {
 // Smoothstep's t'' = 6/width² bounds its error the same way.
 TEST(PunctualLight, SpotPowerIsTheIntegralOfItsAttenuation) {
   using F = PunctualEmitter::Falloff;
-  for (auto [inner, outer, falloff] :
-       {std::tuple{0.0f, 0.5f, F::Gltf}, {0.3f, 0.31f, F::Gltf}, {0.7f, 1.5f, F::Gltf},
-        {0.0f, 0.5f, F::Smoothstep}, {0.3f, 0.31f, F::Smoothstep}, {0.7f, 1.5f, F::Smoothstep}}) {
+  for (auto [inner, outer, falloff] : {std::tuple{0.0f, 0.5f, F::Gltf},
+                                       {0.3f, 0.31f, F::Gltf},
+                                       {0.7f, 1.5f, F::Gltf},
+                                       {0.0f, 0.5f, F::Smoothstep},
+                                       {0.3f, 0.31f, F::Smoothstep},
+                                       {0.7f, 1.5f, F::Smoothstep}}) {
     const PunctualLight s(spot({0, 0, 0}, {0, 0, -1}, 1.0f, inner, outer, falloff), 1.0f);
     const int n = 200'000;
     const double lo = std::cos(double(outer)), h = (1 - lo) / n;

@@ -40,7 +40,7 @@ const Chi2Budget kChi2(kAlpha, {"triangle area near", "triangle area far", "tria
 const Vec3 kNear = toWorld(0.13, -0.2, -0.27);  // 0.2 = 0.1 × size in front of it: Ω ≈ 4.6 sr
 const Vec3 kFar = toWorld(0.2, -6.0, 0.2);      // 3 × size away: Ω ≈ 0.054 sr
 const Vec3 kGrazing = toWorld(3.0, -0.3, 0.1);  // off to the side, cos θ_light ≈ 0.1: Ω ≈ 0.023 sr
-const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);  // the non-emitting side
+const Vec3 kBehind = toWorld(0.1, 0.5, 0.2);         // the non-emitting side
 const Vec3 kNearBehind = toWorld(0.13, 0.2, -0.27);  // kNear mirrored through the light's plane
 
 // The precondition of the triangle χ² cases (see toWorld): from each shading point, the great

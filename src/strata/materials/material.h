@@ -82,7 +82,7 @@ struct MaterialTextures {
 struct Material {
   std::string name;
   MaterialKind kind = DiffuseMaterial{};
-  Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
+  Color emission{0.0f};           // emitted radiance, W·sr⁻¹·m⁻² per channel
   bool emissionTwoSided = false;  // triangles emit it from both faces (spheres: the outside only)
   MaterialTextures textures;
   // The absorption coefficient σ_a (per unit length, per channel) of the medium behind the

@@ -944,7 +944,8 @@ class PbrtImporter {
         m.kind = DielectricMaterial{1.0f};
       } else {
         const float alpha = alphaOf(p, "", 0);
-        if (alpha > 1) approximate("GGX α above 1 clamped to 1 (strata's rough dielectric's range)");
+        if (alpha > 1)
+          approximate("GGX α above 1 clamped to 1 (strata's rough dielectric's range)");
         // Below kMinGgxAlpha (and at η = 1, where refraction is a delta) the surface is smooth.
         if (alpha >= kMinGgxAlpha && e != 1)
           m.kind = RoughDielectricMaterial{std::min(alpha, 1.0f), e, Color(1.0f)};
@@ -1082,10 +1083,11 @@ class PbrtImporter {
   }
 
   // pbrt-v4's ImageInfiniteLight::Create with "illuminance": the map's illuminance on a surface
-  // facing the light's +z, Σ Y(texel) cos θ · 2π/N over its upper half's texels (N texels in all) — pbrt-v4's
-  // factor 2π/N is half of an equal-area texel's 4π/N sr, so its maps come out twice as bright as
-  // the illuminance asked for, and strata's the same. For a texel centre (u, v) ∈ [−1, 1]² of the
-  // equal-area square, cos θ = 1 − (|u| + |v|)² where |u| + |v| < 1 (EqualAreaSquareToSphere).
+  // facing the light's +z, Σ Y(texel) cos θ · 2π/N over its upper half's texels (N texels in all) —
+  // pbrt-v4's factor 2π/N is half of an equal-area texel's 4π/N sr, so its maps come out twice as
+  // bright as the illuminance asked for, and strata's the same. For a texel centre (u, v) ∈ [−1,
+  // 1]² of the equal-area square, cos θ = 1 − (|u| + |v|)² where |u| + |v| < 1
+  // (EqualAreaSquareToSphere).
   static double upperIlluminance(const TextureImage& map) {
     double sum = 0;
     const int n = map.width;
@@ -1093,7 +1095,8 @@ class PbrtImporter {
       for (int x = 0; x < n; ++x) {
         const double u = 2 * (x + 0.5) / n - 1, v = 2 * (y + 0.5) / n - 1;
         const double r = std::fabs(u) + std::fabs(v);
-        if (r < 1) sum += luminance(map.texels[size_t(y) * size_t(n) + size_t(x)].rgb) * (1 - r * r);
+        if (r < 1)
+          sum += luminance(map.texels[size_t(y) * size_t(n) + size_t(x)].rgb) * (1 - r * r);
       }
     return sum * 2 * kPi / (double(n) * n);
   }
@@ -1389,8 +1392,8 @@ class PbrtImporter {
         const Vec3 a = mesh.positions[base + t[0]], b = mesh.positions[base + t[1]],
                    c = mesh.positions[base + t[2]];
         const double area = 0.5 * double(length(cross(b - a, c - a)));
-        material = materialFor(r.state, emissionOf(r.state, std::isfinite(area) ? area : 0),
-                               twoSided);
+        material =
+            materialFor(r.state, emissionOf(r.state, std::isfinite(area) ? area : 0), twoSided);
       }
       const std::array<int, 3> order = swap ? std::array{0, 2, 1} : std::array{0, 1, 2};
       TriangleMesh::CornerAttributes attributes;

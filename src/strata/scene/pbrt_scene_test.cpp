@@ -396,11 +396,13 @@ TEST(PbrtScene, AreaLightPowerIsPerTriangleAsPbrtV4MakesIt) {
 }
 
 // pbrt-v4's spot: "coneangle" is the outer cone, "conedeltaangle" the width of its smoothstep
-// falloff (SpotLight::Create), and `power` divides by 2π((1 − cos start) + (cos start − cos end)/2).
+// falloff (SpotLight::Create), and `power` divides by 2π((1 − cos start) + (cos start − cos
+// end)/2).
 TEST(PbrtScene, SpotReadsConeDeltaAngleAndFallsOffBySmoothstep) {
   const Scene s = load(
       "LightSource \"spot\" \"float coneangle\" 40 \"float conedeltaangle\" 15 "
-      "\"float power\" 10\n" + kTriangle);
+      "\"float power\" 10\n" +
+      kTriangle);
   const PunctualEmitter& e = std::get<SpotLightDesc>(s.lights.at(0)).emitter;
   EXPECT_EQ(e.falloff, PunctualEmitter::Falloff::Smoothstep);
   EXPECT_NEAR(e.outerConeRadians, 40 * kPi / 180, 1e-6);
@@ -439,10 +441,10 @@ TEST(PbrtScene, InfiniteMapIlluminanceScalesItAsPbrtV4Does) {
   ASSERT_TRUE(env.map);
   EXPECT_NEAR(env.map->texel(10, 10).rgb.y, 2 * 5 / kPi * 1024 / 1023, 1e-5);
   const Scene latlong = sky("latlong.exr");
-  EXPECT_NEAR(std::get<EnvironmentDesc>(latlong.lights.at(0)).map->texel(10, 10).rgb.y, 0.3f,
-              1e-6);
+  EXPECT_NEAR(std::get<EnvironmentDesc>(latlong.lights.at(0)).map->texel(10, 10).rgb.y, 0.3f, 1e-6);
   bool warned = false;
-  for (const std::string& w : latlong.warnings) warned |= w.find("illuminance") != std::string::npos;
+  for (const std::string& w : latlong.warnings)
+    warned |= w.find("illuminance") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 
