@@ -9,6 +9,7 @@ pbrt-v4 is not a project dependency: give the path of a pbrt binary built elsewh
 diffuse control scene measures what that alone costs.
 
 Usage: bench/pbrt-compare.py PBRT [--spp N] [--out DIR] [--build DIR] [--only NAME ...]
+                              [--montage FILE.png]
 Run with Debian's /usr/bin/python3 (numpy), from the repository or anywhere."""
 import argparse
 import os
@@ -74,6 +75,10 @@ def main():
     a.add_argument("--build", default=os.path.join(ROOT, "build"), help="strata's build dir")
     a.add_argument("--threads", type=int, default=2, help="threads for both (2)")
     a.add_argument("--only", nargs="*", help="scene names to run (default: all)")
+    a.add_argument("--reuse", action="store_true",
+                   help="take the images already in --out instead of rendering (no times)")
+    a.add_argument("--montage", help="also write the 160 x 120 scenes as a PNG grid: for each "
+                   "scene pbrt-v4's image above strata's")
     args = a.parse_args()
     sys.path.insert(0, os.path.join(args.build, "python"))
     import strata
@@ -81,6 +86,7 @@ def main():
     strata_bin = os.path.join(args.build, "strata")
     print(f"{args.spp} spp, {args.threads} threads, load average "
           f"{os.getloadavg()[0]:.1f} at the start\n")
+    montage = []
     print("| scene | strata / pbrt-v4 mean (Y; R G B) | central third (Y) | "
           "pbrt-v4 s | strata s | strata's warnings |")
     print("|---|---|---|---|---|---|")
@@ -89,19 +95,36 @@ def main():
             continue
         path = path or os.path.join(scenes, name + ".pbrt")
         ref, test = (os.path.join(args.out, f"{name}-{who}.exr") for who in ("pbrt", "strata"))
-        t_pbrt, _ = run([args.pbrt, "--nthreads", str(args.threads), "--spp", str(args.spp),
-                         "--outfile", ref, "--quiet", path])
-        t_strata, _ = run([strata_bin, "render", path, "--spp", str(args.spp), "--threads",
-                           str(args.threads), "-q", "-o", test])
+        if args.reuse and os.path.exists(ref) and os.path.exists(test):
+            t_pbrt = t_strata = float("nan")
+        else:
+            t_pbrt, _ = run([args.pbrt, "--nthreads", str(args.threads), "--spp", str(args.spp),
+                             "--outfile", ref, "--quiet", path])
+            t_strata, _ = run([strata_bin, "render", path, "--spp", str(args.spp), "--threads",
+                               str(args.threads), "-q", "-o", test])
         warnings = len(strata.load(path).warnings)
         images = [strata.read_exr(f) for f in (test, ref)]
         for img, f in zip(images, (test, ref)):
             img.save(f[:-4] + ".png")
+        sizes = [(i.width, i.height) for i in images]
+        if sizes[0] != sizes[1]:
+            sys.exit(f"{name}: strata's image is {sizes[0]}, pbrt-v4's {sizes[1]}")
         (s_all, s_mid), (p_all, p_mid) = (means(i.rgb) for i in images)
+        if sizes[0] == (160, 120):
+            montage.append([images[1].rgb, images[0].rgb])
         y = lambda m: sum(c * l for c, l in zip(m, LUMINANCE))
         ratio = " ".join(f"{s / p:.3f}" if p > 0 else "–" for s, p in zip(s_all, p_all))
         print(f"| {name} | {y(s_all) / y(p_all):.3f}; {ratio} | {y(s_mid) / y(p_mid):.3f} | "
               f"{t_pbrt:.1f} | {t_strata:.1f} | {warnings} |", flush=True)
+    if args.montage and montage:
+        import numpy as np
+        columns = 7
+        blank = np.zeros_like(montage[0][0])
+        while len(montage) % columns:
+            montage.append([blank, blank])
+        rows = [np.concatenate([np.concatenate(pair, axis=0) for pair in montage[i:i + columns]],
+                               axis=1) for i in range(0, len(montage), columns)]
+        strata.Image(np.ascontiguousarray(np.concatenate(rows, axis=0))).save(args.montage)
 
 
 if __name__ == "__main__":
