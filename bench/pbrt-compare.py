@@ -77,8 +77,8 @@ def main():
     a.add_argument("--only", nargs="*", help="scene names to run (default: all)")
     a.add_argument("--reuse", action="store_true",
                    help="take the images already in --out instead of rendering (no times)")
-    a.add_argument("--montage", help="also write the 160 x 120 scenes as a PNG grid: for each "
-                   "scene pbrt-v4's image above strata's")
+    a.add_argument("--montage", help="also write the 160 x 120 scenes as a PNG grid at half "
+                   "size: for each scene pbrt-v4's image above strata's")
     args = a.parse_args()
     sys.path.insert(0, os.path.join(args.build, "python"))
     import strata
@@ -124,7 +124,10 @@ def main():
             montage.append([blank, blank])
         rows = [np.concatenate([np.concatenate(pair, axis=0) for pair in montage[i:i + columns]],
                                axis=1) for i in range(0, len(montage), columns)]
-        strata.Image(np.ascontiguousarray(np.concatenate(rows, axis=0))).save(args.montage)
+        grid = np.concatenate(rows, axis=0)
+        h, w = grid.shape[0] // 2, grid.shape[1] // 2  # half size: 2 x 2 means, a quarter of the bytes
+        grid = grid[:2 * h, :2 * w].reshape(h, 2, w, 2, 3).mean(axis=(1, 3))
+        strata.Image(np.ascontiguousarray(grid, dtype=np.float32)).save(args.montage)
 
 
 if __name__ == "__main__":
