@@ -1166,8 +1166,8 @@ class PbrtImporter {
     const AreaLight& a = *s.areaLight;
     Color L = a.L * a.scale;
     // pbrt-v4's DiffuseAreaLight::Create: power Φ sets L to Φ / (π · area · sides), area that of
-    // one pbrt Shape object: a whole sphere, but each triangle of a mesh (pbrt-v4's scene.cpp
-    // makes one light per triangle), so a mesh of n triangles emits n·Φ.
+    // one pbrt Shape object: a whole sphere, but each triangle or bilinear patch of a mesh
+    // (pbrt-v4's scene.cpp makes one light per triangle or patch), so a mesh of n emits n·Φ.
     if (a.power > 0 && area > 0) L = L * float(a.power / (kPi * area * (a.twoSided ? 2 : 1)));
     return bounded(L);
   }
@@ -1389,9 +1389,16 @@ class PbrtImporter {
         swap = dot(cross(b - a, c - a), n) < 0;
       }
       if (perTriangle) {
-        const Vec3 a = mesh.positions[base + t[0]], b = mesh.positions[base + t[1]],
-                   c = mesh.positions[base + t[2]];
-        const double area = 0.5 * double(length(cross(b - a, c - a)));
+        // pbrt-v4's shape object: the triangle, or the bilinear patch (a quad's two triangles).
+        const size_t i = size_t(&t - triangles.data()), first = local.triangles.size();
+        const size_t lo = i < first ? i : i - (i - first) % 2, hi = i < first ? i + 1 : lo + 2;
+        double area = 0;
+        for (size_t k = lo; k < hi; ++k) {
+          const auto& q = triangles[k];
+          area += 0.5 *
+                  double(length(cross(mesh.positions[base + q[1]] - mesh.positions[base + q[0]],
+                                      mesh.positions[base + q[2]] - mesh.positions[base + q[0]])));
+        }
         material =
             materialFor(r.state, emissionOf(r.state, std::isfinite(area) ? area : 0), twoSided);
       }

@@ -376,9 +376,10 @@ TEST(PbrtScene, TwoSidedAreaLightsEmitFromTheirBackFaceAsTheFormFactorSays) {
   }
 }
 
-// pbrt-v4 makes one light per triangle of a mesh, each emitting `power` (scene.cpp, per Shape
-// object; DiffuseAreaLight::Create divides by that shape's area and by 2 when twosided): a quad
-// of two triangles of 0.5 m² each with power 6 has L = 6 / (π · 0.5) on both, halved twosided.
+// pbrt-v4 makes one light per triangle (or bilinear patch) of a mesh, each emitting `power`
+// (scene.cpp, per Shape object; DiffuseAreaLight::Create divides by that shape's area and by 2
+// when twosided): a quad of two triangles of 0.5 m² each with power 6 has L = 6 / (π · 0.5) on
+// both, halved twosided.
 TEST(PbrtScene, AreaLightPowerIsPerTriangleAsPbrtV4MakesIt) {
   for (bool twoSided : {false, true}) {
     const Scene s = load(std::string("AreaLightSource \"diffuse\" \"float power\" 6 "
@@ -393,6 +394,14 @@ TEST(PbrtScene, AreaLightPowerIsPerTriangleAsPbrtV4MakesIt) {
       EXPECT_EQ(m.emissionTwoSided, twoSided);
     }
   }
+  // A bilinear patch is one pbrt shape: the same unit square as a patch of area 1 emits
+  // L = 6 / π from both of its triangles.
+  const Scene patch = load(
+      "AreaLightSource \"diffuse\" \"float power\" 6\n"
+      "Shape \"bilinearmesh\" \"point3 P\" [0 0 0  1 0 0  0 1 0  1 1 0]\n");
+  ASSERT_EQ(patch.mesh.size(), 2u);
+  for (uint32_t t = 0; t < 2; ++t)
+    expectNear(patch.materials[patch.mesh.materialIds[t]].emission, Color(float(6 / kPi)), 1e-4f);
 }
 
 // pbrt-v4's spot: "coneangle" is the outer cone, "conedeltaangle" the width of its smoothstep
