@@ -80,7 +80,8 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
 bool alphaTestKeeps(const Scene& scene, uint32_t tri, float b1, float b2) {
   const Material& m = scene.materials[scene.mesh.materialIds[tri]];
   if (m.textures.alphaCutoff < 0) return true;
-  return alphaKeeps(m, scene.textures, interpolateUv(scene.mesh.cornerUvs(tri), b1, b2));
+  return alphaKeeps(m, scene.textures,
+                    interpolateTexCoords(scene.mesh.cornerTexCoords(tri), b1, b2));
 }
 
 // Embree's filter callback for both queries: a candidate hit where the alpha mask cuts the surface

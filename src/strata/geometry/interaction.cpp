@@ -1,5 +1,6 @@
 #include "strata/geometry/interaction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -28,17 +29,20 @@ void sphereInteraction(const Sphere& sphere, const Ray& ray, float t, SurfaceInt
   s.ng = s.ns = radial;
   // u = φ / 2π around +z, v = θ / π from +z.
   const float phi = std::atan2(radial.y, radial.x);
-  s.uv = {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi),
-          std::acos(std::clamp(radial.z, -1.0f, 1.0f)) / kPi};
+  s.uv = TexCoords({(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi),
+                    std::acos(std::clamp(radial.z, -1.0f, 1.0f)) / kPi});
 }
 
 // The normal map turns ns within the tangent frame (T, B, ns) of glTF §3.7.2.1: T the mesh's
 // tangent (interpolated) or else ∂p/∂u, made orthogonal to ns; B = cross(ns, T) · w. Without
 // mesh tangents w makes B point towards −∂p/∂v: glTF's v runs down the image, and a normal
-// map's +y is up (glTF §3.9.3), as in the tangents Blender's exporter writes.
+// map's +y is up (glTF §3.9.3), as in the tangents Blender's exporter writes. ∂p/∂u is that of
+// the uv set the normal map reads (glTF §3.7.2.1: tangents are computed "with the texture
+// coordinates associated with the normal texture"); the file's TANGENT, when given, is taken as
+// the frame of whichever set the map reads.
 void applyNormalMap(const TriangleMesh& mesh, uint32_t tri, const std::array<Vec3, 3>& p,
-                    const float (&b)[3], const Vec3& mapped, SurfaceInteraction& s) {
-  const TriangleTangents uvTangents = triangleTangents(p, mesh.cornerUvs(tri));
+                    const float (&b)[3], const Vec3& mapped, int uvSet, SurfaceInteraction& s) {
+  const TriangleTangents uvTangents = triangleTangents(p, mesh.cornerUvs(tri, uvSet));
   Vec3 tangent = uvTangents.dpdu;
   float handedness = 1;
   if (mesh.hasTangents(tri)) {
@@ -58,6 +62,22 @@ void applyNormalMap(const TriangleMesh& mesh, uint32_t tri, const std::array<Vec
   const Vec3 n = normalize(tn * mapped.x + bn * mapped.y + s.ns * mapped.z);
   // A mapped normal below the geometric surface would break ns's invariant (ng's side): keep the
   // interpolated one there.
+  if (isFinite(n) && dot(n, s.ng) > 0) s.ns = n;
+}
+
+// Bump mapping (pbrt-v4 §10.5.1, BumpMap): the surface displaced along ns by d(u, v) has
+// ∂p'/∂u = ∂p/∂u + ∂d/∂u · ns, likewise in v, and ns' = ∂p'/∂u × ∂p'/∂v turned to ns's side.
+// ∂p/∂u and ∂p/∂v are the triangle's for the map's uv set, made orthogonal to ns first (so that a
+// flat height keeps an interpolated ns); pbrt's d · ∂ns/∂u term is left out (zero on flat-shaded
+// triangles, and small beside a bump's slope where ns turns slowly across a smooth mesh).
+void applyBumpMap(const TriangleMesh& mesh, uint32_t tri, const std::array<Vec3, 3>& p,
+                  Point2 slope, int uvSet, SurfaceInteraction& s) {
+  const TriangleTangents t = triangleTangents(p, mesh.cornerUvs(tri, uvSet));
+  if (!t.fromUvs) return;
+  const Vec3 dpdu = t.dpdu - s.ns * dot(s.ns, t.dpdu) + s.ns * slope.x;
+  const Vec3 dpdv = t.dpdv - s.ns * dot(s.ns, t.dpdv) + s.ns * slope.y;
+  Vec3 n = normalize(cross(dpdu, dpdv));
+  if (dot(n, s.ns) < 0) n = -n;
   if (isFinite(n) && dot(n, s.ng) > 0) s.ns = n;
 }
 
@@ -88,16 +108,25 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
     const float len = length(n);
     if (len > 0 && std::isfinite(len)) s.ns = dot(n, s.ng) < 0 ? -(n / len) : n / len;
   }
-  s.uv = interpolateUv(mesh.cornerUvs(tri), b[1], b[2]);
+  const Point2 uv0 = interpolateUv(mesh.cornerUvs(tri), b[1], b[2]);
+  s.uv = mesh.hasUvs1(tri) ? TexCoords(uv0, interpolateUv(mesh.cornerUvs(tri, 1), b[1], b[2]))
+                           : TexCoords(uv0);
   if (mesh.hasColors(tri)) {
     const auto& ci = mesh.colorIndices[tri];
     s.vertexColor =
         mesh.colors[ci[0]] * b[0] + mesh.colors[ci[1]] * b[1] + mesh.colors[ci[2]] * b[2];
   }
 
-  if (material.textures.normal == MaterialTextures::kNone) return;
-  const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
-  if (mapped != Vec3(0, 0, 1)) applyNormalMap(mesh, tri, {p0, p1, p2}, b, mapped, s);
+  const MaterialTextures& maps = material.textures;
+  if (maps.normal != MaterialTextures::kNone) {
+    const Vec3 mapped = tangentSpaceNormal(material, textures, s.uv);
+    if (mapped != Vec3(0, 0, 1))
+      applyNormalMap(mesh, tri, {p0, p1, p2}, b, mapped, maps.normalUv.texCoord, s);
+  } else if (maps.bump != MaterialTextures::kNone) {
+    const Point2 slope = bumpSlope(material, textures, s.uv);
+    if (slope.x != 0 || slope.y != 0)
+      applyBumpMap(mesh, tri, {p0, p1, p2}, slope, maps.bumpUv.texCoord, s);
+  }
 }
 
 }  // namespace
@@ -121,6 +150,18 @@ TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs&
   return t;
 }
 
+Vec3 validReflectionNormal(const Vec3& g, const Vec3& n, const Vec3& wo) {
+  const float height = std::min(0.01f, 0.9f * dot(wo, g));
+  const Vec3 r = n * (2 * dot(n, wo)) - wo;
+  if (dot(r, g) >= height) return n;
+  // The reflection's direction along the surface; where r runs along −g, that of wo's mirror image.
+  Vec3 along = r - g * dot(r, g);
+  if (!(length(along) > 1e-6f)) along = g * dot(wo, g) - wo;
+  if (!(length(along) > 1e-6f)) return g;  // wo along g: g reflects it onto itself
+  const Vec3 raised = normalize(along) * std::sqrt(1 - height * height) + g * height;
+  return normalize(wo + raised);
+}
+
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfaceInteraction s;
   if (hit.shape == Shape::Sphere) {
@@ -133,6 +174,11 @@ SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, co
   }
   s.time = ray.time;
   s.frontFace = dot(s.ng, ray.direction) < 0;
+  if (s.ns != s.ng) {
+    const float side = s.frontFace ? 1.0f : -1.0f;
+    const Vec3 bent = validReflectionNormal(s.ng * side, s.ns * side, -normalize(ray.direction));
+    if (isFinite(bent)) s.ns = bent * side;
+  }
   return s;
 }
 

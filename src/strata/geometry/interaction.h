@@ -12,6 +12,16 @@
 // reflection and transmission lobes (and would still let a reflection below the surface count);
 // applied to NEE and to the continuation alike, it keeps both strategies integrating the same
 // function.
+//
+// Black rims. Where ns tilts far from ng (a strong normal map, a coarse smooth-shaded mesh), the
+// mirror reflection of a grazing view about ns points below the geometric surface, the rule drops
+// it, and a smooth metal shows black crescents where Blender Cycles shows reflections. So, as
+// Cycles' ensure_valid_reflection does (Schüssler et al. 2017, "Microfacet-based Normal Mapping
+// for Robust Monte Carlo Path Tracing", §2 on why shading normals break this), the hit's ns is
+// bent (validReflectionNormal) to the normal whose mirror reflection of the view lies just above
+// the geometric surface. It is a pure function of (ng, ns, wo), made once per hit, so NEE and the
+// continuation see the same BSDF and its pdf; the leak rule stays as it is, and still rejects what
+// a rough lobe scatters below the surface.
 #pragma once
 
 #include "strata/geometry/accel.h"
@@ -27,7 +37,7 @@ struct SurfaceInteraction {
   Vec3 pError;  // absolute floating-point error bound of p, per axis
   Vec3 ng;      // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
   Vec3 ns;      // unit shading normal: interpolated vertex normals, on ng's side; ng without them
-  Point2 uv;    // surface parameters: the mesh's texture coordinates, else (b1 + b2, b2)
+  TexCoords uv;  // surface parameters: the mesh's uv sets (glTF TEXCOORD_0, _1), else (b1 + b2, b2)
   Color vertexColor{1.0f};  // the mesh's interpolated vertex colour (× base colour), else 1
   float time = 0;
   bool frontFace;  // the ray arrived on the ng side, where emitters emit
@@ -47,7 +57,17 @@ struct TriangleTangents {
 };
 TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs& uv);
 
+// The shading normal to use for a view from wo (unit, wo·g > 0), given the geometric normal g and
+// the shading normal n, both on wo's side (n·g > 0): n itself where the mirror reflection of wo
+// about n rises at least t = min(0.01, 0.9 wo·g) above the surface (in cosine), else the normal
+// n' = normalize(wo + r') that reflects wo to r' — the reflection turned up, about the surface's
+// normal plane through it, to that height t. t is below wo's own height, so a grazing view keeps a
+// grazing reflection; n' is continuous in n (n' = n where r·g = t) and n'·g > 0.
+Vec3 validReflectionNormal(const Vec3& g, const Vec3& n, const Vec3& wo);
+
 // The interaction at `hit`, with its material; the area light is the render scene's to add.
+// Its ns is the mesh's (normal-mapped) shading normal bent by validReflectionNormal for the view
+// from the ray's origin.
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace strata

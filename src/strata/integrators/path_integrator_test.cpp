@@ -9,8 +9,11 @@
 
 #include <cmath>
 
+#include "strata/geometry/accel.h"
+#include "strata/geometry/interaction.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
+#include "tests/support/sky.h"
 #include "tests/support/stats.h"
 
 namespace strata {
@@ -201,5 +204,39 @@ TEST(Volume, AbsorbingSlabMatchesBeerLambertWithItsInternalReflections) {
     EXPECT_GT(std::fabs(e.mean - slabRadiance(sigma[channel], 2.5)), z * se) << channel;
   }
 }
+
+// Black rims (geometry/interaction.h): a white mirror plane whose normal map tilts the shading
+// normal 60° sideways, seen at 1°–11° above the surface under a white sky of radiance 1. The mirror
+// reflection about the mapped normal lies below the plane (its height is cos 120° · sin e < 0), so
+// the leak rule used to drop every sample and the plane rendered black; with the bent normal every
+// pixel is the sky's radiance times the reflectance, exactly 1 (no variance: one delta bounce).
+TEST(PathIntegrator, GrazingNormalMappedMirrorReflectsTheSky) {
+  Scene scene = test::skyPlaneScene(EnvironmentDesc(Color(1.0f)), 1);
+  scene.materials[0].kind = MirrorMaterial{Color(1.0f)};
+  // uv along x and z: T = +x, B = ns × T = −z; the map's (0, −0.866, 0.5) is ns' = (0, 0.5, 0.866).
+  TriangleMesh& mesh = scene.mesh;
+  mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  mesh.uvIndices = mesh.triangles;
+  scene.materials[0].textures.normal = 0;
+  scene.textures.push_back(std::make_shared<const Texture>(
+      Texture::constant({Color(0.5f, (1 - std::sqrt(3.0f) / 2) / 2, 0.75f), 1})));
+  // Seen from straight above, the mapped normal is ns' (its reflection of that view is valid).
+  const Accel accel(scene);
+  Hit hit;
+  const Ray above{Vec3(1, 5, 1), Vec3(0, -1, 0)};
+  ASSERT_TRUE(accel.intersect(above, hit));
+  const Vec3 mapped = makeSurfaceInteraction(scene, above, hit).ns;
+  EXPECT_NEAR(length(mapped - Vec3(0, 0.5f, std::sqrt(3.0f) / 2)), 0, 1e-3f);
+  scene.camera = {{-9, 1, 0}, {0, 0, 0}, {0, 1, 0}, 10};
+  scene.settings.width = scene.settings.height = 16;
+  for (const char* preset : {"bsdf", "mis"}) {
+    SCOPED_TRACE(preset);
+    const Film film = test::renderScene(scene, test::presetSettings(scene, preset), 4).film;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x)
+        for (int c = 0; c < 3; ++c) ASSERT_NEAR(film.at(x, y).mean[c], 1.0, 1e-5) << x << ", " << y;
+  }
+}
+
 }  // namespace
 }  // namespace strata

@@ -71,7 +71,7 @@ class Light {
 
   virtual std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const = 0;
   virtual float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const = 0;
-  virtual Color L(const Vec3& /*n*/, Point2 /*uv*/, const Vec3& /*w*/) const { return Color(0.0f); }
+  virtual Color L(const Vec3& /*n*/, const TexCoords& /*uv*/, const Vec3& /*w*/) const { return Color(0.0f); }
   virtual Color Le(const Ray&) const { return Color(0.0f); }
   virtual Color power() const = 0;
   virtual std::optional<LightBounds> bounds() const { return std::nullopt; }
@@ -91,12 +91,12 @@ class AreaLight : public Light {
       : Light(Type::Area, index), material_(&material), textures_(textures) {}
   // The untextured emission (the material's factor).
   const Color& emission() const { return material_->emission; }
-  Color emission(Point2 uv) const { return emissionAt(*material_, textures_, uv); }
+  Color emission(const TexCoords& uv) const { return emissionAt(*material_, textures_, uv); }
   bool textured() const {
     return material_->textures.emission != MaterialTextures::kNone ||
            material_->textures.alphaCutoff >= 0;
   }
-  Color L(const Vec3& n, Point2 uv, const Vec3& w) const override {
+  Color L(const Vec3& n, const TexCoords& uv, const Vec3& w) const override {
     return dot(n, w) > 0 ? emission(uv) : Color(0.0f);
   }
 

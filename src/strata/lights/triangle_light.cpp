@@ -74,7 +74,7 @@ TriangleLight::TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2,
   // (upright and inverted ones alike, each of area A/n²).
   constexpr int n = 16;
   Color sum(0.0f);
-  auto at = [&](float b1, float b2) { return emission(interpolateUv(uvs, b1, b2)); };
+  auto at = [&](float b1, float b2) { return emission(interpolateTexCoords(uvs, b1, b2)); };
   for (int i = 0; i < n; ++i)
     for (int j = 0; i + j < n; ++j) {
       sum += at((i + 1.0f / 3) / n, (j + 1.0f / 3) / n);
@@ -178,7 +178,7 @@ Color TriangleLight::emissionAtPoint(const Vec3& p) const {
   const Vec3 e1 = p1_ - p0_, e2 = p2_ - p0_, d = p - p0_;
   const float whole = dot(cross(e1, e2), n_);
   const float b1 = dot(cross(d, e2), n_) / whole, b2 = dot(cross(e1, d), n_) / whole;
-  return emission(interpolateUv(uvs_, b1, b2));
+  return emission(interpolateTexCoords(uvs_, b1, b2));
 }
 
 }  // namespace strata

@@ -24,11 +24,11 @@ namespace strata {
 
 class TriangleLight : public AreaLight {
  public:
-  // The corners' texture coordinates, as SurfaceInteraction interpolates them.
-  using Uvs = CornerUvs;
+  // The corners' texture coordinates (both sets), as SurfaceInteraction interpolates them.
+  using Uvs = CornerTexCoords;
   TriangleLight(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Material& material,
                 TriangleSampling mode, uint32_t index = 0, TextureList textures = {},
-                const Uvs& uvs = kDefaultCornerUvs);
+                const Uvs& uvs = {});
 
   std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const override;
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override;

@@ -39,9 +39,11 @@ inline Color beerLambertTransmittance(const Color& absorption, float distance) {
   return {channel(absorption.x), channel(absorption.y), channel(absorption.z)};
 }
 
+// texCoord: the uv set the texture reads (glTF's textureInfo.texCoord, 0 or 1).
 struct UvTransform {
   float m[6] = {1, 0, 0, 0, 1, 0};
   bool identity = true;
+  int texCoord = 0;
 
   static UvTransform of(Point2 offset, float rotation, Point2 scale) {
     const float c = std::cos(rotation), s = std::sin(rotation);
@@ -64,17 +66,19 @@ struct MaterialTextures {
   int alphaMap = kNone;           // its alpha × α (MTL's map_d: a coverage map of its own)
   int specular = kNone;           // its alpha × specular (glTF's KHR_materials_specular)
   int specularColor = kNone;      // × specular colour (sRGB-decoded)
+  int bump = kNone;               // a height map, its red channel (MTL's grey bump / map_Bump)
   float normalScale = 1;          // scales the map's x and y
+  float bumpScale = 1;            // the displacement is bumpScale × height, in scene units
   float alpha = 1;                // base colour's alpha factor
   float alphaCutoff = -1;         // alpha mode MASK: cut out where α < cutoff; < 0: opaque
   // Each texture's uv transform (the base colour's also places the alpha it holds).
   UvTransform baseColorUv, metallicRoughnessUv, normalUv, emissionUv, alphaMapUv, specularUv,
-      specularColorUv;
+      specularColorUv, bumpUv;
 
   bool any() const {
     return baseColor != kNone || metallicRoughness != kNone || normal != kNone ||
            emission != kNone || alphaMap != kNone || specular != kNone || specularColor != kNone ||
-           alphaCutoff >= 0;
+           bump != kNone || alphaCutoff >= 0;
   }
 };
 

@@ -63,7 +63,7 @@ RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& se
   for (size_t i = 0; i < mesh.size(); ++i) {
     const Material& m = scene.materials[mesh.materialIds[i]];
     if (!m.isEmissive()) continue;
-    const TriangleLight::Uvs uvs = mesh.cornerUvs(i);
+    const TriangleLight::Uvs uvs = mesh.cornerTexCoords(i);
     triangleLights_[i] = add(std::make_unique<TriangleLight>(
                                  mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2), m,
                                  settings_.triangleSampling, lights_.size(), scene.textures, uvs),

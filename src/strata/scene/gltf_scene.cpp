@@ -342,6 +342,7 @@ class GltfReader {
     };
     const std::vector<double> normals = optional("NORMAL", 3, Allowed::Floats);
     const std::vector<double> uvs = optional("TEXCOORD_0", 2, Allowed::FloatsOrNormalised);
+    const std::vector<double> uvs1 = optional("TEXCOORD_1", 2, Allowed::FloatsOrNormalised);
     std::vector<double> tangents = optional("TANGENT", 4, Allowed::Floats);
     // COLOR_0 (glTF §3.7.2.1): VEC3 or VEC4, float or normalised unsigned byte/short, linear;
     // it multiplies the base colour. Its alpha is not read (the alpha test sees textures only).
@@ -403,9 +404,14 @@ class GltfReader {
       const float len = length(n);
       out.normals.push_back(len > 0 && std::isfinite(len) ? n / len : Vec3(0.0f));
     }
-    const uint32_t firstUv = uint32_t(out.uvs.size());
-    for (size_t v = 0; v < uvs.size() / 2; ++v)
-      out.uvs.push_back({float(uvs[2 * v]), float(uvs[2 * v + 1])});
+    auto appendUvs = [](const std::vector<double>& from, std::vector<Point2>& to) {
+      const uint32_t firstIndex = uint32_t(to.size());
+      for (size_t v = 0; v < from.size() / 2; ++v)
+        to.push_back({float(from[2 * v]), float(from[2 * v + 1])});
+      return firstIndex;
+    };
+    const uint32_t firstUv = appendUvs(uvs, out.uvs);
+    const uint32_t firstUv1 = appendUvs(uvs1, out.uvs1);
     // Tangents a transform blew up are no tangent frame: the primitive falls back to ∂p/∂u.
     std::vector<std::array<float, 4>> worldTangents;
     for (size_t v = 0; v < tangents.size() / 4; ++v) {
@@ -438,7 +444,8 @@ class GltfReader {
       if (!out.addTriangle(
               corners(true, first), material,
               {corners(!normals.empty(), firstNormal), corners(!uvs.empty(), firstUv),
-               corners(!tangents.empty(), firstTangent), corners(!colours.empty(), firstColour)}))
+               corners(!tangents.empty(), firstTangent), corners(!colours.empty(), firstColour),
+               corners(!uvs1.empty(), firstUv1)}))
         ++scene_.skippedDegenerateTriangles;
     }
   }
@@ -724,11 +731,19 @@ class GltfReader {
                  UvTransform& transform, bool bounded = true) {
     if (info.index < 0) return MaterialTextures::kNone;
     int texCoord = info.texCoord;
-    if (auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end())
-      transform = uvTransform(it->second, place + ".extensions.KHR_texture_transform", texCoord);
-    if (texCoord != 0)
+    std::string texCoordPlace = place + ".texCoord";
+    if (auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end()) {
+      const std::string extPlace = place + ".extensions.KHR_texture_transform";
+      transform = uvTransform(it->second, extPlace, texCoord);
+      if (it->second.Has("texCoord")) texCoordPlace = extPlace + ".texCoord";
+    }
+    // TEXCOORD_0 and TEXCOORD_1 are read; a primitive without the set falls back to set 0
+    // (TexCoords), a texture on a later set is no model we can render faithfully.
+    if (texCoord < 0) fail(texCoordPlace, "must not be negative");
+    if (texCoord > 1)
       warn(place + ": texCoord " + std::to_string(texCoord) +
-           " read as TEXCOORD_0 (only the first set is loaded)");
+           " read as TEXCOORD_0 (TEXCOORD_0 and TEXCOORD_1 are loaded)");
+    transform.texCoord = texCoord == 1 ? 1 : 0;
     const size_t t = checkIndex(info.index, model_.textures.size(), place + ".index", "texture");
     const tinygltf::Texture& texture = model_.textures[t];
     const size_t image =

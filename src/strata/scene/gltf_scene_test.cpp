@@ -377,7 +377,10 @@ std::string pngBytes(const Image& image, const std::string& dir, const std::stri
 }
 
 // `emissiveExtensions`: the emissive texture reference's "extensions" object, if any.
-QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
+// `emissiveTexCoord`: the emissive texture reference's texCoord (none when empty);
+// `withTexCoord1`: the quad also has a TEXCOORD_1, set 0 mirrored in u (u1 = 1 − u0).
+QuadModel writeQuadModel(const std::string& emissiveExtensions = "",
+                         const std::string& emissiveTexCoord = "", bool withTexCoord1 = false) {
   const std::string dir = test::makeTempDir();
   Image emissive{12, 8, std::vector<float>(12 * 8 * 3), {}, {}, {}};
   for (int y = 0; y < 8; ++y)
@@ -406,6 +409,8 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
   const size_t normalAt = bin.size();
   bin += normalPng;
   bin.append((4 - bin.size() % 4) % 4, '\0');
+  const size_t uv1At = bin.size();
+  floats({1, 1, 0, 1, 0, 0, 1, 0});  // TEXCOORD_1, 32
   auto n = [](size_t v) { return std::to_string(v); };
   const std::string json =
       R"({
@@ -415,11 +420,13 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
  "cameras": [{"type": "perspective",
               "perspective": {"yfov": 0.9272952180016122, "aspectRatio": 1.5, "znear": 0.1}}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2,
-                                            "TANGENT": 3, "COLOR_0": 5}, "indices": 4,
+                                            "TANGENT": 3, "COLOR_0": 5)" +
+      (withTexCoord1 ? R"(, "TEXCOORD_1": 6)" : "") + R"(}, "indices": 4,
                  "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
                 "extensions": {"KHR_materials_specular": {"specularFactor": 0}},
                 "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0)" +
+      (emissiveTexCoord.empty() ? "" : ", \"texCoord\": " + emissiveTexCoord) +
       (emissiveExtensions.empty() ? "" : ", \"extensions\": " + emissiveExtensions) +
       R"(},
                 "normalTexture": {"index": 1}}],
@@ -437,7 +444,9 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
       n(emissiveAt) + R"(, "byteLength": )" + n(emissivePng.size()) + R"(},
                  {"buffer": 0, "byteOffset": )" +
       n(normalAt) + R"(, "byteLength": )" + n(normalPng.size()) + R"(},
-                 {"buffer": 0, "byteOffset": 204, "byteLength": 16}],
+                 {"buffer": 0, "byteOffset": 204, "byteLength": 16},
+                 {"buffer": 0, "byteOffset": )" +
+      n(uv1At) + R"(, "byteLength": 32}],
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
                 "min": [0, 0, 0], "max": [3, 2, 0]},
                {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
@@ -445,7 +454,8 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "") {
                {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC4"},
                {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
                {"bufferView": 7, "componentType": 5121, "normalized": true, "count": 4,
-                "type": "VEC4"}]
+                "type": "VEC4"},
+               {"bufferView": 8, "componentType": 5126, "count": 4, "type": "VEC2"}]
 })";
   auto withBuffer = [&](const std::string& buffer) {
     std::string j = json;
@@ -514,8 +524,8 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
     ASSERT_TRUE(accel.intersect(ray, hit));
     const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], Vec3(0, 0.96f, 0.28f)[k], 1e-2f) << k;
-    EXPECT_NEAR(s.uv.x, 0.4f, 1e-6f);
-    EXPECT_NEAR(s.uv.y, 0.65f, 1e-6f);
+    EXPECT_NEAR(s.uv.set[0].x, 0.4f, 1e-6f);
+    EXPECT_NEAR(s.uv.set[0].y, 0.65f, 1e-6f);
     // (1.2, 0.7) lies in the triangle (0, 0), (3, 0), (3, 2) at barycentrics (0.6, 0.05, 0.35).
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.vertexColor[k], Color(0.6f, 0.05f, 0.35f)[k], 1e-6f);
     EXPECT_EQ(scene.warnings.size(), 2u);  // the white sky, COLOR_0's alpha
@@ -530,6 +540,71 @@ TEST(Gltf, TextureTransformOffsetsWhereTheTexelsLand) {
       writeQuadModel(R"({"KHR_texture_transform": {"offset": [0.33333334, 0]}})");
   expectBlocks(loadSceneByPathOrName(model.glb),
                [](int bx, int by) { return kBlockColours[by * 3 + std::min(bx + 1, 2)]; });
+}
+
+// TEXCOORD_1 (set 0 mirrored in u): a texture whose reference reads texCoord 1 shows each block
+// mirrored, block (bx, by) the file's block (2 − bx, by), exactly; so does one whose
+// KHR_texture_transform overrides texCoord 0 by 1, and an override back to 0 undoes texCoord 1.
+TEST(Gltf, TexCoord1PutsItsTexelsWhereGltfSays) {
+  const auto mirrored = [](int bx, int by) { return kBlockColours[by * 3 + 2 - bx]; };
+  const auto unmirrored = [](int bx, int by) { return kBlockColours[by * 3 + bx]; };
+  const QuadModel model = writeQuadModel("", "1", true);
+  for (const std::string& path : {model.gltf, model.glb}) {
+    SCOPED_TRACE(path);
+    const Scene scene = loadSceneByPathOrName(path);
+    for (size_t t = 0; t < 2; ++t) EXPECT_TRUE(scene.mesh.hasUvs1(t));
+    expectBlocks(scene, mirrored);
+    const Accel accel(scene);
+    const Ray ray{Vec3(1.2f, 0.7f, 1.0f), Vec3(0, 0, -1)};
+    Hit hit;
+    ASSERT_TRUE(accel.intersect(ray, hit));
+    const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
+    EXPECT_NEAR(s.uv.set[0].x, 0.4f, 1e-6f);
+    EXPECT_NEAR(s.uv.set[1].x, 0.6f, 1e-6f);
+    EXPECT_NEAR(s.uv.set[1].y, 0.65f, 1e-6f);
+    for (const std::string& w : scene.warnings) EXPECT_EQ(w.find("texCoord"), std::string::npos) << w;
+  }
+  expectBlocks(loadSceneByPathOrName(
+                   writeQuadModel(R"({"KHR_texture_transform": {"texCoord": 1}})", "", true).glb),
+               mirrored);
+  expectBlocks(loadSceneByPathOrName(
+                   writeQuadModel(R"({"KHR_texture_transform": {"texCoord": 0}})", "1", true).glb),
+               unmirrored);
+  // A mesh without TEXCOORD_1 stores no second set, and a texture on set 1 reads set 0 there.
+  const Scene single = loadSceneByPathOrName(writeQuadModel("", "1", false).glb);
+  EXPECT_TRUE(single.mesh.uvs1.empty());
+  EXPECT_TRUE(single.mesh.uv1Indices.empty());
+  expectBlocks(single, unmirrored);
+}
+
+// The triangle light's emission (NEE's lookup and the power it is weighed by) reads the emissive
+// texture's set too: from a point in front of the quad, every light sample whose uv lies inside a
+// block's bilinear-pure interior (half a texel from its edges) carries that block of set 1's
+// colour exactly (reading set 0 would give the mirrored block).
+TEST(Gltf, TexCoord1EmissionIsWhatNeeSeesOnTheLight) {
+  const Scene scene = loadSceneByPathOrName(writeQuadModel("", "1", true).glb);
+  const Material& m = scene.materials[scene.mesh.materialIds[0]];
+  const TriangleLight light(scene.mesh.vertex(0, 0), scene.mesh.vertex(0, 1),
+                            scene.mesh.vertex(0, 2), m, TriangleSampling::Area, 0, scene.textures,
+                            scene.mesh.cornerTexCoords(0));
+  LightSampleContext ctx;
+  ctx.p = Vec3(1.5f, 1, 2);
+  int checked = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const auto ls = light.sampleLi(ctx, {(i + 0.5f) / 64, (j + 0.5f) / 64});
+      ASSERT_TRUE(ls);
+      // The quad maps (x, y) to uv0 = (x / 3, 1 − y / 2) and uv1 = (1 − x / 3, 1 − y / 2).
+      const float tx = (1 - ls->pLight.x / 3) * 12 - 0.5f, ty = (1 - ls->pLight.y / 2) * 8 - 0.5f;
+      const int bx = int(std::floor(tx)) / 4, by = int(std::floor(ty)) / 4;
+      const bool interior = tx >= 0 && ty >= 0 && std::floor(tx) + 1 <= bx * 4 + 3 &&
+                            std::floor(ty) + 1 <= by * 4 + 3 && bx < 3 && by < 2;
+      if (!interior) continue;
+      ++checked;
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(ls->L[c], kBlockColours[by * 3 + bx][c]) << ls->pLight.x << ", " << ls->pLight.y;
+    }
+  EXPECT_GT(checked, 500);  // about a quarter of the 4096 samples
 }
 
 }  // namespace

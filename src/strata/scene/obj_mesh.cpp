@@ -187,7 +187,7 @@ struct MtlMap {
   std::string file;     // as written
   std::string path;     // resolved relative to the MTL file
   std::string place;    // "newmtl NAME, line N"
-  float bumpScale = 1;  // -bm, which scales a normal map's x and y
+  float bumpScale = 1;  // -bm: scales a normal map's x and y, or a height map's height
 };
 using MtlMaps = std::map<MtlMapSlot, MtlMap>;
 
@@ -726,19 +726,17 @@ struct ObjState {
       if (bump != maps.end()) ignored(bump->second, "norm gives the normal map");
     } else if (bump != maps.end()) {
       // A tangent-space normal map is never grey (its flat (0, 0, 1) is (½, ½, 1)); a grey
-      // image is a height map, which would need its derivatives turned into normals.
+      // image is a height map, bumped by -bm × its grey level in scene units.
       TextureImage image = mtlImage(bump->second, mtlPath, MapUse::Data);
-      if (std::all_of(image.texels.begin(), image.texels.end(),
-                      [](const Rgba& t) { return t.rgb.x == t.rgb.y && t.rgb.y == t.rgb.z; })) {
-        ignored(bump->second,
-                "a grey image is a height map; only tangent-space normal maps are "
-                "read");
-      } else {
-        t.normal = mtlTexture(bump->second, mtlPath, MapUse::Data, std::move(image));
-        t.normalScale = bump->second.bumpScale;
-      }
+      const bool grey =
+          std::all_of(image.texels.begin(), image.texels.end(),
+                      [](const Rgba& t) { return t.rgb.x == t.rgb.y && t.rgb.y == t.rgb.z; });
+      (grey ? t.bump : t.normal) =
+          mtlTexture(bump->second, mtlPath, MapUse::Data, std::move(image));
+      (grey ? t.bumpScale : t.normalScale) = bump->second.bumpScale;
     }
     if (t.normal != MaterialTextures::kNone) t.normalUv = flipV;
+    if (t.bump != MaterialTextures::kNone) t.bumpUv = flipV;
   }
 
   void addVertex(const Vec3& p) {

@@ -9,6 +9,8 @@
 #include <limits>
 #include <string>
 
+#include "strata/geometry/accel.h"
+#include "strata/geometry/interaction.h"
 #include "strata/image/image.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
@@ -87,8 +89,8 @@ TEST(ObjMtl, MapDCutsOutWhereTheCoverageIsBelowOneHalf) {
 }
 
 // A coloured bump image is a tangent-space normal map (scaled by -bm); a grey one is a height
-// map, ignored with a warning; so are map_Kd on a glossy material and statements strata does not
-// read (once per keyword, naming the MTL and the first line).
+// map (ObjMtl.GreyBumpIsAHeightMapAndTiltsTheNormalByItsSlope); map_Kd on a glossy material and
+// statements strata does not read warn (once per keyword, naming the MTL and the first line).
 TEST(ObjMtl, BumpMapsAndUnreadStatementsWarn) {
   const std::string dir = test::makeTempDir();
   writeBlocksPng(dir + "/mtl/normal.png", [](int) { return Color(0.5f, 0.5f, 1.0f); });
@@ -104,18 +106,53 @@ TEST(ObjMtl, BumpMapsAndUnreadStatementsWarn) {
       "Ka 0 0 0\nbump height.png\nKa 1 1 1\nTf 1 1 1\nKs 0.5 0.5 0.5\nmap_Kd normal.png\n"
       "newmtl other\nmap_Kd normal.png\n"));
   EXPECT_EQ(scene.materials[0].textures.normal, MaterialTextures::kNone);
+  EXPECT_NE(scene.materials[0].textures.bump, MaterialTextures::kNone);
   std::string all;
   for (const std::string& w : scene.warnings) all += w + "\n";
-  EXPECT_EQ(scene.warnings.size(), 4u) << all;
+  EXPECT_EQ(scene.warnings.size(), 3u) << all;
   const std::string mtl = dir + "/mtl/quad.mtl";
   EXPECT_NE(all.find(mtl + ": line 3: 'Ka' is not read"), std::string::npos) << all;
   EXPECT_NE(all.find(mtl + ": line 6: 'Tf' is not read"), std::string::npos) << all;
-  EXPECT_NE(all.find(mtl + ": newmtl white, line 4: bump is ignored (a grey image is a height map"),
-            std::string::npos)
-      << all;
+  EXPECT_EQ(all.find("bump"), std::string::npos) << all;
   EXPECT_NE(all.find(mtl + ": newmtl white, line 8: map_Kd is ignored (only diffuse materials"),
             std::string::npos)
       << all;
+}
+
+// A grey bump map is a height map: a linear ramp h = u (texel x holds its centre's u,
+// (x + ½) / 12, which bilinear filtering interpolates exactly between the first and last centres)
+// with -bm 0.5 displaces the quad by d = u / 2 along +z. The quad has ∂p/∂u = (3, 0, 0) and
+// ∂p/∂v = (0, 2, 0), so ∂p'/∂u = (3, 0, ½) and the bumped normal is (3, 0, ½) × (0, 2, 0)
+// normalised, (−1, 0, 6) / √37, wherever the ramp is linear; a flat height leaves +z.
+TEST(ObjMtl, GreyBumpIsAHeightMapAndTiltsTheNormalByItsSlope) {
+  const std::string dir = test::makeTempDir();
+  std::filesystem::create_directories(dir + "/mtl");
+  Image ramp{12, 8, std::vector<float>(12 * 8 * 3), {}, {}, {}};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 12; ++x)
+      for (int c = 0; c < 3; ++c) ramp.rgb[size_t(3 * (y * 12 + x) + c)] = (x + 0.5f) / 12;
+  writeExr(ramp, dir + "/mtl/ramp.exr");
+  const Scene scene = loadSceneByPathOrName(writeQuadScene(dir, "bump -bm 0.5 ramp.exr\n"));
+  EXPECT_TRUE(scene.warnings.empty());
+  ASSERT_NE(scene.materials[0].textures.bump, MaterialTextures::kNone);
+  const Accel accel(scene);
+  const Vec3 expected = normalize(Vec3(-1, 0, 6));
+  for (const Vec3 at : {Vec3(0.4f, 0.3f, 0), Vec3(1.5f, 1, 0), Vec3(2.6f, 1.9f, 0)}) {
+    const Ray down{at + Vec3(0, 0, 1), Vec3(0, 0, -1)};
+    Hit hit;
+    ASSERT_TRUE(accel.intersect(down, hit));
+    const SurfaceInteraction s = makeSurfaceInteraction(scene, down, hit);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.ns[k], expected[k], 1e-5f) << at.x << " " << k;
+  }
+  // A flat height (every texel ½) has slope 0: the normal stays the geometric one.
+  for (float& v : ramp.rgb) v = 0.5f;
+  writeExr(ramp, dir + "/mtl/flat.exr");
+  const Scene flat = loadSceneByPathOrName(writeQuadScene(dir, "bump -bm 0.5 flat.exr\n"));
+  const Accel flatAccel(flat);
+  const Ray down{Vec3(1.5f, 1, 1), Vec3(0, 0, -1)};
+  Hit hit;
+  ASSERT_TRUE(flatAccel.intersect(down, hit));
+  EXPECT_EQ(makeSurfaceInteraction(flat, down, hit).ns, Vec3(0, 0, 1));
 }
 
 }  // namespace

@@ -82,6 +82,9 @@ struct TriangleMesh {
   std::vector<Point2> uvs;
   std::vector<Corners> normalIndices;  // empty, or one per triangle
   std::vector<Corners> uvIndices;      // empty, or one per triangle
+  // A second uv set (glTF TEXCOORD_1), stored only for meshes that have one.
+  std::vector<Point2> uvs1;
+  std::vector<Corners> uv1Indices;  // empty, or one per triangle
   // Per-corner tangents (glTF TANGENT: xyz along ∂p/∂u, w = ±1 the bitangent's handedness),
   // for normal maps; without them the tangent is the triangle's ∂p/∂u.
   std::vector<std::array<float, 4>> tangents;
@@ -99,7 +102,7 @@ struct TriangleMesh {
   // A triangle's per-corner attribute indices; kNone where its face gave none.
   struct CornerAttributes {
     Corners normals{kNone, kNone, kNone}, uvs{kNone, kNone, kNone}, tangents{kNone, kNone, kNone},
-        colors{kNone, kNone, kNone};
+        colors{kNone, kNone, kNone}, uvs1{kNone, kNone, kNone};
   };
   // The one rule for which faces a mesh keeps, OBJ's and glTF's alike: a triangle whose corners
   // are all finite and within ±kMaxCoordinate (beyond it Embree cannot trace from the surface)
@@ -125,6 +128,7 @@ struct TriangleMesh {
     record(uvIndices, attributes.uvs);
     record(tangentIndices, attributes.tangents);
     record(colorIndices, attributes.colors);
+    record(uv1Indices, attributes.uvs1);
     return true;
   }
   // Corner positions at time 0, and at `time`.
@@ -143,10 +147,21 @@ struct TriangleMesh {
   bool hasColors(size_t tri) const {
     return tri < colorIndices.size() && colorIndices[tri][0] != kNone;
   }
+  bool hasUvs1(size_t tri) const { return tri < uv1Indices.size() && uv1Indices[tri][0] != kNone; }
   CornerUvs cornerUvs(size_t tri) const {
     if (!hasUvs(tri)) return kDefaultCornerUvs;
     const Corners& c = uvIndices[tri];
     return {uvs[c[0]], uvs[c[1]], uvs[c[2]]};
+  }
+  // Set `set`'s corner uvs (set 1 is set 0 where the triangle has no second set).
+  CornerUvs cornerUvs(size_t tri, int set) const {
+    if (set == 0 || !hasUvs1(tri)) return cornerUvs(tri);
+    const Corners& c = uv1Indices[tri];
+    return {uvs1[c[0]], uvs1[c[1]], uvs1[c[2]]};
+  }
+  CornerTexCoords cornerTexCoords(size_t tri) const {
+    return hasUvs1(tri) ? CornerTexCoords(cornerUvs(tri), cornerUvs(tri, 1))
+                        : CornerTexCoords(cornerUvs(tri));
   }
 };
 

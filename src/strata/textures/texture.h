@@ -72,6 +72,26 @@ inline Point2 interpolateUv(const CornerUvs& c, float b1, float b2) {
   return {c[0].x * b0 + c[1].x * b1 + c[2].x * b2, c[0].y * b0 + c[1].y * b1 + c[2].y * b2};
 }
 
+// A surface point's texture coordinate sets, glTF's TEXCOORD_0 and TEXCOORD_1: each texture
+// reference names the set it reads (UvTransform::texCoord). A surface with one set (OBJ, spheres,
+// glTF primitives without TEXCOORD_1) gives it as both, so a texture on set 1 there reads set 0.
+struct TexCoords {
+  std::array<Point2, 2> set;
+  TexCoords(Point2 uv0 = {0, 0}) : set{uv0, uv0} {}
+  TexCoords(Point2 uv0, Point2 uv1) : set{uv0, uv1} {}
+};
+// A triangle's corner uvs of both sets (set 1 = set 0 without a second set), as TexCoords.
+struct CornerTexCoords {
+  std::array<CornerUvs, 2> set;
+  bool twoSets = false;  // set 1 differs from set 0 (else only set 0 is interpolated)
+  CornerTexCoords(const CornerUvs& uv0 = kDefaultCornerUvs) : set{uv0, uv0} {}
+  CornerTexCoords(const CornerUvs& uv0, const CornerUvs& uv1) : set{uv0, uv1}, twoSets(true) {}
+};
+inline TexCoords interpolateTexCoords(const CornerTexCoords& c, float b1, float b2) {
+  const Point2 uv0 = interpolateUv(c.set[0], b1, b2);
+  return c.twoSets ? TexCoords(uv0, interpolateUv(c.set[1], b1, b2)) : TexCoords(uv0);
+}
+
 // The sRGB transfer function and its inverse (IEC 61966-2-1).
 float srgbToLinear(float v);
 float linearToSrgb(float v);
