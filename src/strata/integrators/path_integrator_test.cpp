@@ -220,14 +220,17 @@ TEST(PathIntegrator, GrazingNormalMappedMirrorReflectsTheSky) {
   scene.materials[0].textures.normal = 0;
   scene.textures.push_back(std::make_shared<const Texture>(
       Texture::constant({Color(0.5f, (1 - std::sqrt(3.0f) / 2) / 2, 0.75f), 1})));
-  // Seen from straight above, the mapped normal is ns' (its reflection of that view is valid).
+  // Seen along ns' (whose mirror reflection of that view is the view: no bend), the mapped normal
+  // is ns'; it reflects the view from the camera below the plane.
+  const Vec3 nsMapped(0, 0.5f, std::sqrt(3.0f) / 2);
   const Accel accel(scene);
   Hit hit;
-  const Ray above{Vec3(1, 5, 1), Vec3(0, -1, 0)};
-  ASSERT_TRUE(accel.intersect(above, hit));
-  const Vec3 mapped = makeSurfaceInteraction(scene, above, hit).ns;
-  EXPECT_NEAR(length(mapped - Vec3(0, 0.5f, std::sqrt(3.0f) / 2)), 0, 1e-3f);
+  const Ray alongNormal{Vec3(1, 0, 1) + nsMapped * 5, -nsMapped};
+  ASSERT_TRUE(accel.intersect(alongNormal, hit));
+  EXPECT_NEAR(length(makeSurfaceInteraction(scene, alongNormal, hit).ns - nsMapped), 0, 1e-3f);
   scene.camera = {{-9, 1, 0}, {0, 0, 0}, {0, 1, 0}, 10};
+  const Vec3 wo = normalize(Vec3(-9, 1, 0));
+  EXPECT_LT((nsMapped * (2 * dot(nsMapped, wo)) - wo).y, 0);
   scene.settings.width = scene.settings.height = 16;
   for (const char* preset : {"bsdf", "mis"}) {
     SCOPED_TRACE(preset);

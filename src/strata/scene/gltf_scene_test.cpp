@@ -232,25 +232,25 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   m.textures.baseColor = 0;
   const std::vector<std::shared_ptr<const Texture>> textures = {
       std::make_shared<const Texture>(Texture::constant({Color(0.5f, 1.0f, 0.0f), 1}))};
-  const auto base = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, {0.3f, 0.7f}));
+  const auto base = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
   EXPECT_EQ(base.baseColor, Color(0.25f, 0.5f, 0.0f));
   EXPECT_EQ(base.metallic, 0.25f);
   EXPECT_EQ(base.roughness, 0.8f);
   m.textures.baseColor = MaterialTextures::kNone;
   m.textures.metallicRoughness = 0;  // B × metallic, G × roughness
-  const auto mr = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, {0.3f, 0.7f}));
+  const auto mr = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
   EXPECT_EQ(mr.baseColor, Color(0.5f));
   EXPECT_EQ(mr.metallic, 0.0f);
   EXPECT_EQ(mr.roughness, 0.8f);
-  EXPECT_EQ(emissionAt(m, textures, {0, 0}), m.emission);  // no emission texture: the factor
+  EXPECT_EQ(emissionAt(m, textures, Point2{0, 0}), m.emission);  // no emission texture: the factor
   // A vertex colour multiplies the base colour, textured or not, and nothing else.
   const auto tinted = std::get<MetallicRoughnessMaterial>(
-      scatteringAt(m, textures, {0.3f, 0.7f}, Color(0.5f, 0.25f, 1.0f)));
+      scatteringAt(m, textures, Point2{0.3f, 0.7f}, Color(0.5f, 0.25f, 1.0f)));
   EXPECT_EQ(tinted.baseColor, Color(0.25f, 0.125f, 0.5f));
   EXPECT_EQ(tinted.roughness, 0.8f);
   Material plain;
   plain.kind = DiffuseMaterial{Color(0.5f)};
-  EXPECT_EQ(std::get<DiffuseMaterial>(scatteringAt(plain, {}, {0, 0}, Color(0.5f, 1, 0))).albedo,
+  EXPECT_EQ(std::get<DiffuseMaterial>(scatteringAt(plain, {}, Point2{0, 0}, Color(0.5f, 1, 0))).albedo,
             Color(0.25f, 0.5f, 0.0f));
   // KHR_materials_specular: the specular texture's alpha × specular, the specular colour
   // texture's RGB × specular colour; F0 = min(specular colour, 1) × specular.
@@ -283,7 +283,7 @@ TEST(Gltf, EmissionTexturesAreLookedUpPerSampleAndWeighPowerByTheirMean) {
   std::vector<std::shared_ptr<const Texture>> textures = {std::make_shared<const Texture>(
       TextureImage{2, 1, {Rgba{Color(0.0f), 1}, Rgba{Color(4.0f), 1}}}, TextureWrap::ClampToEdge,
       TextureWrap::ClampToEdge)};
-  const TriangleLight::Uvs uvs = {Point2{0, 0}, Point2{1, 0}, Point2{0, 1}};
+  const TriangleLight::Uvs uvs = CornerUvs{Point2{0, 0}, Point2{1, 0}, Point2{0, 1}};
   const TriangleLight light({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, m, TriangleSampling::Area, 0, textures,
                             uvs);
   // Bilinear between texel centres u = ¼ (0) and ¾ (4): 0 for u ≤ ¼, 4 for u ≥ ¾, linear between.
@@ -421,7 +421,7 @@ QuadModel writeQuadModel(const std::string& emissiveExtensions = "",
               "perspective": {"yfov": 0.9272952180016122, "aspectRatio": 1.5, "znear": 0.1}}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2,
                                             "TANGENT": 3, "COLOR_0": 5)" +
-      (withTexCoord1 ? R"(, "TEXCOORD_1": 6)" : "") + R"(}, "indices": 4,
+      std::string(withTexCoord1 ? R"(, "TEXCOORD_1": 6)" : "") + R"(}, "indices": 4,
                  "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
                 "extensions": {"KHR_materials_specular": {"specularFactor": 0}},
@@ -517,9 +517,10 @@ TEST(Gltf, TheFirstPrimitivesTexelsNormalsAndTangentsLandWhereGltfSays) {
     expectBlocks(scene, [](int bx, int by) { return kBlockColours[by * 3 + bx]; });
     // Normal map (0.6, 0, 0.8) in the frame T = (0, 0.8, −0.6), B = ns × T = (−1, 0, 0),
     // ns = (0, 0.6, 0.8): 0.6 T + 0.8 ns = (0, 0.96, 0.28). (With ∂p/∂u = +x as the tangent,
-    // it would be (0.6, 0.48, 0.64).)
+    // it would be (0.6, 0.48, 0.64).) Seen along that normal, whose mirror reflection of the view
+    // is the view itself, so no bend applies (geometry/interaction.h).
     const Accel accel(scene);
-    const Ray ray{Vec3(1.2f, 0.7f, 1.0f), Vec3(0, 0, -1)};
+    const Ray ray{Vec3(1.2f, 0.7f + 0.96f, 0.28f), Vec3(0, -0.96f, -0.28f)};
     Hit hit;
     ASSERT_TRUE(accel.intersect(ray, hit));
     const SurfaceInteraction s = makeSurfaceInteraction(scene, ray, hit);
