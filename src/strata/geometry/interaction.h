@@ -33,10 +33,10 @@ namespace strata {
 class Light;
 
 struct SurfaceInteraction {
-  Vec3 p;       // hit point, interpolated from the vertices (not o + t·d: far more accurate)
-  Vec3 pError;  // absolute floating-point error bound of p, per axis
-  Vec3 ng;      // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
-  Vec3 ns;      // unit shading normal: interpolated vertex normals, on ng's side; ng without them
+  Vec3 p;        // hit point, interpolated from the vertices (not o + t·d: far more accurate)
+  Vec3 pError;   // absolute floating-point error bound of p, per axis
+  Vec3 ng;       // unit geometric normal: counter-clockwise side / sphere outside (emitting side)
+  Vec3 ns;       // unit shading normal: interpolated vertex normals, on ng's side; ng without them
   TexCoords uv;  // surface parameters: the mesh's uv sets (glTF TEXCOORD_0, _1), else (b1 + b2, b2)
   Color vertexColor{1.0f};  // the mesh's interpolated vertex colour (× base colour), else 1
   float time = 0;

@@ -95,7 +95,8 @@ TEST(Interaction, SphereParameterisation) {
 // rule drops (below the geometric surface, or below the shading hemisphere of the normal given),
 // a normal off g's side, or a changed normal where the reflection already cleared the surface.
 // The grid: shading normals tilted 0°–88° from g, views 0.5°–89° above the surface, all azimuths.
-int invalidReflections(const std::function<Vec3(const Vec3&, const Vec3&, const Vec3&)>& normalFor) {
+int invalidReflections(
+    const std::function<Vec3(const Vec3&, const Vec3&, const Vec3&)>& normalFor) {
   const Vec3 g(0, 0, 1);
   int invalid = 0;
   auto unit = [](float elevationDegrees, float azimuthDegrees) {

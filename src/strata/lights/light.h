@@ -71,7 +71,9 @@ class Light {
 
   virtual std::optional<LightLiSample> sampleLi(const LightSampleContext& ctx, Point2 u) const = 0;
   virtual float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const = 0;
-  virtual Color L(const Vec3& /*n*/, const TexCoords& /*uv*/, const Vec3& /*w*/) const { return Color(0.0f); }
+  virtual Color L(const Vec3& /*n*/, const TexCoords& /*uv*/, const Vec3& /*w*/) const {
+    return Color(0.0f);
+  }
   virtual Color Le(const Ray&) const { return Color(0.0f); }
   virtual Color power() const = 0;
   virtual std::optional<LightBounds> bounds() const { return std::nullopt; }

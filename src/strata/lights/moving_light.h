@@ -24,7 +24,9 @@ class MovingLight : public Light {
   float pdfLi(const LightSampleContext& ctx, const Vec3& wi, const Vec3& pLight) const override {
     return light_->pdfLi(atTimeZero(ctx), wi, pLight - offset(ctx.time));
   }
-  Color L(const Vec3& n, const TexCoords& uv, const Vec3& w) const override { return light_->L(n, uv, w); }
+  Color L(const Vec3& n, const TexCoords& uv, const Vec3& w) const override {
+    return light_->L(n, uv, w);
+  }
   Color Le(const Ray& ray) const override { return light_->Le(ray); }
   Color power() const override { return light_->power(); }
   // The static light's bounds swept over the motion (a translation keeps the normals).

@@ -11,7 +11,8 @@ const Texture* find(TextureList textures, int index) {
 // A slot without a texture multiplies by 1: the factor alone.
 Rgba lookup(TextureList textures, int index, const UvTransform& transform, const TexCoords& uv) {
   const Texture* t = find(textures, index);
-  return t ? t->lookup(transform.apply(uv.set[size_t(transform.texCoord)])) : Rgba{Color(1.0f), 1.0f};
+  return t ? t->lookup(transform.apply(uv.set[size_t(transform.texCoord)]))
+           : Rgba{Color(1.0f), 1.0f};
 }
 }  // namespace
 

@@ -232,13 +232,15 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   m.textures.baseColor = 0;
   const std::vector<std::shared_ptr<const Texture>> textures = {
       std::make_shared<const Texture>(Texture::constant({Color(0.5f, 1.0f, 0.0f), 1}))};
-  const auto base = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
+  const auto base =
+      std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
   EXPECT_EQ(base.baseColor, Color(0.25f, 0.5f, 0.0f));
   EXPECT_EQ(base.metallic, 0.25f);
   EXPECT_EQ(base.roughness, 0.8f);
   m.textures.baseColor = MaterialTextures::kNone;
   m.textures.metallicRoughness = 0;  // B × metallic, G × roughness
-  const auto mr = std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
+  const auto mr =
+      std::get<MetallicRoughnessMaterial>(scatteringAt(m, textures, Point2{0.3f, 0.7f}));
   EXPECT_EQ(mr.baseColor, Color(0.5f));
   EXPECT_EQ(mr.metallic, 0.0f);
   EXPECT_EQ(mr.roughness, 0.8f);
@@ -250,8 +252,9 @@ TEST(Gltf, TexturesScaleOnlyTheirOwnParameters) {
   EXPECT_EQ(tinted.roughness, 0.8f);
   Material plain;
   plain.kind = DiffuseMaterial{Color(0.5f)};
-  EXPECT_EQ(std::get<DiffuseMaterial>(scatteringAt(plain, {}, Point2{0, 0}, Color(0.5f, 1, 0))).albedo,
-            Color(0.25f, 0.5f, 0.0f));
+  EXPECT_EQ(
+      std::get<DiffuseMaterial>(scatteringAt(plain, {}, Point2{0, 0}, Color(0.5f, 1, 0))).albedo,
+      Color(0.25f, 0.5f, 0.0f));
   // KHR_materials_specular: the specular texture's alpha × specular, the specular colour
   // texture's RGB × specular colour; F0 = min(specular colour, 1) × specular.
   const std::vector<std::shared_ptr<const Texture>> specularTextures = {
@@ -563,7 +566,8 @@ TEST(Gltf, TexCoord1PutsItsTexelsWhereGltfSays) {
     EXPECT_NEAR(s.uv.set[0].x, 0.4f, 1e-6f);
     EXPECT_NEAR(s.uv.set[1].x, 0.6f, 1e-6f);
     EXPECT_NEAR(s.uv.set[1].y, 0.65f, 1e-6f);
-    for (const std::string& w : scene.warnings) EXPECT_EQ(w.find("texCoord"), std::string::npos) << w;
+    for (const std::string& w : scene.warnings)
+      EXPECT_EQ(w.find("texCoord"), std::string::npos) << w;
   }
   expectBlocks(loadSceneByPathOrName(
                    writeQuadModel(R"({"KHR_texture_transform": {"texCoord": 1}})", "", true).glb),

@@ -728,9 +728,9 @@ struct ObjState {
       // A tangent-space normal map is never grey (its flat (0, 0, 1) is (½, ½, 1)); a grey
       // image is a height map, bumped by -bm × its grey level in scene units.
       TextureImage image = mtlImage(bump->second, mtlPath, MapUse::Data);
-      const bool grey =
-          std::all_of(image.texels.begin(), image.texels.end(),
-                      [](const Rgba& t) { return t.rgb.x == t.rgb.y && t.rgb.y == t.rgb.z; });
+      const bool grey = std::all_of(image.texels.begin(), image.texels.end(), [](const Rgba& t) {
+        return t.rgb.x == t.rgb.y && t.rgb.y == t.rgb.z;
+      });
       (grey ? t.bump : t.normal) =
           mtlTexture(bump->second, mtlPath, MapUse::Data, std::move(image));
       (grey ? t.bumpScale : t.normalScale) = bump->second.bumpScale;
