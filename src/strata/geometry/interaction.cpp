@@ -174,7 +174,9 @@ SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, co
   }
   s.time = ray.time;
   s.frontFace = dot(s.ng, ray.direction) < 0;
-  if (s.ns != s.ng) {
+  // Only lobes that reflect like a mirror go black there: a Lambertian surface loses part of its
+  // hemisphere to the leak rule, never all of it, so its shading stays view-independent.
+  if (s.ns != s.ng && !s.material->as<DiffuseMaterial>()) {
     const float side = s.frontFace ? 1.0f : -1.0f;
     const Vec3 bent = validReflectionNormal(s.ng * side, s.ns * side, -normalize(ray.direction));
     if (isFinite(bent)) s.ns = bent * side;

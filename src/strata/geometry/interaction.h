@@ -17,11 +17,12 @@
 // mirror reflection of a grazing view about ns points below the geometric surface, the rule drops
 // it, and a smooth metal shows black crescents where Blender Cycles shows reflections. So, as
 // Cycles' ensure_valid_reflection does (Schüssler et al. 2017, "Microfacet-based Normal Mapping
-// for Robust Monte Carlo Path Tracing", §2 on why shading normals break this), the hit's ns is
+// for Robust Monte Carlo Path Tracing", on why shading normals break this), the hit's ns is
 // bent (validReflectionNormal) to the normal whose mirror reflection of the view lies just above
 // the geometric surface. It is a pure function of (ng, ns, wo), made once per hit, so NEE and the
 // continuation see the same BSDF and its pdf; the leak rule stays as it is, and still rejects what
-// a rough lobe scatters below the surface.
+// a rough lobe scatters below the surface. Lambertian (`diffuse`) surfaces are not bent: the rule
+// drops part of their hemisphere, never all of it, and their shading stays independent of the view.
 #pragma once
 
 #include "strata/geometry/accel.h"
@@ -66,8 +67,8 @@ TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs&
 Vec3 validReflectionNormal(const Vec3& g, const Vec3& n, const Vec3& wo);
 
 // The interaction at `hit`, with its material; the area light is the render scene's to add.
-// Its ns is the mesh's (normal-mapped) shading normal bent by validReflectionNormal for the view
-// from the ray's origin.
+// Its ns is the mesh's (normal-mapped) shading normal, bent by validReflectionNormal for the view
+// from the ray's origin unless the material is `diffuse`.
 SurfaceInteraction makeSurfaceInteraction(const Scene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace strata

@@ -239,7 +239,7 @@ class GltfReader {
                             acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
                             acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
     // glTF §3.7.2.1: indices are unsigned integers (not normalised); attributes are floats, or
-    // normalised unsigned bytes and shorts where the spec allows them (TEXCOORD_0).
+    // normalised unsigned bytes and shorts where the spec allows them (TEXCOORD_n).
     const bool ok =
         allowed == Allowed::Indices ? isUnsigned && !acc.normalized
         : allowed == Allowed::Floats
