@@ -327,8 +327,8 @@ TEST(LightChi2, TwoSidedTriangleIsSampledFromBehind) {
   const std::unique_ptr<Light> two = makeLight(l, TriangleSampling::Area);
   const std::unique_ptr<Light> one = makeLight(bigTriangle(), TriangleSampling::Area);
   const Vec3 n = normalize(cross(l.p1 - l.p0, l.p2 - l.p0));
-  EXPECT_EQ(two->L(n, {0, 0}, -n), l.emission());
-  EXPECT_EQ(one->L(n, {0, 0}, -n), Color(0.0f));
+  EXPECT_EQ(two->L(n, TexCoords{}, -n), l.emission());
+  EXPECT_EQ(one->L(n, TexCoords{}, -n), Color(0.0f));
   EXPECT_EQ(two->power(), one->power() * 2.0f);
 }
 
