@@ -153,6 +153,35 @@ TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   EXPECT_EQ(count(r.out, "\nground truth  --integrator reference  (4 × 16 spp"), 1) << r.out;
 }
 
+// The ground truth follows --spp (4 ×, over its replicates) unless --reference-spp says otherwise,
+// and its render time is a line of its own, printed before any technique's.
+TEST(Verify, TheGroundTruthIsFourTimesSppOnItsOwnLine) {
+  const Scene scene = loadSceneByPathOrName("cornell-box");
+  VerifyArgs args;
+  for (int spp : {64, 512, 2048}) {
+    args.spp = spp;
+    const VerifyPlan plan = verifyPlan(scene, args);
+    const VerifyReference& truth = plan.references.at(0);
+    EXPECT_EQ(truth.settings.spp * truth.replicates, 4 * spp);
+    EXPECT_EQ(truth.replicates, 64);
+  }
+  args.referenceSpp = 640;
+  const VerifyReference truth = verifyPlan(scene, args).references.at(0);
+  EXPECT_EQ(truth.settings.spp * truth.replicates, 640);
+  const CliResult r = run({"verify", "cornell-box", "--size", "8", "--spp", "16",
+                           "--reference-replicates", "4", "--vary", "integrator=nee"});
+  EXPECT_NE(r.code, 2) << r.err;
+  const std::vector<std::string> out = lines(r.out);
+  const auto truthLine = std::find_if(out.begin(), out.end(), [](const std::string& l) {
+    return l.rfind("ground truth  --integrator reference  (4 × 16 spp, independent)  (", 0) == 0;
+  });
+  ASSERT_NE(truthLine, out.end()) << r.out;
+  const auto techniqueLine = std::find_if(out.begin(), out.end(), [](const std::string& l) {
+    return l.find("  --integrator nee  (") != std::string::npos;
+  });
+  EXPECT_LT(truthLine, techniqueLine) << r.out;
+}
+
 // A reference that cannot resolve the scene: veach-mis at 4 spp per replicate sees the small
 // lights through the glossy plates too rarely. Nothing fails; the verdict says what to run.
 TEST(Verify, AnUnresolvedReferenceIsInconclusiveWithExitThree) {
@@ -300,6 +329,42 @@ TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
   const CliResult other = run(args);
   EXPECT_EQ(other.code, 2);
   EXPECT_NE(other.err.find("study.json"), std::string::npos) << other.err;
+}
+
+// Ctrl-C as a terminal sends it, to the whole process group, while study-report.py runs (it has
+// made plots/, so it is inside its main): strata exits 130 and says the rows are kept, every row
+// is in results.csv, and no Python traceback reaches the user.
+TEST(Study, CtrlCDuringTheReportExits130AndKeepsTheRows) {
+  const std::string dir = test::makeTempDir() + "/study";
+  const std::string errPath = dir + ".err";
+  std::vector<std::string> all = {STRATA_BINARY};
+  for (const std::string& a : smallStudy(dir, "1")) all.push_back(a);
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);  // its own group, as a shell job
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errPath.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, STRATA_BINARY, &actions, &attributes, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !std::filesystem::exists(dir + "/plots"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(-pid, SIGINT);
+  EXPECT_EQ(test::waitExitCode(pid), 130);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/index.html")) << "the report finished first";
+  EXPECT_EQ(csvRows(dir + "/results.csv").size(), 2u * 3 * 1);  // techniques × budgets × seeds
+  const std::string err = readText(errPath);
+  EXPECT_NE(err.find("interrupted while making the report"), std::string::npos) << err;
+  EXPECT_EQ(err.find("Traceback"), std::string::npos) << err;
 }
 
 // compare prints z only from variance layers that are error bars (metadata strata:sampler,

@@ -27,6 +27,12 @@ std::string comparisonText(const BlockComparison& c) {
       kChannels[c.channel], c.other, c.mean, c.otherMean, c.ess, c.otherEss);
 }
 
+std::string pooledText(const BlockComparison& c) {
+  return c.other.empty() ? std::string("nothing pooled")
+                         : fmt::format("worst pooled z = {:+.2f} {} against {}", c.z,
+                                       kChannels[c.channel], c.other);
+}
+
 }  // namespace
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
@@ -71,7 +77,9 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       ->check(CLI::Range(1e-12, 0.5));
   verify->add_option("--seed", args.seed, "seed of the techniques; the ground truth takes another")
       ->check(CLI::Range(int64_t(0), int64_t(1) << 30));
-  verify->add_option("--inject-bias", args.injectBias)->delimiter(',')->group("");  // a known bias
+  // A known bias, for measuring the verdict's power: after the honest judgement, the same films
+  // judged again with one technique at a time × (1 + B).
+  verify->add_option("--inject-bias", args.injectBias)->delimiter(',')->group("");
   return verify;
 }
 
@@ -120,10 +128,12 @@ namespace {
 int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const VerifyResult& result,
                    const VerifyArgs& args) {
   fmt::print(
-      "pass: every conclusive |z| < {:.2f} ({} comparisons, a false-alarm rate of {} for the run); "
-      "a block is conclusive where each replicate of both sides has an effective sample size >= "
-      "{:.1f}\n",
-      result.threshold, result.comparisons, args.alpha, result.minEss);
+      "pass: every conclusive block's |z| < {:.2f} ({} comparisons) and every pooled |z| < {:.2f} "
+      "({} comparisons: per channel, the conclusive blocks against the ground truth and each "
+      "cross-check's), a false-alarm rate of {} for the run; a block is conclusive where each "
+      "replicate of both sides has an effective sample size >= {:.1f}\n",
+      result.threshold, result.comparisons, result.pooledThreshold, result.pooledComparisons,
+      args.alpha, result.minEss);
   bool anyFail = false, anyInconclusive = false;
   double referenceSppNeeded = 0, sppNeeded = 0;
   for (size_t i = 0; i < result.techniques.size(); ++i) {
@@ -135,10 +145,11 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
     sppNeeded = std::max(sppNeeded, v.sppNeeded);
     fmt::print(
         "{}  {}  ({} × {} spp, {})  blocks {} conclusive, {} cross-checked, {} inconclusive; {}; "
-        "image z = {:+.2f} {:+.2f} {:+.2f}  ({:.1f} s)\n",
+        "image z = {:+.2f} {:+.2f} {:+.2f}; {}  ({:.1f} s)\n",
         verdictName(v.verdict), v.label, t.replicates, t.settings.spp, t.settings.sampler,
         v.conclusiveBlocks, v.crossCheckedBlocks, v.inconclusiveBlocks, comparisonText(v.worst),
-        v.imageZ[0], v.imageZ[1], v.imageZ[2], renders.techniqueSeconds[i]);
+        v.imageZ[0], v.imageZ[1], v.imageZ[2], pooledText(v.worstPooled),
+        renders.techniqueSeconds[i]);
     if (v.verdict == Verdict::Inconclusive) {
       std::string need;
       if (v.referenceSppNeeded > 0)
@@ -197,16 +208,22 @@ int verifyCommand(const VerifyArgs& args) {
     std::fflush(stdout);
   };
   const VerifyRenders renders = renderVerification(scene, plan, progress);
-  // Each injected bias (tests and the README's measurements) judges the same films again.
-  const std::vector<double> biases =
-      args.injectBias.empty() ? std::vector<double>{0} : args.injectBias;
-  int code = kExitOk;
-  for (double bias : biases) {
-    if (!args.injectBias.empty()) fmt::print("with every sample × {:g}:\n", 1 + bias);
-    const VerifyResult result =
-        judgeVerification(verifyCandidates(plan, renders, 1 + bias), {args.block, args.alpha});
-    const int c = printJudgement(plan, renders, result, args);
-    if (c == kExitVerifyFailed || code == kExitOk) code = c;
+  const VerifyOptions options{args.block, args.alpha};
+  const int code =
+      printJudgement(plan, renders, judgeVerification(verifyCandidates(plan, renders), options), args);
+  // Each injected bias (tests and the README's measurements) judges the same films again, with
+  // the samples of one technique at a time × (1 + B): a bug is in one technique, and a bias
+  // common to all would hide from the cross-checks.
+  for (double bias : args.injectBias) {
+    if (bias == 0) continue;
+    fmt::print("with every sample of one technique at a time × {:g}:\n", 1 + bias);
+    for (size_t i = 0; i < plan.techniques.size(); ++i) {
+      std::vector<VerifyCandidate> candidates = verifyCandidates(plan, renders);
+      candidates[i].scale = 1 + bias;
+      const TechniqueVerdict v = judgeVerification(candidates, options).techniques[i];
+      fmt::print("  {}  {}  {}; {}\n", verdictName(v.verdict), v.label, comparisonText(v.worst),
+                 pooledText(v.worstPooled));
+    }
   }
   return code;
 }

@@ -1,6 +1,7 @@
 #include "strata/lab/verification.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -29,6 +30,19 @@ struct Sums {
     variance += o.variance, dof += o.dof, x1 += o.x1, x2 += o.x2;
   }
 };
+
+// w × the block mean of `s`, as Sums of one "pixel" whose replicate sums are w × the replicates'
+// block means: adding these up gives Σ_b w_b·mean_b per replicate, whose spread over the K
+// replicates is its honest variance whatever the correlation between blocks (zsobol's pixels).
+// (Their estimate() divides by the number of blocks added: a common scale, which no z sees.)
+Sums weightedMean(const Sums& s, double w) {
+  Sums out;
+  out.pixels = 1;
+  for (double r : s.replicateSums) out.replicateSums.push_back(w * r / s.pixels);
+  out.variance = w * w * s.variance / (s.pixels * s.pixels);
+  out.dof = s.dof;
+  return out;
+}
 
 struct Estimate {
   double mean, variance, dof, ess;
@@ -87,6 +101,40 @@ double zOf(const Estimate& a, const Estimate& b) {
   return std::fabs(diff) > 1e-9 ? std::copysign(INFINITY, diff) : 0.0;
 }
 
+// The pooled test of one pair of sides over many blocks (docs/techniques.md, "Verification"): a
+// bias that scales the image by 1 + β shifts every block's difference by β·μ_b, and of the linear
+// statistics Σ w_b·(a_b − r_b) the most powerful against it weighs w_b = μ_b / σ²_b (Neyman–
+// Pearson for independent normal blocks; it is the inverse-variance-weighted mean relative
+// difference, δ_b = Δ_b / μ_b of variance σ²_b / μ²_b, up to a constant). Its variance is the
+// pool's own spread over the replicates, which holds only for weights that do not come from that
+// spread: weights from each block's replicate spread (few degrees of freedom) favour the blocks
+// whose spread came out small and so shrink the pooled one (false alarms at 3× the nominal rate,
+// verification_test.cpp). So σ²_b is the films' s²/n, from every sample (its scale is wrong for
+// correlated samplers, which only rescales the weights), and μ_b the sides' average, which moves
+// the null's mean by at most ½·√B·max_b(σ_b/μ_b) standard deviations (cov((a+r)/2, a−r) =
+// (σ²_a − σ²_r)/2): a few hundredths where the blocks are conclusive.
+double filmVariance(const Sums& s, double scale) {
+  const double k = double(s.replicateSums.size());
+  return scale * scale * s.variance / (k * k * s.pixels * s.pixels);
+}
+
+struct Pool {
+  Sums a, b;
+  int blocks = 0;
+  void add(const Sums& sa, const Estimate& ea, double scaleA, const Sums& sb, const Estimate& eb,
+           double scaleB) {
+    const double variance = filmVariance(sa, scaleA) + filmVariance(sb, scaleB);
+    if (!(variance > 0)) return;  // two exact means: the block test has judged them
+    const double w = 0.5 * (ea.mean + eb.mean) / variance;
+    a.add(weightedMean(sa, w));
+    b.add(weightedMean(sb, w));
+    ++blocks;
+  }
+  double z(double scaleA, double scaleB) const {
+    return blocks ? zOf(estimate(a, scaleA), estimate(b, scaleB)) : 0.0;
+  }
+};
+
 }  // namespace
 
 VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
@@ -108,7 +156,9 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (!sums.count(r)) sums.emplace(r, blockSums(*r, block, blocksX, blocksY));
 
   // The cross-check partners: the other strategy, against the same reference. Every comparison
-  // that could be made is counted for Šidák, made or not, so the threshold is fixed in advance.
+  // that could be made is counted for Šidák, made or not, so the thresholds are fixed in advance:
+  // half of α for the block comparisons, half for the pooled ones (per channel, against the ground
+  // truth and against each partner), which are few and so judged at a much lower threshold.
   std::vector<std::vector<size_t>> partners(candidates.size());
   VerifyResult result;
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -116,13 +166,18 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (candidates[j].reference == candidates[i].reference &&
           candidates[j].samplesLights != candidates[i].samplesLights)
         partners[i].push_back(j);
-    result.comparisons += 3 * blocks * int(1 + partners[i].size()) + 3;
+    result.comparisons += 3 * blocks * int(1 + partners[i].size());
+    result.pooledComparisons += 3 * int(1 + partners[i].size());
   }
   result.blocks = blocks;
-  result.threshold = zThreshold(options.alpha, result.comparisons);
+  result.threshold = zThreshold(options.alpha / 2, result.comparisons);
+  result.pooledThreshold = zThreshold(options.alpha / 2, result.pooledComparisons);
   result.minEss = result.threshold * result.threshold;
   const double zStar = result.threshold, minEss = result.minEss;
   const auto resolved = [&](const Estimate& e) { return e.essPerReplicate >= minEss; };
+  const auto comparable = [&](const Estimate& a, const Estimate& b) {
+    return (a.sawNothing && b.sawNothing) || (resolved(a) && resolved(b));
+  };
 
   for (size_t i = 0; i < candidates.size(); ++i) {
     const VerifyCandidate& cand = candidates[i];
@@ -137,29 +192,33 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0)
         v.worst = {z, bx, by, c, a.mean, b.mean, a.ess, b.ess, other};
       failed = failed || !(std::fabs(z) < zStar);
-      return std::fabs(z) < zStar;
     };
-    Sums imageTest[3], imageRef[3];
+    Pool image[3];
+    std::vector<std::array<Pool, 3>> crossPools(partners[i].size());
     for (int b = 0; b < blocks; ++b) {
       const int bx = (b % blocksX) * block, by = (b / blocksX) * block;
       bool conclusive = true, covered = true;
       for (int c = 0; c < 3; ++c) {
         const size_t cell = size_t(b) * 3 + c;
         const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
-        if ((a.sawNothing && r.sawNothing) || (resolved(a) && resolved(r))) {
+        const bool againstTruth = comparable(a, r);
+        if (againstTruth) {
           judge(a, r, bx, by, c, "the ground truth");
-          imageTest[c].add(test[cell]);
-          imageRef[c].add(ref[cell]);
-          continue;
+          image[c].add(test[cell], a, cand.scale, ref[cell], r, 1);
         }
-        conclusive = false;
         bool checked = false;
-        for (size_t j : partners[i]) {
-          const Estimate p = estimate(sums.at(candidates[j].renders)[cell], candidates[j].scale);
-          if (!((a.sawNothing && p.sawNothing) || (resolved(a) && resolved(p)))) continue;
-          judge(a, p, bx, by, c, candidates[j].label);
+        for (size_t p = 0; p < partners[i].size(); ++p) {
+          const VerifyCandidate& partner = candidates[partners[i][p]];
+          const Sums& other = sums.at(partner.renders)[cell];
+          const Estimate e = estimate(other, partner.scale);
+          if (!comparable(a, e)) continue;
+          crossPools[p][c].add(test[cell], a, cand.scale, other, e, partner.scale);
+          if (againstTruth) continue;  // the ground truth has judged this block
+          judge(a, e, bx, by, c, partner.label);
           checked = true;
         }
+        if (againstTruth) continue;
+        conclusive = false;
         if (checked) continue;
         covered = false;
         const auto needed = [&](const Estimate& e, int spp, double& most) {
@@ -177,11 +236,20 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       else
         ++v.inconclusiveBlocks;
     }
-    for (int c = 0; c < 3; ++c)
-      if (imageTest[c].pixels > 0) {
-        v.imageZ[c] = zOf(estimate(imageTest[c], cand.scale), estimate(imageRef[c], 1));
-        failed = failed || !(std::fabs(v.imageZ[c]) < zStar);
+    const auto pooled = [&](const Pool& pool, int c, double otherScale, const std::string& other) {
+      const double z = pool.z(cand.scale, otherScale);
+      if (pool.blocks && (std::fabs(z) > std::fabs(v.worstPooled.z) || v.worstPooled.other.empty()))
+        v.worstPooled = {z, -1, -1, c, 0, 0, 0, 0, other};
+      failed = failed || !(std::fabs(z) < result.pooledThreshold);
+      return z;
+    };
+    for (int c = 0; c < 3; ++c) {
+      v.imageZ[c] = pooled(image[c], c, 1, "the ground truth");
+      for (size_t p = 0; p < partners[i].size(); ++p) {
+        const VerifyCandidate& partner = candidates[partners[i][p]];
+        pooled(crossPools[p][c], c, partner.scale, partner.label);
       }
+    }
     v.verdict =
         failed ? Verdict::Fail : (v.inconclusiveBlocks > 0 ? Verdict::Inconclusive : Verdict::Pass);
     result.techniques.push_back(v);

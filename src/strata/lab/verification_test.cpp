@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "strata/lab/statistics.h"
 
@@ -32,20 +33,20 @@ TEST(Statistics, StudentTailMatchesItsClosedForms) {
 
 constexpr int kSide = 16, kBlock = 8, kSpp = 64;
 
-// K replicate films of kSide² pixels, each sample drawn by `draw` (one value for all channels).
+// K replicate films of side² pixels, each sample drawn by `draw` (one value for all channels).
 template <class Draw>
-Renders renders(int replicates, uint64_t seed, Draw draw) {
+Renders renders(int replicates, uint64_t seed, Draw draw, int side = kSide, int spp = kSpp) {
   std::mt19937_64 rng(seed);
   Renders r;
   for (int k = 0; k < replicates; ++k) {
-    Film film(kSide, kSide);
+    Film film(side, side);
     for (PixelStats& p : film.pixels())
-      for (int s = 0; s < kSpp; ++s) {
+      for (int s = 0; s < spp; ++s) {
         const double x = draw(rng);
         p.add(std::array<double, 3>{x, x, x});
       }
     r.replicates.push_back(std::move(film));
-    r.spp += kSpp;
+    r.spp += spp;
   }
   return r;
 }
@@ -109,6 +110,62 @@ TEST(Verification, CrossChecksDecideWhereTheReferenceCannot) {
       {{"nee", &lights, &reference, true, 1.0}, {"mis", &bsdf, &reference, true, 1.0}}, kOptions);
   for (const TechniqueVerdict& v : same.techniques)
     EXPECT_EQ(v.verdict, Verdict::Inconclusive) << v.label;
+}
+
+// Skewed, as path-traced pixels are: exponential of the given mean.
+auto skewed(double mean) {
+  return [mean](std::mt19937_64& rng) { return std::exponential_distribution<double>(1 / mean)(rng); };
+}
+
+// A bias too small for any block is large over the image: 64 blocks of 8 × 8 pixels × 16 spp ×
+// 16 replicates per side, exponential samples (relative σ 1 per sample), so σ_b/μ = √(2/16384) =
+// 1.1 % per block; a bias of 0.8 % moves each block by 0.72 σ_b — the block threshold (≈ 4.2) is
+// out of reach — and the pool of the 64 by 0.72·√64 = 5.8 σ, against a pooled threshold near 3.1.
+// The honest films pass both.
+TEST(Verification, ThePooledTestSeesABiasThatNoBlockDoes) {
+  constexpr int side = 64, spp = 16;
+  const Renders reference = renders(16, 11, skewed(1.0), side, spp);
+  const Renders technique = renders(16, 12, skewed(1.0), side, spp);
+  const VerifyResult honest =
+      judgeVerification({{"t", &technique, &reference, true, 1.0}}, kOptions);
+  EXPECT_EQ(honest.techniques[0].verdict, Verdict::Pass) << honest.techniques[0].worstPooled.z;
+  EXPECT_EQ(honest.blocks, 64);
+  const VerifyResult biased =
+      judgeVerification({{"t", &technique, &reference, true, 1.008}}, kOptions);
+  const TechniqueVerdict& v = biased.techniques[0];
+  EXPECT_LT(std::fabs(v.worst.z), biased.threshold) << "a block saw it: make the bias smaller";
+  EXPECT_GT(v.imageZ[0], biased.pooledThreshold);
+  EXPECT_EQ(v.verdict, Verdict::Fail);
+}
+
+// The pooled test's null distribution: over many honest runs (skewed samples, 4 replicates of the
+// technique, so Student t with few degrees of freedom matters) the pooled z must exceed 1.96 in
+// about 5 % of them. 400 runs give a rate of 0.05 ± 0.011; the band is the binomial's at 1e-4 per
+// side (±3.7 σ), so a well-calibrated test fails here about once in 5 000 runs of the suite, and
+// a z without its Student-t tails, or a variance without the replicates' spread, is far outside.
+// The same for the cross-check pool, alone where the ground truth resolves nothing (R = G = B, so
+// the worst pooled z over channels is the z).
+TEST(Verification, ThePooledTestsFalseAlarmAtTheirNominalRate) {
+  constexpr int runs = 400, side = 16, spp = 8;
+  int imageOver = 0, crossOver = 0;
+  const Renders unresolved = renders(16, 7, rare(1.0, 1e-5), side, spp);
+  for (int run = 0; run < runs; ++run) {
+    const uint64_t seed = 1000 + 3 * uint64_t(run);
+    const Renders reference = renders(16, seed, skewed(1.0), side, spp);
+    const Renders lights = renders(4, seed + 1, skewed(1.0), side, spp);
+    const Renders bsdf = renders(4, seed + 2, skewed(1.0), side, spp);
+    const VerifyResult truth =
+        judgeVerification({{"nee", &lights, &reference, true, 1.0}}, {4, 0.01});
+    imageOver += std::fabs(truth.techniques[0].imageZ[0]) > 1.96;
+    const VerifyResult cross = judgeVerification(
+        {{"nee", &lights, &unresolved, true, 1.0}, {"bsdf", &bsdf, &unresolved, false, 1.0}},
+        {4, 0.01});
+    ASSERT_EQ(cross.techniques[0].worstPooled.other, "bsdf");
+    crossOver += std::fabs(cross.techniques[0].worstPooled.z) > 1.96;
+  }
+  const double p = 0.05, band = 3.7 * std::sqrt(p * (1 - p) / runs);
+  EXPECT_NEAR(double(imageOver) / runs, p, band) << imageOver << " of " << runs;
+  EXPECT_NEAR(double(crossOver) / runs, p, band) << crossOver << " of " << runs;
 }
 
 }  // namespace
