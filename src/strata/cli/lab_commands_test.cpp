@@ -115,9 +115,10 @@ int count(const std::string& text, const std::string& word) {
 
 // Both halves in one test, at the command's defaults, on films rendered once: a verifier that
 // passes everything or fails everything cannot pass it. The biased half is the same films with
-// every sample × 1.01, judged against the same reference; it leaves out the `reference`
-// technique: at 512 spp its own noise hides a 1 % bias about half the time (expected image z ≈
-// 4.7 against a threshold near 4.4); the others are expected at z ≈ 8–9.
+// every sample of one technique at a time × 1.01 (a bug is in one technique), judged against the
+// same reference. The pooled test over the conclusive blocks expects z ≈ 7 for `reference` (its
+// own 512 independent spp are the noise) and ≈ 8–9.5 for the others, against a pooled threshold
+// of 3.81: each is missed with probability below 1e-3 (measured 2026-12-24: 7.3, 7.6, 9.4, 9.5).
 TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
   VerifyArgs args;
   args.lab.scene = "cornell-box";
@@ -136,10 +137,13 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
                                         << v.worst.blockX << ", " << v.worst.blockY;
     EXPECT_GT(v.conclusiveBlocks, honest.blocks / 2) << v.label;
   }
-  std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders, 1.01);
-  biased.erase(biased.begin());  // the `reference` technique
-  for (const TechniqueVerdict& v : judgeVerification(biased, options).techniques)
-    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z;
+  for (size_t i = 0; i < plan.techniques.size(); ++i) {
+    std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
+    biased[i].scale = 1.01;
+    const TechniqueVerdict v = judgeVerification(biased, options).techniques[i];
+    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z << ", pooled "
+                                        << v.worstPooled.z;
+  }
 }
 
 // The command's output: the ground truth on its own line, a verdict per technique of the product.

@@ -44,13 +44,13 @@ VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
   return out;
 }
 
-std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan, const VerifyRenders& renders,
-                                              double scale) {
+std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan,
+                                              const VerifyRenders& renders) {
   std::vector<VerifyCandidate> out;
   for (size_t i = 0; i < plan.techniques.size(); ++i) {
     const VerifiedTechnique& t = plan.techniques[i];
     out.push_back(
-        {t.label, &renders.techniques[i], &renders.references[t.reference], t.settings.nee, scale});
+        {t.label, &renders.techniques[i], &renders.references[t.reference], t.settings.nee, 1.0});
   }
   return out;
 }

@@ -48,8 +48,8 @@ struct VerifyProgress {
 VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
                                  const VerifyProgress& progress = {});
 
-// The candidates of the judgement: each technique against its reference, every sample × scale.
-std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan, const VerifyRenders& renders,
-                                              double scale = 1);
+// The candidates of the judgement: each technique against its reference (scale 1: set one's
+// scale for a known bias).
+std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan, const VerifyRenders& renders);
 
 }  // namespace strata

@@ -31,19 +31,6 @@ struct Sums {
   }
 };
 
-// w × the block mean of `s`, as Sums of one "pixel" whose replicate sums are w × the replicates'
-// block means: adding these up gives Σ_b w_b·mean_b per replicate, whose spread over the K
-// replicates is its honest variance whatever the correlation between blocks (zsobol's pixels).
-// (Their estimate() divides by the number of blocks added: a common scale, which no z sees.)
-Sums weightedMean(const Sums& s, double w) {
-  Sums out;
-  out.pixels = 1;
-  for (double r : s.replicateSums) out.replicateSums.push_back(w * r / s.pixels);
-  out.variance = w * w * s.variance / (s.pixels * s.pixels);
-  out.dof = s.dof;
-  return out;
-}
-
 struct Estimate {
   double mean, variance, dof, ess;
   double essPerReplicate;  // what each of the K means the variance comes from rests on
@@ -102,37 +89,35 @@ double zOf(const Estimate& a, const Estimate& b) {
 }
 
 // The pooled test of one pair of sides over many blocks (docs/techniques.md, "Verification"): a
-// bias that scales the image by 1 + β shifts every block's difference by β·μ_b, and of the linear
-// statistics Σ w_b·(a_b − r_b) the most powerful against it weighs w_b = μ_b / σ²_b (Neyman–
-// Pearson for independent normal blocks; it is the inverse-variance-weighted mean relative
-// difference, δ_b = Δ_b / μ_b of variance σ²_b / μ²_b, up to a constant). Its variance is the
-// pool's own spread over the replicates, which holds only for weights that do not come from that
-// spread: weights from each block's replicate spread (few degrees of freedom) favour the blocks
-// whose spread came out small and so shrink the pooled one (false alarms at 3× the nominal rate,
-// verification_test.cpp). So σ²_b is the films' s²/n, from every sample (its scale is wrong for
-// correlated samplers, which only rescales the weights), and μ_b the sides' average, which moves
-// the null's mean by at most ½·√B·max_b(σ_b/μ_b) standard deviations (cov((a+r)/2, a−r) =
-// (σ²_a − σ²_r)/2): a few hundredths where the blocks are conclusive.
+// bias that scales the image by 1 + β moves block b's z (Welch's t as a z, equivalentZ) by
+// β·μ_b/σ_b, so Stouffer's Z = Σ u_b·z_b / √(Σ u²_b) with u_b = μ_b/σ_b has the largest mean,
+// β·√(Σ μ²_b/σ²_b) (Cauchy–Schwarz): it is the inverse-variance-weighted mean relative difference
+// (δ_b = Δ_b/μ_b, of variance σ²_b/μ²_b) in units of its standard error. Under no bias the z_b of
+// distinct blocks are independent N(0, 1) (each pixel's random numbers are its own; zsobol's
+// neighbouring blocks are negatively correlated, which only makes Z's variance smaller), so Z is
+// N(0, 1) — each block's few degrees of freedom were spent in its own equivalentZ — provided the
+// weights do not depend on the z_b: weights from each block's replicate spread favour the blocks
+// whose spread, the z's denominator, came out small (false alarms at 3× the nominal rate,
+// verification_test.cpp). So σ_b in u_b is the films' √(s²/n), from every sample (its scale is
+// wrong for correlated samplers: that only moves the weights off the optimum), and μ_b the two
+// sides' average.
 double filmVariance(const Sums& s, double scale) {
   const double k = double(s.replicateSums.size());
   return scale * scale * s.variance / (k * k * s.pixels * s.pixels);
 }
 
 struct Pool {
-  Sums a, b;
+  double weightedZ = 0, weights2 = 0;
   int blocks = 0;
-  void add(const Sums& sa, const Estimate& ea, double scaleA, const Sums& sb, const Estimate& eb,
-           double scaleB) {
+  void add(double z, const Sums& sa, const Estimate& ea, double scaleA, const Sums& sb,
+           const Estimate& eb, double scaleB) {
     const double variance = filmVariance(sa, scaleA) + filmVariance(sb, scaleB);
     if (!(variance > 0)) return;  // two exact means: the block test has judged them
-    const double w = 0.5 * (ea.mean + eb.mean) / variance;
-    a.add(weightedMean(sa, w));
-    b.add(weightedMean(sb, w));
+    const double u = 0.5 * (ea.mean + eb.mean) / std::sqrt(variance);
+    weightedZ += u * z, weights2 += u * u;
     ++blocks;
   }
-  double z(double scaleA, double scaleB) const {
-    return blocks ? zOf(estimate(a, scaleA), estimate(b, scaleB)) : 0.0;
-  }
+  double z() const { return weights2 > 0 ? weightedZ / std::sqrt(weights2) : 0.0; }
 };
 
 }  // namespace
@@ -192,6 +177,7 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0)
         v.worst = {z, bx, by, c, a.mean, b.mean, a.ess, b.ess, other};
       failed = failed || !(std::fabs(z) < zStar);
+      return z;
     };
     Pool image[3];
     std::vector<std::array<Pool, 3>> crossPools(partners[i].size());
@@ -203,8 +189,8 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
         const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
         const bool againstTruth = comparable(a, r);
         if (againstTruth) {
-          judge(a, r, bx, by, c, "the ground truth");
-          image[c].add(test[cell], a, cand.scale, ref[cell], r, 1);
+          const double z = judge(a, r, bx, by, c, "the ground truth");
+          image[c].add(z, test[cell], a, cand.scale, ref[cell], r, 1);
         }
         bool checked = false;
         for (size_t p = 0; p < partners[i].size(); ++p) {
@@ -212,7 +198,8 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
           const Sums& other = sums.at(partner.renders)[cell];
           const Estimate e = estimate(other, partner.scale);
           if (!comparable(a, e)) continue;
-          crossPools[p][c].add(test[cell], a, cand.scale, other, e, partner.scale);
+          const double z = zOf(a, e);
+          crossPools[p][c].add(z, test[cell], a, cand.scale, other, e, partner.scale);
           if (againstTruth) continue;  // the ground truth has judged this block
           judge(a, e, bx, by, c, partner.label);
           checked = true;
@@ -236,19 +223,17 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       else
         ++v.inconclusiveBlocks;
     }
-    const auto pooled = [&](const Pool& pool, int c, double otherScale, const std::string& other) {
-      const double z = pool.z(cand.scale, otherScale);
+    const auto pooled = [&](const Pool& pool, int c, const std::string& other) {
+      const double z = pool.z();
       if (pool.blocks && (std::fabs(z) > std::fabs(v.worstPooled.z) || v.worstPooled.other.empty()))
         v.worstPooled = {z, -1, -1, c, 0, 0, 0, 0, other};
       failed = failed || !(std::fabs(z) < result.pooledThreshold);
       return z;
     };
     for (int c = 0; c < 3; ++c) {
-      v.imageZ[c] = pooled(image[c], c, 1, "the ground truth");
-      for (size_t p = 0; p < partners[i].size(); ++p) {
-        const VerifyCandidate& partner = candidates[partners[i][p]];
-        pooled(crossPools[p][c], c, partner.scale, partner.label);
-      }
+      v.imageZ[c] = pooled(image[c], c, "the ground truth");
+      for (size_t p = 0; p < partners[i].size(); ++p)
+        pooled(crossPools[p][c], c, candidates[partners[i][p]].label);
     }
     v.verdict =
         failed ? Verdict::Fail : (v.inconclusiveBlocks > 0 ? Verdict::Inconclusive : Verdict::Pass);
