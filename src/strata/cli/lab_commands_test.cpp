@@ -141,8 +141,8 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
     std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
     biased[i].scale = 1.01;
     const TechniqueVerdict v = judgeVerification(biased, options).techniques[i];
-    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z << ", pooled "
-                                        << v.worstPooled.z;
+    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z << ", image z "
+                                        << v.imageZ[0];
   }
 }
 

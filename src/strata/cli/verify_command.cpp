@@ -27,12 +27,6 @@ std::string comparisonText(const BlockComparison& c) {
       kChannels[c.channel], c.other, c.mean, c.otherMean, c.ess, c.otherEss);
 }
 
-std::string pooledText(const BlockComparison& c) {
-  return c.other.empty() ? std::string("nothing pooled")
-                         : fmt::format("worst pooled z = {:+.2f} {} against {}", c.z,
-                                       kChannels[c.channel], c.other);
-}
-
 }  // namespace
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
@@ -128,10 +122,10 @@ namespace {
 int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const VerifyResult& result,
                    const VerifyArgs& args) {
   fmt::print(
-      "pass: every conclusive block's |z| < {:.2f} ({} comparisons) and every pooled |z| < {:.2f} "
-      "({} comparisons: per channel, the conclusive blocks against the ground truth and each "
-      "cross-check's), a false-alarm rate of {} for the run; a block is conclusive where each "
-      "replicate of both sides has an effective sample size >= {:.1f}\n",
+      "pass: every conclusive block's |z| < {:.2f} ({} comparisons) and every image z < {:.2f} "
+      "({} comparisons: per technique and channel, the judged blocks' z pooled), a false-alarm "
+      "rate of {} for the run; a block is conclusive where each replicate of both sides has an "
+      "effective sample size >= {:.1f}\n",
       result.threshold, result.comparisons, result.pooledThreshold, result.pooledComparisons,
       args.alpha, result.minEss);
   bool anyFail = false, anyInconclusive = false;
@@ -145,11 +139,10 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
     sppNeeded = std::max(sppNeeded, v.sppNeeded);
     fmt::print(
         "{}  {}  ({} × {} spp, {})  blocks {} conclusive, {} cross-checked, {} inconclusive; {}; "
-        "image z = {:+.2f} {:+.2f} {:+.2f}; {}  ({:.1f} s)\n",
+        "image z = {:+.2f} {:+.2f} {:+.2f} (pooled over {} blocks)  ({:.1f} s)\n",
         verdictName(v.verdict), v.label, t.replicates, t.settings.spp, t.settings.sampler,
         v.conclusiveBlocks, v.crossCheckedBlocks, v.inconclusiveBlocks, comparisonText(v.worst),
-        v.imageZ[0], v.imageZ[1], v.imageZ[2], pooledText(v.worstPooled),
-        renders.techniqueSeconds[i]);
+        v.imageZ[0], v.imageZ[1], v.imageZ[2], v.pooledBlocks, renders.techniqueSeconds[i]);
     if (v.verdict == Verdict::Inconclusive) {
       std::string need;
       if (v.referenceSppNeeded > 0)
@@ -221,8 +214,8 @@ int verifyCommand(const VerifyArgs& args) {
       std::vector<VerifyCandidate> candidates = verifyCandidates(plan, renders);
       candidates[i].scale = 1 + bias;
       const TechniqueVerdict v = judgeVerification(candidates, options).techniques[i];
-      fmt::print("  {}  {}  {}; {}\n", verdictName(v.verdict), v.label, comparisonText(v.worst),
-                 pooledText(v.worstPooled));
+      fmt::print("  {}  {}  {}; image z = {:+.2f} {:+.2f} {:+.2f}\n", verdictName(v.verdict),
+                 v.label, comparisonText(v.worst), v.imageZ[0], v.imageZ[1], v.imageZ[2]);
     }
   }
   return code;

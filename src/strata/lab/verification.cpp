@@ -1,7 +1,6 @@
 #include "strata/lab/verification.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -117,6 +116,7 @@ struct Pool {
     weightedZ += u * z, weights2 += u * u;
     ++blocks;
   }
+  void join(const Pool& o) { weightedZ += o.weightedZ, weights2 += o.weights2, blocks += o.blocks; }
   double z() const { return weights2 > 0 ? weightedZ / std::sqrt(weights2) : 0.0; }
 };
 
@@ -142,8 +142,8 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
 
   // The cross-check partners: the other strategy, against the same reference. Every comparison
   // that could be made is counted for Šidák, made or not, so the thresholds are fixed in advance:
-  // half of α for the block comparisons, half for the pooled ones (per channel, against the ground
-  // truth and against each partner), which are few and so judged at a much lower threshold.
+  // half of α for the block comparisons, half for the pooled ones (one per technique and channel),
+  // which are few and so judged at a much lower threshold.
   std::vector<std::vector<size_t>> partners(candidates.size());
   VerifyResult result;
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -152,7 +152,7 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
           candidates[j].samplesLights != candidates[i].samplesLights)
         partners[i].push_back(j);
     result.comparisons += 3 * blocks * int(1 + partners[i].size());
-    result.pooledComparisons += 3 * int(1 + partners[i].size());
+    result.pooledComparisons += 3;
   }
   result.blocks = blocks;
   result.threshold = zThreshold(options.alpha / 2, result.comparisons);
@@ -180,7 +180,6 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       return z;
     };
     Pool image[3];
-    std::vector<std::array<Pool, 3>> crossPools(partners[i].size());
     for (int b = 0; b < blocks; ++b) {
       const int bx = (b % blocksX) * block, by = (b / blocksX) * block;
       bool conclusive = true, covered = true;
@@ -191,20 +190,26 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
         if (againstTruth) {
           const double z = judge(a, r, bx, by, c, "the ground truth");
           image[c].add(z, test[cell], a, cand.scale, ref[cell], r, 1);
+          continue;
         }
+        // Every cross-check judges the block; the pool takes one z per block (two of them share
+        // this technique's samples): the partner's of the smallest s²/n, a choice blind to z.
         bool checked = false;
-        for (size_t p = 0; p < partners[i].size(); ++p) {
-          const VerifyCandidate& partner = candidates[partners[i][p]];
+        Pool best;  // of this block alone: the chosen cross-check's z and weight
+        double bestVariance = INFINITY;
+        for (size_t j : partners[i]) {
+          const VerifyCandidate& partner = candidates[j];
           const Sums& other = sums.at(partner.renders)[cell];
           const Estimate e = estimate(other, partner.scale);
           if (!comparable(a, e)) continue;
-          const double z = zOf(a, e);
-          crossPools[p][c].add(z, test[cell], a, cand.scale, other, e, partner.scale);
-          if (againstTruth) continue;  // the ground truth has judged this block
-          judge(a, e, bx, by, c, partner.label);
+          const double z = judge(a, e, bx, by, c, partner.label);
           checked = true;
+          if (!(filmVariance(other, partner.scale) < bestVariance)) continue;
+          bestVariance = filmVariance(other, partner.scale);
+          best = {};
+          best.add(z, test[cell], a, cand.scale, other, e, partner.scale);
         }
-        if (againstTruth) continue;
+        image[c].join(best);
         conclusive = false;
         if (checked) continue;
         covered = false;
@@ -223,18 +228,11 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       else
         ++v.inconclusiveBlocks;
     }
-    const auto pooled = [&](const Pool& pool, int c, const std::string& other) {
-      const double z = pool.z();
-      if (pool.blocks && (std::fabs(z) > std::fabs(v.worstPooled.z) || v.worstPooled.other.empty()))
-        v.worstPooled = {z, -1, -1, c, 0, 0, 0, 0, other};
-      failed = failed || !(std::fabs(z) < result.pooledThreshold);
-      return z;
-    };
     for (int c = 0; c < 3; ++c) {
-      v.imageZ[c] = pooled(image[c], c, "the ground truth");
-      for (size_t p = 0; p < partners[i].size(); ++p)
-        pooled(crossPools[p][c], c, candidates[partners[i][p]].label);
+      v.imageZ[c] = image[c].z();
+      failed = failed || !(std::fabs(v.imageZ[c]) < result.pooledThreshold);
     }
+    v.pooledBlocks = image[0].blocks;
     v.verdict =
         failed ? Verdict::Fail : (v.inconclusiveBlocks > 0 ? Verdict::Inconclusive : Verdict::Pass);
     result.techniques.push_back(v);

@@ -19,11 +19,11 @@
 //     run's techniques of the other strategy (one that samples lights, NEE, against one that
 //     does not): independent estimators of the same integral, whose agreement is evidence where
 //     the ground truth has none;
-//   - a bias adds up over blocks where a per-block maximum does not: per channel, the blocks
-//     conclusive against the ground truth are pooled into one inverse-variance-weighted
-//     difference (the most powerful linear test of a bias that scales the image), and so are the
-//     blocks each cross-check pair resolves; these few pooled tests get half of α, the many
-//     block tests the other half.
+//   - a bias adds up over blocks where a per-block maximum does not: per technique and channel,
+//     the z of every judged block (against the ground truth, or else a cross-check's) is pooled
+//     by Stouffer's weighted sum into the inverse-variance-weighted mean relative difference in
+//     units of its standard error (the most powerful linear test of a bias that scales the
+//     image); these few pooled tests get half of α, the many block tests the other half.
 // A technique FAILs when a conclusive comparison (a block or a pool) disagrees; it PASSes when every block was
 // conclusive (against the ground truth or a cross-check) and agreed; otherwise it is
 // INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what was
@@ -76,8 +76,8 @@ struct TechniqueVerdict {
   int crossCheckedBlocks = 0;  // the rest, every channel resolved by a cross-check
   int inconclusiveBlocks = 0;  // the rest
   BlockComparison worst;       // the largest |z| of its conclusive comparisons (FAIL: the first)
-  double imageZ[3] = {0, 0, 0};  // pooled against the ground truth, per channel
-  BlockComparison worstPooled;   // the largest |z| of its pooled comparisons (ground truth or not)
+  double imageZ[3] = {0, 0, 0};  // the pooled z per channel (0 where nothing was judged)
+  int pooledBlocks = 0;          // blocks in the pool of channel R
   // Where blocks stayed inconclusive: the spp that would give the least resolved of them ESS/K =
   // z*² (ESS grows in proportion to spp), 0 when the side saw no energy there at all (unknown).
   double referenceSppNeeded = 0, sppNeeded = 0;
@@ -89,7 +89,7 @@ struct VerifyResult {
   double pooledThreshold = 0;  // the same for the pooled comparisons
   double minEss = 0;           // z*²
   int comparisons = 0;         // block comparisons of the run, for Šidák (α/2)
-  int pooledComparisons = 0;   // pooled comparisons of the run, for Šidák (the other α/2)
+  int pooledComparisons = 0;   // pooled comparisons of the run (3 per technique), for Šidák (α/2)
   int blocks = 0;        // per technique
   std::vector<TechniqueVerdict> techniques;
 };

@@ -128,7 +128,7 @@ TEST(Verification, ThePooledTestSeesABiasThatNoBlockDoes) {
   const Renders technique = renders(16, 12, skewed(1.0), side, spp);
   const VerifyResult honest =
       judgeVerification({{"t", &technique, &reference, true, 1.0}}, kOptions);
-  EXPECT_EQ(honest.techniques[0].verdict, Verdict::Pass) << honest.techniques[0].worstPooled.z;
+  EXPECT_EQ(honest.techniques[0].verdict, Verdict::Pass) << honest.techniques[0].imageZ[0];
   EXPECT_EQ(honest.blocks, 64);
   const VerifyResult biased =
       judgeVerification({{"t", &technique, &reference, true, 1.008}}, kOptions);
@@ -143,8 +143,7 @@ TEST(Verification, ThePooledTestSeesABiasThatNoBlockDoes) {
 // about 5 % of them. 400 runs give a rate of 0.05 ± 0.011; the band is the binomial's at 1e-4 per
 // side (±3.7 σ), so a well-calibrated test fails here about once in 5 000 runs of the suite, and
 // a z without its Student-t tails, or a variance without the replicates' spread, is far outside.
-// The same for the cross-check pool, alone where the ground truth resolves nothing (R = G = B, so
-// the worst pooled z over channels is the z).
+// The same for a pool of cross-checks, where the ground truth resolves nothing.
 TEST(Verification, ThePooledTestsFalseAlarmAtTheirNominalRate) {
   constexpr int runs = 400, side = 16, spp = 8;
   int imageOver = 0, crossOver = 0;
@@ -160,8 +159,8 @@ TEST(Verification, ThePooledTestsFalseAlarmAtTheirNominalRate) {
     const VerifyResult cross = judgeVerification(
         {{"nee", &lights, &unresolved, true, 1.0}, {"bsdf", &bsdf, &unresolved, false, 1.0}},
         {4, 0.01});
-    ASSERT_EQ(cross.techniques[0].worstPooled.other, "bsdf");
-    crossOver += std::fabs(cross.techniques[0].worstPooled.z) > 1.96;
+    ASSERT_EQ(cross.techniques[0].pooledBlocks, cross.blocks);
+    crossOver += std::fabs(cross.techniques[0].imageZ[0]) > 1.96;
   }
   const double p = 0.05, band = 3.7 * std::sqrt(p * (1 - p) / runs);
   EXPECT_NEAR(double(imageOver) / runs, p, band) << imageOver << " of " << runs;
