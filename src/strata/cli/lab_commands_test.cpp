@@ -141,8 +141,8 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
     std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
     biased[i].scale = 1.01;
     const TechniqueVerdict v = judgeVerification(biased, options).techniques[i];
-    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z << ", image z "
-                                        << v.imageZ[0];
+    EXPECT_EQ(v.verdict, Verdict::Fail)
+        << v.label << ": worst z " << v.worst.z << ", image z " << v.imageZ[0];
   }
 }
 
@@ -359,8 +359,7 @@ TEST(Study, CtrlCDuringTheReportExits130AndKeepsTheRows) {
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline &&
-         !std::filesystem::exists(dir + "/plots"))
+  while (std::chrono::steady_clock::now() < deadline && !std::filesystem::exists(dir + "/plots"))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   kill(-pid, SIGINT);
   EXPECT_EQ(test::waitExitCode(pid), 130);

@@ -202,8 +202,8 @@ int verifyCommand(const VerifyArgs& args) {
   };
   const VerifyRenders renders = renderVerification(scene, plan, progress);
   const VerifyOptions options{args.block, args.alpha};
-  const int code =
-      printJudgement(plan, renders, judgeVerification(verifyCandidates(plan, renders), options), args);
+  const int code = printJudgement(
+      plan, renders, judgeVerification(verifyCandidates(plan, renders), options), args);
   // Each injected bias (tests and the README's measurements) judges the same films again, with
   // the samples of one technique at a time × (1 + B): a bug is in one technique, and a bias
   // common to all would hide from the cross-checks.

@@ -87,7 +87,7 @@ double zOf(const Estimate& a, const Estimate& b) {
   return std::fabs(diff) > 1e-9 ? std::copysign(INFINITY, diff) : 0.0;
 }
 
-// The pooled test of one pair of sides over many blocks (docs/techniques.md, "Verification"): a
+// The image z, a technique's blocks pooled (docs/techniques.md, "Verification"): a
 // bias that scales the image by 1 + β moves block b's z (Welch's t as a z, equivalentZ) by
 // β·μ_b/σ_b, so Stouffer's Z = Σ u_b·z_b / √(Σ u²_b) with u_b = μ_b/σ_b has the largest mean,
 // β·√(Σ μ²_b/σ²_b) (Cauchy–Schwarz): it is the inverse-variance-weighted mean relative difference
@@ -96,7 +96,7 @@ double zOf(const Estimate& a, const Estimate& b) {
 // neighbouring blocks are negatively correlated, which only makes Z's variance smaller), so Z is
 // N(0, 1) — each block's few degrees of freedom were spent in its own equivalentZ — provided the
 // weights do not depend on the z_b: weights from each block's replicate spread favour the blocks
-// whose spread, the z's denominator, came out small (false alarms at 3× the nominal rate,
+// whose spread, the z's denominator, came out small (false alarms at 12 % for a nominal 5 %,
 // verification_test.cpp). So σ_b in u_b is the films' √(s²/n), from every sample (its scale is
 // wrong for correlated samplers: that only moves the weights off the optimum), and μ_b the two
 // sides' average.

@@ -24,9 +24,9 @@
 //     by Stouffer's weighted sum into the inverse-variance-weighted mean relative difference in
 //     units of its standard error (the most powerful linear test of a bias that scales the
 //     image); these few pooled tests get half of α, the many block tests the other half.
-// A technique FAILs when a conclusive comparison (a block or a pool) disagrees; it PASSes when every block was
-// conclusive (against the ground truth or a cross-check) and agreed; otherwise it is
-// INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what was
+// A technique FAILs when a conclusive comparison (a block or a pool) disagrees; it PASSes when
+// every block was conclusive (against the ground truth or a cross-check) and agreed; otherwise it
+// is INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what was
 // not.
 #pragma once
 
@@ -72,10 +72,10 @@ const char* verdictName(Verdict v);  // PASS, FAIL, INCONCLUSIVE
 struct TechniqueVerdict {
   std::string label;
   Verdict verdict = Verdict::Pass;
-  int conclusiveBlocks = 0;    // every channel resolved by it and by the ground truth
-  int crossCheckedBlocks = 0;  // the rest, every channel resolved by a cross-check
-  int inconclusiveBlocks = 0;  // the rest
-  BlockComparison worst;       // the largest |z| of its conclusive comparisons (FAIL: the first)
+  int conclusiveBlocks = 0;      // every channel resolved by it and by the ground truth
+  int crossCheckedBlocks = 0;    // the rest, every channel resolved by a cross-check
+  int inconclusiveBlocks = 0;    // the rest
+  BlockComparison worst;         // the largest |z| of its conclusive comparisons (FAIL: the first)
   double imageZ[3] = {0, 0, 0};  // the pooled z per channel (0 where nothing was judged)
   int pooledBlocks = 0;          // blocks in the pool of channel R
   // Where blocks stayed inconclusive: the spp that would give the least resolved of them ESS/K =
@@ -89,8 +89,8 @@ struct VerifyResult {
   double pooledThreshold = 0;  // the same for the pooled comparisons
   double minEss = 0;           // z*²
   int comparisons = 0;         // block comparisons of the run, for Šidák (α/2)
-  int pooledComparisons = 0;   // pooled comparisons of the run (3 per technique), for Šidák (α/2)
-  int blocks = 0;        // per technique
+  int pooledComparisons = 0;  // pooled comparisons of the run (3 per technique), for Šidák (α/2)
+  int blocks = 0;             // per technique
   std::vector<TechniqueVerdict> techniques;
 };
 

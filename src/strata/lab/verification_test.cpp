@@ -114,7 +114,8 @@ TEST(Verification, CrossChecksDecideWhereTheReferenceCannot) {
 
 // Skewed, as path-traced pixels are: exponential of the given mean.
 auto skewed(double mean) {
-  return [mean](std::mt19937_64& rng) { return std::exponential_distribution<double>(1 / mean)(rng); };
+  return
+      [mean](std::mt19937_64& rng) { return std::exponential_distribution<double>(1 / mean)(rng); };
 }
 
 // A bias too small for any block is large over the image: 64 blocks of 8 × 8 pixels × 16 spp ×
