@@ -355,6 +355,7 @@ py::list pyVerify(const py::object& sceneArg, const py::kwargs& kwargs) {
     row["worst_z"] = v.worst.z;
     row["image_z"] = py::make_tuple(v.imageZ[0], v.imageZ[1], v.imageZ[2]);
     row["threshold"] = result.threshold;
+    row["image_threshold"] = result.pooledThreshold;
     row["reference_spp_needed"] = v.referenceSppNeeded;
     row["spp_needed"] = v.sppNeeded;
     row["spp"] = plan.techniques[i].settings.spp * plan.techniques[i].replicates;
