@@ -116,9 +116,10 @@ int count(const std::string& text, const std::string& word) {
 // Both halves in one test, at the command's defaults, on films rendered once: a verifier that
 // passes everything or fails everything cannot pass it. The biased half is the same films with
 // every sample of one technique at a time × 1.01 (a bug is in one technique), judged against the
-// same reference. The pooled test over the conclusive blocks expects z ≈ 7 for `reference` (its
-// own 512 independent spp are the noise) and ≈ 8–9.5 for the others, against a pooled threshold
-// of 3.81: each is missed with probability below 1e-3 (measured 2026-12-24: 7.3, 7.6, 9.4, 9.5).
+// same reference. The image z (its blocks pooled) expects z ≈ 7 for `reference` (its own 512
+// independent spp are the noise) and ≈ 9–12 for the others, against an image threshold of 3.53:
+// each is missed with probability below 1e-3 (measured 2026-12-24: 7.2, 8.7, 11.1, 11.1 at the
+// least channel).
 TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
   VerifyArgs args;
   args.lab.scene = "cornell-box";
