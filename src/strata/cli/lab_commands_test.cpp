@@ -115,9 +115,11 @@ int count(const std::string& text, const std::string& word) {
 
 // Both halves in one test, at the command's defaults, on films rendered once: a verifier that
 // passes everything or fails everything cannot pass it. The biased half is the same films with
-// every sample × 1.01, judged against the same reference; it leaves out the `reference`
-// technique: at 512 spp its own noise hides a 1 % bias about half the time (expected image z ≈
-// 4.7 against a threshold near 4.4); the others are expected at z ≈ 8–9.
+// every sample of one technique at a time × 1.01 (a bug is in one technique), judged against the
+// same reference. The image z (its blocks pooled) expects z ≈ 7 for `reference` (its own 512
+// independent spp are the noise) and ≈ 9–12 for the others, against an image threshold of 3.53:
+// each is missed with probability below 1e-3 (measured 2026-12-24: 7.2, 8.7, 11.1, 11.1 at the
+// least channel).
 TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
   VerifyArgs args;
   args.lab.scene = "cornell-box";
@@ -136,10 +138,13 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
                                         << v.worst.blockX << ", " << v.worst.blockY;
     EXPECT_GT(v.conclusiveBlocks, honest.blocks / 2) << v.label;
   }
-  std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders, 1.01);
-  biased.erase(biased.begin());  // the `reference` technique
-  for (const TechniqueVerdict& v : judgeVerification(biased, options).techniques)
-    EXPECT_EQ(v.verdict, Verdict::Fail) << v.label << ": worst z " << v.worst.z;
+  for (size_t i = 0; i < plan.techniques.size(); ++i) {
+    std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
+    biased[i].scale = 1.01;
+    const TechniqueVerdict v = judgeVerification(biased, options).techniques[i];
+    EXPECT_EQ(v.verdict, Verdict::Fail)
+        << v.label << ": worst z " << v.worst.z << ", image z " << v.imageZ[0];
+  }
 }
 
 // The command's output: the ground truth on its own line, a verdict per technique of the product.
@@ -151,6 +156,35 @@ TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   EXPECT_EQ(count(r.out, "PASS  ") + count(r.out, "INCONCLUSIVE  "), 4) << r.out;
   EXPECT_EQ(count(r.out, "--integrator mis --sampler sobol"), 1) << r.out;
   EXPECT_EQ(count(r.out, "\nground truth  --integrator reference  (4 × 16 spp"), 1) << r.out;
+}
+
+// The ground truth follows --spp (4 ×, over its replicates) unless --reference-spp says otherwise,
+// and its render time is a line of its own, printed before any technique's.
+TEST(Verify, TheGroundTruthIsFourTimesSppOnItsOwnLine) {
+  const Scene scene = loadSceneByPathOrName("cornell-box");
+  VerifyArgs args;
+  for (int spp : {64, 512, 2048}) {
+    args.spp = spp;
+    const VerifyPlan plan = verifyPlan(scene, args);
+    const VerifyReference& truth = plan.references.at(0);
+    EXPECT_EQ(truth.settings.spp * truth.replicates, 4 * spp);
+    EXPECT_EQ(truth.replicates, 64);
+  }
+  args.referenceSpp = 640;
+  const VerifyReference truth = verifyPlan(scene, args).references.at(0);
+  EXPECT_EQ(truth.settings.spp * truth.replicates, 640);
+  const CliResult r = run({"verify", "cornell-box", "--size", "8", "--spp", "16",
+                           "--reference-replicates", "4", "--vary", "integrator=nee"});
+  EXPECT_NE(r.code, 2) << r.err;
+  const std::vector<std::string> out = lines(r.out);
+  const auto truthLine = std::find_if(out.begin(), out.end(), [](const std::string& l) {
+    return l.rfind("ground truth  --integrator reference  (4 × 16 spp, independent)  (", 0) == 0;
+  });
+  ASSERT_NE(truthLine, out.end()) << r.out;
+  const auto techniqueLine = std::find_if(out.begin(), out.end(), [](const std::string& l) {
+    return l.find("  --integrator nee  (") != std::string::npos;
+  });
+  EXPECT_LT(truthLine, techniqueLine) << r.out;
 }
 
 // A reference that cannot resolve the scene: veach-mis at 4 spp per replicate sees the small
@@ -300,6 +334,41 @@ TEST(Study, ContinuesAfterAnInterruptWithOnlyTheMissingRows) {
   const CliResult other = run(args);
   EXPECT_EQ(other.code, 2);
   EXPECT_NE(other.err.find("study.json"), std::string::npos) << other.err;
+}
+
+// Ctrl-C as a terminal sends it, to the whole process group, while study-report.py runs (it has
+// made plots/, so it is inside its main): strata exits 130 and says the rows are kept, every row
+// is in results.csv, and no Python traceback reaches the user.
+TEST(Study, CtrlCDuringTheReportExits130AndKeepsTheRows) {
+  const std::string dir = test::makeTempDir() + "/study";
+  const std::string errPath = dir + ".err";
+  std::vector<std::string> all = {STRATA_BINARY};
+  for (const std::string& a : smallStudy(dir, "1")) all.push_back(a);
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);  // its own group, as a shell job
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errPath.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, STRATA_BINARY, &actions, &attributes, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline && !std::filesystem::exists(dir + "/plots"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(-pid, SIGINT);
+  EXPECT_EQ(test::waitExitCode(pid), 130);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/index.html")) << "the report finished first";
+  EXPECT_EQ(csvRows(dir + "/results.csv").size(), 2u * 3 * 1);  // techniques × budgets × seeds
+  const std::string err = readText(errPath);
+  EXPECT_NE(err.find("interrupted while making the report"), std::string::npos) << err;
+  EXPECT_EQ(err.find("Traceback"), std::string::npos) << err;
 }
 
 // compare prints z only from variance layers that are error bars (metadata strata:sampler,

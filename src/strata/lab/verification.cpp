@@ -87,6 +87,39 @@ double zOf(const Estimate& a, const Estimate& b) {
   return std::fabs(diff) > 1e-9 ? std::copysign(INFINITY, diff) : 0.0;
 }
 
+// The image z, a technique's blocks pooled (docs/techniques.md, "Verification"): a
+// bias that scales the image by 1 + β moves block b's z (Welch's t as a z, equivalentZ) by
+// β·μ_b/σ_b, so Stouffer's Z = Σ u_b·z_b / √(Σ u²_b) with u_b = μ_b/σ_b has the largest mean,
+// β·√(Σ μ²_b/σ²_b) (Cauchy–Schwarz): it is the inverse-variance-weighted mean relative difference
+// (δ_b = Δ_b/μ_b, of variance σ²_b/μ²_b) in units of its standard error. Under no bias the z_b of
+// distinct blocks are independent N(0, 1) (each pixel's random numbers are its own; zsobol's
+// neighbouring blocks are negatively correlated, which only makes Z's variance smaller), so Z is
+// N(0, 1) — each block's few degrees of freedom were spent in its own equivalentZ — provided the
+// weights do not depend on the z_b: weights from each block's replicate spread favour the blocks
+// whose spread, the z's denominator, came out small (false alarms at 12 % for a nominal 5 %,
+// verification_test.cpp). So σ_b in u_b is the films' √(s²/n), from every sample (its scale is
+// wrong for correlated samplers: that only moves the weights off the optimum), and μ_b the two
+// sides' average.
+double filmVariance(const Sums& s, double scale) {
+  const double k = double(s.replicateSums.size());
+  return scale * scale * s.variance / (k * k * s.pixels * s.pixels);
+}
+
+struct Pool {
+  double weightedZ = 0, weights2 = 0;
+  int blocks = 0;
+  void add(double z, const Sums& sa, const Estimate& ea, double scaleA, const Sums& sb,
+           const Estimate& eb, double scaleB) {
+    const double variance = filmVariance(sa, scaleA) + filmVariance(sb, scaleB);
+    if (!(variance > 0)) return;  // two exact means: the block test has judged them
+    const double u = 0.5 * (ea.mean + eb.mean) / std::sqrt(variance);
+    weightedZ += u * z, weights2 += u * u;
+    ++blocks;
+  }
+  void join(const Pool& o) { weightedZ += o.weightedZ, weights2 += o.weights2, blocks += o.blocks; }
+  double z() const { return weights2 > 0 ? weightedZ / std::sqrt(weights2) : 0.0; }
+};
+
 }  // namespace
 
 VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
@@ -108,7 +141,9 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (!sums.count(r)) sums.emplace(r, blockSums(*r, block, blocksX, blocksY));
 
   // The cross-check partners: the other strategy, against the same reference. Every comparison
-  // that could be made is counted for Šidák, made or not, so the threshold is fixed in advance.
+  // that could be made is counted for Šidák, made or not, so the thresholds are fixed in advance:
+  // half of α for the block comparisons, half for the pooled ones (one per technique and channel),
+  // which are few and so judged at a much lower threshold.
   std::vector<std::vector<size_t>> partners(candidates.size());
   VerifyResult result;
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -116,13 +151,18 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (candidates[j].reference == candidates[i].reference &&
           candidates[j].samplesLights != candidates[i].samplesLights)
         partners[i].push_back(j);
-    result.comparisons += 3 * blocks * int(1 + partners[i].size()) + 3;
+    result.comparisons += 3 * blocks * int(1 + partners[i].size());
+    result.pooledComparisons += 3;
   }
   result.blocks = blocks;
-  result.threshold = zThreshold(options.alpha, result.comparisons);
+  result.threshold = zThreshold(options.alpha / 2, result.comparisons);
+  result.pooledThreshold = zThreshold(options.alpha / 2, result.pooledComparisons);
   result.minEss = result.threshold * result.threshold;
   const double zStar = result.threshold, minEss = result.minEss;
   const auto resolved = [&](const Estimate& e) { return e.essPerReplicate >= minEss; };
+  const auto comparable = [&](const Estimate& a, const Estimate& b) {
+    return (a.sawNothing && b.sawNothing) || (resolved(a) && resolved(b));
+  };
 
   for (size_t i = 0; i < candidates.size(); ++i) {
     const VerifyCandidate& cand = candidates[i];
@@ -137,29 +177,40 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0)
         v.worst = {z, bx, by, c, a.mean, b.mean, a.ess, b.ess, other};
       failed = failed || !(std::fabs(z) < zStar);
-      return std::fabs(z) < zStar;
+      return z;
     };
-    Sums imageTest[3], imageRef[3];
+    Pool image[3];
     for (int b = 0; b < blocks; ++b) {
       const int bx = (b % blocksX) * block, by = (b / blocksX) * block;
       bool conclusive = true, covered = true;
       for (int c = 0; c < 3; ++c) {
         const size_t cell = size_t(b) * 3 + c;
         const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
-        if ((a.sawNothing && r.sawNothing) || (resolved(a) && resolved(r))) {
-          judge(a, r, bx, by, c, "the ground truth");
-          imageTest[c].add(test[cell]);
-          imageRef[c].add(ref[cell]);
+        const bool againstTruth = comparable(a, r);
+        if (againstTruth) {
+          const double z = judge(a, r, bx, by, c, "the ground truth");
+          image[c].add(z, test[cell], a, cand.scale, ref[cell], r, 1);
           continue;
         }
-        conclusive = false;
+        // Every cross-check judges the block; the pool takes one z per block (two of them share
+        // this technique's samples): the partner's of the smallest s²/n, a choice blind to z.
         bool checked = false;
+        Pool best;  // of this block alone: the chosen cross-check's z and weight
+        double bestVariance = INFINITY;
         for (size_t j : partners[i]) {
-          const Estimate p = estimate(sums.at(candidates[j].renders)[cell], candidates[j].scale);
-          if (!((a.sawNothing && p.sawNothing) || (resolved(a) && resolved(p)))) continue;
-          judge(a, p, bx, by, c, candidates[j].label);
+          const VerifyCandidate& partner = candidates[j];
+          const Sums& other = sums.at(partner.renders)[cell];
+          const Estimate e = estimate(other, partner.scale);
+          if (!comparable(a, e)) continue;
+          const double z = judge(a, e, bx, by, c, partner.label);
           checked = true;
+          if (!(filmVariance(other, partner.scale) < bestVariance)) continue;
+          bestVariance = filmVariance(other, partner.scale);
+          best = {};
+          best.add(z, test[cell], a, cand.scale, other, e, partner.scale);
         }
+        image[c].join(best);
+        conclusive = false;
         if (checked) continue;
         covered = false;
         const auto needed = [&](const Estimate& e, int spp, double& most) {
@@ -177,11 +228,11 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       else
         ++v.inconclusiveBlocks;
     }
-    for (int c = 0; c < 3; ++c)
-      if (imageTest[c].pixels > 0) {
-        v.imageZ[c] = zOf(estimate(imageTest[c], cand.scale), estimate(imageRef[c], 1));
-        failed = failed || !(std::fabs(v.imageZ[c]) < zStar);
-      }
+    for (int c = 0; c < 3; ++c) {
+      v.imageZ[c] = image[c].z();
+      failed = failed || !(std::fabs(v.imageZ[c]) < result.pooledThreshold);
+    }
+    v.pooledBlocks = image[0].blocks;
     v.verdict =
         failed ? Verdict::Fail : (v.inconclusiveBlocks > 0 ? Verdict::Inconclusive : Verdict::Pass);
     result.techniques.push_back(v);
