@@ -40,7 +40,9 @@ TEST(MonteCarloLab, EveryExperimentMatchesItsTheory) {
       EXPECT_LT(std::fabs(r.mean - r.theoryMean), z * r.standardError());
       EXPECT_LT(std::fabs(r.variance - r.theoryVariance), z * r.varianceError);
       const bool biasedByDesign = r.name.rfind("slide,", 0) == 0;
-      if (!biasedByDesign) EXPECT_NEAR(r.theoryMean, e.truth, 1e-9 * e.truth);
+      if (!biasedByDesign) {
+        EXPECT_NEAR(r.theoryMean, e.truth, 1e-9 * e.truth);
+      }
     }
   }
   EXPECT_EQ(rows, kRows);

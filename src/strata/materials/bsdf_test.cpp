@@ -1082,10 +1082,11 @@ TEST(Bsdf, RoughDielectricFurnaceIsAtMostOne) {
                                   std::to_string(alpha) + " θ " + std::to_string(thetaDeg);
         RecordProperty("albedo " + where, std::to_string(sampled.mean));
         EXPECT_LE(sampled.mean, 1 + z * sampled.standardError()) << where;
-        if (alpha >= 0.5f)
+        if (alpha >= 0.5f) {
           EXPECT_NEAR(sampled.mean, uniform.mean,
                       z * std::hypot(sampled.standardError(), uniform.standardError()))
               << where;
+        }
       }
 }
 

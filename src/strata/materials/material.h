@@ -86,14 +86,17 @@ struct MaterialTextures {
 struct Material {
   std::string name;
   MaterialKind kind = DiffuseMaterial{};
-  Color emission{0.0f};           // emitted radiance, W·sr⁻¹·m⁻² per channel
-  bool emissionTwoSided = false;  // triangles emit it from both faces (spheres: the outside only)
+  Color emission{0.0f};  // emitted radiance, W·sr⁻¹·m⁻² per channel
   MaterialTextures textures;
   // The absorption coefficient σ_a (per unit length, per channel) of the medium behind the
   // surface, inside the closed mesh it bounds (glTF's KHR_materials_volume); 0: none. A path that
   // refracts in through the front face travels in it until it refracts out through a surface
   // with a medium of its own (integrators/path_integrator.cpp; media do not nest).
   Color absorption{0.0f};
+  // Triangles emit `emission` from both faces (pbrt-v4's twosided area lights; spheres: the outside
+  // only). Last, so that aggregate initialisers {name, kind, emission, textures} keep their
+  // meaning.
+  bool emissionTwoSided = false;
 
   bool isEmissive() const { return !isBlack(emission); }
   bool isSpecular() const {
