@@ -125,10 +125,11 @@ using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
   for (int i = 0; i < kWidth; ++i) r[i] = std::sqrt(a[i]);
   return r;
 }
-// cos(max(0, θa − θb)) from the cosines and sines of θa, θb ∈ [0, π] — no trigonometry.
+// cos(max(0, θa − θb)) · |t|² from |t| cos θa, |t| sin θa, |t| cos θb, |t| sin θb, for θa, θb ∈
+// [0, π] and |t| > 0 — no trigonometry, no division: the caller divides by |t|² once.
 [[gnu::always_inline]] inline Floats cosOfClampedDifference(Floats cosA, Floats sinA, Floats cosB,
-                                                            Floats sinB) {
-  return cosA >= cosB ? splat(1) : cosA * cosB + sinA * sinB;
+                                                            Floats sinB, Floats dist2) {
+  return cosA >= cosB ? dist2 : cosA * cosB + sinA * sinB;
 }
 
 // The shading context as every level of one walk reads it.
@@ -155,7 +156,8 @@ struct Receiver {
 
 // light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded |cos θi| · the
 // glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p. Float
-// arithmetic, five square roots for the eight. Rounding can only matter where the true bound is
+// arithmetic: for the eight, five square roots and one reciprocal (and one more reciprocal at a
+// glossy receiver). Rounding can only matter where the true bound is
 // within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
 // a small positive importance instead of a false zero.
 [[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
@@ -171,37 +173,42 @@ struct Receiver {
   const Floats along = tx * w0 + ty * w1 + tz * w2;
   const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
-  // Every cosine below is t · v / |t| for a unit v, and its sine |t × v| / |t| = √(|t|² − (t · v)²)
-  // / |t|: each square root needs only dist2 and a dot product, so they all run side by side with
-  // 1 / |t| instead of after it — a walk is latency-bound (a level's choice waits for its
-  // importances), and this shortens the chain by two square roots.
-  const Floats invDist = dist2 > 0 ? 1 / sqrtOf(dist2) : splat(0);
-  auto sineTimesDist = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
-  // The box's angular radius θb seen from p (all directions when p is inside its bounding sphere).
+  // Every angle below is between t, the direction from the box's centre to p, and a unit vector v:
+  // |t| cos = t · v and |t| sin = |t × v| = √(|t|² − (t · v)²). The bounds work with these
+  // products of |t| throughout (their comparisons do not change, and a cosine of a difference is
+  // a sum of two products of them over |t|²), and divide by |t|² once, by a reciprocal computed
+  // beside the square roots: a walk is latency-bound (a level's choice waits for its
+  // importances), and this takes a square root, a reciprocal square root and a division off the
+  // chain from the node's load to the importances.
+  const Floats dist = sqrtOf(dist2);
+  auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
+  // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
+  // sphere — the only place the cosines of differences are used.
+  const Floats invDist2 = 1 / maxOf(dist2, radius2);
+  // The box's angular radius θb seen from p (all directions when p is inside its bounding sphere:
+  // then every bound below is 1).
   const Masks outside = dist2 > radius2;
-  const Floats sinB = outside ? r * invDist : splat(0);
-  const Floats cosB = outside ? sineTimesDist(r) * invDist : splat(-1);
-  // The angle θw from the cone's axis to p (0 where p is the centre: then p is inside the bounding
-  // sphere, cos θb = −1, and every bound below is 1 whatever the direction).
-  const Floats cosW = (twoSided ? absOf(along) : along) * invDist;
-  const Floats sinW = sineTimesDist(along) * invDist;
-  // θx = max(0, θw − θo − θb), as cosines; sin(θw − θo) by the difference formula.
+  const Floats cosB = timesSine(r), sinB = r;
+  auto clampedCosine = [&](Floats cosA, Floats sinA) {
+    return outside ? cosOfClampedDifference(cosA, sinA, cosB, sinB, dist2) * invDist2 : splat(1);
+  };
+  // The angle θw from the cone's axis to p, then θx = max(0, θw − θo − θb); sin(θw − θo) by the
+  // difference formula.
+  const Floats cosW = twoSided ? absOf(along) : along, sinW = timesSine(along);
   const Floats cosO = load(node.cosThetaO), sinO = load(node.sinThetaO);
-  const Masks insideCone = cosW >= cosO;
-  const Floats cosWo = insideCone ? splat(1) : cosW * cosO + sinW * sinO;
+  const Masks insideCone = cosW >= cosO * dist;
+  const Floats cosWo = insideCone ? dist : cosW * cosO + sinW * sinO;
   const Floats sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
-  const Floats cosX = cosOfClampedDifference(cosWo, sinWo, cosB, sinB);
+  const Floats cosX = clampedCosine(cosWo, sinWo);
   const Masks beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
-  Floats result = phi * maxOf(cosX, splat(kSlack)) / maxOf(dist2, radius2);
+  Floats result = phi * invDist2 * maxOf(cosX, splat(kSlack));
   if (rx.hasNormal) {
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
-    const Floats cosI = absOf(alongN) * invDist, sinI = sineTimesDist(alongN) * invDist;
-    result *= maxOf(cosOfClampedDifference(cosI, sinI, cosB, sinB), splat(kSlack));
+    result *= maxOf(clampedCosine(absOf(alongN), timesSine(alongN)), splat(kSlack));
   }
   if (rx.hasLobe) {
     const Floats alongM = tx * rx.mx + ty * rx.my + tz * rx.mz;
-    const Floats cosR = -alongM * invDist, sinR = sineTimesDist(alongM) * invDist;
-    const Floats cosT = cosOfClampedDifference(cosR, sinR, cosB, sinB);
+    const Floats cosT = clampedCosine(-alongM, timesSine(alongM));
     // D(θ/2) / D(0) = 1 / (cos²(θ/2) + sin²(θ/2) / α²)²  (ggxD in materials/glossy.cpp).
     const Floats q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) * rx.invAlpha2;
     result *= maxOf(1 / (q * q), splat(kLobeFloor));
