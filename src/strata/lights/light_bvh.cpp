@@ -344,6 +344,9 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Node* nodes, const LightSa
   const Receiver rx(ctx);
   const LightBvh::Node* node = nodes;
   for (;;) {
+    // The child indices are read only once the choice is made; fetching their line now takes a
+    // cache miss off the chain from one level's choice to the next level's load.
+    __builtin_prefetch(node->child);
     const ChildProbabilities p(*node, rx);
     if (!(p.sum() > 0)) return kNoPick;
     // The child whose part of [0, sum) holds x · sum: a child of importance 0 has an empty part

@@ -47,13 +47,14 @@ class LightBvh : public LightSampler {
   // and bounding sphere, the normal cone with its sine beside its cosine, the emission spread, the
   // power, and the reach of the box along w for the exact plane cull (negative: no cull — two-sided
   // emitters or normals that are not all parallel). An unused slot has power 0.
+  // The child indices and the leaf bits share the node's first cache line.
   struct Node {
+    alignas(64) uint32_t child[kWidth];  // a node, or a light index where `leaves` has bit k
+    uint32_t leaves = 0;
     alignas(32) float cx[kWidth], cy[kWidth], cz[kWidth], radius[kWidth];
     float wx[kWidth], wy[kWidth], wz[kWidth];
     float cosThetaO[kWidth], sinThetaO[kWidth], cosThetaE[kWidth], phi[kWidth], reach[kWidth];
     int32_t twoSided[kWidth];  // −1 where the child emits from both sides of its normals
-    uint32_t child[kWidth];    // a node, or a light index where `leaves` has bit k
-    uint32_t leaves = 0;
   };
 
   struct BinaryNode;
