@@ -44,6 +44,12 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
                    "samples per pixel of the ground truth (default 4 x --spp)")
       ->check(CLI::Range(1, 1 << 24));
   verify
+      ->add_option("--partner-spp", args.partnerSpp,
+                   "samples per pixel of verify's own cross-check partner of the other strategy "
+                   "(bsdf for techniques with NEE; mis where the run has none), sobol samples in "
+                   "--replicates replicates; 0: none (default 4 x --spp)")
+      ->check(CLI::Range(0, 1 << 24));
+  verify
       ->add_option("--reference-technique", args.referenceTechnique,
                    "the reference technique: the preset that renders the ground truth, with "
                    "independent samples (default reference: no tricks)")
@@ -85,9 +91,13 @@ VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args) {
     throw InputError("--reference-spp", "",
                      fmt::format("{} spp cannot make {} replicates (--reference-replicates)",
                                  referenceSpp, args.referenceReplicates));
-  for (const VariedTechnique& v : variedTechniques(scene, args.lab)) {
+  const std::vector<VariedTechnique> varied = variedTechniques(scene, args.lab);
+  for (size_t i = 0; i < varied.size(); ++i) {
+    const VariedTechnique& v = varied[i];
     VerifiedTechnique t{v.label, v.settings, 1, 0};
-    t.settings.seed = args.seed;
+    // Each technique its own random numbers (seeds are hashed): the cross-checks compare
+    // independent estimates.
+    t.settings.seed = args.seed + int64_t(i);
     t.replicates = t.settings.sampler == "independent" ? 1 : args.replicates;
     t.settings.spp = std::max(1, args.spp / t.replicates);
     if (const auto problem = samplerConfigProblem(
@@ -112,6 +122,36 @@ VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args) {
       plan.references.push_back(r);
     }
     plan.techniques.push_back(t);
+  }
+  // The partners: techniques that sample lights are cross-checked against `bsdf`, whose noise,
+  // not theirs, decides how small a bias the cross-check sees (so a run's own `bsdf` at --spp is
+  // not enough); those that do not, against `mis` only where the run has no technique with NEE
+  // (otherwise those are the partners, and they are far less noisy than the technique itself).
+  // Sobol points in K replicates: lower variance than independent samples at the same cost, and
+  // the replicates' spread is honest for them.
+  const int partnerSpp = args.partnerSpp.value_or(4 * args.spp);
+  if (partnerSpp > 0 && partnerSpp < args.replicates)
+    throw InputError("--partner-spp", "",
+                     fmt::format("{} spp cannot make {} replicates (--replicates)", partnerSpp,
+                                 args.replicates));
+  for (size_t r = 0; r < plan.references.size() && partnerSpp > 0; ++r) {
+    bool withNee = false, withoutNee = false;
+    for (const VerifiedTechnique& t : plan.techniques)
+      if (t.reference == r) (t.settings.nee ? withNee : withoutNee) = true;
+    const Settings& truth = plan.references[r].settings;
+    for (const char* integrator : {"bsdf", "mis"}) {
+      if (integrator == std::string("bsdf") ? !withNee : (withNee || !withoutNee)) continue;
+      TechniqueArgs partnerArgs;
+      partnerArgs.integrator = integrator;
+      partnerArgs.sampler = "sobol";
+      partnerArgs.maxDepth = truth.maxDepth;
+      VerifyPartner p{fmt::format("the partner --integrator {}", integrator),
+                      withTechnique(scene, partnerArgs), args.replicates, r};
+      p.settings.width = truth.width, p.settings.height = truth.height;
+      p.settings.spp = partnerSpp / p.replicates;
+      p.settings.seed = args.seed + 2'000'006 + int64_t(r);  // independent of the rest
+      plan.partners.push_back(p);
+    }
   }
   return plan;
 }
@@ -187,17 +227,24 @@ int verifyCommand(const VerifyArgs& args) {
   std::fflush(stdout);
   VerifyProgress progress;
   size_t rendered = 0;
-  progress.started = [&](const std::string& what) {
+  progress.started = [&](VerifyRenderKind kind, const std::string& label) {
     fmt::print(stderr, "verify: {}…\n",
-               what == "the ground truth"
-                   ? what
-                   : fmt::format("{}/{} {}", ++rendered, plan.techniques.size(), what));
+               kind == VerifyRenderKind::Technique
+                   ? fmt::format("{}/{} {}", ++rendered, plan.techniques.size(), label)
+                   : label);
   };
-  progress.finished = [&](const std::string& what, double seconds) {
-    if (what != "the ground truth") return;
-    const VerifyReference& r = plan.references.front();
-    fmt::print("ground truth  --integrator {}  ({} × {} spp, independent)  ({:.1f} s)\n",
-               r.settings.integrator, r.replicates, r.settings.spp, seconds);
+  // The ground truth's and the partners' render times on lines of their own.
+  size_t partner = 0;
+  progress.finished = [&](VerifyRenderKind kind, const std::string&, double seconds) {
+    if (kind == VerifyRenderKind::GroundTruth) {
+      const VerifyReference& r = plan.references.front();
+      fmt::print("ground truth  --integrator {}  ({} × {} spp, independent)  ({:.1f} s)\n",
+                 r.settings.integrator, r.replicates, r.settings.spp, seconds);
+    } else if (kind == VerifyRenderKind::Partner) {
+      const VerifyPartner& p = plan.partners.at(partner++);
+      fmt::print("cross-check partner  --integrator {}  ({} × {} spp, {})  ({:.1f} s)\n",
+                 p.settings.integrator, p.replicates, p.settings.spp, p.settings.sampler, seconds);
+    }
     std::fflush(stdout);
   };
   const VerifyRenders renders = renderVerification(scene, plan, progress);

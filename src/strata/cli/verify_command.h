@@ -23,6 +23,7 @@ struct VerifyArgs {
   LabArgs lab;  // SCENE, --vary, --size, --threads
   int spp = 512, block = 16, replicates = 8, referenceReplicates = 64;
   std::optional<int> referenceSpp;  // default 4 × spp
+  std::optional<int> partnerSpp;    // verify's own cross-check partners; default 4 × spp, 0: none
   std::string referenceTechnique = "reference";
   double alpha = 0.01;
   int64_t seed = 1;
@@ -33,7 +34,8 @@ struct VerifyArgs {
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args);
 
 // What the arguments ask to render: every technique at --spp (K replicates for correlated
-// samplers), and one reference per max depth among them. Throws InputError for bad axes.
+// samplers), one reference per max depth among them, and per reference the cross-check partner
+// of the other strategy (docs/techniques.md, "Verification"). Throws InputError for bad axes.
 VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args);
 
 int verifyCommand(const VerifyArgs& args);

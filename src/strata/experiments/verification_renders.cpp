@@ -28,19 +28,25 @@ Renders renderReplicateFilms(const RenderScene& rs, int replicates,
 VerifyRenders renderVerification(const Scene& scene, const VerifyPlan& plan,
                                  const VerifyProgress& progress) {
   VerifyRenders out;
-  const auto one = [&](const std::string& what, const Settings& settings, int replicates,
-                       std::vector<Renders>& renders, std::vector<double>& seconds) {
-    if (progress.started) progress.started(what);
+  const auto one = [&](VerifyRenderKind kind, const std::string& label, const Settings& settings,
+                       int replicates, std::vector<Renders>& renders,
+                       std::vector<double>& seconds) {
+    if (progress.started) progress.started(kind, label);
     const RenderScene rs(scene, settings);
     double s = 0;
     renders.push_back(renderReplicateFilms(rs, replicates, plan.threads, s));
     seconds.push_back(s);
-    if (progress.finished) progress.finished(what, s);
+    if (progress.finished) progress.finished(kind, label, s);
   };
   for (const VerifyReference& r : plan.references)
-    one("the ground truth", r.settings, r.replicates, out.references, out.referenceSeconds);
+    one(VerifyRenderKind::GroundTruth, "the ground truth", r.settings, r.replicates, out.references,
+        out.referenceSeconds);
+  for (const VerifyPartner& p : plan.partners)
+    one(VerifyRenderKind::Partner, p.label, p.settings, p.replicates, out.partners,
+        out.partnerSeconds);
   for (const VerifiedTechnique& t : plan.techniques)
-    one(t.label, t.settings, t.replicates, out.techniques, out.techniqueSeconds);
+    one(VerifyRenderKind::Technique, t.label, t.settings, t.replicates, out.techniques,
+        out.techniqueSeconds);
   return out;
 }
 
@@ -51,6 +57,11 @@ std::vector<VerifyCandidate> verifyCandidates(const VerifyPlan& plan,
     const VerifiedTechnique& t = plan.techniques[i];
     out.push_back(
         {t.label, &renders.techniques[i], &renders.references[t.reference], t.settings.nee, 1.0});
+  }
+  for (size_t i = 0; i < plan.partners.size(); ++i) {
+    const VerifyPartner& p = plan.partners[i];
+    out.push_back({p.label, &renders.partners[i], &renders.references[p.reference], p.settings.nee,
+                   1.0, false});
   }
   return out;
 }

@@ -108,17 +108,63 @@ double filmVariance(const Sums& s, double scale) {
 struct Pool {
   double weightedZ = 0, weights2 = 0;
   int blocks = 0;
-  void add(double z, const Sums& sa, const Estimate& ea, double scaleA, const Sums& sb,
-           const Estimate& eb, double scaleB) {
-    const double variance = filmVariance(sa, scaleA) + filmVariance(sb, scaleB);
+  void add(double z, double meanA, double filmVarianceA, double meanB, double filmVarianceB) {
+    const double variance = filmVarianceA + filmVarianceB;
     if (!(variance > 0)) return;  // two exact means: the block test has judged them
-    const double u = 0.5 * (ea.mean + eb.mean) / std::sqrt(variance);
+    const double u = 0.5 * (meanA + meanB) / std::sqrt(variance);
     weightedZ += u * z, weights2 += u * u;
     ++blocks;
   }
-  void join(const Pool& o) { weightedZ += o.weightedZ, weights2 += o.weights2, blocks += o.blocks; }
   double z() const { return weights2 > 0 ? weightedZ / std::sqrt(weights2) : 0.0; }
 };
+
+// The estimate a technique is compared with in one block and channel: the inverse-variance
+// combination of every independent estimate that resolves it — the ground truth and the
+// techniques of the other strategy — weighted by the films' s²/n (blind to the replicate
+// spread, as the pool's weights are: weights from the spread favour the members whose spread,
+// and so mostly whose mean, came out small), with the spread's variance Σ w²·v_j and its
+// Welch–Satterthwaite degrees of freedom. Members that saw no energy are exact: they decide alone.
+struct Combination {
+  Estimate estimate{0, 0, INFINITY, 0, 0, true};
+  double filmVariance = 0;
+  std::vector<size_t> members;  // indices into the member list of the block
+};
+
+struct Member {
+  Estimate estimate;
+  double filmVariance;
+};
+
+Combination combine(const std::vector<Member>& members) {
+  Combination out;
+  bool exact = false;
+  for (const Member& m : members) exact = exact || !(m.filmVariance > 0);
+  double weights = 0;
+  for (size_t j = 0; j < members.size(); ++j)
+    if (exact ? !(members[j].filmVariance > 0) : true) {
+      out.members.push_back(j);
+      if (!exact) weights += 1 / members[j].filmVariance;
+    }
+  if (exact) {
+    out.estimate = members[out.members.front()].estimate;
+    out.estimate.variance = 0, out.estimate.dof = INFINITY;
+    return out;
+  }
+  Estimate& e = out.estimate;
+  double parts = 0;  // Σ (w²v)²/ν: Welch–Satterthwaite
+  e.sawNothing = false;
+  for (size_t j : out.members) {
+    const Member& m = members[j];
+    const double w = 1 / (m.filmVariance * weights), part = w * w * m.estimate.variance;
+    e.mean += w * m.estimate.mean;
+    e.variance += part;
+    if (!std::isinf(m.estimate.dof)) parts += part * part / m.estimate.dof;
+    out.filmVariance += w * w * m.filmVariance;
+    e.ess += m.estimate.ess;
+  }
+  e.dof = parts > 0 ? e.variance * e.variance / parts : INFINITY;
+  return out;
+}
 
 }  // namespace
 
@@ -140,10 +186,11 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
     for (const Renders* r : {c.renders, c.reference})
       if (!sums.count(r)) sums.emplace(r, blockSums(*r, block, blocksX, blocksY));
 
-  // The cross-check partners: the other strategy, against the same reference. Every comparison
-  // that could be made is counted for Šidák, made or not, so the thresholds are fixed in advance:
-  // half of α for the block comparisons, half for the pooled ones (one per technique and channel),
-  // which are few and so judged at a much lower threshold.
+  // The cross-check partners: every other candidate of the other strategy against the same
+  // reference (verify's own partner renders among them). One comparison per verified technique,
+  // block and channel — against the combination — and one pooled per technique and channel, so
+  // the Šidák thresholds are fixed in advance: half of α for the block comparisons, half for the
+  // pooled ones, which are few and so judged at a much lower threshold.
   std::vector<std::vector<size_t>> partners(candidates.size());
   VerifyResult result;
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -151,7 +198,8 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       if (candidates[j].reference == candidates[i].reference &&
           candidates[j].samplesLights != candidates[i].samplesLights)
         partners[i].push_back(j);
-    result.comparisons += 3 * blocks * int(1 + partners[i].size());
+    if (!candidates[i].verified) continue;
+    result.comparisons += 3 * blocks;
     result.pooledComparisons += 3;
   }
   result.blocks = blocks;
@@ -166,19 +214,12 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
 
   for (size_t i = 0; i < candidates.size(); ++i) {
     const VerifyCandidate& cand = candidates[i];
+    if (!cand.verified) continue;
     const std::vector<Sums>& test = sums.at(cand.renders);
     const std::vector<Sums>& ref = sums.at(cand.reference);
     TechniqueVerdict v;
     v.label = cand.label;
     bool failed = false;
-    const auto judge = [&](const Estimate& a, const Estimate& b, int bx, int by, int c,
-                           const std::string& other) {
-      const double z = zOf(a, b);
-      if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0)
-        v.worst = {z, bx, by, c, a.mean, b.mean, a.ess, b.ess, other};
-      failed = failed || !(std::fabs(z) < zStar);
-      return z;
-    };
     Pool image[3];
     for (int b = 0; b < blocks; ++b) {
       const int bx = (b % blocksX) * block, by = (b / blocksX) * block;
@@ -186,32 +227,36 @@ VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
       for (int c = 0; c < 3; ++c) {
         const size_t cell = size_t(b) * 3 + c;
         const Estimate a = estimate(test[cell], cand.scale), r = estimate(ref[cell], 1);
+        // The members that resolve the block, and their names: the ground truth first.
+        std::vector<Member> members;
+        std::vector<std::string> names;
         const bool againstTruth = comparable(a, r);
         if (againstTruth) {
-          const double z = judge(a, r, bx, by, c, "the ground truth");
-          image[c].add(z, test[cell], a, cand.scale, ref[cell], r, 1);
-          continue;
+          members.push_back({r, filmVariance(ref[cell], 1)});
+          names.push_back("the ground truth");
         }
-        // Every cross-check judges the block; the pool takes one z per block (two of them share
-        // this technique's samples): the partner's of the smallest s²/n, a choice blind to z.
-        bool checked = false;
-        Pool best;  // of this block alone: the chosen cross-check's z and weight
-        double bestVariance = INFINITY;
         for (size_t j : partners[i]) {
           const VerifyCandidate& partner = candidates[j];
           const Sums& other = sums.at(partner.renders)[cell];
           const Estimate e = estimate(other, partner.scale);
           if (!comparable(a, e)) continue;
-          const double z = judge(a, e, bx, by, c, partner.label);
-          checked = true;
-          if (!(filmVariance(other, partner.scale) < bestVariance)) continue;
-          bestVariance = filmVariance(other, partner.scale);
-          best = {};
-          best.add(z, test[cell], a, cand.scale, other, e, partner.scale);
+          members.push_back({e, filmVariance(other, partner.scale)});
+          names.push_back(partner.label);
         }
-        image[c].join(best);
-        conclusive = false;
-        if (checked) continue;
+        conclusive = conclusive && againstTruth;
+        if (!members.empty()) {
+          const Combination with = combine(members);
+          const double z = zOf(a, with.estimate);
+          if (std::fabs(z) > std::fabs(v.worst.z) || v.worst.blockX < 0) {
+            std::string other;
+            for (size_t j : with.members) other += (other.empty() ? "" : " + ") + names[j];
+            v.worst = {z, bx, by, c, a.mean, with.estimate.mean, a.ess, with.estimate.ess, other};
+          }
+          failed = failed || !(std::fabs(z) < zStar);
+          image[c].add(z, a.mean, filmVariance(test[cell], cand.scale), with.estimate.mean,
+                       with.filmVariance);
+          continue;
+        }
         covered = false;
         const auto needed = [&](const Estimate& e, int spp, double& most) {
           if (resolved(e)) return;

@@ -15,19 +15,21 @@
 //     the events rarer still, which the side never saw, are what it misses (veach-mis: the
 //     brute-force reference sees Veach's small lights through the glossy plates a few times per
 //     replicate, ESS/K ≈ 3.5, and its block mean is 0.40 where bsdf and nee agree on 0.59);
-//   - where the ground truth does not resolve a block, a technique is cross-checked against the
-//     run's techniques of the other strategy (one that samples lights, NEE, against one that
-//     does not): independent estimators of the same integral, whose agreement is evidence where
-//     the ground truth has none;
+//   - a technique is compared, block by block, with the inverse-variance combination of every
+//     independent estimate that resolves the block: the ground truth and the run's techniques
+//     of the other strategy (one that samples lights, NEE, against one that does not), among them
+//     verify's own partner renders. Independent estimators of the same integral, whose failure
+//     modes differ: their agreement is evidence where the ground truth has none, and together
+//     their noise is far below the ground truth's alone (brute force, on small lights);
 //   - a bias adds up over blocks where a per-block maximum does not: per technique and channel,
-//     the z of every judged block (against the ground truth, or else a cross-check's) is pooled
+//     the z of every judged block (against its combination) is pooled
 //     by Stouffer's weighted sum into the inverse-variance-weighted mean relative difference in
 //     units of its standard error (the most powerful linear test of a bias that scales the
 //     image); these few pooled tests get half of α, the many block tests the other half.
-// A technique FAILs when a conclusive comparison (a block or a pool) disagrees; it PASSes when
-// every block was conclusive (against the ground truth or a cross-check) and agreed; otherwise it
-// is INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what was
-// not.
+// A technique FAILs when a comparison (a block or a pool) disagrees; it PASSes when every block
+// was conclusive (the ground truth among its combination) or cross-checked, and agreed; otherwise
+// it is INCONCLUSIVE, with the spp the ground truth (or the technique) would need to resolve what
+// was not.
 #pragma once
 
 #include <string>
@@ -50,6 +52,7 @@ struct VerifyCandidate {
   const Renders* reference;  // the ground truth it is compared with (one per max depth)
   bool samplesLights;        // NEE: the cross-check pairs it with techniques that do not
   double scale = 1;          // every sample × scale: a known bias, for tests of the verifier
+  bool verified = true;      // false: a cross-check partner only (verify's own), not judged
 };
 
 struct VerifyOptions {
@@ -63,7 +66,8 @@ struct BlockComparison {
   int blockX = -1, blockY = -1, channel = 0;
   double mean = 0, otherMean = 0;
   double ess = 0, otherEss = 0;  // effective sample sizes of the two sides
-  std::string other;             // "the ground truth" or the cross-checking technique's label
+  std::string other;  // what it was compared with: "the ground truth + LABEL + …", the members
+                      // of the combination
 };
 
 enum class Verdict { Pass, Fail, Inconclusive };
@@ -88,10 +92,11 @@ struct VerifyResult {
   double threshold = 0;        // z*: every conclusive block's |z| must stay below it
   double pooledThreshold = 0;  // the same for the pooled comparisons
   double minEss = 0;           // z*²
-  int comparisons = 0;         // block comparisons of the run, for Šidák (α/2)
+  int comparisons = 0;         // block comparisons of the run (3 per verified technique and
+                               // block), for Šidák (α/2)
   int pooledComparisons = 0;  // pooled comparisons of the run (3 per technique), for Šidák (α/2)
   int blocks = 0;             // per technique
-  std::vector<TechniqueVerdict> techniques;
+  std::vector<TechniqueVerdict> techniques;  // the verified candidates', in their order
 };
 
 VerifyResult judgeVerification(const std::vector<VerifyCandidate>& candidates,
