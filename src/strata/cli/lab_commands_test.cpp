@@ -147,6 +147,40 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
   }
 }
 
+// veach-mis, small (32 × 21 px, 12 blocks of 8 px: about 2 s of CPU), where the brute-force
+// ground truth resolves one or two blocks and the rest rests on the cross-checks: the honest
+// techniques do not FAIL, and a 12 % bias in `nee` (the least the 32-px image sees reliably: its
+// image z grows by about 0.7 per 1 %, measured over seeds 1–3, so 12 % expects 8 against a pooled
+// threshold of 3.34) FAILs against the combination of the ground truth, the run's `bsdf` and
+// verify's own `bsdf` partner, which the plan renders because the run has a technique with NEE.
+TEST(Verify, OnVeachMisTheCrossChecksCarryTheVerdict) {
+  VerifyArgs args;
+  args.lab.scene = "veach-mis";
+  args.lab.threads = 2;
+  args.lab.size = 32;
+  args.block = 8;
+  args.lab.vary = {"integrator=bsdf,nee"};
+  const Scene scene = loadSceneByPathOrName(args.lab.scene);
+  const VerifyPlan plan = verifyPlan(scene, args);
+  ASSERT_EQ(plan.techniques.size(), 2u);
+  ASSERT_EQ(plan.partners.size(), 1u);
+  EXPECT_EQ(plan.partners[0].settings.integrator, "bsdf");
+  EXPECT_EQ(plan.partners[0].settings.spp * plan.partners[0].replicates, 4 * args.spp);
+  const VerifyRenders renders = renderVerification(scene, plan);
+  const VerifyOptions options{args.block, args.alpha};
+  const VerifyResult honest = judgeVerification(verifyCandidates(plan, renders), options);
+  ASSERT_EQ(honest.techniques.size(), 2u);
+  for (const TechniqueVerdict& v : honest.techniques)
+    EXPECT_NE(v.verdict, Verdict::Fail)
+        << v.label << ": worst z " << v.worst.z << ", image z " << v.imageZ[0];
+  const TechniqueVerdict& nee = honest.techniques[1];
+  EXPECT_GT(nee.crossCheckedBlocks, 2 * nee.conclusiveBlocks);
+  std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
+  biased[1].scale = 1.12;
+  const TechniqueVerdict v = judgeVerification(biased, options).techniques[1];
+  EXPECT_EQ(v.verdict, Verdict::Fail) << "image z " << v.imageZ[0];
+}
+
 // The command's output: the ground truth on its own line, a verdict per technique of the product.
 TEST(Verify, VaryAxesMakeTheirCartesianProduct) {
   const CliResult r = run({"verify", "cornell-box", "--size", "16", "--block", "8", "--spp", "16",

@@ -144,28 +144,62 @@ TEST(Verification, ThePooledTestSeesABiasThatNoBlockDoes) {
 // about 5 % of them. 400 runs give a rate of 0.05 ± 0.011; the band is the binomial's at 1e-4 per
 // side (±3.7 σ), so a well-calibrated test fails here about once in 5 000 runs of the suite, and
 // a z without its Student-t tails, or a variance without the replicates' spread, is far outside.
-// The same for a pool of cross-checks, where the ground truth resolves nothing.
+// Each technique is compared with a combination: the ground truth with a partner of the other
+// strategy (verify's own, not judged), and where the ground truth resolves nothing, a pool of
+// cross-checks against the combination of two partners of different noise.
 TEST(Verification, ThePooledTestsFalseAlarmAtTheirNominalRate) {
   constexpr int runs = 400, side = 16, spp = 8;
   int imageOver = 0, crossOver = 0;
   const Renders unresolved = renders(16, 7, rare(1.0, 1e-5), side, spp);
   for (int run = 0; run < runs; ++run) {
-    const uint64_t seed = 1000 + 3 * uint64_t(run);
+    const uint64_t seed = 1000 + 4 * uint64_t(run);
     const Renders reference = renders(16, seed, skewed(1.0), side, spp);
     const Renders lights = renders(4, seed + 1, skewed(1.0), side, spp);
     const Renders bsdf = renders(4, seed + 2, skewed(1.0), side, spp);
+    const Renders partner = renders(8, seed + 3, skewed(1.0), side, 2 * spp);
     const VerifyResult truth =
-        judgeVerification({{"nee", &lights, &reference, true, 1.0}}, {4, 0.01});
+        judgeVerification({{"nee", &lights, &reference, true, 1.0},
+                           {"partner", &partner, &reference, false, 1.0, false}},
+                          {4, 0.01});
+    ASSERT_EQ(truth.techniques.size(), 1u);
     imageOver += std::fabs(truth.techniques[0].imageZ[0]) > 1.96;
-    const VerifyResult cross = judgeVerification(
-        {{"nee", &lights, &unresolved, true, 1.0}, {"bsdf", &bsdf, &unresolved, false, 1.0}},
-        {4, 0.01});
+    const VerifyResult cross =
+        judgeVerification({{"nee", &lights, &unresolved, true, 1.0},
+                           {"bsdf", &bsdf, &unresolved, false, 1.0},
+                           {"partner", &partner, &unresolved, false, 1.0, false}},
+                          {4, 0.01});
     ASSERT_EQ(cross.techniques[0].pooledBlocks, cross.blocks);
+    ASSERT_EQ(cross.techniques[0].worst.other, "bsdf + partner");
     crossOver += std::fabs(cross.techniques[0].imageZ[0]) > 1.96;
   }
   const double p = 0.05, band = 3.7 * std::sqrt(p * (1 - p) / runs);
   EXPECT_NEAR(double(imageOver) / runs, p, band) << imageOver << " of " << runs;
   EXPECT_NEAR(double(crossOver) / runs, p, band) << crossOver << " of " << runs;
+}
+
+// The combination is what makes the cross-check sharp: 4 blocks of 64 pixels; the technique of
+// 64 replicates × 256 spp (relative error per block 0.098 %), each partner 1 × 64 spp (1.56 %).
+// A 1 % bias moves the image z by 1/√(0.098² + 1.56²)·√4 = 1.28 against one partner (over the
+// pooled threshold 3.14 with probability 3 %) and by 1/√(0.098² + 1.56²/32)·√4 = 6.8 against the
+// combination of 32 (under it with probability 1e-4). A partner is compared with, never judged.
+TEST(Verification, TheCombinationOfPartnersSeesWhatEachAloneCannot) {
+  constexpr int side = 16;
+  const Renders unresolved = renders(16, 21, rare(1.0, 1e-6), side, 64);
+  const Renders technique = renders(64, 22, skewed(1.0), side, 256);
+  std::vector<Renders> partners;
+  for (uint64_t k = 0; k < 32; ++k) partners.push_back(renders(1, 23 + k, skewed(1.0), side, 64));
+  const auto judged = [&](size_t partnerCount, double scale) {
+    std::vector<VerifyCandidate> candidates{{"t", &technique, &unresolved, true, scale}};
+    for (size_t k = 0; k < partnerCount; ++k)
+      candidates.push_back({"p", &partners[k], &unresolved, false, 1.0, false});
+    const VerifyResult r = judgeVerification(candidates, kOptions);
+    EXPECT_EQ(r.techniques.size(), 1u);
+    EXPECT_NEAR(r.pooledThreshold, 3.14, 0.01);
+    return r.techniques.at(0);
+  };
+  EXPECT_EQ(judged(32, 1.0).verdict, Verdict::Pass) << judged(32, 1.0).imageZ[0];
+  EXPECT_EQ(judged(1, 1.01).verdict, Verdict::Pass) << judged(1, 1.01).imageZ[0];
+  EXPECT_EQ(judged(32, 1.01).verdict, Verdict::Fail) << judged(32, 1.01).imageZ[0];
 }
 
 }  // namespace
