@@ -67,8 +67,9 @@ CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args) {
       ->check(CLI::Range(1, 4096));
   verify
       ->add_option("--replicates", args.replicates,
-                   "replicates for correlated samplers: their variance is honest, the film's "
-                   "s^2/n is not (default 8; spp is split among them)")
+                   "replicates of every technique: their spread is an honest variance for "
+                   "correlated samplers and heavy tails, the film's s^2/n is not (default 8; spp "
+                   "is split among them)")
       ->check(CLI::Range(2, 1024));
   verify
       ->add_option("--alpha", args.alpha,
@@ -98,7 +99,12 @@ VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args) {
     // Each technique its own random numbers (seeds are hashed): the cross-checks compare
     // independent estimates.
     t.settings.seed = args.seed + int64_t(i);
-    t.replicates = t.settings.sampler == "independent" ? 1 : args.replicates;
+    // Replicates for every sampler, independent too: where a block's samples are heavy-tailed the
+    // film's s²/n comes from the same few rare samples as the mean, and is small exactly when the
+    // mean missed them (veach-mis: `reference`'s 512 independent spp, a block carried by 24
+    // effective samples, z = -12 against `nee`); the replicates' spread and its ESS per replicate
+    // are the check the ground truth has.
+    t.replicates = args.replicates;
     t.settings.spp = std::max(1, args.spp / t.replicates);
     if (const auto problem = samplerConfigProblem(
             t.settings.sampler, {0, t.settings.spp, {t.settings.width, t.settings.height}}))
