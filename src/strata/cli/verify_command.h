@@ -3,8 +3,9 @@
 // render flags) and the reference technique (`reference` unless --reference-technique; independent
 // samples, 4 × --spp, another seed, as independent replicates) are rendered once
 // (experiments/verification_renders.h) and judged block by block and over the image
-// (lab/verification.h): PASS, FAIL, or INCONCLUSIVE where the reference cannot resolve a block and
-// no cross-check between independent strategies could, with what to run to decide it.
+// (lab/verification.h) against the combination of every independent estimate of each block (the
+// ground truth, the techniques of the other strategy, and verify's own partner of that strategy):
+// PASS, FAIL, or INCONCLUSIVE where none of them resolves a block, with what to run to decide it.
 // Exit codes: 0 every technique PASSes, 1 some FAILs, 3 none fails but some are INCONCLUSIVE.
 #pragma once
 
@@ -33,8 +34,7 @@ struct VerifyArgs {
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args);
 
-// What the arguments ask to render: every technique at --spp (K replicates for correlated
-// samplers), one reference per max depth among them, and per reference the cross-check partner
+// What the arguments ask to render: every technique at --spp (in --replicates replicates), one reference per max depth among them, and per reference the cross-check partner
 // of the other strategy (docs/techniques.md, "Verification"). Throws InputError for bad axes.
 VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args);
 

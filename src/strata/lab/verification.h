@@ -1,7 +1,7 @@
 // The judgement of `strata verify`: films in, verdicts out (docs/techniques.md, "Verification").
 // Each technique is compared block by block and channel by channel with the ground truth (the
-// reference technique's render), and the verdict never blames a technique for what the ground
-// truth cannot resolve:
+// reference technique's render) and the other strategy's estimates, and the verdict never blames
+// a technique for what they cannot resolve:
 //   - every side of a comparison is an honest estimate: K ≥ 2 independent replicates give the
 //     block mean's variance as their spread s²_K/K with K − 1 degrees of freedom (Student t);
 //     K = 1 (independent samples only) the film's s²/n. The difference is Welch's t, with
@@ -40,7 +40,8 @@
 namespace strata {
 
 // A technique's renders: K ≥ 1 films of the same settings with independent random numbers.
-// K = 1 is honest only for independent samples (its variance is the film's s²/n).
+// K = 1 is honest only for independent samples of a light tail (its variance is the film's s²/n);
+// verify renders K ≥ 2 for every technique.
 struct Renders {
   std::vector<Film> replicates;
   int spp = 0;  // samples per pixel, over all replicates
