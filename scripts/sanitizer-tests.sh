@@ -6,7 +6,7 @@
 # fails its test.
 # Left out (ASAN_EXCLUDE, a ctest -E regex): the tests that are slow by design — Consistency (one
 # test per scene) and its twins, SamplerConsistency's replicates, DirectLight's RIS cases, the
-# moving triangle's χ², `strata verify` on the Cornell box and its inconclusive case: they converge estimators to
+# moving triangle's χ², `strata verify` on the Cornell box, on a small veach-mis and its inconclusive case: they converge estimators to
 # references) — Signals and TimeBudget (real signals and wall-clock budgets,
 # whose timing ASan distorts), the mpirun tests (Mpi*: Open MPI's allocations still held at exit
 # are leaks to LeakSanitizer, and each launch costs seconds; the merge of sample ranges runs here),
@@ -22,7 +22,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD:-build-asan}
 jobs=${JOBS:-2}
-exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|Mpi|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved)|^install\.|^view\.'}
+exclude=${ASAN_EXCLUDE:-'^(Scenes/Consistency|ConsistencyTwin|SamplerConsistency|Signals|TimeBudget)\.|Mpi|WrongLightProbabilities|DirectLight\.ResampledImportanceSampling|LightChi2\.MovingTriangle|Verify\.(PassesEvery|AnUnresolved|OnVeachMis)|^install\.|^view\.'}
 
 start=$(date +%s)
 JOBS=$jobs bash scripts/sanitizer-build.sh "$build" strata strata_tests

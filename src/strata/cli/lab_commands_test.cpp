@@ -115,12 +115,13 @@ int count(const std::string& text, const std::string& word) {
 
 // Both halves in one test, at the command's defaults, on films rendered once: a verifier that
 // passes everything or fails everything cannot pass it. The biased half is the same films with
-// every sample of one technique at a time × 1.01 (a bug is in one technique), judged against the
-// same reference. The image z (its blocks pooled) expects z ≈ 7 for `reference` (its own 512
-// independent spp are the noise) and ≈ 9–12 for the others, against an image threshold of 3.53:
-// each is missed with probability below 1e-3 (measured 2026-12-24: 7.2, 8.7, 11.1, 11.1 at the
-// least channel).
-TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
+// every sample of one technique at a time × (1 + B) (a bug is in one technique), judged against the
+// same estimates. The image z (its blocks pooled) expects z ≈ 7.5 for `bsdf` and ≈ 16 for `nee` and
+// `mis` at B = 1 %, against an image threshold of 3.53: each is missed with probability below 1e-3
+// (measured 2026-12-24 at the least channel: 7.5, 15.6, 15.8). `reference`, whose own 8 × 64
+// independent spp are the noise, expects only ≈ 5 at 1 % (measured 4.9: missed in about 5 % of
+// seeds), so it is asserted at 2 % (measured 7.3).
+TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedBias) {
   VerifyArgs args;
   args.lab.scene = "cornell-box";
   args.lab.threads = 2;
@@ -140,7 +141,7 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
   }
   for (size_t i = 0; i < plan.techniques.size(); ++i) {
     std::vector<VerifyCandidate> biased = verifyCandidates(plan, renders);
-    biased[i].scale = 1.01;
+    biased[i].scale = plan.techniques[i].label == "--integrator reference" ? 1.02 : 1.01;
     const TechniqueVerdict v = judgeVerification(biased, options).techniques[i];
     EXPECT_EQ(v.verdict, Verdict::Fail)
         << v.label << ": worst z " << v.worst.z << ", image z " << v.imageZ[0];
@@ -151,8 +152,9 @@ TEST(Verify, PassesEveryHonestPresetAndRejectsAnInjectedOnePercentBias) {
 // ground truth resolves one or two blocks and the rest rests on the cross-checks: the honest
 // techniques do not FAIL, and a 12 % bias in `nee` (the least the 32-px image sees reliably: its
 // image z grows by about 0.7 per 1 %, measured over seeds 1–3, so 12 % expects 8 against a pooled
-// threshold of 3.34) FAILs against the combination of the ground truth, the run's `bsdf` and
-// verify's own `bsdf` partner, which the plan renders because the run has a technique with NEE.
+// threshold of 3.34; measured 7.0) FAILs against the combination of the ground truth, the run's
+// `bsdf` and verify's own `bsdf` partner, which the plan renders because the run has a technique
+// with NEE.
 TEST(Verify, OnVeachMisTheCrossChecksCarryTheVerdict) {
   VerifyArgs args;
   args.lab.scene = "veach-mis";
