@@ -34,8 +34,9 @@ struct VerifyArgs {
 
 CLI::App* addVerifyCommand(CLI::App& app, VerifyArgs& args);
 
-// What the arguments ask to render: every technique at --spp (in --replicates replicates), one reference per max depth among them, and per reference the cross-check partner
-// of the other strategy (docs/techniques.md, "Verification"). Throws InputError for bad axes.
+// What the arguments ask to render: every technique at --spp (in --replicates replicates), one
+// reference per max depth among them, and per reference the cross-check partner of the other
+// strategy (docs/techniques.md, "Verification"). Throws InputError for bad axes.
 VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args);
 
 int verifyCommand(const VerifyArgs& args);
