@@ -223,6 +223,12 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
     j["guiding_training_seconds"] = stats.guidingTrainingSeconds;
     j["guide_bytes"] = stats.guideBytes;
     j["guide_leaves"] = stats.guideLeaves;
+    j["guiding_iterations"] = stats.guidingIterations;
+    // Per vertex class, the share of the last records in leaves whose learned α is each candidate.
+    nlohmann::ordered_json& shares = j["guide_selection_shares"];
+    shares["alpha"] = SelectionProbability::kCandidates;
+    shares["diffuse"] = stats.guideSelectionShares[0];
+    shares["glossy"] = stats.guideSelectionShares[1];
   }
   writeFileAtomically(path, j.dump(2) + "\n");
 }
@@ -278,8 +284,7 @@ RenderResult renderImage(const RenderScene& scene, const RenderArgs& args, Film 
     r.stats = render(scene, r.film, control, progress);
   }
   r.image = imageFromFilm(r.film);
-  r.image.metadata =
-      imageMetadata(scene.scene(), s, r.stats, r.replicates, sppRequested(s, args));
+  r.image.metadata = imageMetadata(scene.scene(), s, r.stats, r.replicates, sppRequested(s, args));
   if (range) markPartialRender(r.image, r.film, *range, s.spp, renderFingerprint(scene.scene(), s));
   return r;
 }

@@ -4,21 +4,18 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cfloat>
 
 namespace strata {
 
 namespace {
 
-// Sample index where training iteration k begins (2^k − 1); iteration kTrainingIterations is
-// everything after the training.
+// Sample index where training iteration k begins (2^k − 1).
 uint64_t iterationStart(int k) { return (uint64_t(1) << k) - 1; }
 
-int iterationOf(uint64_t sample) {
-  int k = 0;
-  while (k < GuidingTraining::kTrainingIterations && sample >= iterationStart(k + 1)) ++k;
-  return k;
-}
+// ⌊log2(sample + 1)⌋: the iteration holding the sample.
+int iterationOf(uint64_t sample) { return std::bit_width(sample + 1) - 1; }
 
 // The spatial tree spans the scene's shapes at both ends of their motion.
 SdTree treeOverScene(const Scene& scene) {
@@ -42,31 +39,34 @@ SdTree treeOverScene(const Scene& scene) {
 
 }  // namespace
 
-GuidingTraining::GuidingTraining(const RenderScene& scene) : tree_(treeOverScene(scene.scene())) {}
+GuidingTraining::GuidingTraining(const RenderScene& scene, uint64_t sampleLimit)
+    : tree_(treeOverScene(scene.scene())), sampleLimit_(sampleLimit) {}
 
 int GuidingTraining::capSamples(int done, int samples) const {
   const int k = iterationOf(uint64_t(done));
-  if (k == kTrainingIterations) return samples;
   return int(std::min<uint64_t>(uint64_t(samples), iterationStart(k + 1) - uint64_t(done)));
 }
 
 void GuidingTraining::prepare(PathIntegrator& integrator, int done) {
-  const bool training = iterationOf(uint64_t(done)) < kTrainingIterations;
-  integrator.setGuide(&tree_, training ? &tree_ : nullptr);
+  // Iteration k's records build the tree of the samples from 2^(k+1) − 1 on; where the render
+  // ends before them, recording would be work for nothing (the image is the same either way).
+  const bool recordsUsed = iterationStart(iterationOf(uint64_t(done)) + 1) < sampleLimit_;
+  integrator.setGuide(&tree_, recordsUsed);
 }
 
 void GuidingTraining::afterPass(int done, double elapsedSeconds) {
-  if (learned_ == kTrainingIterations || uint64_t(done) < iterationStart(learned_ + 1)) return;
-  tree_.finishIteration(learned_);
-  if (++learned_ == kTrainingIterations) trainingSeconds_ = elapsedSeconds;
+  while (uint64_t(done) >= iterationStart(learned_ + 1)) {
+    tree_.finishIteration(learned_++);
+    trainingSeconds_ = elapsedSeconds;
+  }
 }
 
 void GuidingTraining::catchUp(const Film& film, PathIntegrator& integrator,
                               const AnySampler& sampler) {
   const uint64_t fewest = film.minSamples(), most = film.maxSamples();
   const int width = film.width();
-  for (int k = 0; k < kTrainingIterations && iterationStart(k) < most; ++k) {
-    integrator.setGuide(&tree_, &tree_);
+  for (int k = 0; iterationStart(k) < most; ++k) {
+    integrator.setGuide(&tree_, true);
     const uint64_t end = iterationStart(k + 1);
     tbb::parallel_for(
         tbb::blocked_range<int>(0, film.height()), [&](const tbb::blocked_range<int>& rows) {

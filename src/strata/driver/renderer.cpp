@@ -170,7 +170,7 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
   stats.threads = threads;
   std::optional<GuidingTraining> guiding;
   if (settings.guiding) {
-    guiding.emplace(scene);
+    guiding.emplace(scene, range.end);
     arena.execute([&] { guiding->catchUp(film, integrator, sampler); });
   }
   runPasses(
@@ -191,7 +191,8 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
         });
         if (guiding) guiding->afterPass(int(film.minSamples()), elapsed());
       },
-      stats, [&](int done, int samples) {
+      stats,
+      [&](int done, int samples) {
         // A pass ends where a training iteration does, and renders with the trees trained so far.
         if (!guiding) return samples;
         samples = guiding->capSamples(done, samples);
@@ -211,6 +212,8 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
     stats.guidingTrainingSeconds = guiding->trainingSeconds();
     stats.guideBytes = guiding->treeBytes();
     stats.guideLeaves = guiding->treeLeaves();
+    stats.guidingIterations = guiding->iterationsLearned();
+    stats.guideSelectionShares = guiding->selectionShares();
   }
   stats.seconds = elapsed();
   return stats;

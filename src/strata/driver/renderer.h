@@ -19,6 +19,7 @@
 #include <functional>
 #include <vector>
 
+#include "strata/guiding/sd_tree.h"
 #include "strata/image/film.h"
 #include "strata/integrators/path_integrator.h"
 #include "strata/render/render_scene.h"
@@ -60,10 +61,13 @@ struct RenderStats {
   bool budgetExhausted = false;  // stopped by the time budget before reaching spp
   uint64_t droppedSamples = 0;   // non-finite or negative radiance samples, never added to the film
   uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
-  // Path guiding (driver/guiding_training.h): seconds until training ended (0: it did not), and
-  // the SD-tree's memory and spatial leaves.
+  // Path guiding (driver/guiding_training.h): seconds until the last samples' tree was learned,
+  // the iterations learned, the SD-tree's memory and spatial leaves, and the learned selection
+  // probabilities (SdTree::selectionShares).
   double guidingTrainingSeconds = 0;
+  int guidingIterations = 0;
   size_t guideBytes = 0, guideLeaves = 0;
+  SdTree::SelectionShares guideSelectionShares{};
 };
 
 // The number of samples in pass k (0-based) after `done` samples of `target`: 1, 2, 4, … capped.

@@ -42,8 +42,10 @@ struct GuideMixture {
   // The mixture's solid-angle density at world direction w, the own strategy's being pdfOwn.
   float pdf(const Vec3& w, float pdfOwn) const {
     if (!guide) return pdfOwn;
-    return alpha * guide->pdf(w) + (1 - alpha) * pdfOwn;
+    return mix(guide->pdf(w), pdfOwn);
   }
+  // The same from the guide's density there, where it is already known.
+  float mix(float pdfGuide, float pdfOwn) const { return alpha * pdfGuide + (1 - alpha) * pdfOwn; }
 };
 
 }  // namespace strata

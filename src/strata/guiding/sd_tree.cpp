@@ -31,7 +31,8 @@ void atomicAdd(uint64_t& target, uint64_t value) {
 
 Point2 directionToSquare(const Vec3& w) {
   const double cosTheta = std::clamp(double(w.z), -1.0, 1.0);
-  double phi = std::atan2(double(w.y), double(w.x));
+  // atan2 in float: the double one was a twentieth of a guided render's time.
+  double phi = std::atan2(w.y, w.x);
   if (phi < 0) phi += 2 * std::numbers::pi;
   return {float(clampUnit((cosTheta + 1) / 2)), float(clampUnit(phi / (2 * std::numbers::pi)))};
 }
@@ -66,6 +67,16 @@ void DirectionalQuadtree::finishRecords() {
         const uint64_t* e = nodes_[c].energy;
         nodes_[n].energy[q] = e[0] + e[1] + e[2] + e[3];
       }
+  for (Node& node : nodes_) {
+    const uint64_t* e = node.energy;
+    const double sum = double(e[0] + e[1] + e[2] + e[3]);
+    if (!(sum > 0)) continue;
+    node.leftShare = float(double(e[0] + e[2]) / sum);
+    for (int col = 0; col < 2; ++col)
+      if (const uint64_t column = e[col] + e[col + 2])
+        node.bottomShare[col] = float(double(e[col]) / double(column));
+    for (int q = 0; q < 4; ++q) node.density[q] = float(4 * double(e[q]) / sum);
+  }
 }
 
 uint64_t DirectionalQuadtree::total() const {
@@ -113,13 +124,10 @@ DirectionalQuadtree DirectionalQuadtree::refined() const {
 Vec3 DirectionalQuadtree::sample(Point2 u) const {
   double x = u.x, y = u.y, originX = 0, originY = 0, size = 1;
   for (uint32_t node = 0;;) {
-    const uint64_t* e = nodes_[node].energy;
-    const double left = double(e[0] + e[2]), right = double(e[1] + e[3]);
-    const double pLeft = left / (left + right);
+    const double pLeft = nodes_[node].leftShare;
     const int col = x < pLeft ? 0 : 1;
     x = clampUnit(col == 0 ? x / pLeft : (x - pLeft) / (1 - pLeft));
-    const double bottom = double(e[col]), top = double(e[col + 2]);
-    const double pBottom = bottom / (bottom + top);
+    const double pBottom = nodes_[node].bottomShare[col];
     const int row = y < pBottom ? 0 : 1;
     y = clampUnit(row == 0 ? y / pBottom : (y - pBottom) / (1 - pBottom));
     size *= 0.5;
@@ -137,11 +145,8 @@ float DirectionalQuadtree::pdf(const Vec3& w) const {
   const Point2 s = directionToSquare(w);
   double x = s.x, y = s.y, density = 1;
   for (uint32_t node = 0;;) {
-    const uint64_t* e = nodes_[node].energy;
-    const uint64_t sum = e[0] + e[1] + e[2] + e[3];
-    if (sum == 0) return 0;
     const int q = quadrantOf(x, y);
-    density *= 4 * double(e[q]) / double(sum);
+    density *= nodes_[node].density[q];  // 0 where the node holds no energy
     if (nodes_[node].child[q] == 0 || density == 0) break;
     node = nodes_[node].child[q];
   }
@@ -164,7 +169,7 @@ uint32_t normalClass(const Vec3& n) {
 }
 }  // namespace
 
-size_t SdTree::leafIndex(const Vec3& p, const Vec3& n) const {
+uint32_t SdTree::leafIndex(const Vec3& p, const Vec3& n) const {
   double q[3];
   for (int a = 0; a < 3; ++a) q[a] = clampUnit((double(p[a]) - lower_[a]) / extent_[a]);
   uint32_t node = normalClass(n);
@@ -178,12 +183,13 @@ size_t SdTree::leafIndex(const Vec3& p, const Vec3& n) const {
 }
 
 void SdTree::record(const Record& r) {
-  Leaf& leaf = leaves_[leafIndex(r.p, r.n)];
+  Leaf& leaf = leaves_[r.leaf == kUnknownLeaf ? leafIndex(r.p, r.n) : r.leaf];
   atomicAdd(leaf.records, 1);
   leaf.building.record(r.w, r.radiance / r.pdf);
   if (leaf.recordScale > 0 && leaf.sampling.hasEnergy())
     leaf.selection.record(r.vertexClass, r.bsdfCosine * r.radiance, r.pdfOwn,
-                          leaf.sampling.pdf(r.w), r.pdf, leaf.recordScale);
+                          r.pdfGuide >= 0 ? r.pdfGuide : leaf.sampling.pdf(r.w), r.pdf,
+                          leaf.recordScale);
 }
 
 // A leaf with more records than the threshold becomes two, each with a copy of its quadtrees and
@@ -219,6 +225,24 @@ void SdTree::finishIteration(int iteration) {
   for (uint32_t n = 0; n < nodes; ++n)
     if (nodes_[n].child[0] == 0) split(n, threshold);
   for (Leaf& leaf : leaves_) leaf.records = 0;
+}
+
+SdTree::SelectionShares SdTree::selectionShares() const {
+  SelectionShares shares{};
+  for (int k = 0; k < SelectionProbability::kClasses; ++k) {
+    double total = 0;
+    for (const Leaf& leaf : leaves_) {
+      const auto& candidates = SelectionProbability::kCandidates;
+      const size_t c =
+          size_t(std::find(candidates.begin(), candidates.end(), leaf.selection.alpha(k)) -
+                 candidates.begin());
+      shares[k][c] += double(leaf.selection.learnedFrom(k));
+      total += double(leaf.selection.learnedFrom(k));
+    }
+    if (total > 0)
+      for (double& s : shares[k]) s /= total;
+  }
+  return shares;
 }
 
 size_t SdTree::bytes() const {

@@ -33,6 +33,7 @@
 // kSpatialSplitFactor c = 12000.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -79,6 +80,10 @@ class DirectionalQuadtree {
   struct Node {
     uint32_t child[4] = {0, 0, 0, 0};  // 0: the quadrant is a leaf (the root is nobody's child)
     uint64_t energy[4] = {0, 0, 0, 0};
+    // From the energies by finishRecords, so that sampling and pdf lookups divide nothing: the
+    // left column's share, each column's bottom quadrant's share of it, and each quadrant's
+    // density relative to the node's (4 e_q / Σ e).
+    float leftShare = 0.5f, bottomShare[2] = {0.5f, 0.5f}, density[4] = {0, 0, 0, 0};
   };
   uint64_t total() const;
   void refineInto(DirectionalQuadtree& out, uint32_t outNode, int oldNode, double oldEnergy[4],
@@ -97,23 +102,31 @@ class SdTree {
   struct Leaf {
     DirectionalQuadtree sampling, building;
     SelectionProbability selection;
-    uint64_t records = 0;     // this iteration's, added atomically
-    double recordScale = 0;   // the mean record value of the iteration before (selection's scale)
+    uint64_t records = 0;    // this iteration's, added atomically
+    double recordScale = 0;  // the mean record value of the iteration before (selection's scale)
   };
   // The leaf containing p for a surface of normal n (points outside the bounds are clamped onto
   // them).
+  uint32_t leafIndexAt(const Vec3& p, const Vec3& n) const { return leafIndex(p, n); }
+  const Leaf& leaf(uint32_t index) const { return leaves_[index]; }
   const Leaf& leafAt(const Vec3& p, const Vec3& n) const { return leaves_[leafIndex(p, n)]; }
 
   // What a path vertex tells the training: the radiance arriving at p along w, and how w was
   // sampled there.
   struct Record {
-    Vec3 p, n, w;        // where, the normal on the arriving side, towards the light
-    double radiance;     // the estimate of L_i(p, w) (luminance)
-    double pdf;          // the density w was drawn with
-    double pdfOwn;       // the path's own strategy's density at w
-    double bsdfCosine;   // f(wo, w) |cos θ| (luminance)
-    int vertexClass;     // SelectionProbability's class of the vertex
+    Vec3 p, n, w;       // where, the normal on the arriving side, towards the light
+    double radiance;    // the estimate of L_i(p, w) (luminance)
+    double pdf;         // the density w was drawn with
+    double pdfOwn;      // the path's own strategy's density at w
+    double bsdfCosine;  // f(wo, w) |cos θ| (luminance)
+    int vertexClass;    // SelectionProbability's class of the vertex
+    // What the vertex's sampling already looked up, so that recording need not again: the leaf
+    // (leafIndexAt(p, n); kUnknownLeaf: record() finds it) and its sampling quadtree's pdf at w
+    // (negative: record() evaluates it where the selection statistics need it).
+    uint32_t leaf = kUnknownLeaf;
+    double pdfGuide = -1;
   };
+  static constexpr uint32_t kUnknownLeaf = ~uint32_t(0);
   // Training: radiance / pdf into the leaf's building quadtree, and the selection statistics.
   void record(const Record& r);
 
@@ -122,6 +135,11 @@ class SdTree {
   void finishIteration(int iteration);
 
   size_t leafCount() const { return leaves_.size(); }
+  // What the selection probabilities learned: for each vertex class and candidate α, the share of
+  // the records (of the iteration they were learned from) in leaves that chose it.
+  using SelectionShares = std::array<std::array<double, SelectionProbability::kCandidates.size()>,
+                                     SelectionProbability::kClasses>;
+  SelectionShares selectionShares() const;
   size_t bytes() const;  // the trees' memory: every node of both quadtrees of every leaf
 
  private:
@@ -129,7 +147,7 @@ class SdTree {
     uint32_t child[2] = {0, 0};  // 0: a leaf
     uint32_t leaf = 0;           // the leaf's index into leaves_, when a leaf
   };
-  size_t leafIndex(const Vec3& p, const Vec3& n) const;
+  uint32_t leafIndex(const Vec3& p, const Vec3& n) const;
   void split(uint32_t node, uint64_t threshold);
   Vec3 lower_, extent_;
   std::vector<Node> nodes_;  // nodes_[c] is normal class c's root

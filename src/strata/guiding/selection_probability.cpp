@@ -30,6 +30,7 @@ void SelectionProbability::learn() {
     if (records_[k] > 0) {
       const uint64_t* s = sums_[k];
       alpha_[k] = kCandidates[size_t(std::min_element(s, s + kCandidates.size()) - s)];
+      learnedFrom_[k] = records_[k];
     }
     records_[k] = 0;
     std::fill(std::begin(sums_[k]), std::end(sums_[k]), 0);

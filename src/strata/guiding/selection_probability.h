@@ -49,11 +49,14 @@ class SelectionProbability {
   double secondMoment(int vertexClass, size_t candidate) const;
   // After the iteration: each class with records takes the α of the smallest sum; sums cleared.
   void learn();
+  // The records the class's current α was learned from (0: it is still the initial one).
+  uint64_t learnedFrom(int vertexClass) const { return learnedFrom_[vertexClass]; }
 
  private:
   float alpha_[kClasses] = {kInitialSelectionProbability, kInitialSelectionProbability};
   uint64_t sums_[kClasses][kCandidates.size()] = {};
   uint64_t records_[kClasses] = {};
+  uint64_t learnedFrom_[kClasses] = {};
 };
 
 }  // namespace strata

@@ -64,6 +64,8 @@ struct PathIntegrator::Vertex {
   Color arrivalAbsorption{0.0f};
   GuideMixture guide;  // path guiding's share of the continuation (none: no guide)
   int guideClass = 0;  // its selection probability's vertex class (guiding/selection_probability.h)
+  uint32_t guideLeaf = SdTree::kUnknownLeaf;  // the SD-tree leaf it looked up
+  float guidePdf = -1;  // the guide's density at the continuation (negative: not evaluated)
 };
 
 namespace {
@@ -75,6 +77,8 @@ struct GuideRecord {
   Vec3 p, n, wi;
   float pdf, pdfOwn, bsdfCosine;
   int vertexClass;
+  uint32_t leaf;
+  float pdfGuide;
   Color throughputAfter, estimateBefore;
 };
 // Vertices past this many are not recorded (they only shape the guide, never the image).
@@ -236,7 +240,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     // weight must see the mixture's density too.
     if (guide_ && !v.bsdf.isSpecular()) {
       v.guideClass = hit.material->glossyLobeAlpha(v.wo.z) ? 1 : 0;
-      const SdTree::Leaf& leaf = guide_->leafAt(hit.p, v.frame.n);
+      v.guideLeaf = guide_->leafIndexAt(hit.p, v.frame.n);
+      const SdTree::Leaf& leaf = guide_->leaf(v.guideLeaf);
       v.guide = GuideMixture(&leaf.sampling, leaf.selection.alpha(v.guideClass));
     }
 
@@ -258,7 +263,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
       wiWorld = v.guide.guide->sample(uDirection);
       wi = v.frame.toLocal(wiWorld);
       ownPdf = ownDirectionPdf(v, wi);
-      v.directionPdf = v.guide.pdf(wiWorld, ownPdf);
+      v.guidePdf = v.guide.guide->pdf(wiWorld);
+      v.directionPdf = v.guide.mix(v.guidePdf, ownPdf);
       const Color f = v.bsdf.eval(v.wo, wi);
       bsdfCosine = luminance(f) * std::fabs(wi.z);
       throughput *= f * (std::fabs(wi.z) / v.directionPdf);
@@ -280,9 +286,13 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
         throughput *= f * (wi.z / ownPdf);
       }
       wiWorld = v.frame.toWorld(wi);
-      v.directionPdf = v.specularBounce ? ownPdf : v.guide.pdf(wiWorld, ownPdf);
+      v.directionPdf = ownPdf;
       // The own strategy's weight f cos θ / p_own, re-weighted to the mixture's density.
-      if (!v.specularBounce && v.guide.guide) throughput *= ownPdf / v.directionPdf;
+      if (!v.specularBounce && v.guide.guide) {
+        v.guidePdf = v.guide.guide->pdf(wiWorld);
+        v.directionPdf = v.guide.mix(v.guidePdf, ownPdf);
+        throughput *= ownPdf / v.directionPdf;
+      }
     }
     if (!v.leavesAsSampled(wi, wiWorld)) break;
     absorption = v.absorptionTowards(wi);
@@ -301,9 +311,10 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     }
     if (record) record->throughput = throughput;
     if (isBlack(throughput)) break;
-    if (recorder_ && !v.specularBounce && recordCount < kMaxGuideRecords)
-      records[recordCount++] = {hit.p,      v.frame.n,    wiWorld,    v.directionPdf, ownPdf,
-                                bsdfCosine, v.guideClass, throughput, estimate};
+    if (recording_ && !v.specularBounce && recordCount < kMaxGuideRecords)
+      records[recordCount++] = {hit.p,      v.frame.n,  wiWorld,      v.directionPdf,
+                                ownPdf,     bsdfCosine, v.guideClass, v.guideLeaf,
+                                v.guidePdf, throughput, estimate};
     ray = Ray{hit.spawnOrigin(wiWorld), wiWorld};
     ray.time = hit.time;
     previous = &v;
@@ -316,8 +327,8 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     const Color& t = r.throughputAfter;
     const Color li(t.x > 0 ? found.x / t.x : 0, t.y > 0 ? found.y / t.y : 0,
                    t.z > 0 ? found.z / t.z : 0);
-    recorder_->record({r.p, r.n, r.wi, double(luminance(li)), double(r.pdf), double(r.pdfOwn),
-                       double(r.bsdfCosine), r.vertexClass});
+    guide_->record({r.p, r.n, r.wi, double(luminance(li)), double(r.pdf), double(r.pdfOwn),
+                    double(r.bsdfCosine), r.vertexClass, r.leaf, double(r.pdfGuide)});
   }
   return estimate;
 }

@@ -46,11 +46,12 @@ class PathIntegrator {
   explicit PathIntegrator(const RenderScene& scene) : scene_(scene), settings_(scene.settings()) {}
 
   // Path guiding (guiding/sd_tree.h; settings.guiding): the tree whose sampling quadtrees the
-  // continuation directions mix with (null: none yet), and the tree that the radiance each path
-  // finds is recorded into (null: not a training iteration). Set between passes, never during one.
-  void setGuide(const SdTree* sampling, SdTree* recording) {
-    guide_ = sampling;
-    recorder_ = recording;
+  // continuation directions mix with (null: none), and whether the radiance each path finds is
+  // recorded into its building quadtrees (a training iteration; each record goes to the leaf its
+  // vertex sampled from). Set between passes, never during one.
+  void setGuide(SdTree* tree, bool record) {
+    guide_ = tree;
+    recording_ = record;
   }
 
   // Samples [first, last) of `pixel`, in index order, each handed to sink(index, radiance).
@@ -87,8 +88,8 @@ class PathIntegrator {
 
   const RenderScene& scene_;
   const Settings& settings_;
-  const SdTree* guide_ = nullptr;
-  SdTree* recorder_ = nullptr;
+  SdTree* guide_ = nullptr;
+  bool recording_ = false;
 };
 
 }  // namespace strata
