@@ -14,8 +14,9 @@ namespace {
 // Sample index where training iteration k begins (2^k − 1).
 uint64_t iterationStart(int k) { return (uint64_t(1) << k) - 1; }
 
-// ⌊log2(sample + 1)⌋: the iteration holding the sample.
-int iterationOf(uint64_t sample) { return std::bit_width(sample + 1) - 1; }
+constexpr int kLast = GuidingTraining::kTrainingIterations;
+// ⌊log2(sample + 1)⌋: the iteration holding the sample (kLast: after the training).
+int iterationOf(uint64_t sample) { return std::min(kLast, int(std::bit_width(sample + 1)) - 1); }
 
 // The spatial tree spans the scene's shapes at both ends of their motion.
 SdTree treeOverScene(const Scene& scene) {
@@ -44,20 +45,22 @@ GuidingTraining::GuidingTraining(const RenderScene& scene, uint64_t sampleLimit)
 
 int GuidingTraining::capSamples(int done, int samples) const {
   const int k = iterationOf(uint64_t(done));
+  if (k == kLast) return samples;
   return int(std::min<uint64_t>(uint64_t(samples), iterationStart(k + 1) - uint64_t(done)));
 }
 
 void GuidingTraining::prepare(PathIntegrator& integrator, int done) {
   // Iteration k's records build the tree of the samples from 2^(k+1) − 1 on; where the render
   // ends before them, recording would be work for nothing (the image is the same either way).
-  const bool recordsUsed = iterationStart(iterationOf(uint64_t(done)) + 1) < sampleLimit_;
+  const int k = iterationOf(uint64_t(done));
+  const bool recordsUsed = k < kLast && iterationStart(k + 1) < sampleLimit_;
   integrator.setGuide(&tree_, recordsUsed);
 }
 
 void GuidingTraining::afterPass(int done, double elapsedSeconds) {
-  while (uint64_t(done) >= iterationStart(learned_ + 1)) {
+  while (learned_ < kLast && uint64_t(done) >= iterationStart(learned_ + 1)) {
     tree_.finishIteration(learned_++);
-    trainingSeconds_ = elapsedSeconds;
+    if (learned_ == kLast) trainingSeconds_ = elapsedSeconds;
   }
 }
 
@@ -65,7 +68,7 @@ void GuidingTraining::catchUp(const Film& film, PathIntegrator& integrator,
                               const AnySampler& sampler) {
   const uint64_t fewest = film.minSamples(), most = film.maxSamples();
   const int width = film.width();
-  for (int k = 0; iterationStart(k) < most; ++k) {
+  for (int k = 0; k < kLast && iterationStart(k) < most; ++k) {
     integrator.setGuide(&tree_, true);
     const uint64_t end = iterationStart(k + 1);
     tbb::parallel_for(

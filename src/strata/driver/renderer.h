@@ -61,8 +61,8 @@ struct RenderStats {
   bool budgetExhausted = false;  // stopped by the time budget before reaching spp
   uint64_t droppedSamples = 0;   // non-finite or negative radiance samples, never added to the film
   uint64_t firstDroppedPixel = 0, firstDroppedSample = 0;  // valid when droppedSamples > 0
-  // Path guiding (driver/guiding_training.h): seconds until the last samples' tree was learned,
-  // the iterations learned, the SD-tree's memory and spatial leaves, and the learned selection
+  // Path guiding (driver/guiding_training.h): seconds until training ended (0: it did not), the
+  // training iterations learned, the SD-tree's memory and spatial leaves, and the learned selection
   // probabilities (SdTree::selectionShares).
   double guidingTrainingSeconds = 0;
   int guidingIterations = 0;

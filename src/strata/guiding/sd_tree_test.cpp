@@ -324,3 +324,35 @@ TEST(SdTree, SurfacesFacingApartLearnApart) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// What --stats reports of the learned selection probabilities: per class, the share of the records
+// in leaves that chose each α, weighted by records (not leaves). A floor whose guide points where
+// its light comes from learns α = ¾ from 3000 records; a ceiling whose guide has no energy where
+// its light comes from learns α = 0 from 1000: ¾ of the diffuse class's records chose ¾, ¼ chose 0.
+TEST(SdTree, SelectionSharesWeighTheLeavesByTheirRecords) {
+  SdTree tree(Vec3(0.0f), Vec3(1.0f));
+  const Vec3 p(0.5f), up(0, 0, 1), down(0, 0, -1);
+  const double uniform = 1 / (2 * std::numbers::pi);
+  for (int i = 0; i < 1000; ++i) {
+    tree.record({p, up, up, 1.0, uniform, uniform, 1.0, 0});
+    tree.record({p, down, down, 1.0, uniform, uniform, 1.0, 0});
+  }
+  tree.finishIteration(0);
+  for (int i = 0; i < 3000; ++i) tree.record({p, up, up, 1.0, uniform, uniform, 1.0, 0});
+  for (int i = 0; i < 1000; ++i) tree.record({p, down, up, 1.0, uniform, uniform, 1.0, 0});
+  tree.finishIteration(1);
+  EXPECT_EQ(tree.leafAt(p, up).selection.alpha(0), 0.75f);
+  EXPECT_EQ(tree.leafAt(p, down).selection.alpha(0), 0.0f);
+  const SdTree::SelectionShares shares = tree.selectionShares();
+  EXPECT_DOUBLE_EQ(shares[0][0], 0.25);
+  EXPECT_DOUBLE_EQ(shares[0][1], 0.0);
+  EXPECT_DOUBLE_EQ(shares[0][2], 0.0);
+  EXPECT_DOUBLE_EQ(shares[0][3], 0.75);
+  for (double s : shares[1]) EXPECT_EQ(s, 0.0);  // no glossy records: nothing learned
+}
+
+}  // namespace
+}  // namespace strata
