@@ -11,8 +11,8 @@
 // budget. Here training on (7 iterations, 127 spp) or for the whole render (the doubling never
 // stopping, each iteration using the tree of the one before) learns better trees — more leaves, a
 // larger learned α — but a recorded sample costs about a fifth more, and the better trees gained
-// at most 3 % per sample on lamp-room and nothing on the Cornell box: at 8 s and 32 s both did
-// worse at equal time than stopping at 31 spp.
+// at most 3 % per sample (at 32 s; nothing at 8 s): at 8 s and 32 s both did worse at equal time
+// than stopping at 31 spp.
 //
 // Which samples count: all of them, the training iterations' too (each is an unbiased estimate
 // with its own, fixed, tree, drawn from its own random numbers; measured, README).
