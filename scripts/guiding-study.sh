@@ -3,8 +3,8 @@
 # preset with and without --guiding at equal time (training included: a budgeted render's passes
 # are the training's too), 3 seeds, 128 px, on the Cornell box, veach-mis, sun-sky, lamp-room and
 # slit-room at 2 s, 8 s and 32 s; then scripts/plot-guiding.py draws relMSE against seconds and
-# prints the table. The ground truths are mis at 2048 spp with independent samples (cached in each study's
-# directory). About 31 minutes on 2 cores.
+# prints the table. The ground truths are mis at 2048 spp with independent samples (cached in each
+# study's directory). About 31 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 strata=${BUILD:-build}/strata
