@@ -73,6 +73,23 @@ TEST(Loader, BuiltinCornellBoxIsTheSameScene) {
   EXPECT_EQ(builtin.mesh.materialIds, disk.mesh.materialIds);
 }
 
+// slit-room's only light is outside the room (x < 0, in the light box behind the left wall) and
+// faces down into the box, so the room sees it only through the slit (scenes/slit-room).
+TEST(Loader, SlitRoomsStripLightsOnlyItsBox) {
+  const Scene scene = loadSceneByPathOrName("slit-room");
+  EXPECT_EQ(scene.mesh.size(), 30u);
+  int emitters = 0;
+  for (size_t t = 0; t < scene.mesh.size(); ++t) {
+    if (!scene.materials[scene.mesh.materialIds[t]].isEmissive()) continue;
+    ++emitters;
+    for (int v = 0; v < 3; ++v) EXPECT_LT(scene.mesh.vertex(t, v).x, 0.0f);
+    const Vec3 n = cross(scene.mesh.vertex(t, 1) - scene.mesh.vertex(t, 0),
+                         scene.mesh.vertex(t, 2) - scene.mesh.vertex(t, 0));
+    EXPECT_LT(n.y, 0.0f);
+  }
+  EXPECT_EQ(emitters, 2);
+}
+
 // Scene materials win over the MTL; faces with a shape-level material use it; n-gons fan out.
 TEST(Loader, MaterialResolutionAndTriangulation) {
   const std::string dir = test::makeTempDir();
