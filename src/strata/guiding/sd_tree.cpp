@@ -70,7 +70,11 @@ void DirectionalQuadtree::finishRecords() {
   for (Node& node : nodes_) {
     const uint64_t* e = node.energy;
     const double sum = double(e[0] + e[1] + e[2] + e[3]);
-    if (!(sum > 0)) continue;
+    if (!(sum > 0)) {  // shares of a node that held energy before would be stale: none now
+      node.leftShare = 0.5f, node.bottomShare[0] = node.bottomShare[1] = 0.5f;
+      std::fill(std::begin(node.density), std::end(node.density), 0.0f);
+      continue;
+    }
     node.leftShare = float(double(e[0] + e[2]) / sum);
     for (int col = 0; col < 2; ++col)
       if (const uint64_t column = e[col] + e[col + 2])
