@@ -116,6 +116,24 @@ using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
   std::memcpy(&r, v, sizeof r);
   return r;
 }
+// A lane of 16-bit integers as floats (exact), times a scale.
+using Shorts = int16_t __attribute__((vector_size(2 * kWidth)));
+using UnsignedShorts = uint16_t __attribute__((vector_size(2 * kWidth)));
+[[gnu::always_inline]] inline Floats load(const int16_t (&v)[kWidth], float scale) {
+  Shorts q;
+  std::memcpy(&q, v, sizeof q);
+  return __builtin_convertvector(q, Floats) * scale;
+}
+[[gnu::always_inline]] inline Floats load(const uint16_t (&v)[kWidth], float scale) {
+  UnsignedShorts q;
+  std::memcpy(&q, v, sizeof q);
+  return __builtin_convertvector(q, Floats) * scale;
+}
+// One bit per lane as a lane mask.
+[[gnu::always_inline]] inline Masks bitsOf(uint8_t bits) {
+  constexpr Masks kLaneBit = {1, 2, 4, 8, 16, 32, 64, 128};
+  return ((Masks{} + int32_t(bits)) & kLaneBit) != 0;
+}
 [[gnu::always_inline]] inline Floats splat(float x) { return Floats{} + x; }
 [[gnu::always_inline]] inline Floats maxOf(Floats a, Floats b) { return a > b ? a : b; }
 [[gnu::always_inline]] inline Floats absOf(Floats a) { return a < 0 ? -a : a; }
@@ -162,16 +180,19 @@ struct Receiver {
 // a small positive importance instead of a false zero.
 [[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
-  const Floats phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
-  Masks twoSided;
-  std::memcpy(&twoSided, node.twoSided, sizeof twoSided);
-  const Floats tx = rx.px - load(node.cx), ty = rx.py - load(node.cy), tz = rx.pz - load(node.cz);
-  const Floats w0 = load(node.wx), w1 = load(node.wy), w2 = load(node.wz);
+  const Floats phi = load(node.phi), r = load(node.radius, node.scale);
+  const Floats reach = load(node.reach, node.scale);
+  const Floats tx = rx.px - (load(node.cx, node.scale) + node.origin[0]);
+  const Floats ty = rx.py - (load(node.cy, node.scale) + node.origin[1]);
+  const Floats tz = rx.pz - (load(node.cz, node.scale) + node.origin[2]);
+  const Floats w0 = load(node.wx, kUnitQuantum), w1 = load(node.wy, kUnitQuantum),
+               w2 = load(node.wz, kUnitQuantum);
   // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
   // behind the lowest plane of their box along that normal — exact where the cone bound is loose
-  // (a point on the ceiling beside a ceiling light, which the box subtends widely).
+  // (a point on the ceiling beside a ceiling light, which the box subtends widely). The quantised
+  // axis is δ off the normal: p − x for an emitter point x is at most |t| + r long, which moves
+  // its projection by at most δ (|t| + r).
   const Floats along = tx * w0 + ty * w1 + tz * w2;
-  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
   // Every angle below is between t, the direction from the box's centre to p, and a unit vector v:
   // |t| cos = t · v and |t| sin = |t × v| = √(|t|² − (t · v)²). The bounds work with these
@@ -181,6 +202,9 @@ struct Receiver {
   // importances), and this takes a square root, a reciprocal square root and a division off the
   // chain from the node's load to the importances.
   const Floats dist = sqrtOf(dist2);
+  const Masks behindPlane =
+      bitsOf(node.planeCull) &
+      (along <= -reach - node.normalError * (dist + r) - kSlack * (r + absOf(along)));
   auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
   // sphere — the only place the cosines of differences are used.
@@ -194,13 +218,14 @@ struct Receiver {
   };
   // The angle θw from the cone's axis to p, then θx = max(0, θw − θo − θb); sin(θw − θo) by the
   // difference formula.
-  const Floats cosW = twoSided ? absOf(along) : along, sinW = timesSine(along);
-  const Floats cosO = load(node.cosThetaO), sinO = load(node.sinThetaO);
+  const Floats cosW = bitsOf(node.twoSided) ? absOf(along) : along, sinW = timesSine(along);
+  const Floats cosO = load(node.cosThetaO, kUnitQuantum);
+  const Floats sinO = sqrtOf(maxOf(splat(0), 1 - cosO * cosO));
   const Masks insideCone = cosW >= cosO * dist;
   const Floats cosWo = insideCone ? dist : cosW * cosO + sinW * sinO;
   const Floats sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
   const Floats cosX = clampedCosine(cosWo, sinWo);
-  const Masks beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
+  const Masks beyondSpread = cosX <= load(node.cosThetaE, kUnitQuantum) - kSlack;
   Floats result = phi * invDist2 * maxOf(cosX, splat(kSlack));
   if (rx.hasNormal) {
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
@@ -264,35 +289,18 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
-  for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
+  {
+    LightBounds children[kWidth];
+    for (uint32_t k = 0; k < count; ++k) children[k] = binary[slots[k]].bounds;
     Node& node = nodes_[index];
-    if (k >= count) {  // unused: power 0, importance 0
-      node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.wx[k] = node.wy[k] = 0;
-      node.wz[k] = node.cosThetaO[k] = 1;
-      node.sinThetaO[k] = node.cosThetaE[k] = node.phi[k] = 0;
-      node.reach[k] = -1;
-      node.twoSided[k] = 0;
+    setNodeFrame(node, children, int(count));
+    for (int k = 0; k < kWidth; ++k) {
+      quantiseLane(node, k, k < int(count) ? children[k] : LightBounds{});
       node.child[k] = 0;
-      continue;
     }
-    const LightBounds& l = binary[slots[k]].bounds;
-    const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
-    node.cx[k] = centre.x;
-    node.cy[k] = centre.y;
-    node.cz[k] = centre.z;
-    node.radius[k] = 0.5f * length(l.hi - l.lo);
-    node.wx[k] = l.w.x;
-    node.wy[k] = l.w.y;
-    node.wz[k] = l.w.z;
-    node.cosThetaO[k] = l.cosThetaO;
-    node.sinThetaO[k] = std::sqrt(std::max(0.0f, 1 - l.cosThetaO * l.cosThetaO));
-    node.cosThetaE[k] = l.cosThetaE;
-    node.phi[k] = l.phi > 0 ? l.phi : 0;
-    node.twoSided[k] = l.twoSided ? -1 : 0;
-    node.reach[k] =
-        l.oneNormal && !l.twoSided
-            ? std::fabs(l.w.x) * half.x + std::fabs(l.w.y) * half.y + std::fabs(l.w.z) * half.z
-            : -1;
+  }
+  for (uint32_t k = 0; k < count; ++k) {
+    Node& node = nodes_[index];
     trail.push_back(uint8_t(k));
     if (binary[slots[k]].leaf) {
       const uint32_t light = binary[slots[k]].first;
