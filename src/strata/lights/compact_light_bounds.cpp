@@ -89,10 +89,10 @@ void quantiseLane(CompactLightNode& node, int k, const LightBounds& b) {
   node.planeCull &= uint8_t(~bit);
   if (!(b.phi > 0) || !(b.lo.x <= b.hi.x)) {
     node.phi[k] = 0;
-    node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.reach[k] = 0;
-    node.wx[k] = node.wy[k] = 0;
-    node.wz[k] = node.cosThetaO[k] = int16_t(kUnit);
-    node.cosThetaE[k] = 0;
+    node.centreXY[k][0] = node.centreXY[k][1] = node.centreZRadius[k][0] = 0;
+    node.centreZRadius[k][1] = node.cosThetaEReach[k][0] = node.cosThetaEReach[k][1] = 0;
+    node.axisXY[k][0] = node.axisXY[k][1] = 0;
+    node.axisZCosThetaO[k][0] = node.axisZCosThetaO[k][1] = int16_t(kUnit);
     return;
   }
   node.phi[k] = b.phi;
@@ -100,9 +100,9 @@ void quantiseLane(CompactLightNode& node, int k, const LightBounds& b) {
                             0.5 * (double(b.lo.z) + b.hi.z)};
   const double half[3] = {0.5 * (double(b.hi.x) - b.lo.x), 0.5 * (double(b.hi.y) - b.lo.y),
                           0.5 * (double(b.hi.z) - b.lo.z)};
-  uint16_t* const q[3] = {node.cx, node.cy, node.cz};
+  uint16_t* const q[3] = {&node.centreXY[k][0], &node.centreXY[k][1], &node.centreZRadius[k][0]};
   for (int a = 0; a < 3; ++a)
-    q[a][k] =
+    *q[a] =
         uint16_t(std::clamp(std::lround((centre[a] - node.origin[a]) / node.scale), 0L, 65535L));
   const DecodedLane at = decodeLane(node, k);
   const double offset[3] = {at.centre.x - centre[0], at.centre.y - centre[1],
@@ -113,23 +113,24 @@ void quantiseLane(CompactLightNode& node, int k, const LightBounds& b) {
   for (int a = 0; a < 3; ++a)
     far2 += (std::fabs(offset[a]) + half[a]) * (std::fabs(offset[a]) + half[a]);
   const double ulps = std::max(largestMagnitude(b.lo), largestMagnitude(b.hi)) * 0x1p-21;
-  node.radius[k] = roundedUp(std::sqrt(far2) + ulps, node.scale);
+  node.centreZRadius[k][1] = roundedUp(std::sqrt(far2) + ulps, node.scale);
 
   const QuantisedAxis axis = quantiseAxis(b.w);
-  node.wx[k] = axis.q[0];
-  node.wy[k] = axis.q[1];
-  node.wz[k] = axis.q[2];
+  node.axisXY[k][0] = axis.q[0];
+  node.axisXY[k][1] = axis.q[1];
+  node.axisZCosThetaO[k][0] = axis.q[2];
   const double thetaO = std::acos(std::clamp(double(b.cosThetaO), -1.0, 1.0));
-  node.cosThetaO[k] = cosineRoundedDown(std::cos(std::min(M_PI, thetaO + axis.angle + kTiny)));
-  node.cosThetaE[k] =
-      cosineRoundedDown(double(b.cosThetaE) - (axis.defect > 0 ? 4 * axis.defect + kTiny : 0));
+  node.axisZCosThetaO[k][1] =
+      cosineRoundedDown(std::cos(std::min(M_PI, thetaO + axis.angle + kTiny)));
+  node.cosThetaEReach[k][0] = uint16_t(
+      cosineRoundedDown(double(b.cosThetaE) - (axis.defect > 0 ? 4 * axis.defect + kTiny : 0)));
   if (b.twoSided) node.twoSided |= bit;
   if (b.oneNormal && !b.twoSided) {
     // max over the box's corners x of (decoded centre − x) · q / 2^14
     const double wq[3] = {axis.q[0] / kUnit, axis.q[1] / kUnit, axis.q[2] / kUnit};
     double reach = ulps;
     for (int a = 0; a < 3; ++a) reach += offset[a] * wq[a] + std::fabs(wq[a]) * half[a];
-    node.reach[k] = roundedUp(reach, node.scale);
+    node.cosThetaEReach[k][1] = roundedUp(reach, node.scale);
     const double e[3] = {b.w.x - wq[0], b.w.y - wq[1], b.w.z - wq[2]};
     const double error = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
     if (error > 0)
@@ -137,21 +138,21 @@ void quantiseLane(CompactLightNode& node, int k, const LightBounds& b) {
           node.normalError, std::nextafter(float(error), std::numeric_limits<float>::infinity()));
     node.planeCull |= bit;
   } else {
-    node.reach[k] = 0;
+    node.cosThetaEReach[k][1] = 0;
   }
 }
 
 DecodedLane decodeLane(const CompactLightNode& node, int k) {
   DecodedLane d;
-  d.centre = Vec3(float(node.cx[k]) * node.scale + node.origin[0],
-                  float(node.cy[k]) * node.scale + node.origin[1],
-                  float(node.cz[k]) * node.scale + node.origin[2]);
-  d.radius = float(node.radius[k]) * node.scale;
-  d.w = Vec3(float(node.wx[k]) * kUnitQuantum, float(node.wy[k]) * kUnitQuantum,
-             float(node.wz[k]) * kUnitQuantum);
-  d.cosThetaO = float(node.cosThetaO[k]) * kUnitQuantum;
-  d.cosThetaE = float(node.cosThetaE[k]) * kUnitQuantum;
-  d.reach = float(node.reach[k]) * node.scale;
+  d.centre = Vec3(float(node.centreXY[k][0]) * node.scale + node.origin[0],
+                  float(node.centreXY[k][1]) * node.scale + node.origin[1],
+                  float(node.centreZRadius[k][0]) * node.scale + node.origin[2]);
+  d.radius = float(node.centreZRadius[k][1]) * node.scale;
+  d.w = Vec3(float(node.axisXY[k][0]) * kUnitQuantum, float(node.axisXY[k][1]) * kUnitQuantum,
+             float(node.axisZCosThetaO[k][0]) * kUnitQuantum);
+  d.cosThetaO = float(node.axisZCosThetaO[k][1]) * kUnitQuantum;
+  d.cosThetaE = float(int16_t(node.cosThetaEReach[k][0])) * kUnitQuantum;
+  d.reach = float(node.cosThetaEReach[k][1]) * node.scale;
   d.phi = node.phi[k];
   d.twoSided = node.twoSided >> k & 1;
   d.planeCull = node.planeCull >> k & 1;

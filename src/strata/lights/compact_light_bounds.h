@@ -40,10 +40,12 @@ struct alignas(64) CompactLightNode {
   uint8_t leaves = 0, twoSided = 0, planeCull = 0;  // one bit per lane
   // The lanes, struct of arrays. An unused slot has power 0.
   alignas(32) float phi[kWidth];
-  uint16_t cx[kWidth], cy[kWidth], cz[kWidth], radius[kWidth];
-  int16_t wx[kWidth], wy[kWidth], wz[kWidth];
-  int16_t cosThetaO[kWidth], cosThetaE[kWidth];
-  uint16_t reach[kWidth];
+  // Two 16-bit fields per lane in one 32-bit word, the first in the low half: the walk splits
+  // eight words with one shift or mask (widening an array of eight 16-bit values costs GCC four
+  // instructions). Centre and radius, reach: unsigned; axis and cosines: signed.
+  uint16_t centreXY[kWidth][2], centreZRadius[kWidth][2];
+  int16_t axisXY[kWidth][2], axisZCosThetaO[kWidth][2];
+  uint16_t cosThetaEReach[kWidth][2];  // cos θe as the bits of an int16_t
 };
 static_assert(sizeof(CompactLightNode) == 256);
 

@@ -116,18 +116,25 @@ using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
   std::memcpy(&r, v, sizeof r);
   return r;
 }
-// A lane of 16-bit integers as floats (exact), times a scale.
-using Shorts = int16_t __attribute__((vector_size(2 * kWidth)));
-using UnsignedShorts = uint16_t __attribute__((vector_size(2 * kWidth)));
-[[gnu::always_inline]] inline Floats load(const int16_t (&v)[kWidth], float scale) {
-  Shorts q;
-  std::memcpy(&q, v, sizeof q);
-  return __builtin_convertvector(q, Floats) * scale;
+// Eight words of two 16-bit fields (compact_light_bounds.h) and each half as floats (exact),
+// times a scale: one shift or mask and one conversion per half.
+template <typename Int16>
+[[gnu::always_inline]] inline Masks words(const Int16 (&v)[kWidth][2]) {
+  Masks w;
+  std::memcpy(&w, v, sizeof w);
+  return w;
 }
-[[gnu::always_inline]] inline Floats load(const uint16_t (&v)[kWidth], float scale) {
-  UnsignedShorts q;
-  std::memcpy(&q, v, sizeof q);
-  return __builtin_convertvector(q, Floats) * scale;
+[[gnu::always_inline]] inline Floats lowSigned(Masks w, float scale) {
+  return __builtin_convertvector((w << 16) >> 16, Floats) * scale;
+}
+[[gnu::always_inline]] inline Floats lowUnsigned(Masks w, float scale) {
+  return __builtin_convertvector(w & 0xffff, Floats) * scale;
+}
+[[gnu::always_inline]] inline Floats highSigned(Masks w, float scale) {
+  return __builtin_convertvector(w >> 16, Floats) * scale;
+}
+[[gnu::always_inline]] inline Floats highUnsigned(Masks w, float scale) {
+  return __builtin_convertvector((w >> 16) & 0xffff, Floats) * scale;
 }
 // One bit per lane as a lane mask.
 [[gnu::always_inline]] inline Masks bitsOf(uint8_t bits) {
@@ -180,13 +187,15 @@ struct Receiver {
 // a small positive importance instead of a false zero.
 [[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
-  const Floats phi = load(node.phi), r = load(node.radius, node.scale);
-  const Floats reach = load(node.reach, node.scale);
-  const Floats tx = rx.px - (load(node.cx, node.scale) + node.origin[0]);
-  const Floats ty = rx.py - (load(node.cy, node.scale) + node.origin[1]);
-  const Floats tz = rx.pz - (load(node.cz, node.scale) + node.origin[2]);
-  const Floats w0 = load(node.wx, kUnitQuantum), w1 = load(node.wy, kUnitQuantum),
-               w2 = load(node.wz, kUnitQuantum);
+  const Masks centreXY = words(node.centreXY), centreZRadius = words(node.centreZRadius);
+  const Masks axisXY = words(node.axisXY), axisZCosO = words(node.axisZCosThetaO);
+  const Masks cosEReach = words(node.cosThetaEReach);
+  const Floats phi = load(node.phi), r = highUnsigned(centreZRadius, node.scale);
+  const Floats tx = rx.px - (lowUnsigned(centreXY, node.scale) + node.origin[0]);
+  const Floats ty = rx.py - (highUnsigned(centreXY, node.scale) + node.origin[1]);
+  const Floats tz = rx.pz - (lowUnsigned(centreZRadius, node.scale) + node.origin[2]);
+  const Floats w0 = lowSigned(axisXY, kUnitQuantum), w1 = highSigned(axisXY, kUnitQuantum),
+               w2 = lowSigned(axisZCosO, kUnitQuantum);
   // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
   // behind the lowest plane of their box along that normal — exact where the cone bound is loose
   // (a point on the ceiling beside a ceiling light, which the box subtends widely). The quantised
@@ -204,7 +213,8 @@ struct Receiver {
   const Floats dist = sqrtOf(dist2);
   const Masks behindPlane =
       bitsOf(node.planeCull) &
-      (along <= -reach - node.normalError * (dist + r) - kSlack * (r + absOf(along)));
+      (along <= -highUnsigned(cosEReach, node.scale) - node.normalError * (dist + r) -
+                    kSlack * (r + absOf(along)));
   auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
   // sphere — the only place the cosines of differences are used.
@@ -219,13 +229,13 @@ struct Receiver {
   // The angle θw from the cone's axis to p, then θx = max(0, θw − θo − θb); sin(θw − θo) by the
   // difference formula.
   const Floats cosW = bitsOf(node.twoSided) ? absOf(along) : along, sinW = timesSine(along);
-  const Floats cosO = load(node.cosThetaO, kUnitQuantum);
+  const Floats cosO = highSigned(axisZCosO, kUnitQuantum);
   const Floats sinO = sqrtOf(maxOf(splat(0), 1 - cosO * cosO));
   const Masks insideCone = cosW >= cosO * dist;
   const Floats cosWo = insideCone ? dist : cosW * cosO + sinW * sinO;
   const Floats sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
   const Floats cosX = clampedCosine(cosWo, sinWo);
-  const Masks beyondSpread = cosX <= load(node.cosThetaE, kUnitQuantum) - kSlack;
+  const Masks beyondSpread = cosX <= lowSigned(cosEReach, kUnitQuantum) - kSlack;
   Floats result = phi * invDist2 * maxOf(cosX, splat(kSlack));
   if (rx.hasNormal) {
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
