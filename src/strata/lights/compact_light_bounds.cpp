@@ -39,27 +39,33 @@ struct QuantisedAxis {
 QuantisedAxis quantiseAxis(Vec3 w) {
   const double len = std::sqrt(double(w.x) * w.x + double(w.y) * w.y + double(w.z) * w.z);
   const double u[3] = {w.x / len, w.y / len, w.z / len};
-  QuantisedAxis best{{0, 0, int16_t(kUnit)}, 4.0, 1.0};
-  double bestCost = best.angle + 4 * best.defect;
-  long base[3];
+  // Ranked by tan(angle), which is the angle to within 1e−12 rad for these; the chosen one's
+  // angle is computed exactly.
+  auto angleTo = [&](const long* q, bool exact) {
+    const double cr[3] = {u[1] * q[2] - u[2] * q[1], u[2] * q[0] - u[0] * q[2],
+                          u[0] * q[1] - u[1] * q[0]};
+    const double sine = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    const double cosine = u[0] * q[0] + u[1] * q[1] + u[2] * q[2];
+    return exact ? std::atan2(sine, cosine) : cosine > 0 ? sine / cosine : 4.0;
+  };
+  long base[3], best[3] = {0, 0, long(kUnit)};
   for (int i = 0; i < 3; ++i) base[i] = std::lround(u[i] * kUnit);
+  double bestCost = std::numeric_limits<double>::infinity(), bestDefect = 1;
   for (long dx = -2; dx <= 2; ++dx)
     for (long dy = -2; dy <= 2; ++dy)
       for (long dz = -2; dz <= 2; ++dz) {
         const long q[3] = {base[0] + dx, base[1] + dy, base[2] + dz};
         const long norm2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
         if (norm2 == 0 || norm2 > long(kUnit * kUnit)) continue;
-        const double cr[3] = {u[1] * q[2] - u[2] * q[1], u[2] * q[0] - u[0] * q[2],
-                              u[0] * q[1] - u[1] * q[0]};
-        const double angle = std::atan2(std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]),
-                                        u[0] * q[0] + u[1] * q[1] + u[2] * q[2]);
         const double defect = 1 - std::sqrt(double(norm2)) / kUnit;
-        if (angle + 4 * defect < bestCost) {
-          bestCost = angle + 4 * defect;
-          best = {{int16_t(q[0]), int16_t(q[1]), int16_t(q[2])}, angle, defect};
+        const double cost = angleTo(q, false) + 4 * defect;
+        if (cost < bestCost) {
+          bestCost = cost;
+          bestDefect = defect;
+          std::copy(q, q + 3, best);
         }
       }
-  return best;
+  return {{int16_t(best[0]), int16_t(best[1]), int16_t(best[2])}, angleTo(best, true), bestDefect};
 }
 
 }  // namespace
