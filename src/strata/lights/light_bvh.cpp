@@ -116,31 +116,6 @@ using Masks = int32_t __attribute__((vector_size(4 * kWidth)));
   std::memcpy(&r, v, sizeof r);
   return r;
 }
-// Eight words of two 16-bit fields (compact_light_bounds.h) and each half as floats (exact),
-// times a scale: one shift or mask and one conversion per half.
-template <typename Int16>
-[[gnu::always_inline]] inline Masks words(const Int16 (&v)[kWidth][2]) {
-  Masks w;
-  std::memcpy(&w, v, sizeof w);
-  return w;
-}
-[[gnu::always_inline]] inline Floats lowSigned(Masks w, float scale) {
-  return __builtin_convertvector((w << 16) >> 16, Floats) * scale;
-}
-[[gnu::always_inline]] inline Floats lowUnsigned(Masks w, float scale) {
-  return __builtin_convertvector(w & 0xffff, Floats) * scale;
-}
-[[gnu::always_inline]] inline Floats highSigned(Masks w, float scale) {
-  return __builtin_convertvector(w >> 16, Floats) * scale;
-}
-[[gnu::always_inline]] inline Floats highUnsigned(Masks w, float scale) {
-  return __builtin_convertvector((w >> 16) & 0xffff, Floats) * scale;
-}
-// One bit per lane as a lane mask.
-[[gnu::always_inline]] inline Masks bitsOf(uint8_t bits) {
-  constexpr Masks kLaneBit = {1, 2, 4, 8, 16, 32, 64, 128};
-  return ((Masks{} + int32_t(bits)) & kLaneBit) != 0;
-}
 [[gnu::always_inline]] inline Floats splat(float x) { return Floats{} + x; }
 [[gnu::always_inline]] inline Floats maxOf(Floats a, Floats b) { return a > b ? a : b; }
 [[gnu::always_inline]] inline Floats absOf(Floats a) { return a < 0 ? -a : a; }
@@ -187,21 +162,16 @@ struct Receiver {
 // a small positive importance instead of a false zero.
 [[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
-  const Masks centreXY = words(node.centreXY), centreZRadius = words(node.centreZRadius);
-  const Masks axisXY = words(node.axisXY), axisZCosO = words(node.axisZCosThetaO);
-  const Masks cosEReach = words(node.cosThetaEReach);
-  const Floats phi = load(node.phi), r = highUnsigned(centreZRadius, node.scale);
-  const Floats tx = rx.px - (lowUnsigned(centreXY, node.scale) + node.origin[0]);
-  const Floats ty = rx.py - (highUnsigned(centreXY, node.scale) + node.origin[1]);
-  const Floats tz = rx.pz - (lowUnsigned(centreZRadius, node.scale) + node.origin[2]);
-  const Floats w0 = lowSigned(axisXY, kUnitQuantum), w1 = highSigned(axisXY, kUnitQuantum),
-               w2 = lowSigned(axisZCosO, kUnitQuantum);
+  const Floats phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
+  Masks twoSided;
+  std::memcpy(&twoSided, node.twoSided, sizeof twoSided);
+  const Floats tx = rx.px - load(node.cx), ty = rx.py - load(node.cy), tz = rx.pz - load(node.cz);
+  const Floats w0 = load(node.wx), w1 = load(node.wy), w2 = load(node.wz);
   // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
   // behind the lowest plane of their box along that normal — exact where the cone bound is loose
-  // (a point on the ceiling beside a ceiling light, which the box subtends widely). The quantised
-  // axis is δ off the normal: p − x for an emitter point x is at most |t| + r long, which moves
-  // its projection by at most δ (|t| + r).
+  // (a point on the ceiling beside a ceiling light, which the box subtends widely).
   const Floats along = tx * w0 + ty * w1 + tz * w2;
+  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
   // Every angle below is between t, the direction from the box's centre to p, and a unit vector v:
   // |t| cos = t · v and |t| sin = |t × v| = √(|t|² − (t · v)²). The bounds work with these
@@ -211,10 +181,6 @@ struct Receiver {
   // importances), and this takes a square root, a reciprocal square root and a division off the
   // chain from the node's load to the importances.
   const Floats dist = sqrtOf(dist2);
-  const Masks behindPlane =
-      bitsOf(node.planeCull) &
-      (along <= -highUnsigned(cosEReach, node.scale) - node.normalError * (dist + r) -
-                    kSlack * (r + absOf(along)));
   auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
   // sphere — the only place the cosines of differences are used.
@@ -228,14 +194,13 @@ struct Receiver {
   };
   // The angle θw from the cone's axis to p, then θx = max(0, θw − θo − θb); sin(θw − θo) by the
   // difference formula.
-  const Floats cosW = bitsOf(node.twoSided) ? absOf(along) : along, sinW = timesSine(along);
-  const Floats cosO = highSigned(axisZCosO, kUnitQuantum);
-  const Floats sinO = sqrtOf(maxOf(splat(0), 1 - cosO * cosO));
+  const Floats cosW = twoSided ? absOf(along) : along, sinW = timesSine(along);
+  const Floats cosO = load(node.cosThetaO), sinO = load(node.sinThetaO);
   const Masks insideCone = cosW >= cosO * dist;
   const Floats cosWo = insideCone ? dist : cosW * cosO + sinW * sinO;
   const Floats sinWo = insideCone ? splat(0) : maxOf(splat(0), sinW * cosO - cosW * sinO);
   const Floats cosX = clampedCosine(cosWo, sinWo);
-  const Masks beyondSpread = cosX <= lowSigned(cosEReach, kUnitQuantum) - kSlack;
+  const Masks beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
   Floats result = phi * invDist2 * maxOf(cosX, splat(kSlack));
   if (rx.hasNormal) {
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
@@ -299,18 +264,35 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
-  {
-    LightBounds children[kWidth];
-    for (uint32_t k = 0; k < count; ++k) children[k] = binary[slots[k]].bounds;
+  for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
-    setNodeFrame(node, children, int(count));
-    for (int k = 0; k < kWidth; ++k) {
-      quantiseLane(node, k, k < int(count) ? children[k] : LightBounds{});
+    if (k >= count) {  // unused: power 0, importance 0
+      node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.wx[k] = node.wy[k] = 0;
+      node.wz[k] = node.cosThetaO[k] = 1;
+      node.sinThetaO[k] = node.cosThetaE[k] = node.phi[k] = 0;
+      node.reach[k] = -1;
+      node.twoSided[k] = 0;
       node.child[k] = 0;
+      continue;
     }
-  }
-  for (uint32_t k = 0; k < count; ++k) {
-    Node& node = nodes_[index];
+    const LightBounds& l = binary[slots[k]].bounds;
+    const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
+    node.cx[k] = centre.x;
+    node.cy[k] = centre.y;
+    node.cz[k] = centre.z;
+    node.radius[k] = 0.5f * length(l.hi - l.lo);
+    node.wx[k] = l.w.x;
+    node.wy[k] = l.w.y;
+    node.wz[k] = l.w.z;
+    node.cosThetaO[k] = l.cosThetaO;
+    node.sinThetaO[k] = std::sqrt(std::max(0.0f, 1 - l.cosThetaO * l.cosThetaO));
+    node.cosThetaE[k] = l.cosThetaE;
+    node.phi[k] = l.phi > 0 ? l.phi : 0;
+    node.twoSided[k] = l.twoSided ? -1 : 0;
+    node.reach[k] =
+        l.oneNormal && !l.twoSided
+            ? std::fabs(l.w.x) * half.x + std::fabs(l.w.y) * half.y + std::fabs(l.w.z) * half.z
+            : -1;
     trail.push_back(uint8_t(k));
     if (binary[slots[k]].leaf) {
       const uint32_t light = binary[slots[k]].first;

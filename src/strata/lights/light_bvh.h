@@ -27,7 +27,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "strata/lights/compact_light_bounds.h"
 #include "strata/lights/light_sampler.h"
 
 namespace strata {
@@ -44,8 +43,19 @@ class LightBvh : public LightSampler {
   int depth() const { return depth_; }                // levels of eight-wide nodes
   size_t memoryBytes() const;                         // the tree, the trails and the light table
 
-  // Eight children's bounds quantised to 16 bits, 256 bytes (lights/compact_light_bounds.h).
-  using Node = CompactLightNode;
+  // Eight children's bounds as the traversal reads them, struct of arrays: each box as its centre
+  // and bounding sphere, the normal cone with its sine beside its cosine, the emission spread, the
+  // power, and the reach of the box along w for the exact plane cull (negative: no cull — two-sided
+  // emitters or normals that are not all parallel). An unused slot has power 0.
+  // The child indices and the leaf bits share the node's first cache line.
+  struct Node {
+    alignas(64) uint32_t child[kWidth];  // a node, or a light index where `leaves` has bit k
+    uint32_t leaves = 0;
+    alignas(32) float cx[kWidth], cy[kWidth], cz[kWidth], radius[kWidth];
+    float wx[kWidth], wy[kWidth], wz[kWidth];
+    float cosThetaO[kWidth], sinThetaO[kWidth], cosThetaE[kWidth], phi[kWidth], reach[kWidth];
+    int32_t twoSided[kWidth];  // −1 where the child emits from both sides of its normals
+  };
 
   struct BinaryNode;
   // Appends the binary subtree of lights[begin, end) and returns its node.
