@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "strata/core/random.h"
+#include "strata/lights/light_array.h"
 #include "strata/render/render_scene.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/loader.h"
@@ -130,6 +131,52 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
     }
   EXPECT_GT(lit, 1000);
   EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
+}
+
+// Where every light shares one bound (the Cornell box: one quad light, two triangles), the BVH's
+// importance is power times one common factor, so its pmf is the power's at every point it lights;
+// `bvh` then draws from the light array (lights/light_samplers.cpp), whose slots give the same
+// distribution to within one slot. Where the bounds differ (many-lights:200) that premise fails,
+// and `bvh` is the tree.
+TEST(LightBvh, WhereAllLightsShareOneBoundItsPmfIsThePowersAndBvhDrawsFromTheArray) {
+  // Over 32 shading points in the box [lo, lo + size] (those where some light has pmf > 0).
+  auto maxDeviationFromPower = [](const RenderScene& rs, const LightSampler& bvh, Vec3 lo,
+                                  Vec3 size) {
+    double total = 0, deviation = 0;
+    for (const Light* l : rs.lights()) total += luminance(l->power());
+    RandomStream r(24, 1, 0);
+    int lit = 0;
+    for (int i = 0; i < 32; ++i) {
+      const Vec3 p = lo + Vec3(r.get1D(), r.get1D(), r.get1D()) * size;
+      const LightSampleContext ctx{p, sampleUniformSphere(r.get2D()), 0};
+      double sum = 0;
+      for (const Light* l : rs.lights()) sum += bvh.pmf(ctx, *l);
+      if (sum == 0) continue;  // nothing here can be lit
+      ++lit;
+      for (const Light* l : rs.lights())
+        deviation =
+            std::max(deviation, std::fabs(bvh.pmf(ctx, *l) * total / luminance(l->power()) - 1));
+    }
+    EXPECT_GT(lit, 8);
+    return deviation;
+  };
+  Settings settings;
+  settings.lightSelect = "bvh";
+  const RenderScene box(loadSceneByPathOrName("cornell-box"), settings);
+  ASSERT_EQ(box.lights().size(), 2u);
+  const Vec3 boxLo(0.0f), boxSize(556, 548, 559);  // cornell-box.obj's extent
+  EXPECT_LT(maxDeviationFromPower(box, LightBvh(box.lights()), boxLo, boxSize), 1e-6);  // rounding
+  const auto* array = dynamic_cast<const LightArray*>(&box.lightSampler());
+  ASSERT_NE(array, nullptr) << "bvh draws from the light array here";
+  EXPECT_LT(maxDeviationFromPower(box, *array, boxLo, boxSize),
+            2.0 / (LightArray::kSlotsPerLight * 2));
+
+  const BvhScene many;
+  EXPECT_EQ(dynamic_cast<const LightArray*>(&many.rs.lightSampler()), nullptr);
+  EXPECT_GT(maxDeviationFromPower(many.rs, many.rs.lightSampler(), Vec3(-2.8f, 0.05f, -1.9f),
+                                  Vec3(5.6f, 2.9f, 4.6f)),
+            0.5)
+      << "distinct bounds: the BVH is not the power";
 }
 
 }  // namespace
