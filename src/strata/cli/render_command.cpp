@@ -224,7 +224,8 @@ void writeStats(const std::string& path, const Scene& scene, const Settings& set
     j["guide_bytes"] = stats.guideBytes;
     j["guide_leaves"] = stats.guideLeaves;
     j["guiding_iterations"] = stats.guidingIterations;
-    // Per vertex class, the share of the last records in leaves whose learned α is each candidate.
+    // Per vertex class, the share of the last records in leaves whose learned α is each candidate
+    // (learned also under --guide-selection half, which does not use it).
     nlohmann::ordered_json& shares = j["guide_selection_shares"];
     shares["alpha"] = SelectionProbability::kCandidates;
     shares["diffuse"] = stats.guideSelectionShares[0];

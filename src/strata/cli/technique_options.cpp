@@ -100,6 +100,11 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
       "first 5 passes (31 spp), which count in the image, at a share (0 to 3/4) each tree leaf "
       "learns; default off");
   app->add_flag("--no-guiding", t.noGuiding, "no path guiding (the default)")->excludes(guiding);
+  app->add_option("--guide-selection", t.guideSelection,
+                  "the guide's share of the directions with --guiding: learned (per tree leaf, "
+                  "0 to 3/4, where it pays for the guide's cost; default) or half (1/2 "
+                  "everywhere, Mueller et al. 2017)")
+      ->transform(choices(kGuideSelectionNames));
 }
 
 Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
@@ -120,6 +125,7 @@ Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   s.directions = t.directions.value_or(s.directions);
   s.triangleSampling = t.triangleSampling.value_or(s.triangleSampling);
   s.envSampling = t.envSampling.value_or(s.envSampling);
+  s.guideSelection = t.guideSelection.value_or(s.guideSelection);
   return s;
 }
 
@@ -133,7 +139,8 @@ void warnIneffective(const Settings& s, const TechniqueArgs& t) {
       {"triangle_sampling", t.triangleSampling.has_value()},
       {"env_sampling", t.envSampling.has_value()},
       {"rr", t.russianRoulette},
-      {"guiding", t.guiding}};
+      {"guiding", t.guiding},
+      {"guide_selection", t.guideSelection.has_value()}};
   for (const IneffectiveSetting& setting : ineffectiveSettings(s))
     for (const auto& [flag, wasGiven] : given)
       if (flag == setting.name && wasGiven) {
@@ -204,6 +211,9 @@ std::vector<std::string> techniqueFlags(const TechniqueArgs& t) {
   named("--env-sampling", t.envSampling, kEnvironmentSamplingNames);
   if (t.russianRoulette) f.push_back("--rr");
   if (t.noRussianRoulette) f.push_back("--no-rr");
+  if (t.guiding) f.push_back("--guiding");
+  if (t.noGuiding) f.push_back("--no-guiding");
+  named("--guide-selection", t.guideSelection, kGuideSelectionNames);
   return f;
 }
 

@@ -25,6 +25,7 @@ struct TechniqueArgs {
   std::optional<DirectionSampling> directions;
   std::optional<TriangleSampling> triangleSampling;
   std::optional<EnvironmentSampling> envSampling;
+  std::optional<GuideSelection> guideSelection;
 };
 
 void addTechniqueOptions(CLI::App* app, TechniqueArgs& t);

@@ -41,9 +41,12 @@ TEST(TechniqueOptions, FlagsParseBackIntoTheSameTechnique) {
   all.directions = DirectionSampling::Uniform;
   all.triangleSampling = TriangleSampling::Spherical;
   all.envSampling = EnvironmentSampling::Uniform;
+  all.guiding = true;
+  all.guideSelection = GuideSelection::Half;
   TechniqueArgs other;
   other.noNee = true;
   other.russianRoulette = true;
+  other.noGuiding = true;
   for (const TechniqueArgs& t : {all, other, TechniqueArgs{}}) {
     const std::vector<std::string> flags = techniqueFlags(t);
     TechniqueArgs parsed;

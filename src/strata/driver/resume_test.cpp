@@ -155,6 +155,7 @@ TEST(Resume, IdentityCoversEverySettingButSpp) {
       {"env_sampling", [](Settings& s) { s.envSampling = EnvironmentSampling::Uniform; }},
       {"rr", [](Settings& s) { s.russianRoulette = !s.russianRoulette; }},
       {"guiding", [](Settings& s) { s.guiding = !s.guiding; }},
+      {"guide_selection", [](Settings& s) { s.guideSelection = GuideSelection::Half; }},
   };
   std::vector<std::string> listed, described;
   for (const auto& [name, change] : changes) {

@@ -7,9 +7,10 @@
 //
 // α is the SD-tree leaf's learned selection probability for the vertex's class
 // (guiding/selection_probability.h): a function of the vertex and of the training iterations
-// before, fixed while an iteration samples. Where there is no guide (before the first training
-// iteration, a spatial leaf that received no radiance) or α = 0, the mixture is the path's own
-// strategy alone, p = p_own, and costs nothing.
+// before, fixed while an iteration samples (or ½ everywhere: --guide-selection half, Müller 2017's
+// rule). Where there is no guide (before the first training iteration, a spatial leaf that
+// received no radiance) or α = 0, the mixture is the path's own strategy alone, p = p_own, and
+// costs nothing.
 #pragma once
 
 #include <algorithm>

@@ -46,17 +46,30 @@ Vec3 squareToDirection(double u, double v) {
 
 DirectionalQuadtree::DirectionalQuadtree() : nodes_(1) {}
 
-void DirectionalQuadtree::record(const Vec3& w, double value) {
-  if (!(value > 0) || !std::isfinite(value)) return;
-  const uint64_t units =
-      uint64_t(std::min(value * kFixedPointScale, double(kMaxRecordUnits)) + 0.5);
+uint64_t DirectionalQuadtree::recordUnits(double value) {
+  if (!(value > 0) || !std::isfinite(value)) return 0;
+  return uint64_t(std::min(value * kFixedPointScale, double(kMaxRecordUnits)) + 0.5);
+}
+
+uint32_t DirectionalQuadtree::slotOf(const Vec3& w) const {
   const Point2 s = directionToSquare(w);
   double x = s.x, y = s.y;
   for (uint32_t node = 0;;) {
     const int q = quadrantOf(x, y);
-    if (nodes_[node].child[q] == 0) return atomicAdd(nodes_[node].energy[q], units);
+    if (nodes_[node].child[q] == 0) return 4 * node + uint32_t(q);
     node = nodes_[node].child[q];
   }
+}
+
+void DirectionalQuadtree::record(const Vec3& w, double value) {
+  if (const uint64_t units = recordUnits(value)) {
+    const uint32_t slot = slotOf(w);
+    atomicAdd(nodes_[slot / 4].energy[slot % 4], units);
+  }
+}
+
+void DirectionalQuadtree::addEnergy(const uint64_t* slots) {
+  for (size_t i = 0; i < slotCount(); ++i) nodes_[i / 4].energy[i % 4] += slots[i];
 }
 
 void DirectionalQuadtree::finishRecords() {
@@ -126,7 +139,12 @@ DirectionalQuadtree DirectionalQuadtree::refined() const {
 // its share of the column's, reusing the two numbers rescaled (so the square's stratification is
 // kept down to the leaf); the point is uniform inside the leaf.
 Vec3 DirectionalQuadtree::sample(Point2 u) const {
-  double x = u.x, y = u.y, originX = 0, originY = 0, size = 1;
+  float ignored;
+  return sample(u, ignored);
+}
+
+Vec3 DirectionalQuadtree::sample(Point2 u, float& pdf) const {
+  double x = u.x, y = u.y, originX = 0, originY = 0, size = 1, density = 1;
   for (uint32_t node = 0;;) {
     const double pLeft = nodes_[node].leftShare;
     const int col = x < pLeft ? 0 : 1;
@@ -137,8 +155,12 @@ Vec3 DirectionalQuadtree::sample(Point2 u) const {
     size *= 0.5;
     originX += col * size;
     originY += row * size;
+    density *= nodes_[node].density[col + 2 * row];  // as pdf() multiplies, in the same order
     const uint32_t child = nodes_[node].child[col + 2 * row];
-    if (child == 0) return squareToDirection(originX + size * x, originY + size * y);
+    if (child == 0) {
+      pdf = float(density / (4 * std::numbers::pi));
+      return squareToDirection(originX + size * x, originY + size * y);
+    }
     node = child;
   }
 }
@@ -162,6 +184,47 @@ SdTree::SdTree(Vec3 lower, Vec3 upper)
   // A flat scene (a plane) still needs a box with volume to normalise into.
   for (float* e : {&extent_.x, &extent_.y, &extent_.z}) *e = std::max(*e, 1e-6f);
   for (uint32_t c = 0; c < kNormalClasses; ++c) nodes_[c].leaf = c;
+  layOutSums();
+}
+
+namespace {
+constexpr size_t kSelectionAt = 1;  // a leaf's sums: its records, its selection statistics, …
+constexpr size_t kQuadrantsAt = kSelectionAt + SelectionProbability::kSlots;  // … its quadrants
+std::atomic<uint64_t> nextSumsLayout{1};  // 0 is no thread's layout
+}  // namespace
+
+void SdTree::layOutSums() {
+  sumsAt_.resize(leaves_.size() + 1);
+  sumsAt_[0] = 0;
+  for (size_t i = 0; i < leaves_.size(); ++i)
+    sumsAt_[i + 1] = sumsAt_[i] + kQuadrantsAt + leaves_[i].building.slotCount();
+  sumsLayout_ = nextSumsLayout.fetch_add(1, std::memory_order_relaxed);
+  threadSums_.clear();
+}
+
+uint64_t* SdTree::threadSums() {
+  // A thread remembers the layout it last registered for; a layout number is never reused, so a
+  // match is this tree in this iteration.
+  thread_local uint64_t layout = 0;
+  thread_local uint64_t* sums = nullptr;
+  if (layout != sumsLayout_) {
+    const std::lock_guard<std::mutex> lock(*sumsMutex_);
+    threadSums_.push_back(std::make_unique<uint64_t[]>(sumsAt_.back()));  // zeroed
+    sums = threadSums_.back().get();
+    layout = sumsLayout_;
+  }
+  return sums;
+}
+
+void SdTree::mergeSums() {
+  for (const auto& sums : threadSums_)
+    for (size_t i = 0; i < leaves_.size(); ++i) {
+      const uint64_t* leafSums = sums.get() + sumsAt_[i];
+      leaves_[i].records += leafSums[0];
+      leaves_[i].selection.addSums(leafSums + kSelectionAt);
+      leaves_[i].building.addEnergy(leafSums + kQuadrantsAt);
+    }
+  threadSums_.clear();
 }
 
 namespace {
@@ -187,13 +250,16 @@ uint32_t SdTree::leafIndex(const Vec3& p, const Vec3& n) const {
 }
 
 void SdTree::record(const Record& r) {
-  Leaf& leaf = leaves_[r.leaf == kUnknownLeaf ? leafIndex(r.p, r.n) : r.leaf];
-  atomicAdd(leaf.records, 1);
-  leaf.building.record(r.w, r.radiance / r.pdf);
+  const uint32_t index = r.leaf == kUnknownLeaf ? leafIndex(r.p, r.n) : r.leaf;
+  const Leaf& leaf = leaves_[index];
+  uint64_t* sums = threadSums() + sumsAt_[index];
+  sums[0] += 1;
+  if (const uint64_t units = DirectionalQuadtree::recordUnits(r.radiance / r.pdf))
+    sums[kQuadrantsAt + leaf.building.slotOf(r.w)] += units;
   if (leaf.recordScale > 0 && leaf.sampling.hasEnergy())
-    leaf.selection.record(r.vertexClass, r.bsdfCosine * r.radiance, r.pdfOwn,
-                          r.pdfGuide >= 0 ? r.pdfGuide : leaf.sampling.pdf(r.w), r.pdf,
-                          leaf.recordScale);
+    SelectionProbability::addRecord(sums + kSelectionAt, r.vertexClass, r.bsdfCosine * r.radiance,
+                                    r.pdfOwn, r.pdfGuide >= 0 ? r.pdfGuide : leaf.sampling.pdf(r.w),
+                                    r.pdf, leaf.recordScale);
 }
 
 // A leaf with more records than the threshold becomes two, each with a copy of its quadtrees and
@@ -216,6 +282,7 @@ void SdTree::split(uint32_t node, uint64_t threshold) {
 }
 
 void SdTree::finishIteration(int iteration) {
+  mergeSums();
   for (Leaf& leaf : leaves_) {
     leaf.building.finishRecords();
     leaf.selection.learn();
@@ -229,6 +296,7 @@ void SdTree::finishIteration(int iteration) {
   for (uint32_t n = 0; n < nodes; ++n)
     if (nodes_[n].child[0] == 0) split(n, threshold);
   for (Leaf& leaf : leaves_) leaf.records = 0;
+  layOutSums();
 }
 
 SdTree::SelectionShares SdTree::selectionShares() const {

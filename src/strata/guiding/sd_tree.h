@@ -24,10 +24,13 @@
 // spatial only; its films of a million pixels split space finely enough that few leaves hold
 // both. At 128² a leaf spans floor to ceiling.)
 //
-// Determinism: a record's value is added as a fixed-point integer (kFixedPointScale) with an
-// atomic add, and record counts likewise, so the trees after an iteration are the same whatever
-// the order in which threads (or a resumed render's replay) deliver the records: integer sums
-// commute exactly.
+// Determinism: a record's value is added as a fixed-point integer (kFixedPointScale), and record
+// counts likewise, so the trees after an iteration are the same whatever the order in which
+// threads (or a resumed render's replay) deliver the records: integer sums commute exactly.
+// Each thread adds into its own copy of the iteration's sums (every leaf's record count, selection
+// statistics and building-quadtree quadrants, one flat array), merged into the tree when the
+// iteration ends: shared sums with atomic adds made two threads fight over the few leaves' cache
+// lines, and a training sample cost 1.7× an unguided one on two threads against 1.3× on one.
 //
 // Parameters (the paper's values): kDirectionalSplitFraction ρ = 0.01, kMaxQuadtreeDepth 20,
 // kSpatialSplitFactor c = 12000.
@@ -36,6 +39,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "strata/core/vec.h"
@@ -61,6 +66,13 @@ class DirectionalQuadtree {
 
   // Training: adds `value` (≥ 0, finite) at direction w. Safe to call from many threads at once.
   void record(const Vec3& w, double value);
+  // The same in parts: the record's integer units (0: nothing to add), the slot (4 · node +
+  // quadrant) of the leaf quadrant holding w, and a copy of the slots' sums added in (the
+  // SD-tree's per-thread training sums, below).
+  static uint64_t recordUnits(double value);
+  uint32_t slotOf(const Vec3& w) const;
+  size_t slotCount() const { return 4 * nodes_.size(); }
+  void addEnergy(const uint64_t* slots);
   // After the records: every node's quadrant sums from its children's (the records sit in leaf
   // quadrants), so that sample() and pdf() may be used.
   void finishRecords();
@@ -71,6 +83,9 @@ class DirectionalQuadtree {
   bool hasEnergy() const { return total() > 0; }
   double energy() const { return double(total()) / kFixedPointScale; }  // the records' sum
   Vec3 sample(Point2 u) const;
+  // The same, and the density of the leaf it drew from: pdf(w), without a second walk down the
+  // tree (they differ only where float rounding carries w across a leaf's edge).
+  Vec3 sample(Point2 u, float& pdf) const;
   float pdf(const Vec3& w) const;  // solid angle
 
   size_t nodeCount() const { return nodes_.size(); }
@@ -102,7 +117,7 @@ class SdTree {
   struct Leaf {
     DirectionalQuadtree sampling, building;
     SelectionProbability selection;
-    uint64_t records = 0;    // this iteration's, added atomically
+    uint64_t records = 0;    // this iteration's (merged from the threads' sums at its end)
     double recordScale = 0;  // the mean record value of the iteration before (selection's scale)
   };
   // The leaf containing p for a surface of normal n (points outside the bounds are clamped onto
@@ -128,6 +143,7 @@ class SdTree {
   };
   static constexpr uint32_t kUnknownLeaf = ~uint32_t(0);
   // Training: radiance / pdf into the leaf's building quadtree, and the selection statistics.
+  // Safe from many threads at once (each adds to its own sums).
   void record(const Record& r);
 
   // After iteration `iteration` (which took 2^iteration samples per pixel): the records become
@@ -149,9 +165,19 @@ class SdTree {
   };
   uint32_t leafIndex(const Vec3& p, const Vec3& n) const;
   void split(uint32_t node, uint64_t threshold);
+  // The calling thread's sums of this iteration (registered on its first record), laid out as
+  // sumsAt_: per leaf its record count, its SelectionProbability::kSlots, its building quadtree's
+  // slots. A new layout (a new, process-wide unique sumsLayout_) after every iteration.
+  uint64_t* threadSums();
+  void layOutSums();
+  void mergeSums();
   Vec3 lower_, extent_;
   std::vector<Node> nodes_;  // nodes_[c] is normal class c's root
   std::vector<Leaf> leaves_;
+  std::vector<size_t> sumsAt_;  // per leaf, and the total at the end
+  uint64_t sumsLayout_ = 0;
+  std::unique_ptr<std::mutex> sumsMutex_ = std::make_unique<std::mutex>();
+  std::vector<std::unique_ptr<uint64_t[]>> threadSums_;
 };
 
 }  // namespace strata

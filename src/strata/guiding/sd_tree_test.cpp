@@ -84,6 +84,23 @@ TEST(DirectionalQuadtree, TrainedSamplesFollowItsPdf) {
   EXPECT_NEAR(r.pdfIntegral, 1.0, 1e-3);
 }
 
+// The density sample() reports is the leaf's it drew from, which pdf() finds again from the
+// direction — except where rounding the point to a float direction moves it across a leaf's edge,
+// a band of a few ulps (2⁻²³ of the square) along the edges (none in these 10⁵ samples): a
+// mismatch in more than one sample in 10⁴ would be a leaf misnamed, not rounding.
+TEST(DirectionalQuadtree, TheSampledLeafsDensityIsThePdf) {
+  const DirectionalQuadtree guide = trained(4, 50'000, 1);
+  RandomStream rng(11, 0, 0);
+  int mismatches = 0;
+  const int n = 100'000;
+  for (int i = 0; i < n; ++i) {
+    float pdf = -1;
+    const Vec3 w = guide.sample(rng.get2D(), pdf);
+    if (pdf != guide.pdf(w)) ++mismatches;
+  }
+  EXPECT_LE(mismatches, n / 10'000);
+}
+
 // Training learns: estimating ∫ target dω by target/p, the trained guide's second moment is below
 // uniform sampling's (exactly, by quadrature over the same aligned grid: no sampling noise).
 TEST(DirectionalQuadtree, TrainingLowersTheVarianceOfTheKnownIntegral) {

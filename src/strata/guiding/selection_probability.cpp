@@ -6,34 +6,56 @@
 
 namespace strata {
 
-void SelectionProbability::record(int vertexClass, double g, double pdfOwn, double pdfGuide,
-                                  double q, double scale) {
+namespace {
+constexpr size_t kPerClass = 1 + SelectionProbability::kCandidates.size();
+}  // namespace
+
+void SelectionProbability::addRecord(uint64_t* slots, int vertexClass, double g, double pdfOwn,
+                                     double pdfGuide, double q, double scale) {
   if (!(q > 0) || !std::isfinite(g)) return;
-  std::atomic_ref<uint64_t>(records_[vertexClass]).fetch_add(1, std::memory_order_relaxed);
+  uint64_t* own = slots + size_t(vertexClass) * kPerClass;
+  own[0] += 1;
   const double moment = g * g / (q * scale * scale);
   for (size_t c = 0; c < kCandidates.size(); ++c) {
     const double p = kCandidates[c] * pdfGuide + (1 - kCandidates[c]) * pdfOwn;
     // g > 0 where p_own = 0 is a direction the candidate cannot sample: it can never win.
     const double term = moment > 0 ? (p > 0 ? moment / p : HUGE_VAL) : 0.0;
-    const auto units = uint64_t(std::min(term * kFixedPointScale, double(kMaxTermUnits)) + 0.5);
-    std::atomic_ref<uint64_t>(sums_[vertexClass][c]).fetch_add(units, std::memory_order_relaxed);
+    own[1 + c] += uint64_t(std::min(term * kFixedPointScale, double(kMaxTermUnits)) + 0.5);
   }
 }
 
+void SelectionProbability::record(int vertexClass, double g, double pdfOwn, double pdfGuide,
+                                  double q, double scale) {
+  uint64_t slots[kSlots] = {};
+  addRecord(slots, vertexClass, g, pdfOwn, pdfGuide, q, scale);
+  for (size_t i = 0; i < kSlots; ++i)
+    if (slots[i])
+      std::atomic_ref<uint64_t>(slots_[i]).fetch_add(slots[i], std::memory_order_relaxed);
+}
+
+void SelectionProbability::addSums(const uint64_t* slots) {
+  for (size_t i = 0; i < kSlots; ++i) slots_[i] += slots[i];
+}
+
 double SelectionProbability::secondMoment(int vertexClass, size_t candidate) const {
-  if (records_[vertexClass] == 0) return 0;
-  return double(sums_[vertexClass][candidate]) / kFixedPointScale / double(records_[vertexClass]);
+  const uint64_t* own = slots_ + size_t(vertexClass) * kPerClass;
+  if (own[0] == 0) return 0;
+  return double(own[1 + candidate]) / kFixedPointScale / double(own[0]);
 }
 
 void SelectionProbability::learn() {
   for (int k = 0; k < kClasses; ++k) {
-    if (records_[k] > 0) {
-      const uint64_t* s = sums_[k];
-      alpha_[k] = kCandidates[size_t(std::min_element(s, s + kCandidates.size()) - s)];
-      learnedFrom_[k] = records_[k];
+    uint64_t* own = slots_ + size_t(k) * kPerClass;
+    if (own[0] > 0) {
+      size_t best = 0;
+      double bestCost = double(own[1]);
+      for (size_t c = 1; c < kCandidates.size(); ++c)
+        if (const double cost = double(own[1 + c]) * kGuidedVertexCost; cost < bestCost)
+          best = c, bestCost = cost;
+      alpha_[k] = kCandidates[best];
+      learnedFrom_[k] = own[0];
     }
-    records_[k] = 0;
-    std::fill(std::begin(sums_[k]), std::end(sums_[k]), 0);
+    std::fill(own, own + kPerClass, 0);
   }
 }
 

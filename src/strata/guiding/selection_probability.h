@@ -8,11 +8,15 @@
 // iteration k's records by importance reweighting: ∫ g² / p_α dω = E_q[g² / (p_α q)], q the
 // density the record's direction was drawn with. This is the criterion whose gradient Müller
 // 2019 ("Practical Path Guiding in Production", §10: a learned BSDF sampling fraction) descends;
-// with a few candidates a comparison of sums finds it, and the sums can stay integers. p_guide is
+// with a few candidates a comparison of sums finds it, and the sums can stay integers. The guide
+// must also pay for itself: a guided vertex evaluates the guide's density twice (the continuation,
+// NEE's MIS weight) and samples it, kGuidedVertexCost times an unguided vertex's time (measured,
+// README "Path guiding"), so a candidate α > 0 wins only where its second moment times that cost
+// is below α = 0's — the efficiency 1 / (variance × time) of the vertex's estimator. p_guide is
 // iteration k's guide (the one that samples in k + 1 is only known once k has ended): a guide that
 // is still improving is judged a little harshly, which errs towards the BSDF. α = 1 is no
 // candidate: the own strategy must keep covering the integrand where the guide has no energy.
-// Ties go to the smaller α (a guided vertex costs more: the guide's pdf at NEE's MIS weight).
+// Ties go to the smaller α.
 //
 // Vertex classes (kClasses): 0, the BSDF is diffuse-dominated (Material::glossyLobeAlpha has no
 // lobe); 1, a glossy lobe dominates its sampling. They share a leaf but rarely a best α: a narrow
@@ -21,9 +25,11 @@
 // A class without records in an iteration keeps its α; every class starts at
 // kInitialSelectionProbability, Müller 2017's fixed 0.5.
 //
-// Determinism: each term is added as a fixed-point integer (kFixedPointScale, atomic adds) of
-// g² / (p_α q) divided by the leaf's scale² (the mean record of the iteration before: it keeps the
-// terms near 1 whatever the scene's units), so the sums do not depend on the order of the records.
+// Determinism: each term is added as a fixed-point integer (kFixedPointScale) of g² / (p_α q)
+// divided by the leaf's scale² (the mean record of the iteration before: it keeps the terms near 1
+// whatever the scene's units), so the sums do not depend on the order of the records. The sums are
+// kSlots integers: record() adds to them atomically; the SD-tree's training adds a record into a
+// thread's own copy (addRecord) and merges the copies (addSums; guiding/sd_tree.h).
 #pragma once
 
 #include <array>
@@ -39,23 +45,33 @@ class SelectionProbability {
   static constexpr float kInitialSelectionProbability = 0.5f;
   static constexpr double kFixedPointScale = double(1 << 20);
   static constexpr uint64_t kMaxTermUnits = uint64_t(1) << 40;  // 2^20 s terms: 2^60 < 2^64
+  // A guided vertex's time over an unguided one's: Cornell box 1.40, veach-mis 1.38 (guide at
+  // every vertex against α = 0 at every vertex, 512 spp, one thread).
+  static constexpr double kGuidedVertexCost = 1.4;
+  // The statistics as integers: per class its record count, then its candidates' sums.
+  static constexpr size_t kSlots = kClasses * (1 + kCandidates.size());
 
   float alpha(int vertexClass) const { return alpha_[vertexClass]; }
 
   // One record: g = f |cos θ| L_i, the own strategy's and the guide's pdfs at its direction, q the
   // density it was sampled with, scale the leaf's normaliser (> 0). Safe from many threads.
   void record(int vertexClass, double g, double pdfOwn, double pdfGuide, double q, double scale);
+  // The same added into `slots` (kSlots of them, not atomically), and such slots added in.
+  static void addRecord(uint64_t* slots, int vertexClass, double g, double pdfOwn, double pdfGuide,
+                        double q, double scale);
+  void addSums(const uint64_t* slots);
   // This iteration's estimate of candidate c's ∫ g² / p_α dω / scale² (its mean term).
   double secondMoment(int vertexClass, size_t candidate) const;
-  // After the iteration: each class with records takes the α of the smallest sum; sums cleared.
+  // After the iteration: each class with records takes the α of the smallest sum, a guided one's
+  // weighed by kGuidedVertexCost; sums cleared.
   void learn();
   // The records the class's current α was learned from (0: it is still the initial one).
   uint64_t learnedFrom(int vertexClass) const { return learnedFrom_[vertexClass]; }
 
  private:
   float alpha_[kClasses] = {kInitialSelectionProbability, kInitialSelectionProbability};
-  uint64_t sums_[kClasses][kCandidates.size()] = {};
-  uint64_t records_[kClasses] = {};
+  // slots_[k · (1 + candidates)]: class k's records, then its candidates' sums.
+  uint64_t slots_[kSlots] = {};
   uint64_t learnedFrom_[kClasses] = {};
 };
 

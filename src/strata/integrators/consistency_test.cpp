@@ -154,20 +154,27 @@ std::vector<Config> configs() {
                    s.russianRoulette = true;
                  }});
   // Path guiding with every preset (guiding/guided_mixture.h): the mixture's density in the
-  // throughput and in both MIS weights at each leaf's learned selection probability, over trees
-  // trained in the render's first 31 spp. Without NEE, small bright lights are found only by the
-  // path, and the guide (one spatial leaf per normal class on these small films) takes a share
-  // (half, until a leaf learns another) of the directions that found them: unbiased (with α = ½
-  // everywhere the mean of 24 seeds of glossy_two_lights' brightest block is 0.00426 against the
+  // throughput and in both MIS weights, over trees trained in the render's first 31 spp. At the
+  // learned selection probability most leaves of these small scenes learn α = 0 (the guide does
+  // not pay for its cost there), which would leave the mixture almost untested; so every preset
+  // is tested at α = ½ everywhere (--guide-selection half), and mis also at the learned α.
+  // Without NEE, small bright lights are found only by the path, and the guide (one spatial leaf
+  // per normal class on these small films) takes half of the directions that found them:
+  // unbiased (the mean of 24 seeds of glossy_two_lights' brightest block is 0.00426 against the
   // reference's 0.00439) but so skewed at 1024 spp that most renders fall short by |z| ≈ 7, so
   // those two get 4× the samples.
   for (const Preset& preset : integratorPresets())
-    out.push_back({std::string(preset.name) + "-guided",
+    out.push_back({std::string(preset.name) + "-guided-half",
                    [name = preset.name](Settings& s) {
                      s = withPreset(s, name);
                      s.guiding = true;
+                     s.guideSelection = GuideSelection::Half;
                    },
                    preset.nee ? 1 : 4});
+  out.push_back({"mis-guided", [](Settings& s) {
+                   s = withPreset(s, "mis");
+                   s.guiding = true;
+                 }});
   return out;
 }
 

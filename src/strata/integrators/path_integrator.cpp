@@ -242,7 +242,9 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
       v.guideClass = hit.material->glossyLobeAlpha(v.wo.z) ? 1 : 0;
       v.guideLeaf = guide_->leafIndexAt(hit.p, v.frame.n);
       const SdTree::Leaf& leaf = guide_->leaf(v.guideLeaf);
-      v.guide = GuideMixture(&leaf.sampling, leaf.selection.alpha(v.guideClass));
+      v.guide = GuideMixture(&leaf.sampling, settings_.guideSelection == GuideSelection::Half
+                                                 ? 0.5f
+                                                 : leaf.selection.alpha(v.guideClass));
     }
 
     // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
@@ -260,10 +262,9 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     Vec3 wi, wiWorld;
     float ownPdf, bsdfCosine;  // the own strategy's density and f |cos θ| along wi (training's)
     if (v.guide.picksGuide(uLobe)) {
-      wiWorld = v.guide.guide->sample(uDirection);
+      wiWorld = v.guide.guide->sample(uDirection, v.guidePdf);
       wi = v.frame.toLocal(wiWorld);
       ownPdf = ownDirectionPdf(v, wi);
-      v.guidePdf = v.guide.guide->pdf(wiWorld);
       v.directionPdf = v.guide.mix(v.guidePdf, ownPdf);
       const Color f = v.bsdf.eval(v.wo, wi);
       bsdfCosine = luminance(f) * std::fabs(wi.z);

@@ -23,6 +23,7 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
       {"env_sampling", str(nameOf(kEnvironmentSamplingNames, s.envSampling))},
       {"rr", s.russianRoulette},
       {"guiding", s.guiding},
+      {"guide_selection", str(nameOf(kGuideSelectionNames, s.guideSelection))},
   };
 }
 
@@ -44,6 +45,7 @@ std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   // Guiding mixes into the continuation, which max_depth 0 never samples.
   if (s.guiding && s.maxDepth == 0)
     none.push_back({"guiding", "at max_depth 0 (no path continues)"});
+  if (!s.guiding) none.push_back({"guide_selection", "without --guiding"});
   return none;
 }
 

@@ -48,6 +48,14 @@ enum class EnvironmentSampling {
   Importance,  // a map: ∝ luminance · sin θ over its texels; a constant sky: cosine about n
 };
 
+// Path guiding's selection probability α, the guide's share of the continuation
+// (guiding/guided_mixture.h).
+enum class GuideSelection {
+  Learned,  // each SD-tree leaf learns α from its records, weighed by a guided vertex's cost
+            // (guiding/selection_probability.h)
+  Half,     // α = ½ everywhere: Müller et al. 2017's fixed one-sample MIS
+};
+
 inline constexpr std::pair<std::string_view, DirectionSampling> kDirectionSamplingNames[] = {
     {"uniform", DirectionSampling::Uniform}, {"bsdf", DirectionSampling::Bsdf}};
 inline constexpr std::pair<std::string_view, MisMode> kMisModeNames[] = {
@@ -56,6 +64,8 @@ inline constexpr std::pair<std::string_view, TriangleSampling> kTriangleSampling
     {"area", TriangleSampling::Area}, {"spherical", TriangleSampling::Spherical}};
 inline constexpr std::pair<std::string_view, EnvironmentSampling> kEnvironmentSamplingNames[] = {
     {"uniform", EnvironmentSampling::Uniform}, {"importance", EnvironmentSampling::Importance}};
+inline constexpr std::pair<std::string_view, GuideSelection> kGuideSelectionNames[] = {
+    {"learned", GuideSelection::Learned}, {"half", GuideSelection::Half}};
 inline constexpr std::pair<std::string_view, RisWeight> kRisWeightNames[] = {
     {"talbot", RisWeight::Talbot},
     {"slide", RisWeight::Slide},
@@ -104,6 +114,7 @@ struct Settings {
   // with an SD-tree trained during the render's first passes. Off in every preset (measured:
   // README "Path guiding").
   bool guiding = false;
+  GuideSelection guideSelection = GuideSelection::Learned;
 };
 
 // One setting as it is written out: name (as on the command line, with '_' for '-') and value.
