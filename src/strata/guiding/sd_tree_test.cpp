@@ -188,8 +188,9 @@ TEST(GuideMixture, AlphaZeroIsTheOwnStrategyAlone) {
 // for the guide's cells; target is smooth), the standard error from the terms' own sample
 // variance; |z| < 4 (two-sided 6·10⁻⁵ per candidate under the CLT: the terms are bounded, since
 // q ≥ p_uniform / 2 and p_α ≥ p_uniform / 4). learn() then picks the candidate the quadrature
-// says is best. The twin — records that give the own strategy's density as q, ignoring that the
-// mixture drew them — is rejected by the same z-test.
+// says is best, a guided one's moment weighed by the guided vertex's cost. The twin — records that
+// give the own strategy's density as q, ignoring that the mixture drew them — is rejected by the
+// same z-test.
 struct MomentCheck {
   double worstZ = 0;
   float learned = -1, best = -1;
@@ -231,7 +232,8 @@ MomentCheck checkSecondMoments(bool forgetTheMixtureDensity) {
     const double mean = sum[c] / n, variance = (sumSq[c] / n - mean * mean) / (n - 1);
     out.worstZ =
         std::max(out.worstZ, std::fabs(selection.secondMoment(0, c) - exact) / std::sqrt(variance));
-    if (exact < bestMoment) bestMoment = exact, out.best = float(a);
+    const double weighed = exact * (a > 0 ? SelectionProbability::kGuidedVertexCost : 1.0);
+    if (weighed < bestMoment) bestMoment = weighed, out.best = float(a);
   }
   selection.learn();
   out.learned = selection.alpha(0);
@@ -262,6 +264,23 @@ TEST(SelectionProbability, AGuideThatDoesNotHelpIsLearnedAway) {
   }
   selection.learn();
   EXPECT_EQ(selection.alpha(0), 0.0f);
+}
+
+// A guide must pay for its cost: records whose best guided candidate (α = ¾, a guide density x
+// times the own strategy's) lowers the second moment by a factor r between 1 and the guided
+// vertex's cost keep α = 0 — the rule that ignores the cost (the one before it) picks ¾ there —
+// and a factor r above the cost picks ¾. Exact: every record is the same, M(α) = 1 / (αx + 1 − α).
+TEST(SelectionProbability, AGuideWhoseGainDoesNotPayItsCostIsLearnedAway) {
+  auto learned = [](double r) {
+    const double x = (r - 0.25) / 0.75;  // M(0) / M(¾) = ¾ x + ¼ = r
+    SelectionProbability selection;
+    for (int i = 0; i < 1000; ++i) selection.record(0, 1.0, 1.0, x, 1.0, 1.0);
+    EXPECT_NEAR(selection.secondMoment(0, 0) / selection.secondMoment(0, 3), r, 1e-5);
+    selection.learn();
+    return selection.alpha(0);
+  };
+  EXPECT_EQ(learned((1 + SelectionProbability::kGuidedVertexCost) / 2), 0.0f);
+  EXPECT_EQ(learned(2 * SelectionProbability::kGuidedVertexCost), 0.75f);
 }
 
 // Integer sums commute: records delivered by two threads in another order give the same tree.
