@@ -409,7 +409,7 @@ int runReport(const StudyArgs& args, size_t total) {
   return kExitOk;
 }
 
-// One render of the study, in the order of the loops (technique, budget, seed).
+// One render of the study, in the order of the loops (budget, seed, technique).
 struct Job {
   const Technique* technique;
   const Budget* budget;
@@ -535,9 +535,11 @@ int studyCommand(const StudyArgs& args) {
 
   const std::string csvPath = args.outDir + "/results.csv";
   std::vector<Job> jobs;
-  for (const Technique& t : techniques)
-    for (const Budget& b : budgets)
-      for (int seed = 1; seed <= args.seeds; ++seed)
+  // The techniques of one budget and seed run back to back (A B A B …), so that a change in the
+  // machine's load during the study falls on all of them alike: equal-time comparisons stay fair.
+  for (const Budget& b : budgets)
+    for (int seed = 1; seed <= args.seeds; ++seed)
+      for (const Technique& t : techniques)
         jobs.push_back({&t, &b, seed, &b == &budgets.back() && seed == 1});
   // The jobs not yet in results.csv, by rank 0's reading of it.
   std::vector<char> todo(jobs.size(), 1);
