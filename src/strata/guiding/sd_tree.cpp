@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <numbers>
+#include <thread>
 #include <utility>
 
 namespace strata {
@@ -203,23 +204,28 @@ void SdTree::layOutSums() {
 }
 
 uint64_t* SdTree::threadSums() {
-  // A thread remembers the layout it last registered for; a layout number is never reused, so a
-  // match is this tree in this iteration.
+  // A thread remembers the layout it last recorded into; a layout number is never reused, so a
+  // match is this tree in this iteration. Otherwise (its first record here, or a thread that
+  // records for two trees in turn) it finds or registers its sums under the lock.
   thread_local uint64_t layout = 0;
   thread_local uint64_t* sums = nullptr;
   if (layout != sumsLayout_) {
     const std::lock_guard<std::mutex> lock(*sumsMutex_);
-    threadSums_.push_back(std::make_unique<uint64_t[]>(sumsAt_.back()));  // zeroed
-    sums = threadSums_.back().get();
+    const std::thread::id self = std::this_thread::get_id();
+    auto mine = std::find_if(threadSums_.begin(), threadSums_.end(),
+                             [&](const ThreadSums& t) { return t.thread == self; });
+    if (mine == threadSums_.end())
+      mine = threadSums_.insert(mine, {self, std::make_unique<uint64_t[]>(sumsAt_.back())});
+    sums = mine->sums.get();
     layout = sumsLayout_;
   }
   return sums;
 }
 
 void SdTree::mergeSums() {
-  for (const auto& sums : threadSums_)
+  for (const ThreadSums& t : threadSums_)
     for (size_t i = 0; i < leaves_.size(); ++i) {
-      const uint64_t* leafSums = sums.get() + sumsAt_[i];
+      const uint64_t* leafSums = t.sums.get() + sumsAt_[i];
       leaves_[i].records += leafSums[0];
       leaves_[i].selection.addSums(leafSums + kSelectionAt);
       leaves_[i].building.addEnergy(leafSums + kQuadrantsAt);

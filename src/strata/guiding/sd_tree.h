@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "strata/core/vec.h"
@@ -177,7 +178,11 @@ class SdTree {
   std::vector<size_t> sumsAt_;  // per leaf, and the total at the end
   uint64_t sumsLayout_ = 0;
   std::unique_ptr<std::mutex> sumsMutex_ = std::make_unique<std::mutex>();
-  std::vector<std::unique_ptr<uint64_t[]>> threadSums_;
+  struct ThreadSums {
+    std::thread::id thread;
+    std::unique_ptr<uint64_t[]> sums;  // zeroed when made
+  };
+  std::vector<ThreadSums> threadSums_;
 };
 
 }  // namespace strata
