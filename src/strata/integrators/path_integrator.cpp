@@ -192,7 +192,9 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
   std::optional<Vertex> slots[2];
   const Vertex* previous = nullptr;
   Color absorption(0.0f);  // σ_a of the medium the ray travels in (materials/material.h)
-  GuideRecord records[kMaxGuideRecords];
+  // One buffer per thread: as a local array its zero-initialised members cost every path, guided
+  // or not, 2.7 kB of stores.
+  thread_local GuideRecord records[kMaxGuideRecords];
   int recordCount = 0;
   auto addEmission = [&](const Light& light, const Color& Le, const Vec3& pLight,
                          TraceVertex* record) {
