@@ -28,6 +28,7 @@ CASES = {
     "env_sampling": ("uniform", {"env_sampling": "uniform"}),
     "rr": (False, {"rr": "false"}),
     "guiding": (True, {"guiding": "true"}),
+    "guide_selection": ("half", {"guide_selection": "half"}),
     "sample_range": ("1:2", {"sample_range": "1:2", "spp_total": 2}),
     "seed": (7, {"seed": 7}),
     "replicates": (2, {"replicates": 2}),

@@ -576,7 +576,11 @@ int studyCommand(const StudyArgs& args) {
     if (r.interrupted) return;
     rows.add(job, std::move(r));
   };
-  for (size_t k = size_t(rank); k < openJobs.size() && !interrupted; k += size_t(ranks)) {
+  // Each rank takes whole groups of a budget and seed (every technique of it, back to back), so
+  // that an equal-time comparison never sets one host's renders against another's.
+  const size_t group = techniques.size();
+  for (size_t k = 0; k < openJobs.size() && !interrupted; ++k) {
+    if ((open[k] / group) % size_t(ranks) != size_t(rank)) continue;
     const Job& j = openJobs[k];
     StudyRender r = renderRow(args, base, *j.technique, *j.budget, j.seed, groundTruth);
     interrupted = r.interrupted;

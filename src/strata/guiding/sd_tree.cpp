@@ -24,10 +24,6 @@ int quadrantOf(double& x, double& y) {
   return q;
 }
 
-void atomicAdd(uint64_t& target, uint64_t value) {
-  std::atomic_ref<uint64_t>(target).fetch_add(value, std::memory_order_relaxed);
-}
-
 }  // namespace
 
 Point2 directionToSquare(const Vec3& w) {
@@ -65,7 +61,7 @@ uint32_t DirectionalQuadtree::slotOf(const Vec3& w) const {
 void DirectionalQuadtree::record(const Vec3& w, double value) {
   if (const uint64_t units = recordUnits(value)) {
     const uint32_t slot = slotOf(w);
-    atomicAdd(nodes_[slot / 4].energy[slot % 4], units);
+    nodes_[slot / 4].energy[slot % 4] += units;
   }
 }
 
@@ -214,9 +210,10 @@ uint64_t* SdTree::threadSums() {
     const std::thread::id self = std::this_thread::get_id();
     auto mine = std::find_if(threadSums_.begin(), threadSums_.end(),
                              [&](const ThreadSums& t) { return t.thread == self; });
-    if (mine == threadSums_.end())
-      mine = threadSums_.insert(mine, {self, std::make_unique<uint64_t[]>(sumsAt_.back())});
-    sums = mine->sums.get();
+    sums = mine != threadSums_.end()
+               ? mine->sums.get()
+               : threadSums_.emplace_back(self, std::make_unique<uint64_t[]>(sumsAt_.back()))
+                     .sums.get();
     layout = sumsLayout_;
   }
   return sums;

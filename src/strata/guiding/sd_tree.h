@@ -65,11 +65,11 @@ class DirectionalQuadtree {
   // One node whose four quadrants are leaves: the uniform density on the sphere.
   DirectionalQuadtree();
 
-  // Training: adds `value` (≥ 0, finite) at direction w. Safe to call from many threads at once.
+  // Training from one thread: adds `value` (≥ 0, finite) at direction w.
   void record(const Vec3& w, double value);
-  // The same in parts: the record's integer units (0: nothing to add), the slot (4 · node +
-  // quadrant) of the leaf quadrant holding w, and a copy of the slots' sums added in (the
-  // SD-tree's per-thread training sums, below).
+  // The same in parts, as the SD-tree's training adds from many threads (each into its own sums,
+  // below): the record's integer units (0: nothing to add), the slot (4 · node + quadrant) of the
+  // leaf quadrant holding w, and a copy of the slots' sums added in.
   static uint64_t recordUnits(double value);
   uint32_t slotOf(const Vec3& w) const;
   size_t slotCount() const { return 4 * nodes_.size(); }

@@ -268,7 +268,7 @@ TEST(SelectionProbability, AGuideThatDoesNotHelpIsLearnedAway) {
 
 // A guide must pay for its cost: records whose best guided candidate (α = ¾, a guide density x
 // times the own strategy's) lowers the second moment by a factor r between 1 and the guided
-// vertex's cost keep α = 0 — the rule that ignores the cost (the one before it) picks ¾ there —
+// vertex's cost keep α = 0 — a rule that ignores the cost picks ¾ there, and fails this test —
 // and a factor r above the cost picks ¾. Exact: every record is the same, M(α) = 1 / (αx + 1 − α).
 TEST(SelectionProbability, AGuideWhoseGainDoesNotPayItsCostIsLearnedAway) {
   auto learned = [](double r) {
@@ -283,31 +283,50 @@ TEST(SelectionProbability, AGuideWhoseGainDoesNotPayItsCostIsLearnedAway) {
   EXPECT_EQ(learned(2 * SelectionProbability::kGuidedVertexCost), 0.75f);
 }
 
-// Integer sums commute: records delivered by two threads in another order give the same tree.
-TEST(DirectionalQuadtree, TheTreeDoesNotDependOnTheRecordsOrder) {
-  const DirectionalQuadtree structure = trained(2, 20'000, 5).refined();
-  std::vector<std::pair<Vec3, double>> records;
+// Integer sums commute: records delivered by two threads, each into its own sums and in another
+// order — and each thread recording for a second tree in turn, as two renders in one process
+// would — give the same tree as one thread in order: the same spatial leaves, quadtree densities
+// and learned selection probabilities, over two iterations.
+TEST(SdTree, TheTreeDoesNotDependOnWhichThreadRecordedWhat) {
+  std::vector<SdTree::Record> records;
   RandomStream rng(6, 0, 0);
   for (int i = 0; i < 40'000; ++i) {
-    const Vec3 w = sampleUniformSphere(rng.get2D());
-    records.emplace_back(w, target(w) * rng.get1D());
+    const Vec3 p(rng.get1D(), rng.get1D(), rng.get1D()), w = sampleUniformSphere(rng.get2D());
+    const double pdf = 1 / (4 * std::numbers::pi);
+    records.push_back(
+        {p, i % 3 ? kAxis : -kAxis, w, target(w) * rng.get1D(), pdf, pdf, 1.0, i % 2});
   }
-  DirectionalQuadtree inOrder = structure, threaded = structure;
-  for (const auto& [w, v] : records) inOrder.record(w, v);
-  auto half = [&](size_t first) {
-    for (size_t i = records.size() - 1 - first; i < records.size(); i -= 2)
-      threaded.record(records[i].first, records[i].second);
-  };
-  std::thread a(half, 0), b(half, 1);
-  a.join();
-  b.join();
-  inOrder.finishRecords();
-  threaded.finishRecords();
+  SdTree inOrder(Vec3(0.0f), Vec3(1.0f)), threaded(Vec3(0.0f), Vec3(1.0f)),
+      other(Vec3(0.0f), Vec3(1.0f));
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    for (const SdTree::Record& r : records) inOrder.record(r);
+    auto half = [&](size_t first) {
+      for (size_t i = records.size() - 1 - first; i < records.size(); i -= 2) {
+        threaded.record(records[i]);
+        other.record(records[i]);
+      }
+    };
+    std::thread a(half, 0), b(half, 1);
+    a.join();
+    b.join();
+    inOrder.finishIteration(iteration);
+    threaded.finishIteration(iteration);
+    other.finishIteration(iteration);
+  }
+  ASSERT_GT(inOrder.leafCount(), size_t(SdTree::kNormalClasses));  // it split: several leaves
+  EXPECT_EQ(threaded.leafCount(), inOrder.leafCount());
   for (int i = 0; i < 1000; ++i) {
-    const Vec3 w = sampleUniformSphere(rng.get2D());
-    ASSERT_EQ(inOrder.pdf(w), threaded.pdf(w));
+    const Vec3 p(rng.get1D(), rng.get1D(), rng.get1D()), w = sampleUniformSphere(rng.get2D());
+    for (const Vec3& n : {kAxis, -kAxis}) {
+      const SdTree::Leaf& expected = inOrder.leafAt(p, n);
+      for (const SdTree* tree : {&threaded, &other}) {
+        const SdTree::Leaf& leaf = tree->leafAt(p, n);
+        ASSERT_EQ(leaf.sampling.pdf(w), expected.sampling.pdf(w));
+        for (int c = 0; c < SelectionProbability::kClasses; ++c)
+          ASSERT_EQ(leaf.selection.alpha(c), expected.selection.alpha(c));
+      }
+    }
   }
-  EXPECT_EQ(inOrder.refined().nodeCount(), threaded.refined().nodeCount());
 }
 
 const Vec3 kUp(0, 0, 1);

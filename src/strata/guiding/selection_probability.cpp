@@ -1,7 +1,6 @@
 #include "strata/guiding/selection_probability.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 namespace strata {
@@ -26,11 +25,7 @@ void SelectionProbability::addRecord(uint64_t* slots, int vertexClass, double g,
 
 void SelectionProbability::record(int vertexClass, double g, double pdfOwn, double pdfGuide,
                                   double q, double scale) {
-  uint64_t slots[kSlots] = {};
-  addRecord(slots, vertexClass, g, pdfOwn, pdfGuide, q, scale);
-  for (size_t i = 0; i < kSlots; ++i)
-    if (slots[i])
-      std::atomic_ref<uint64_t>(slots_[i]).fetch_add(slots[i], std::memory_order_relaxed);
+  addRecord(slots_, vertexClass, g, pdfOwn, pdfGuide, q, scale);
 }
 
 void SelectionProbability::addSums(const uint64_t* slots) {

@@ -9,12 +9,16 @@
 // density the record's direction was drawn with. This is the criterion whose gradient Müller
 // 2019 ("Practical Path Guiding in Production", §10: a learned BSDF sampling fraction) descends;
 // with a few candidates a comparison of sums finds it, and the sums can stay integers. The guide
-// must also pay for itself: a guided vertex evaluates the guide's density twice (the continuation,
-// NEE's MIS weight) and samples it, kGuidedVertexCost times an unguided vertex's time (measured,
-// README "Path guiding"), so a candidate α > 0 wins only where its second moment times that cost
-// is below α = 0's — the efficiency 1 / (variance × time) of the vertex's estimator. p_guide is
-// iteration k's guide (the one that samples in k + 1 is only known once k has ended): a guide that
-// is still improving is judged a little harshly, which errs towards the BSDF. α = 1 is no
+// must also pay for itself: a guided vertex walks the guide's quadtree at NEE's MIS weight and at
+// the continuation (its pdf, or its sample), kGuidedVertexCost times an unguided vertex's time
+// (measured, README "Path guiding"), so a candidate α > 0 wins only where its second moment times
+// that cost is below α = 0's. That is conservative, not the vertex estimator's efficiency
+// 1 / ((M − I²) × time): weighing M rather than the variance M − I² keeps α = 0 where the BSDF is
+// already fair (M near I²) even if the guide is better still. Deliberately so: the vertex's
+// criterion overstates what the guide gains for the pixel — on veach-mis the cost-blind rule chose
+// ½ or ¾ for most diffuse records, and a guided sample came out noisier as well as dearer. p_guide
+// is iteration k's guide (the one that samples in k + 1 is only known once k has ended): a guide
+// that is still improving is judged a little harshly, which errs towards the BSDF. α = 1 is no
 // candidate: the own strategy must keep covering the integrand where the guide has no energy.
 // Ties go to the smaller α.
 //
@@ -28,8 +32,8 @@
 // Determinism: each term is added as a fixed-point integer (kFixedPointScale) of g² / (p_α q)
 // divided by the leaf's scale² (the mean record of the iteration before: it keeps the terms near 1
 // whatever the scene's units), so the sums do not depend on the order of the records. The sums are
-// kSlots integers: record() adds to them atomically; the SD-tree's training adds a record into a
-// thread's own copy (addRecord) and merges the copies (addSums; guiding/sd_tree.h).
+// kSlots integers: record() adds to them from one thread; the SD-tree's training adds a record
+// into a thread's own copy (addRecord) and merges the copies (addSums; guiding/sd_tree.h).
 #pragma once
 
 #include <array>
@@ -54,9 +58,9 @@ class SelectionProbability {
   float alpha(int vertexClass) const { return alpha_[vertexClass]; }
 
   // One record: g = f |cos θ| L_i, the own strategy's and the guide's pdfs at its direction, q the
-  // density it was sampled with, scale the leaf's normaliser (> 0). Safe from many threads.
+  // density it was sampled with, scale the leaf's normaliser (> 0). From one thread.
   void record(int vertexClass, double g, double pdfOwn, double pdfGuide, double q, double scale);
-  // The same added into `slots` (kSlots of them, not atomically), and such slots added in.
+  // The same added into `slots` (kSlots of them), and such slots added in.
   static void addRecord(uint64_t* slots, int vertexClass, double g, double pdfOwn, double pdfGuide,
                         double q, double scale);
   void addSums(const uint64_t* slots);

@@ -45,7 +45,8 @@ std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   // Guiding mixes into the continuation, which max_depth 0 never samples.
   if (s.guiding && s.maxDepth == 0)
     none.push_back({"guiding", "at max_depth 0 (no path continues)"});
-  if (!s.guiding) none.push_back({"guide_selection", "without --guiding"});
+  if (!s.guiding || s.maxDepth == 0)
+    none.push_back({"guide_selection", "without --guiding (or at max_depth 0)"});
   return none;
 }
 
