@@ -212,7 +212,8 @@ uint64_t* SdTree::threadSums() {
                              [&](const ThreadSums& t) { return t.thread == self; });
     sums = mine != threadSums_.end()
                ? mine->sums.get()
-               : threadSums_.emplace_back(self, std::make_unique<uint64_t[]>(sumsAt_.back()))
+               : threadSums_
+                     .emplace_back(ThreadSums{self, std::make_unique<uint64_t[]>(sumsAt_.back())})
                      .sums.get();
     layout = sumsLayout_;
   }
