@@ -48,55 +48,21 @@ uint64_t DirectionalQuadtree::recordUnits(double value) {
   return uint64_t(std::min(value * kFixedPointScale, double(kMaxRecordUnits)) + 0.5);
 }
 
-// Müller 2019's directional box filter: the record's units are shared among the leaf quadrants
-// that a box overlaps, by area — the box the size of the leaf quadrant holding w, centred on w's
-// point of the square and clipped to it (φ's seam is not wrapped). Each gets ⌊units · overlap /
-// box⌋ and w's own quadrant the rest, so every unit lands and the split is a function of the
-// record alone: the integer sums stay independent of the order of the records.
-template <class Add>
-void DirectionalQuadtree::splat(const Vec3& w, uint64_t units, Add add) const {
+uint32_t DirectionalQuadtree::slotOf(const Vec3& w) const {
   const Point2 s = directionToSquare(w);
-  double x = s.x, y = s.y, side = 0.5;
-  uint32_t own = 0;
-  for (uint32_t node = 0;; side *= 0.5) {
+  double x = s.x, y = s.y;
+  for (uint32_t node = 0;;) {
     const int q = quadrantOf(x, y);
-    if (nodes_[node].child[q] == 0) {
-      own = 4 * node + uint32_t(q);
-      break;
-    }
+    if (nodes_[node].child[q] == 0) return 4 * node + uint32_t(q);
     node = nodes_[node].child[q];
   }
-  const double x0 = std::max(0.0, s.x - side / 2), x1 = std::min(1.0, s.x + side / 2);
-  const double y0 = std::max(0.0, s.y - side / 2), y1 = std::min(1.0, s.y + side / 2);
-  const double box = (x1 - x0) * (y1 - y0);
-  uint64_t given = 0;
-  auto visit = [&](auto& self, uint32_t node, double ox, double oy, double size) -> void {
-    const double half = size / 2;
-    for (uint32_t q = 0; q < 4; ++q) {
-      const double qx = ox + (q & 1) * half, qy = oy + (q >> 1) * half;
-      const double overlap = std::max(0.0, std::min(x1, qx + half) - std::max(x0, qx)) *
-                             std::max(0.0, std::min(y1, qy + half) - std::max(y0, qy));
-      if (!(overlap > 0)) continue;
-      if (const uint32_t child = nodes_[node].child[q]) {
-        self(self, child, qx, qy, half);
-      } else if (4 * node + q != own) {
-        const auto share = uint64_t(double(units) * (overlap / box));
-        add(4 * node + q, share);
-        given += share;
-      }
-    }
-  };
-  visit(visit, 0, 0.0, 0.0, 1.0);
-  add(own, units - given);  // w's quadrant holds at least a quarter of the box: never negative
 }
 
 void DirectionalQuadtree::record(const Vec3& w, double value) {
-  if (const uint64_t units = recordUnits(value))
-    splat(w, units, [&](uint32_t slot, uint64_t u) { nodes_[slot / 4].energy[slot % 4] += u; });
-}
-
-void DirectionalQuadtree::addRecord(const Vec3& w, uint64_t units, uint64_t* slots) const {
-  splat(w, units, [&](uint32_t slot, uint64_t u) { slots[slot] += u; });
+  if (const uint64_t units = recordUnits(value)) {
+    const uint32_t slot = slotOf(w);
+    nodes_[slot / 4].energy[slot % 4] += units;
+  }
 }
 
 void DirectionalQuadtree::addEnergy(const uint64_t* slots) {
@@ -293,7 +259,7 @@ void SdTree::record(const Record& r) {
   uint64_t* sums = threadSums() + sumsAt_[index];
   sums[0] += 1;
   if (const uint64_t units = DirectionalQuadtree::recordUnits(r.radiance / r.pdf))
-    leaf.building.addRecord(r.w, units, sums + kQuadrantsAt);
+    sums[kQuadrantsAt + leaf.building.slotOf(r.w)] += units;
   if (leaf.recordScale > 0 && leaf.sampling.hasEnergy())
     SelectionProbability::addRecord(sums + kSelectionAt, r.vertexClass, r.bsdfCosine * r.radiance,
                                     r.pdfOwn, r.pdfGuide >= 0 ? r.pdfGuide : leaf.sampling.pdf(r.w),

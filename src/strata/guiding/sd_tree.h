@@ -8,9 +8,8 @@
 //
 // Training (§3–4 of the paper): a leaf holds two quadtrees, `sampling` (frozen: what the current
 // iteration's paths sample from) and `building` (what the iteration's radiance records are splatted
-// into, each shared by area among the cells a box the size of its own cell overlaps: Müller 2019's
-// directional filter). After an iteration, finishIteration() makes `building` the new sampling
-// distribution, refines the directional structure from its energy (a quadrant holding more than
+// into). After an iteration, finishIteration() makes `building` the new sampling distribution,
+// refines the directional structure from its energy (a quadrant holding more than
 // kDirectionalSplitFraction of its tree's energy is subdivided, at most kMaxQuadtreeDepth
 // levels; the energy of a quadrant that had no children is taken as spread evenly over them),
 // and splits spatial leaves that received more than kSpatialSplitFactor · sqrt(2^k) records in
@@ -69,11 +68,10 @@ class DirectionalQuadtree {
   // Training from one thread: adds `value` (≥ 0, finite) at direction w.
   void record(const Vec3& w, double value);
   // The same in parts, as the SD-tree's training adds from many threads (each into its own sums,
-  // below): the record's integer units (0: nothing to add), those units added into `slots` (one
-  // per leaf quadrant, 4 · node + quadrant) as record() adds them, and a copy of the slots' sums
-  // added in.
+  // below): the record's integer units (0: nothing to add), the slot (4 · node + quadrant) of the
+  // leaf quadrant holding w, and a copy of the slots' sums added in.
   static uint64_t recordUnits(double value);
-  void addRecord(const Vec3& w, uint64_t units, uint64_t* slots) const;
+  uint32_t slotOf(const Vec3& w) const;
   size_t slotCount() const { return 4 * nodes_.size(); }
   void addEnergy(const uint64_t* slots);
   // After the records: every node's quadrant sums from its children's (the records sit in leaf
@@ -104,10 +102,6 @@ class DirectionalQuadtree {
     float leftShare = 0.5f, bottomShare[2] = {0.5f, 0.5f}, density[4] = {0, 0, 0, 0};
   };
   uint64_t total() const;
-  // Shares a record's units among the leaf quadrants near w (Müller 2019's directional box
-  // filter; sd_tree.cpp), calling add(slot, units) for each.
-  template <class Add>
-  void splat(const Vec3& w, uint64_t units, Add add) const;
   void refineInto(DirectionalQuadtree& out, uint32_t outNode, int oldNode, double oldEnergy[4],
                   double treeEnergy, int depth) const;
   std::vector<Node> nodes_;  // nodes_[0] is the root; children after their parents

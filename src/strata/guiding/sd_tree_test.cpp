@@ -3,9 +3,8 @@
 // probability α — the same test rejects. Training learns (the trained guide estimates the known
 // integral with less variance than uniform sampling), and its result does not depend on the order
 // records arrive in; the spatial tree splits where the records are, and keeps surfaces facing apart
-// in different leaves; a record is shared among its neighbouring cells by the directional box
-// filter, every unit kept. The learned selection probability estimates each candidate's second
-// moment (z-tested) and picks the best; its twin ignoring the records' density is rejected.
+// in different leaves. The learned selection probability estimates each candidate's second moment
+// (z-tested) and picks the best; its twin ignoring the records' density is rejected.
 #include "strata/guiding/sd_tree.h"
 
 #include <gtest/gtest.h>
@@ -73,29 +72,6 @@ TEST(DirectionalQuadtree, UntrainedHasNoEnergy) {
   const DirectionalQuadtree empty;
   EXPECT_EQ(GuideMixture(&empty, 0.5f).guide,
             nullptr);  // nothing to sample: the own strategy alone
-}
-
-// Müller 2019's directional box filter: a record is shared among the cells that a box its own
-// cell's size, centred on it, overlaps — by area, every unit kept, clipped at the square's edge.
-TEST(DirectionalQuadtree, TheBoxFilterSharesARecordByOverlapAndKeepsEveryUnit) {
-  auto densityOfQuadrant = [](const DirectionalQuadtree& q, int quadrant) {
-    const double x = (quadrant & 1) ? 0.75 : 0.25, y = (quadrant >> 1) ? 0.75 : 0.25;
-    return q.pdf(squareToDirection(x, y)) * 4 * std::numbers::pi;
-  };
-  // At (0.6, 0.7) of the root's four cells (side ½) the box [0.35, 0.85] × [0.45, 0.95] holds
-  // 0.15 · 0.05, 0.35 · 0.05, 0.15 · 0.45 and 0.35 · 0.45 of the cells, out of 0.25.
-  DirectionalQuadtree inside;
-  inside.record(squareToDirection(0.6, 0.7), 1.0);
-  inside.finishRecords();
-  EXPECT_EQ(inside.energy(), 1.0);
-  const double share[4] = {0.0075 / 0.25, 0.0175 / 0.25, 0.0675 / 0.25, 0.1575 / 0.25};
-  for (int q = 0; q < 4; ++q) EXPECT_NEAR(densityOfQuadrant(inside, q), 4 * share[q], 1e-5) << q;
-  // At (0.99, 0.02) the clipped box [0.74, 1] × [0, 0.27] lies in one cell: all of it there.
-  DirectionalQuadtree edge;
-  edge.record(squareToDirection(0.99, 0.02), 1.0);
-  edge.finishRecords();
-  EXPECT_EQ(edge.energy(), 1.0);
-  EXPECT_FLOAT_EQ(float(densityOfQuadrant(edge, 1)), 4.0f);
 }
 
 TEST(DirectionalQuadtree, TrainedSamplesFollowItsPdf) {
@@ -396,10 +372,9 @@ TEST(SdTree, SurfacesFacingApartLearnApart) {
   const SdTree::Leaf& ceiling = tree.leafAt(p, down);
   ASSERT_NE(&floor, &ceiling);
   EXPECT_EQ(&floor, &tree.leafAt(p, normalize(Vec3(0.3f, -0.4f, 0.8f))));
-  // The directional filter spreads the records near the horizon a little below it; one shared
-  // leaf would give the floor's guide 40 times more below than above.
-  EXPECT_GT(floor.sampling.pdf(up), 4 * floor.sampling.pdf(down));
-  EXPECT_GT(ceiling.sampling.pdf(down), 4 * ceiling.sampling.pdf(up));
+  EXPECT_GT(floor.sampling.pdf(up), 0.0f);
+  EXPECT_EQ(floor.sampling.pdf(down), 0.0f);
+  EXPECT_EQ(ceiling.sampling.pdf(up), 0.0f);
 }
 
 }  // namespace
