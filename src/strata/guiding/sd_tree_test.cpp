@@ -283,6 +283,35 @@ TEST(SelectionProbability, AGuideWhoseGainDoesNotPayItsCostIsLearnedAway) {
   EXPECT_EQ(learned(2 * SelectionProbability::kGuidedVertexCost), 0.75f);
 }
 
+// A record far above the others counts in full — one path through slit-room's slit was once
+// clipped at 2^20 times the leaf's scale², which made the BSDF look better than it was — and a sum
+// beyond 2^64 units saturates, in any order: M(0) above M(¾) by the ratio the records give, then
+// both at the ceiling.
+TEST(SelectionProbability, ARareHugeRecordCountsInFullAndSumsSaturateInAnyOrder) {
+  SelectionProbability selection;
+  for (int i = 0; i < 999; ++i) selection.record(0, 1.0, 1.0, 1.0, 1.0, 1.0);
+  selection.record(0, 1e5, 1.0, 100.0, 1.0, 1.0);  // g² / (p q) = 1e10 under α = 0
+  const double m0 = (999 + 1e10) / 1000, m3 = (999 + 1e10 / 75.25) / 1000;
+  EXPECT_NEAR(selection.secondMoment(0, 0) / m0, 1.0, 1e-9);
+  EXPECT_NEAR(selection.secondMoment(0, 3) / m3, 1.0, 1e-9);
+  selection.learn();
+  EXPECT_EQ(selection.alpha(0), 0.75f);
+  uint64_t big[SelectionProbability::kSlots] = {}, small[SelectionProbability::kSlots] = {};
+  // g² = 1e18, times 2^20 units: every candidate's term at the ceiling.
+  SelectionProbability::addRecord(big, 0, 1e9, 1.0, 1.0, 1.0, 1.0);
+  SelectionProbability::addRecord(small, 0, 1.0, 1.0, 1.0, 1.0, 1.0);
+  SelectionProbability a, b;  // four terms at the ceiling 2^62 pass 2^64
+  for (int i = 0; i < 4; ++i) a.addSums(big);
+  a.addSums(small);
+  b.addSums(small);
+  for (int i = 0; i < 4; ++i) b.addSums(big);
+  for (size_t c = 0; c < SelectionProbability::kCandidates.size(); ++c) {
+    EXPECT_EQ(a.secondMoment(0, c), b.secondMoment(0, c));
+    EXPECT_EQ(a.secondMoment(0, c),
+              double(UINT64_MAX) / SelectionProbability::kFixedPointScale / 5);
+  }
+}
+
 // Integer sums commute: records delivered by two threads, each into its own sums and in another
 // order — and each thread recording for a second tree in turn, as two renders in one process
 // would — give the same tree as one thread in order: the same spatial leaves, quadtree densities

@@ -7,6 +7,12 @@ namespace strata {
 
 namespace {
 constexpr size_t kPerClass = 1 + SelectionProbability::kCandidates.size();
+
+// A candidate's sum saturates instead of wrapping: min(2^64 − 1, Σ) of non-negative terms is the
+// same in any order, so the learned α stays independent of the order of the records.
+void addSaturating(uint64_t& sum, uint64_t term) {
+  if (__builtin_add_overflow(sum, term, &sum)) sum = UINT64_MAX;
+}
 }  // namespace
 
 void SelectionProbability::addRecord(uint64_t* slots, int vertexClass, double g, double pdfOwn,
@@ -19,7 +25,8 @@ void SelectionProbability::addRecord(uint64_t* slots, int vertexClass, double g,
     const double p = kCandidates[c] * pdfGuide + (1 - kCandidates[c]) * pdfOwn;
     // g > 0 where p_own = 0 is a direction the candidate cannot sample: it can never win.
     const double term = moment > 0 ? (p > 0 ? moment / p : HUGE_VAL) : 0.0;
-    own[1 + c] += uint64_t(std::min(term * kFixedPointScale, double(kMaxTermUnits)) + 0.5);
+    addSaturating(own[1 + c],
+                  uint64_t(std::min(term * kFixedPointScale, double(kMaxTermUnits)) + 0.5));
   }
 }
 
@@ -29,7 +36,7 @@ void SelectionProbability::record(int vertexClass, double g, double pdfOwn, doub
 }
 
 void SelectionProbability::addSums(const uint64_t* slots) {
-  for (size_t i = 0; i < kSlots; ++i) slots_[i] += slots[i];
+  for (size_t i = 0; i < kSlots; ++i) addSaturating(slots_[i], slots[i]);
 }
 
 double SelectionProbability::secondMoment(int vertexClass, size_t candidate) const {

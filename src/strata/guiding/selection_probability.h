@@ -31,7 +31,8 @@
 //
 // Determinism: each term is added as a fixed-point integer (kFixedPointScale) of g² / (p_α q)
 // divided by the leaf's scale² (the mean record of the iteration before: it keeps the terms near 1
-// whatever the scene's units), so the sums do not depend on the order of the records. The sums are
+// whatever the scene's units), into sums that saturate rather than wrap, so the sums do not depend
+// on the order of the records. The sums are
 // kSlots integers: record() adds to them from one thread; the SD-tree's training adds a record
 // into a thread's own copy (addRecord) and merges the copies (addSums; guiding/sd_tree.h).
 #pragma once
@@ -48,7 +49,10 @@ class SelectionProbability {
   static constexpr std::array<float, 4> kCandidates{0.0f, 0.25f, 0.5f, 0.75f};
   static constexpr float kInitialSelectionProbability = 0.5f;
   static constexpr double kFixedPointScale = double(1 << 20);
-  static constexpr uint64_t kMaxTermUnits = uint64_t(1) << 40;  // 2^20 s terms: 2^60 < 2^64
+  // A term's ceiling, 2^42 scale² (sums saturate at 2^64 − 1: selection_probability.cpp). The
+  // ceiling was 2^20 scale² once, and one record in 160 000 through slit-room's slit exceeded it:
+  // clipped, it made α = 0 look better exactly where the BSDF was worst (README "Path guiding").
+  static constexpr uint64_t kMaxTermUnits = uint64_t(1) << 62;
   // A guided vertex's time over an unguided one's: Cornell box 1.40, veach-mis 1.38 (guide at
   // every vertex against α = 0 at every vertex, 512 spp, one thread).
   static constexpr double kGuidedVertexCost = 1.4;
