@@ -249,8 +249,13 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
                                                  : leaf.selection.alpha(v.guideClass));
     }
 
-    // Next event estimation at every non-specular vertex (its dimensions are reserved anyway).
-    if (settings_.nee && !v.bsdf.isSpecular()) {
+    // Next event estimation at every non-specular vertex that reflects something (its dimensions
+    // are reserved either way, so skipping it changes no other sample). Where the BSDF is 0 in
+    // every direction (a black diffuse: many-lights' emitter quads) NEE can only add 0 ·
+    // throughput = 0 (the throughput is finite; f is tested black before any shadow ray), so the
+    // light pick and sampleLi it would spend are saved and the image is the same to the bit
+    // (integrators/ path_integrator_test.cpp).
+    if (settings_.nee && !v.bsdf.isSpecular() && !v.bsdf.reflectsNothing()) {
       const Color direct = throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
                                                           sampler.get2D(dim.lightPoint), counters);
       estimate += direct;

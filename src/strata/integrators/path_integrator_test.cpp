@@ -7,10 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#include <memory>
 
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
+#include "strata/lights/light_samplers.h"
 #include "strata/scene/loader.h"
 #include "tests/support/render.h"
 #include "tests/support/sky.h"
@@ -239,6 +243,80 @@ TEST(PathIntegrator, GrazingNormalMappedMirrorReflectsTheSky) {
       for (int x = 0; x < 16; ++x)
         for (int c = 0; c < 3; ++c) ASSERT_NEAR(film.at(x, y).mean[c], 1.0, 1e-5) << x << ", " << y;
   }
+}
+
+// The light BVH, counting its picks (atomically: the renders run on every thread).
+class CountingLightSampler : public LightSampler {
+ public:
+  CountingLightSampler(LightList lights, std::atomic<uint64_t>& picks)
+      : inner_(findLightSampler("bvh")->make(lights)), picks_(picks) {}
+  std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const override {
+    ++picks_;
+    return inner_->sample(ctx, u);
+  }
+  float pmf(const LightSampleContext& ctx, const Light& light) const override {
+    return inner_->pmf(ctx, light);
+  }
+
+ private:
+  std::unique_ptr<LightSampler> inner_;
+  std::atomic<uint64_t>& picks_;
+};
+
+// NEE skips the light pick where the BSDF is 0 in every direction (a black diffuse:
+// reflectsNothing), and the image stays the same to the bit. The twin that keeps the pick is a
+// black glossy material (reflectance 0: eval 0 everywhere too, but no reflectsNothing), so the
+// two renders differ only in whether NEE ran at the black vertices: the picks must fall and the
+// images must not change. many-lights' emitter quads are black diffuse, as in a real render;
+// then every material black: no pick at all, against > 0 for the black glossy twin.
+TEST(PathIntegrator, NeeMakesNoLightPickWhereTheBsdfIsBlackAndTheImageStaysTheSame) {
+  Scene lit = loadSceneByPathOrName("many-lights:16");
+  lit.settings.width = 32;
+  lit.settings.height = 24;
+  auto blackGlossy = [](Scene scene, bool emittersOnly) {
+    for (Material& m : scene.materials)
+      if (!emittersOnly || m.isEmissive()) m.kind = GlossyMaterial{Color(0.0f), 0.3f};
+    return scene;
+  };
+  auto blackDiffuse = [](Scene scene) {
+    for (Material& m : scene.materials) m.kind = DiffuseMaterial{Color(0.0f)};
+    return scene;
+  };
+  auto render = [](const Scene& scene, uint64_t& picks) {
+    std::atomic<uint64_t> count{0};
+    const auto r = test::renderScene(scene, test::presetSettings(scene, "mis"), 4, 0, 3,
+                                     [&](LightList lights) -> std::unique_ptr<LightSampler> {
+                                       return std::make_unique<CountingLightSampler>(lights, count);
+                                     });
+    picks = count;
+    return r.film;
+  };
+  size_t emitters = 0;
+  for (const Material& m : lit.materials)
+    if (m.isEmissive())
+      emitters += m.as<DiffuseMaterial>() && isBlack(m.as<DiffuseMaterial>()->albedo);
+  ASSERT_GT(emitters, 0u);  // the premise: black diffuse emitter quads
+
+  uint64_t picksDiffuse = 0, picksGlossy = 0;
+  const Film diffuse = render(lit, picksDiffuse),
+             glossy = render(blackGlossy(lit, true), picksGlossy);
+  EXPECT_LT(picksDiffuse, picksGlossy);
+  EXPECT_GT(picksDiffuse, 0u);
+  size_t differing = 0, lightPixels = 0;
+  for (size_t i = 0; i < diffuse.pixels().size(); ++i) {
+    const PixelStats &a = diffuse.pixels()[i], &b = glossy.pixels()[i];
+    differing += std::memcmp(a.mean, b.mean, sizeof a.mean) != 0 ||
+                 std::memcmp(a.m2, b.m2, sizeof a.m2) != 0;
+    lightPixels += a.mean[0] > 0;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(lightPixels, diffuse.pixels().size() / 2);  // a lit image, not an empty one
+
+  uint64_t picksAllDiffuse = 0, picksAllGlossy = 0;
+  render(blackDiffuse(lit), picksAllDiffuse);
+  render(blackGlossy(lit, false), picksAllGlossy);
+  EXPECT_EQ(picksAllDiffuse, 0u);
+  EXPECT_GT(picksAllGlossy, 0u);
 }
 
 }  // namespace

@@ -33,6 +33,17 @@ class Bsdf {
   bool isSpecular() const {
     return std::visit([](const auto& k) { return k.kSpecular; }, kind_);
   }
+  // eval is 0 for every pair of directions (materials/scattering.h).
+  bool reflectsNothing() const {
+    return std::visit(
+        [](const auto& k) {
+          if constexpr (requires { k.reflectsNothing(); })
+            return k.reflectsNothing();
+          else
+            return false;
+        },
+        kind_);
+  }
 
  private:
   MaterialKind kind_;  // a copy (a few floats), so a Bsdf (and a path vertex) can be reassigned

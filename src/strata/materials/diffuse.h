@@ -19,6 +19,8 @@ struct DiffuseMaterial {
   Color albedo{0.0f};
 
   void applyTextures(const TextureValues& t) { albedo = albedo * t.baseColor; }
+  // albedo 0 makes eval 0 · 1/π = 0 everywhere (no infinity to meet: the factor is a constant).
+  bool reflectsNothing() const { return isBlack(albedo); }
 
   Color eval(const Vec3& wo, const Vec3& wi, bool) const {
     return wo.z > 0 && wi.z > 0 ? albedo * kInvPi : Color(0.0f);

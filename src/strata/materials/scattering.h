@@ -16,7 +16,9 @@
 //   (materials/textured.h looks them up); a kind without it takes no texture;
 // - glossyLobeAlpha(cos θo): the GGX α of the lobe the light BVH should weigh its nodes by
 //   (lights/light_bounds.h) when a glossy lobe dominates the kind's sampling at cos θo; nullopt
-//   (or no member) where none does.
+//   (or no member) where none does;
+// - reflectsNothing(): true only where eval is exactly 0 for every wo, wi (a black diffuse): NEE
+//   skips the light pick there (integrators/path_integrator.cpp); no member means false.
 // `entering`: wo is on the outside of the surface (its front face), as a dielectric needs.
 #pragma once
 
