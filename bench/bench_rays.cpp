@@ -22,17 +22,17 @@
 #include <vector>
 
 #include "strata/core/random.h"
+#include "strata/driver/renderer.h"
 #include "strata/geometry/accel.h"
 #include "strata/geometry/interaction.h"
 #include "strata/image/film.h"
-#include "strata/settings/presets.h"
 #include "strata/materials/diffuse.h"
 #include "strata/render/render_scene.h"
-#include "strata/driver/renderer.h"
 #include "strata/samplers/independent_sampler.h"
 #include "strata/sampling/warps.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/loader.h"
+#include "strata/settings/presets.h"
 #include "throughput_table.h"
 
 namespace strata {
@@ -314,6 +314,38 @@ void BM_LightPick(benchmark::State& state) {
       double(picks) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The pmf replay of the lights BM_LightPick picks, at the same points: the same levels and the
+// same importances, but the next node is known before this level's importances are (the trail),
+// so the gap to BM_LightPick is what a pick's chain from the importances to the next node costs.
+void BM_LightPmf(benchmark::State& state) {
+  const int triangles = int(state.range(0));
+  Scene scene = loadSceneByPathOrName("many-lights:" + std::to_string(triangles / 2));
+  Settings settings = scene.settings;
+  settings.lightSelect = "bvh";
+  const RenderScene rs(scene, settings);
+  std::vector<std::pair<LightSampleContext, const Light*>> picked;
+  for (uint64_t i = 0; i < 4096; ++i) {
+    const Vec3 p(-3 + 6 * toUnitFloat(counterBits(1, 3 * i)),
+                 3 * toUnitFloat(counterBits(1, 3 * i + 1)),
+                 -2 + 5 * toUnitFloat(counterBits(1, 3 * i + 2)));
+    const LightSampleContext ctx{
+        p, sampleUniformSphere({toUnitFloat(counterBits(2, i)), toUnitFloat(counterBits(3, i))}),
+        0};
+    if (const auto s = rs.lightSampler().sample(ctx, counterBits(4, i)))
+      picked.emplace_back(ctx, s->light);
+  }
+  uint64_t replays = 0;
+  double sink = 0;
+  for (auto _ : state)
+    for (const auto& [ctx, light] : picked) {
+      sink += rs.lightSampler().pmf(ctx, *light);
+      ++replays;
+    }
+  benchmark::DoNotOptimize(sink);
+  state.counters["ns/pmf"] = benchmark::Counter(
+      double(replays) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // Wall-clock time throughout: the throughput table divides counts by it, and multi-threaded cases
 // have no meaningful CPU time.
 BENCHMARK(BM_EmbreePrimaryRays)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -330,6 +362,7 @@ BENCHMARK(BM_ThreadScaling)->Iterations(21)->Unit(benchmark::kMillisecond)->UseR
 BENCHMARK(BM_SamplerDirect);
 BENCHMARK(BM_SamplerVirtual);
 BENCHMARK(BM_LightPick)->ArgsProduct({{1024, 4096, 16384, 65536}, {0, 1}});
+BENCHMARK(BM_LightPmf)->Arg(1024)->Arg(16384)->Arg(65536);
 
 }  // namespace
 }  // namespace strata
