@@ -254,7 +254,7 @@ Color PathIntegrator::radiance(const S& sampler, Point2i pixel, PathCounters& co
     // every direction (a black diffuse: many-lights' emitter quads) NEE can only add 0 ·
     // throughput = 0 (the throughput is finite; f is tested black before any shadow ray), so the
     // light pick and sampleLi it would spend are saved and the image is the same to the bit
-    // (integrators/ path_integrator_test.cpp).
+    // (tested in path_integrator_test.cpp).
     if (settings_.nee && !v.bsdf.isSpecular() && !v.bsdf.reflectsNothing()) {
       const Color direct = throughput * sampleDirectLight(v, sampler.getBits(dim.lightPick),
                                                           sampler.get2D(dim.lightPoint), counters);
