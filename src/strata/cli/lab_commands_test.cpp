@@ -232,6 +232,21 @@ TEST(Verify, AnUnresolvedReferenceIsInconclusiveWithExitThree) {
   EXPECT_EQ(count(r.out, "INCONCLUSIVE  --integrator nee"), 1) << r.out;
   EXPECT_NE(r.out.find("verdict: INCONCLUSIVE"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--reference-spp "), std::string::npos) << r.out;
+  // Each suggestion is a count the run can take: whole replicates (64 of the ground truth, 8 of
+  // the technique), since a count is split evenly over them rounding down — a suggested 515 spp
+  // would have run 8 × 64 = 512 again.
+  auto suggested = [&](const std::string& flag) {
+    std::vector<long> counts;
+    for (size_t at = r.out.find(flag); at != std::string::npos; at = r.out.find(flag, at + 1))
+      counts.push_back(std::stol(r.out.substr(at + flag.size())));
+    return counts;
+  };
+  for (const auto& [flag, replicates] :
+       {std::pair<std::string, long>{"--reference-spp ", 64}, {" --spp ", 8}}) {
+    const std::vector<long> counts = suggested(flag);
+    EXPECT_FALSE(counts.empty()) << flag << r.out;
+    for (long n : counts) EXPECT_EQ(n % replicates, 0) << flag << n;
+  }
 }
 
 TEST(Verify, BadAxesExitTwoNamingTheAxis) {

@@ -164,6 +164,13 @@ VerifyPlan verifyPlan(const Scene& scene, const VerifyArgs& args) {
 
 namespace {
 
+// A sample count the run's flags can take: --spp and --reference-spp are split evenly over their
+// replicates (rounded down), so a suggestion is rounded up to whole replicates — suggesting 515
+// spp to 8 replicates would run 8 × 64 = 512 again.
+int64_t wholeReplicates(double spp, int replicates) {
+  return int64_t(std::ceil(spp / replicates)) * replicates;
+}
+
 // One judgement's lines; its exit code.
 int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const VerifyResult& result,
                    const VerifyArgs& args) {
@@ -192,10 +199,12 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
     if (v.verdict == Verdict::Inconclusive) {
       std::string need;
       if (v.referenceSppNeeded > 0)
-        need +=
-            fmt::format(" the ground truth needs --reference-spp {:.0f};", v.referenceSppNeeded);
+        need += fmt::format(" the ground truth needs --reference-spp {};",
+                            wholeReplicates(v.referenceSppNeeded, args.referenceReplicates));
       if (v.referenceSawNothing) need += " the ground truth saw no energy in some;";
-      if (v.sppNeeded > 0) need += fmt::format(" the technique needs --spp {:.0f};", v.sppNeeded);
+      if (v.sppNeeded > 0)
+        need += fmt::format(" the technique needs --spp {};",
+                            wholeReplicates(v.sppNeeded, t.replicates));
       fmt::print("      unresolved blocks:{}\n", need);
     }
   }
@@ -206,8 +215,10 @@ int printJudgement(const VerifyPlan& plan, const VerifyRenders& renders, const V
   if (anyInconclusive) {
     std::vector<std::string> ways;
     if (referenceSppNeeded > 0)
-      ways.push_back(fmt::format("--reference-spp {:.0f}", referenceSppNeeded));
-    if (sppNeeded > 0) ways.push_back(fmt::format("--spp {:.0f}", sppNeeded));
+      ways.push_back(fmt::format("--reference-spp {}",
+                                 wholeReplicates(referenceSppNeeded, args.referenceReplicates)));
+    if (sppNeeded > 0)
+      ways.push_back(fmt::format("--spp {}", wholeReplicates(sppNeeded, args.replicates)));
     if (args.referenceTechnique != "mis")
       ways.push_back("--reference-technique mis (a reference technique that samples the lights)");
     std::string text;
