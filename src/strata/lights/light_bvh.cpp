@@ -13,7 +13,20 @@ struct LightBvh::BinaryNode {
   uint32_t first = 0, second = 0;  // interior: the children; leaf: `first` is the light
   bool leaf = false;
   uint32_t lightsBelow = 1;
+  uint32_t begin = 0;  // its lights are positions [begin, begin + lightsBelow) of the order
 };
+
+// What a walk reads besides the nodes (light_bvh.h).
+struct LightBvh::Tables {
+  const Node* nodes;
+  const Range* ranges;
+  const double* powerBelow;
+  const uint32_t* order;
+};
+
+LightBvh::Tables LightBvh::tables() const {
+  return {nodes_.data(), ranges_.data(), powerBelow_.data(), order_.data()};
+}
 
 LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<uint32_t> bounded;
@@ -30,6 +43,14 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<BinaryNode> binary;
   binary.reserve(2 * bounded.size() - 1);
   buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
+  order_ = bounded;
+  positionOf_.assign(lights_.size(), 0);
+  powerBelow_.assign(1, 0.0);
+  for (size_t i = 0; i < order_.size(); ++i) {
+    positionOf_[order_[i]] = uint32_t(i);
+    const float phi = bounds[order_[i]].phi;
+    powerBelow_.push_back(powerBelow_.back() + (phi > 0 ? double(phi) : 0.0));
+  }
   std::vector<uint8_t> trail;
   std::vector<std::vector<uint8_t>> trails(lights_.size());
   collapse(binary, 0, trail, trails);
@@ -160,7 +181,10 @@ struct Receiver {
 // glossy receiver). Rounding can only matter where the true bound is
 // within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
 // a small positive importance instead of a false zero.
-[[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx) {
+//
+// `far` gets the children whose bounding sphere is small from p: radius < kFarRatio · distance.
+[[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx,
+                                                Masks& far) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
   const Floats phi = load(node.phi), r = load(node.radius), reach = load(node.reach);
   Masks twoSided;
@@ -173,6 +197,7 @@ struct Receiver {
   const Floats along = tx * w0 + ty * w1 + tz * w2;
   const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
+  far = radius2 < (LightBvh::kFarRatio * LightBvh::kFarRatio) * dist2;
   // Every angle below is between t, the direction from the box's centre to p, and a unit vector v:
   // |t| cos = t · v and |t| sin = |t × v| = √(|t|² − (t · v)²). The bounds work with these
   // products of |t| throughout (their comparisons do not change, and a cosine of a difference is
@@ -225,14 +250,15 @@ uint32_t LightBvh::buildBinary(std::vector<BinaryNode>& binary, std::vector<uint
   const auto index = uint32_t(binary.size());
   binary.emplace_back();
   if (end - begin == 1) {
-    binary[index] = {bounds[lights[begin]], lights[begin], 0, true, 1};
+    binary[index] = {bounds[lights[begin]], lights[begin], 0, true, 1, uint32_t(begin)};
     return index;
   }
   const size_t mid = chooseSplit(lights, begin, end, depth, bounds);
   const uint32_t first = buildBinary(binary, lights, begin, mid, depth + 1, bounds);
   const uint32_t second = buildBinary(binary, lights, mid, end, depth + 1, bounds);
-  binary[index] = {unite(binary[first].bounds, binary[second].bounds), first, second, false,
-                   binary[first].lightsBelow + binary[second].lightsBelow};
+  binary[index] = {
+      unite(binary[first].bounds, binary[second].bounds),     first,          second, false,
+      binary[first].lightsBelow + binary[second].lightsBelow, uint32_t(begin)};
   return index;
 }
 
@@ -264,8 +290,12 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
+  ranges_.resize(nodes_.size() * kWidth, Range{0, 0});
   for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
+    if (k < count)
+      ranges_[index * kWidth + k] = {binary[slots[k]].begin,
+                                     binary[slots[k]].begin + binary[slots[k]].lightsBelow};
     if (k >= count) {  // unused: power 0, importance 0
       node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.wx[k] = node.wy[k] = 0;
       node.wz[k] = node.cosThetaO[k] = 1;
@@ -314,14 +344,17 @@ namespace {
 // light ctx). In double, in slot order — one computation for sample() and pmf() alike.
 struct ChildProbabilities {
   [[gnu::always_inline]] ChildProbabilities(const LightBvh::Node& node, const Receiver& rx) {
-    const Floats v = importance(node, rx);
+    Masks farMask;
+    const Floats v = importance(node, rx, farMask);
     std::memcpy(imp, &v, sizeof imp);
+    for (int k = 0; k < kWidth; ++k) far |= uint32_t(farMask[k] & 1) << k;
     below[0] = 0;
     for (int k = 0; k < kWidth; ++k) below[k + 1] = below[k] + double(imp[k]);
   }
   double sum() const { return below[kWidth]; }
   double of(int k) const { return double(imp[k]) / sum(); }
   float imp[kWidth];
+  uint32_t far = 0;  // bit k: child k is drawn from by power, not walked (light_bvh.h)
   // below[k] = Σ imp[0..k): slot k's part of [0, sum) is [below[k], below[k + 1]). The leading 0
   // makes slot 0's lower end a load like any other's: the pick subtracts it without a branch on
   // the slot, which was mispredicted for about one slot in eight and resolved only once the
@@ -341,12 +374,19 @@ struct ChildProbabilities {
 
 constexpr uint32_t kNoPick = ~0u;
 
+// A far child's share of its lights' power: positions [range.first, range.end) by power.
+[[gnu::always_inline]] inline double powerShare(const LightBvh::Tables& t,
+                                                const LightBvh::Range& range, uint32_t position) {
+  return (t.powerBelow[position + 1] - t.powerBelow[position]) /
+         (t.powerBelow[range.end] - t.powerBelow[range.first]);
+}
+
 // sample()'s walk from the root with x ∈ [0, 1): the light index picked (kNoPick: every child of
 // the node reached has importance 0), its probability multiplied into pmf.
-STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Node* nodes, const LightSampleContext& ctx,
+STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSampleContext& ctx,
                                       double x, double& pmf) {
   const Receiver rx(ctx);
-  const LightBvh::Node* node = nodes;
+  const LightBvh::Node* node = t.nodes;
   for (;;) {
     // The child indices are read only once the choice is made; fetching their line now takes a
     // cache miss off the chain from one level's choice to the next level's load.
@@ -363,23 +403,37 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Node* nodes, const LightSa
     x = std::clamp((target - p.below[k]) / double(p.imp[k]), 0.0, std::nextafter(1.0, 0.0));
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return node->child[k];
-    node = &nodes[node->child[k]];
+    if (p.far >> k & 1) {
+      // The position whose part of the range's power holds x, as a child is chosen above.
+      const LightBvh::Range range = t.ranges[(node - t.nodes) * kWidth + k];
+      const double* below = t.powerBelow;
+      const double at = below[range.first] + x * (below[range.end] - below[range.first]);
+      auto i =
+          uint32_t(std::upper_bound(below + range.first + 1, below + range.end, at) - below) - 1;
+      while (!(below[i + 1] > below[i])) --i;
+      pmf *= powerShare(t, range, i);
+      return t.order[i];
+    }
+    node = &t.nodes[node->child[k]];
   }
 }
 
 // pmf()'s walk along a trail of child slots: pmf times the probability of each (0 where one is
-// culled: sample() never picks the light there).
-STRATA_AVX2_CLONE double replayTrail(const LightBvh::Node* nodes, const LightSampleContext& ctx,
-                                     const uint8_t* slot, double pmf) {
+// culled: sample() never picks the light there), to the leaf or to a far child, where the light
+// at `position` was drawn by power.
+STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampleContext& ctx,
+                                     const uint8_t* slot, uint32_t position, double pmf) {
   const Receiver rx(ctx);
-  const LightBvh::Node* node = nodes;
+  const LightBvh::Node* node = t.nodes;
   for (;; ++slot) {
     const int k = *slot;
     const ChildProbabilities p(*node, rx);
     if (!(p.imp[k] > 0)) return 0;
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return pmf;
-    node = &nodes[node->child[k]];
+    if (p.far >> k & 1)
+      return pmf * powerShare(t, t.ranges[(node - t.nodes) * kWidth + k], position);
+    node = &t.nodes[node->child[k]];
   }
 }
 
@@ -395,7 +449,7 @@ std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint
     return SampledLight{infinite_[i], float(pEach)};
   }
   double pmf = pTree;
-  const uint32_t light = pickInTree(nodes_.data(), ctx, x / pTree, pmf);
+  const uint32_t light = pickInTree(tables(), ctx, x / pTree, pmf);
   if (light == kNoPick) return std::nullopt;
   return SampledLight{lights_[light], float(pmf)};
 }
@@ -405,8 +459,8 @@ float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
   if (index >= lights_.size() || lights_[index] != &light) return 0;
   if (trailStart_.empty() || trailStart_[index] == trailStart_[index + 1])
     return float((1 - treeProbability()) / double(infinite_.size()));
-  return float(
-      replayTrail(nodes_.data(), ctx, trailSlots_.data() + trailStart_[index], treeProbability()));
+  return float(replayTrail(tables(), ctx, trailSlots_.data() + trailStart_[index],
+                           positionOf_[index], treeProbability()));
 }
 
 size_t LightBvh::leafCount() const {
@@ -418,7 +472,8 @@ size_t LightBvh::leafCount() const {
 size_t LightBvh::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
          infinite_.capacity() * sizeof(const Light*) + trailStart_.capacity() * sizeof(uint32_t) +
-         trailSlots_.capacity();
+         trailSlots_.capacity() + (order_.capacity() + positionOf_.capacity()) * sizeof(uint32_t) +
+         powerBelow_.capacity() * sizeof(double) + ranges_.capacity() * sizeof(Range);
 }
 
 double LightBvh::treeProbability() const {

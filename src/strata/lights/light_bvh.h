@@ -22,6 +22,13 @@
 // then the pick fails (nullopt; those lights have pmf 0): the pmfs sum to 1 − P(no pick).
 // Unbiased (only lights that cannot contribute are never picked); the lost fraction is wasted
 // shadow-ray budget, measured in light_bvh_test.cpp. O(depth) per pick and per pmf.
+//
+// A far group is not walked (Conty Estevez & Kulla 2018 §5: seen from afar a cluster's lights
+// differ by their power, not by where they are): where a chosen child's bounding sphere has a
+// radius below kFarRatio times its distance to p, its light is drawn in proportion to power among
+// the lights below it (they are contiguous in the build's order: a binary search in the power's
+// prefix sums), so a walk ends within a level or two of where the group looks small. pmf()
+// stops at the same level of the trail, by the same test on the same floats.
 #pragma once
 
 #include <cstdint>
@@ -37,7 +44,8 @@ class LightBvh : public LightSampler {
   std::optional<SampledLight> sample(const LightSampleContext& ctx, uint64_t u) const override;
   float pmf(const LightSampleContext& ctx, const Light& light) const override;
 
-  static constexpr int kWidth = 8;                    // children per node
+  static constexpr int kWidth = 8;          // children per node
+  static constexpr float kFarRatio = 0.3f;  // bounding radius / distance below which: by power
   size_t nodeCount() const { return nodes_.size(); }  // eight-wide nodes
   size_t leafCount() const;                           // lights in the tree, one per leaf
   int depth() const { return depth_; }                // levels of eight-wide nodes
@@ -58,6 +66,8 @@ class LightBvh : public LightSampler {
   };
 
   struct BinaryNode;
+  struct Tables;
+  Tables tables() const;
   // Appends the binary subtree of lights[begin, end) and returns its node.
   static uint32_t buildBinary(std::vector<BinaryNode>& binary, std::vector<uint32_t>& lights,
                               size_t begin, size_t end, int depth,
@@ -77,6 +87,15 @@ class LightBvh : public LightSampler {
   // (empty: not in the tree).
   std::vector<uint32_t> trailStart_;
   std::vector<uint8_t> trailSlots_;
+  // The bounded lights in the build's order, where every child's lights are a range:
+  // order_[position], positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
+  // node and slot (node · kWidth + slot) the child's range [first, end) of positions.
+  struct Range {
+    uint32_t first, end;
+  };
+  std::vector<uint32_t> order_, positionOf_;
+  std::vector<double> powerBelow_;
+  std::vector<Range> ranges_;
   int depth_ = 0;
 };
 

@@ -52,8 +52,12 @@ struct BvhScene {
     }
     out.push_back({{1.2f, 0.05f, -0.8f}, {0, 1, 0}, 0});   // inside the open box, on its floor
     out.push_back({{0.0f, 2.995f, 0.0f}, {0, -1, 0}, 0});  // on the ceiling, among its lights
+    out.push_back(kAfar);  // where every child of the root is far: picks drawn by power
     return out;
   }
+  // 60 m in front of the open room, looking in: the room's bounding radius is under 5 m, below
+  // kFarRatio of the distance.
+  static constexpr LightSampleContext kAfar{{0.0f, 1.5f, 60.0f}, {0, 0, -1}, 0};
   RenderScene rs;
 };
 
@@ -131,6 +135,28 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
     }
   EXPECT_GT(lit, 1000);
   EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
+}
+
+// Seen from afar (light_bvh.h, kFarRatio), a child's lights are drawn by power: pmf / φ is one
+// value per child of the root, at most eight, where the walk to every light (one per leaf) would
+// give each light a value of its own. Inside the room most groups are near, and the values many.
+TEST(LightBvh, SeenFromAfarAChildsLightsAreDrawnInProportionToPower) {
+  const BvhScene scene;
+  auto distinctPmfPerPower = [&](const LightSampleContext& ctx) {
+    std::vector<double> values;
+    for (const Light* l : scene.rs.lights())
+      if (const float pmf = scene.rs.lightSampler().pmf(ctx, *l); pmf > 0 && l->bounds())
+        values.push_back(double(pmf) / double(l->bounds()->phi));
+    std::sort(values.begin(), values.end());
+    int distinct = values.empty() ? 0 : 1;
+    for (size_t i = 1; i < values.size(); ++i) distinct += values[i] > values[i - 1] * (1 + 1e-5);
+    return distinct;
+  };
+  const int afar = distinctPmfPerPower(BvhScene::kAfar);
+  EXPECT_GE(afar, 2);
+  EXPECT_LE(afar, LightBvh::kWidth);
+  EXPECT_GT(distinctPmfPerPower({{0.0f, 1.5f, 0.5f}, {0, 1, 0}, 0}), 4 * LightBvh::kWidth)
+      << "inside the room";
 }
 
 // Where every light shares one bound (the Cornell box: one quad light, two triangles), the BVH's
