@@ -23,12 +23,13 @@
 // Unbiased (only lights that cannot contribute are never picked); the lost fraction is wasted
 // shadow-ray budget, measured in light_bvh_test.cpp. O(depth) per pick and per pmf.
 //
-// A far group is not walked (Conty Estevez & Kulla 2018 §5: seen from afar a cluster's lights
-// differ by their power, not by where they are): where a chosen child's bounding sphere has a
-// radius below kFarRatio times its distance to p, its light is drawn in proportion to power among
-// the lights below it (they are contiguous in the build's order: a binary search in the power's
-// prefix sums), so a walk ends within a level or two of where the group looks small. pmf()
-// stops at the same level of the trail, by the same test on the same floats.
+// A far group is not walked: seen from afar, a group's lights differ mainly by their power (the
+// premise of Conty Estevez & Kulla's adaptive splitting, which goes further down only where a
+// group is large for its distance). Where a chosen child's bounding sphere has a radius below
+// kFarRatio times its distance to p, its light is drawn in proportion to power among the lights
+// below it (they are contiguous in the build's order: a binary search in the power's prefix
+// sums), so a walk ends about where the groups start to look small. pmf() stops at the same level
+// of the trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights".
 #pragma once
 
 #include <cstdint>
