@@ -408,8 +408,15 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSamp
       const LightBvh::Range range = t.ranges[(node - t.nodes) * kWidth + k];
       const double* below = t.powerBelow;
       const double at = below[range.first] + x * (below[range.end] - below[range.first]);
-      auto i =
-          uint32_t(std::upper_bound(below + range.first + 1, below + range.end, at) - below) - 1;
+      // i = the last position in the range with below[i] ≤ at: a binary search whose steps are
+      // selects, not branches (each step of std::upper_bound's goes either way at random).
+      const double* base = below + range.first;
+      for (uint32_t n = range.end - range.first; n > 1;) {
+        const uint32_t half = n / 2;
+        base = base[half] <= at ? base + half : base;
+        n -= half;
+      }
+      auto i = uint32_t(base - below);
       while (!(below[i + 1] > below[i])) --i;
       pmf *= powerShare(t, range, i);
       return t.order[i];
