@@ -182,7 +182,8 @@ struct Receiver {
 // within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
 // a small positive importance instead of a false zero.
 //
-// `far` gets the children whose bounding sphere is small from p: radius < kFarRatio · distance.
+// `far` gets the children whose bounding sphere is small from p, radius < kFarRatio · distance,
+// where the receiver has no glossy lobe.
 [[gnu::always_inline]] inline Floats importance(const LightBvh::Node& node, const Receiver& rx,
                                                 Masks& far) {
   constexpr float kSlack = 1e-5f, kLobeFloor = 1e-2f;
@@ -197,7 +198,8 @@ struct Receiver {
   const Floats along = tx * w0 + ty * w1 + tz * w2;
   const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
-  far = radius2 < (LightBvh::kFarRatio * LightBvh::kFarRatio) * dist2;
+  // Only at a receiver without a glossy lobe: a sharp lobe tells a far group's lights apart.
+  far = rx.hasLobe ? Masks{} : radius2 < (LightBvh::kFarRatio * LightBvh::kFarRatio) * dist2;
   // Every angle below is between t, the direction from the box's centre to p, and a unit vector v:
   // |t| cos = t · v and |t| sin = |t × v| = √(|t|² − (t · v)²). The bounds work with these
   // products of |t| throughout (their comparisons do not change, and a cosine of a difference is

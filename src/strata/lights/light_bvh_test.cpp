@@ -139,7 +139,8 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
 
 // Seen from afar (light_bvh.h, kFarRatio), a child's lights are drawn by power: pmf / φ is one
 // value per child of the root, at most eight, where the walk to every light (one per leaf) would
-// give each light a value of its own. Inside the room most groups are near, and the values many.
+// give each light a value of its own. Inside the room most groups are near, and the values many;
+// a glossy receiver, whose lobe can tell a far group's lights apart, walks on to the leaves.
 TEST(LightBvh, SeenFromAfarAChildsLightsAreDrawnInProportionToPower) {
   const BvhScene scene;
   auto distinctPmfPerPower = [&](const LightSampleContext& ctx) {
@@ -157,6 +158,9 @@ TEST(LightBvh, SeenFromAfarAChildsLightsAreDrawnInProportionToPower) {
   EXPECT_LE(afar, LightBvh::kWidth);
   EXPECT_GT(distinctPmfPerPower({{0.0f, 1.5f, 0.5f}, {0, 1, 0}, 0}), 4 * LightBvh::kWidth)
       << "inside the room";
+  LightSampleContext glossy = BvhScene::kAfar;
+  glossy.lobe = {{0, 0, 1}, 0.1f};
+  EXPECT_GT(distinctPmfPerPower(glossy), 4 * LightBvh::kWidth) << "a glossy receiver walks on";
 }
 
 // Where every light shares one bound (the Cornell box: one quad light, two triangles), the BVH's
