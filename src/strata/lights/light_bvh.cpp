@@ -252,15 +252,20 @@ uint32_t LightBvh::buildBinary(std::vector<BinaryNode>& binary, std::vector<uint
   const auto index = uint32_t(binary.size());
   binary.emplace_back();
   if (end - begin == 1) {
-    binary[index] = {bounds[lights[begin]], lights[begin], 0, true, 1, uint32_t(begin)};
+    binary[index] = {.bounds = bounds[lights[begin]],
+                     .first = lights[begin],
+                     .leaf = true,
+                     .begin = uint32_t(begin)};
     return index;
   }
   const size_t mid = chooseSplit(lights, begin, end, depth, bounds);
   const uint32_t first = buildBinary(binary, lights, begin, mid, depth + 1, bounds);
   const uint32_t second = buildBinary(binary, lights, mid, end, depth + 1, bounds);
-  binary[index] = {
-      unite(binary[first].bounds, binary[second].bounds),     first,          second, false,
-      binary[first].lightsBelow + binary[second].lightsBelow, uint32_t(begin)};
+  binary[index] = {.bounds = unite(binary[first].bounds, binary[second].bounds),
+                   .first = first,
+                   .second = second,
+                   .lightsBelow = binary[first].lightsBelow + binary[second].lightsBelow,
+                   .begin = uint32_t(begin)};
   return index;
 }
 
@@ -295,9 +300,6 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   ranges_.resize(nodes_.size() * kWidth, Range{0, 0});
   for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
-    if (k < count)
-      ranges_[index * kWidth + k] = {binary[slots[k]].begin,
-                                     binary[slots[k]].begin + binary[slots[k]].lightsBelow};
     if (k >= count) {  // unused: power 0, importance 0
       node.cx[k] = node.cy[k] = node.cz[k] = node.radius[k] = node.wx[k] = node.wy[k] = 0;
       node.wz[k] = node.cosThetaO[k] = 1;
@@ -308,6 +310,8 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
       continue;
     }
     const LightBounds& l = binary[slots[k]].bounds;
+    ranges_[index * kWidth + k] = {binary[slots[k]].begin,
+                                   binary[slots[k]].begin + binary[slots[k]].lightsBelow};
     const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
     node.cx[k] = centre.x;
     node.cy[k] = centre.y;
