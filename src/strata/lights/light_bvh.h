@@ -27,10 +27,11 @@
 // premise of Conty Estevez & Kulla's adaptive splitting, which goes further down only where a
 // group is large for its distance). Where a chosen child's bounding sphere has a radius below
 // kFarRatio times its distance to p, and the receiver has no glossy lobe (which can tell a far
-// group's lights apart), its light is drawn in proportion to power among the lights
-// below it (they are contiguous in the build's order: a binary search in the power's prefix
-// sums), so a walk ends about where the groups start to look small. pmf() stops at the same level
-// of the trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights".
+// group's lights apart), its light is drawn in proportion to power among the lights below it.
+// They are contiguous in the build's order, so that is a binary search in the power's prefix
+// sums, and a walk ends about where the groups start to look small. pmf() stops at the same
+// level of the trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights"
+// (issue 24, sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
 #pragma once
 
 #include <cstdint>
