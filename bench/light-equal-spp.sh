@@ -2,11 +2,11 @@
 # The light BVH's guess at equal samples, for two strata binaries (e.g. before and after a change
 # to its importance): `bvh` (and `power`, the light array, for scale) under `mis`, `independent`
 # samples, the scene's own area sampling, 128×96, SPP spp, mean relMSE (`strata compare`) of
-# seeds 1–3 on many-lights:1024 and :16384, direct light only and full paths, against 2048-spp
+# seeds 1–3 on many-lights:1024 and :16384 (or ROOM:LIGHTS), direct light only and full paths, against 2048-spp
 # `bvh` references rendered once by BEFORE into DIR (kept there, so that reruns compare against
 # the same ones). Deterministic: the numbers do not depend on the load.
 # Usage: bench/light-equal-spp.sh BEFORE_STRATA AFTER_STRATA DIR
-# Environment: SPP (16).
+# Environment: SPP (16), ROOM (many-lights; or many-lights-sun), LIGHTS (1024 16384).
 set -euo pipefail
 before=$1
 after=$2
@@ -14,7 +14,7 @@ dir=$3
 spp=${SPP:-16}
 mkdir -p "$dir"
 render() {  # binary scene depth selector spp seed output
-  "$1" render "many-lights:$2" --integrator mis --sampler independent --light-select "$4" \
+  "$1" render "${ROOM:-many-lights}:$2" --integrator mis --sampler independent --light-select "$4" \
     --max-depth "$3" --spp "$5" --seed "$6" --width 128 -q -o "$7"
 }
 relmse() {
@@ -22,7 +22,7 @@ relmse() {
 }
 echo "| scene | depth | power (before) | bvh, before | bvh, after | after / before |"
 echo "|---|---|---|---|---|---|"
-for lights in 1024 16384; do
+for lights in ${LIGHTS:-1024 16384}; do
   for depth in 1 64; do
     ref="$dir/ref-$lights-$depth.exr"
     [ -f "$ref" ] || render "$before" "$lights" "$depth" bvh 2048 999 "$ref"
@@ -39,7 +39,7 @@ for lights in 1024 16384; do
       mean[$case]=$(python3 -c "print(f'{$sum / 3:.4f}')")
     done
     ratio=$(python3 -c "print(f'{${mean[bvh:after]} / ${mean[bvh:before]}:.3f}')")
-    echo "| many-lights:$lights | $depth | ${mean[power:before]} | ${mean[bvh:before]} | ${mean[bvh:after]} | $ratio |"
+    echo "| ${ROOM:-many-lights}:$lights | $depth | ${mean[power:before]} | ${mean[bvh:before]} | ${mean[bvh:after]} | $ratio |"
   done
 done
 rm -f "$dir/test.exr"
