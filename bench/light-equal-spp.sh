@@ -2,9 +2,9 @@
 # The light BVH's guess at equal samples, for two strata binaries (e.g. before and after a change
 # to its importance): `bvh` (and `power`, the light array, for scale) under `mis`, `independent`
 # samples, the scene's own area sampling, 128×96, SPP spp, mean relMSE (`strata compare`) of
-# seeds 1–3 on many-lights:1024 and :16384 (or ROOM:LIGHTS), direct light only and full paths, against 2048-spp
-# `bvh` references rendered once by BEFORE into DIR (kept there, so that reruns compare against
-# the same ones). Deterministic: the numbers do not depend on the load.
+# seeds 1–3 on many-lights:1024 and :16384 (or ROOM:LIGHTS), direct light only and full paths,
+# against 2048-spp `bvh` references rendered once by BEFORE into DIR (kept there, so that reruns
+# compare against the same ones). Deterministic: the numbers do not depend on the load.
 # Usage: bench/light-equal-spp.sh BEFORE_STRATA AFTER_STRATA DIR
 # Environment: SPP (16), ROOM (many-lights; or many-lights-sun), LIGHTS (1024 16384).
 set -euo pipefail
