@@ -1,7 +1,10 @@
 #include "strata/scene/many_lights.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <unordered_map>
+#include <vector>
 
 #include "strata/core/error.h"
 #include "strata/core/hash.h"
@@ -32,6 +35,46 @@ void addQuad(Scene& scene, const Vec3& p, const Vec3& a, const Vec3& b, uint32_t
   mesh.materialIds.insert(mesh.materialIds.end(), {material, material});
 }
 
+// Where each emitter quad lies out from its surface: 1 cm, plus 1 mm for every layer of the
+// earlier quads on the same surface it overlaps. Overlapping emitters must not be coplanar — NEE
+// would add the emission of both where a ray can only ever hit one — and 1 mm is more than a
+// shadow ray's slack (1e-4 of its length) across the room. A grid of 10 cm cells finds them.
+class Layers {
+ public:
+  // Quad [u, u + du] × [v, v + dv] on surface `surface`: its distance out from it.
+  float place(int surface, float u, float v, float du, float dv) {
+    const Rect r{u, v, u + du, v + dv, 0};
+    int layer = 0;
+    forEachCell(surface, r, [&](std::vector<uint32_t>& cell) {
+      for (uint32_t other : cell) {
+        const Rect& o = placed_[other];
+        if (r.u0 < o.u1 && o.u0 < r.u1 && r.v0 < o.v1 && o.v0 < r.v1)
+          layer = std::max(layer, o.layer + 1);
+      }
+    });
+    placed_.push_back({r.u0, r.v0, r.u1, r.v1, layer});
+    forEachCell(surface, r,
+                [&](std::vector<uint32_t>& cell) { cell.push_back(uint32_t(placed_.size() - 1)); });
+    return 0.01f + 0.001f * float(layer);
+  }
+
+ private:
+  struct Rect {
+    float u0, v0, u1, v1;
+    int layer;
+  };
+  template <class F>
+  void forEachCell(int surface, const Rect& r, F&& f) {
+    constexpr float kCell = 0.1f;
+    for (auto cu = int64_t(std::floor(r.u0 / kCell)); cu <= int64_t(std::floor(r.u1 / kCell)); ++cu)
+      for (auto cv = int64_t(std::floor(r.v0 / kCell)); cv <= int64_t(std::floor(r.v1 / kCell));
+           ++cv)
+        f(cells_[hashCombine(hashCombine(uint64_t(surface), uint64_t(cu)), uint64_t(cv))]);
+  }
+  std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+  std::vector<Rect> placed_;
+};
+
 Scene manyLights(int count, bool sun) {
   Scene scene;
   scene.camera = {{0, 1.5f, 4.2f}, {0, 1.0f, 0}, {0, 1, 0}, 55};
@@ -59,6 +102,7 @@ Scene manyLights(int count, bool sun) {
   auto uniform = [&](int light, int k) {
     return toUnitFloat(counterBits(hashCombine(seed, uint64_t(light)), uint64_t(k)));
   };
+  Layers layers;
   for (int i = 0; i < count; ++i) {
     const float size = 0.02f + 0.06f * uniform(i, 0);
     const float le = std::pow(10.0f, -1.0f + 3.0f * uniform(i, 1));
@@ -71,17 +115,22 @@ Scene manyLights(int count, bool sun) {
     const uint32_t m = addMaterial(scene, "light" + std::to_string(i), Color(0.0f), colour);
     const float kind = uniform(i, 4), u = uniform(i, 5), v = uniform(i, 6);
     if (kind < 0.1f) {  // close to the back wall, facing the room
-      addQuad(scene, {-2.9f + 5.8f * u, 0.1f + 2.7f * v, -1.99f}, {size, 0, 0}, {0, size, 0}, m);
+      const float x = -2.9f + 5.8f * u, y = 0.1f + 2.7f * v;
+      addQuad(scene, {x, y, -2 + layers.place(0, x, y, size, size)}, {size, 0, 0}, {0, size, 0}, m);
     } else if (kind < 0.3f) {  // inside the open box, on its floor, facing up
-      addQuad(scene, lo + Vec3(0.05f + 0.65f * u, 0.01f, 0.05f + 0.65f * v), {0, 0, size},
-              {size, 0, 0}, m);
+      const float x = lo.x + 0.05f + 0.65f * u, z = lo.z + 0.05f + 0.65f * v;
+      addQuad(scene, {x, lo.y + layers.place(1, x, z, size, size), z}, {0, 0, size}, {size, 0, 0},
+              m);
     } else {  // under the ceiling, facing down
-      addQuad(scene, {-2.9f + 5.8f * u, 2.99f, -1.9f + 4.7f * v}, {size, 0, 0}, {0, 0, size}, m);
+      const float x = -2.9f + 5.8f * u, z = -1.9f + 4.7f * v;
+      addQuad(scene, {x, 3 - layers.place(2, x, z, size, size), z}, {size, 0, 0}, {0, 0, size}, m);
     }
   }
   if (sun) {
     const uint32_t m = addMaterial(scene, "sun", Color(0.0f), Color(30.0f, 28.0f, 24.0f));
-    addQuad(scene, {-0.5f, 2.98f, -0.5f}, {1, 0, 0}, {0, 0, 1}, m);
+    // Below the small lights it overlaps, as they are below one another.
+    addQuad(scene, {-0.5f, 3 - layers.place(2, -0.5f, -0.5f, 1, 1), -0.5f}, {1, 0, 0}, {0, 0, 1},
+            m);
   }
   return scene;
 }

@@ -1,9 +1,10 @@
 // Generated built-in scenes for the many-lights techniques (issue 9): `many-lights:N` — a room
 // lit by N small emissive quads whose powers span three decades (log-uniform Le 0.1…100 over
-// sizes 0.02…0.08), a quarter coloured, a tenth pressed close to the walls (1 cm away), a fifth
-// hidden inside an open box that only lets light out through its top — the cases where area ×
-// brightness is a poor guess of a light's contribution at a given point. `many-lights-sun:N` adds
-// one large, bright quad among them. N from 1 to 65536; the layout is a fixed function of N.
+// sizes 0.02…0.08), a quarter coloured, a tenth pressed close to the walls (1–2.7 cm away, each
+// light in a plane of its own), a fifth hidden inside an open box that only lets light out through
+// its top — the cases where area × brightness is a poor guess of a light's contribution at a given
+// point. `many-lights-sun:N` adds one large, bright quad among them. N from 1 to 65536; the layout
+// is a fixed function of N.
 #pragma once
 
 #include <optional>
