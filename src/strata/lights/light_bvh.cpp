@@ -380,11 +380,38 @@ struct ChildProbabilities {
 
 constexpr uint32_t kNoPick = ~0u;
 
-// A far child's share of its lights' power: positions [range.first, range.end) by power.
+// A far child's lights, by power (light_bvh.h): the positions [range.first, range.end) of the
+// order, drawn by drawByPower with the probability powerShare gives.
+[[gnu::always_inline]] inline const LightBvh::Range& rangeOf(const LightBvh::Tables& t,
+                                                             const LightBvh::Node* node, int k) {
+  return t.ranges[size_t(node - t.nodes) * kWidth + size_t(k)];
+}
+
 [[gnu::always_inline]] inline double powerShare(const LightBvh::Tables& t,
                                                 const LightBvh::Range& range, uint32_t position) {
   return (t.powerBelow[position + 1] - t.powerBelow[position]) /
          (t.powerBelow[range.end] - t.powerBelow[range.first]);
+}
+
+// The position whose part of the range's power holds x (x ∈ [0, 1), as a child is chosen by its
+// importance): its light index, its powerShare multiplied into pmf.
+[[gnu::always_inline]] inline uint32_t drawByPower(const LightBvh::Tables& t,
+                                                   const LightBvh::Range& range, double x,
+                                                   double& pmf) {
+  const double* below = t.powerBelow;
+  const double at = below[range.first] + x * (below[range.end] - below[range.first]);
+  // The last position with below[i] ≤ at: a binary search whose steps are selects, not branches
+  // (each step of std::upper_bound's goes either way at random).
+  const double* base = below + range.first;
+  for (uint32_t n = range.end - range.first; n > 1;) {
+    const uint32_t half = n / 2;
+    base = base[half] <= at ? base + half : base;
+    n -= half;
+  }
+  auto i = uint32_t(base - below);
+  while (!(below[i + 1] > below[i])) --i;  // past zero-power lights where at rounds to the end
+  pmf *= powerShare(t, range, i);
+  return t.order[i];
 }
 
 // sample()'s walk from the root with x ∈ [0, 1): the light index picked (kNoPick: every child of
@@ -409,24 +436,7 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSamp
     x = std::clamp((target - p.below[k]) / double(p.imp[k]), 0.0, std::nextafter(1.0, 0.0));
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return node->child[k];
-    if (p.far >> k & 1) {
-      // The position whose part of the range's power holds x, as a child is chosen above.
-      const LightBvh::Range range = t.ranges[(node - t.nodes) * kWidth + k];
-      const double* below = t.powerBelow;
-      const double at = below[range.first] + x * (below[range.end] - below[range.first]);
-      // i = the last position in the range with below[i] ≤ at: a binary search whose steps are
-      // selects, not branches (each step of std::upper_bound's goes either way at random).
-      const double* base = below + range.first;
-      for (uint32_t n = range.end - range.first; n > 1;) {
-        const uint32_t half = n / 2;
-        base = base[half] <= at ? base + half : base;
-        n -= half;
-      }
-      auto i = uint32_t(base - below);
-      while (!(below[i + 1] > below[i])) --i;
-      pmf *= powerShare(t, range, i);
-      return t.order[i];
-    }
+    if (p.far >> k & 1) return drawByPower(t, rangeOf(t, node, k), x, pmf);
     node = &t.nodes[node->child[k]];
   }
 }
@@ -444,8 +454,7 @@ STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampl
     if (!(p.imp[k] > 0)) return 0;
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return pmf;
-    if (p.far >> k & 1)
-      return pmf * powerShare(t, t.ranges[(node - t.nodes) * kWidth + k], position);
+    if (p.far >> k & 1) return pmf * powerShare(t, rangeOf(t, node, k), position);
     node = &t.nodes[node->child[k]];
   }
 }
