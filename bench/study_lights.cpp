@@ -49,6 +49,7 @@ struct Selector {
   std::string name, lightSelect, risSource;
   int candidates;
   RisWeight weight;
+  bool visibility = true;  // light_visibility (render/light_visibility.h)
 };
 
 Settings settingsFor(const Scene& scene, const Selector& s, int spp, int64_t seed) {
@@ -59,6 +60,7 @@ Settings settingsFor(const Scene& scene, const Selector& s, int spp, int64_t see
   settings.risSource = s.risSource;
   settings.risCandidates = s.candidates;
   settings.risWeight = s.weight;
+  settings.lightVisibility = s.visibility;
   settings.spp = spp;
   settings.seed = seed;
   return settings;
@@ -153,7 +155,9 @@ void studyVeach(int k, const std::string& csvDir) {
 void studyEqualTime(int k, const std::string& dir) {
   const std::vector<Selector> selectors = {
       {"uniform", "uniform", "power", 8, RisWeight::Talbot},
-      {"power", "power", "power", 8, RisWeight::Talbot},
+      {"power", "power", "power", 8, RisWeight::Talbot, false},
+      {"power, visible", "power", "power", 8, RisWeight::Talbot},
+      {"bvh, blind", "bvh", "power", 8, RisWeight::Talbot, false},
       {"bvh", "bvh", "power", 8, RisWeight::Talbot},
       {"ris M=8 (bvh)", "ris", "bvh", 8, RisWeight::Talbot},
   };
@@ -166,8 +170,9 @@ void studyEqualTime(int k, const std::string& dir) {
   csv << "scene,selector,seed,spp,seconds,relmse,efficiency\n";
   fmt::print(
       "\n#### Equal time ({} s, median of {} seeds): efficiency = 1 / (relMSE × measured "
-      "seconds), and its ratio to `power`\n\n| scene | {} |\n|---|---|---|---|---|\n",
-      budget, kSeeds, "uniform | power | bvh | ris M=8 (bvh)");
+      "seconds), and its ratio to `power` (the lecture's light array: no light_visibility)\n\n"
+      "| scene | {} |\n|---|---|---|---|---|---|---|\n",
+      budget, kSeeds, "uniform | power | power, visible | bvh, blind | bvh | ris M=8 (bvh)");
   for (const char* name : scenes) {
     Scene scene = loadSceneByPathOrName(name);
     const int shrink = (scene.settings.width + 128 * k - 1) / (128 * k);
@@ -183,7 +188,7 @@ void studyEqualTime(int k, const std::string& dir) {
     const std::string refPath = fmt::format("{}/reference-{}-{}.exr", dir, slug, k);
     if (!std::filesystem::exists(refPath)) {
       fmt::print(stderr, "{}: reference…\n", name);
-      writeExr(imageFromFilm(renderWith(scene, settingsOf(selectors[2], 2048 / k, 999)).film),
+      writeExr(imageFromFilm(renderWith(scene, settingsOf(selectors[4], 2048 / k, 999)).film),
                refPath);
     }
     const Image reference = readExr(refPath);

@@ -64,6 +64,14 @@ void addTechniqueOptions(CLI::App* app, TechniqueArgs& t) {
   addNamedOption(app, "--light-select", t.lightSelect,
                  fmt::format("light selection for NEE (default {}):", defaults.lightSelect),
                  lightSelections);
+  CLI::Option* visibility = app->add_flag(
+      "--light-visibility", t.lightVisibility,
+      "bvh and power weigh each triangle light by the share of its emission that gets away from "
+      "it (16 rays per triangle when the scene is made; counted in the render's seconds; "
+      "default on)");
+  app->add_flag("--no-light-visibility", t.noLightVisibility,
+                "bvh and power weigh each light by its power alone (the lecture's light array)")
+      ->excludes(visibility);
   addNamedOption(app, "--ris-source", t.risSource,
                  fmt::format("where --light-select ris draws its candidates from (default {}):",
                              defaults.risSource),
@@ -117,6 +125,8 @@ Settings withTechnique(const Scene& scene, const TechniqueArgs& t) {
   if (t.noRussianRoulette) s.russianRoulette = false;
   if (t.guiding) s.guiding = true;
   if (t.noGuiding) s.guiding = false;
+  if (t.lightVisibility) s.lightVisibility = true;
+  if (t.noLightVisibility) s.lightVisibility = false;
   s.mis = t.mis.value_or(s.mis);
   s.lightSelect = t.lightSelect.value_or(s.lightSelect);
   s.risSource = t.risSource.value_or(s.risSource);
@@ -133,6 +143,7 @@ void warnIneffective(const Settings& s, const TechniqueArgs& t) {
   const std::pair<std::string_view, bool> given[] = {
       {"mis", t.mis.has_value()},
       {"light_select", t.lightSelect.has_value()},
+      {"light_visibility", t.lightVisibility || t.noLightVisibility},
       {"ris_source", t.risSource.has_value()},
       {"ris_candidates", t.risCandidates.has_value()},
       {"ris_weight", t.risWeight.has_value()},
@@ -213,6 +224,8 @@ std::vector<std::string> techniqueFlags(const TechniqueArgs& t) {
   if (t.noRussianRoulette) f.push_back("--no-rr");
   if (t.guiding) f.push_back("--guiding");
   if (t.noGuiding) f.push_back("--no-guiding");
+  if (t.lightVisibility) f.push_back("--light-visibility");
+  if (t.noLightVisibility) f.push_back("--no-light-visibility");
   named("--guide-selection", t.guideSelection, kGuideSelectionNames);
   return f;
 }

@@ -21,6 +21,7 @@ struct TechniqueArgs {
   bool russianRoulette = false, noRussianRoulette = false;
   bool nee = false, noNee = false;
   bool guiding = false, noGuiding = false;
+  bool lightVisibility = false, noLightVisibility = false;
   std::optional<MisMode> mis;
   std::optional<DirectionSampling> directions;
   std::optional<TriangleSampling> triangleSampling;

@@ -142,8 +142,12 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
   PathIntegrator integrator(scene);
   const AnySampler sampler = makeSampler(settings, replicate);
   const auto start = std::chrono::steady_clock::now();
+  // The lights' visibility was measured for this render (render/light_visibility.h): its seconds
+  // count, in strata:seconds and against the time budget, as path guiding's training does.
+  const double measured = scene.lightVisibilitySeconds();
   auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return measured +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   // Allow more threads than cores when asked (determinism tests use 3 on 2 cores).

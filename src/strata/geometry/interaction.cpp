@@ -97,7 +97,7 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
   }
   const float b[3] = {1.0f - hit.u - hit.v, hit.u, hit.v};
   s.p = p0 * b[0] + p1 * b[1] + p2 * b[2];
-  s.pError = (abs(p0 * b[0]) + abs(p1 * b[1]) + abs(p2 * b[2])) * kTriangleErrorScale;
+  s.pError = triangleErrorBound(p0, p1, p2, b);
   s.ng = normalize(cross(p1 - p0, p2 - p0));
 
   s.ns = s.ng;
@@ -130,6 +130,10 @@ void triangleInteraction(const TriangleMesh& mesh, uint32_t tri, const Hit& hit,
 }
 
 }  // namespace
+
+Vec3 triangleErrorBound(const Vec3& p0, const Vec3& p1, const Vec3& p2, const float (&b)[3]) {
+  return (abs(p0 * b[0]) + abs(p1 * b[1]) + abs(p2 * b[2])) * kTriangleErrorScale;
+}
 
 TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs& uv) {
   // From the two edges and their uv differences (pbrt-v4 §6.5.3).

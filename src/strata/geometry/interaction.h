@@ -58,6 +58,10 @@ struct TriangleTangents {
 };
 TriangleTangents triangleTangents(const std::array<Vec3, 3>& p, const CornerUvs& uv);
 
+// The bound on the rounding error of the point b0·p0 + b1·p1 + b2·p2 on a triangle (pbrt-v4
+// §6.8.6): what offsetRayOrigin (core/ray.h) moves a ray leaving that point off the triangle by.
+Vec3 triangleErrorBound(const Vec3& p0, const Vec3& p1, const Vec3& p2, const float (&b)[3]);
+
 // The shading normal to use for a view from wo (unit, wo·g > 0), given the geometric normal g and
 // the shading normal n, both on wo's side (n·g > 0): n itself where the mirror reflection of wo
 // about n rises at least t = min(0.01, 0.9 wo·g) above the surface (in cosine), else the normal

@@ -11,7 +11,8 @@
 //   uv) sends towards w. Le(ray): radiance an
 //   infinite light sends along a ray that escapes the scene. Both read the emission from its one
 //   source (the emissive material, or the environment), for path hits and NEE alike.
-// - power(): emitted flux Φ, what the light array weighs lights by.
+// - power(): emitted flux Φ, what the light array weighs lights by, times visibility(): the share
+//   of it that is not blocked right at the light (render/light_visibility.h; 1 unless measured).
 // - bounds(): where the light is, which way it faces and its power, for the light BVH
 //   (lights/light_bounds.h); none for infinite lights.
 //
@@ -77,10 +78,13 @@ class Light {
   virtual Color Le(const Ray&) const { return Color(0.0f); }
   virtual Color power() const = 0;
   virtual std::optional<LightBounds> bounds() const { return std::nullopt; }
+  float visibility() const { return visibility_; }
+  void setVisibility(float v) { visibility_ = v; }
 
  private:
   Type type_;
   uint32_t index_;
+  float visibility_ = 1;
 };
 
 // An emissive surface: a one-sided Lambertian emitter whose radiance is its material's emission

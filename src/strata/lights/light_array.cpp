@@ -75,7 +75,7 @@ LightArray::LightArray(LightList lights) : lights_(lights.begin(), lights.end())
   std::vector<double> importance(n);
   double total = 0;
   for (size_t i = 0; i < n; ++i) {
-    const double w = double(luminance(lights_[i]->power()));
+    const double w = double(luminance(lights_[i]->power())) * lights_[i]->visibility();
     importance[i] = (std::isfinite(w) && w > 0) ? w : 0.0;
     total += importance[i];
   }

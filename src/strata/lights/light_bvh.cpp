@@ -34,6 +34,7 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   for (const Light* light : lights_) {
     if (const std::optional<LightBounds> b = light->bounds()) {
       bounds[light->index()] = *b;
+      bounds[light->index()].phi *= light->visibility();
       bounded.push_back(light->index());
     } else {
       infinite_.push_back(light);

@@ -33,26 +33,30 @@ float boundingRadius(const Scene& scene) {
 
 RenderScene::RenderScene(Scene scene, const Settings& settings,
                          const LightSamplerFactory& lightSampler)
-    : RenderScene(std::make_shared<const Scene>(std::move(scene)), settings, nullptr,
+    : RenderScene(std::make_shared<const Scene>(std::move(scene)), settings, nullptr, nullptr,
                   lightSampler) {}
 
 RenderScene::RenderScene(const RenderScene& base, const Settings& settings)
-    : RenderScene(base.scene_, settings, base.accel_, {}) {}
+    : RenderScene(base.scene_, settings, base.accel_, base.visibility_, {}) {}
 
 RenderScene::RenderScene(const RenderScene& base, const Settings& settings,
                          const CameraDesc& camera)
-    : RenderScene(base.scene_, settings, base.accel_, {}, &camera) {}
+    : RenderScene(base.scene_, settings, base.accel_, base.visibility_, {}, &camera) {}
 
 RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& settings,
                          std::shared_ptr<const Accel> accel,
+                         std::shared_ptr<const LightVisibility> visibility,
                          const LightSamplerFactory& lightSampler, const CameraDesc* camera)
     : scene_(std::move(shared)),
       settings_(settings),
       camera_(camera ? *camera : scene_->camera, settings.width, settings.height),
       accel_(accel ? std::move(accel) : std::make_shared<const Accel>(scene_)),
+      visibility_(std::move(visibility)),
       triangleLights_(scene_->mesh.size(), nullptr),
       sphereLights_(scene_->spheres.size(), nullptr) {
   const Scene& scene = *scene_;
+  if (settings_.lightVisibility && !visibility_)
+    visibility_ = std::make_shared<const LightVisibility>(measureLightVisibility(scene, *accel_));
   auto add = [&](std::unique_ptr<Light> light, const Vec3& motion = Vec3(0.0f)) -> const Light* {
     if (motion != Vec3(0.0f)) light = std::make_unique<MovingLight>(std::move(light), motion);
     lights_.push_back(std::move(light));
@@ -68,6 +72,7 @@ RenderScene::RenderScene(std::shared_ptr<const Scene> shared, const Settings& se
                                  mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2), m,
                                  settings_.triangleSampling, lights_.size(), scene.textures, uvs),
                              mesh.motion(i));
+    if (settings_.lightVisibility) lights_.back()->setVisibility(visibility_->ofTriangle[i]);
   }
   for (size_t i = 0; i < scene.spheres.size(); ++i) {
     const Sphere& s = scene.spheres[i];

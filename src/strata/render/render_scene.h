@@ -18,6 +18,7 @@
 #include "strata/geometry/interaction.h"
 #include "strata/lights/light.h"
 #include "strata/lights/light_sampler.h"
+#include "strata/render/light_visibility.h"
 #include "strata/scene/camera.h"
 #include "strata/scene/scene.h"
 #include "strata/settings/settings.h"
@@ -53,16 +54,24 @@ class RenderScene {
   LightList lights() const { return lightList_; }
   LightList infiniteLights() const { return infiniteLights_; }
   const LightSampler& lightSampler() const { return *lightSampler_; }
+  // What measuring the lights' visibility took (render/light_visibility.h; 0 with
+  // light_visibility off). Scenes made from a base share its measure, yet each render counts
+  // these seconds as its own, as a render of the scene alone would have spent them.
+  double lightVisibilitySeconds() const {
+    return settings_.lightVisibility && visibility_ ? visibility_->seconds : 0;
+  }
 
  private:
   RenderScene(std::shared_ptr<const Scene> scene, const Settings& settings,
-              std::shared_ptr<const Accel> accel, const LightSamplerFactory& lightSampler,
-              const CameraDesc* camera = nullptr);
+              std::shared_ptr<const Accel> accel,
+              std::shared_ptr<const LightVisibility> visibility,
+              const LightSamplerFactory& lightSampler, const CameraDesc* camera = nullptr);
 
   std::shared_ptr<const Scene> scene_;  // shared with the accel, which reads its buffers
   Settings settings_;
   Camera camera_;
   std::shared_ptr<const Accel> accel_;
+  std::shared_ptr<const LightVisibility> visibility_;  // measured once, when first asked for
   std::vector<std::unique_ptr<Light>> lights_;
   std::vector<const Light*> lightList_, infiniteLights_;
   std::vector<const Light*> triangleLights_, sphereLights_;  // per primitive; null: not emissive

@@ -16,6 +16,7 @@ std::vector<SettingValue> describeSettings(const Settings& s) {
       {"nee", s.nee},
       {"mis", str(nameOf(kMisModeNames, s.mis))},
       {"light_select", s.lightSelect},
+      {"light_visibility", s.lightVisibility},
       {"ris_source", s.risSource},
       {"ris_candidates", int64_t(s.risCandidates)},
       {"ris_weight", str(nameOf(kRisWeightNames, s.risWeight))},
@@ -33,8 +34,12 @@ std::vector<IneffectiveSetting> ineffectiveSettings(const Settings& s) {
   // shadow rays and on the weights of the light hits NEE competes with.
   constexpr std::string_view kWithoutNee = "without next event estimation";
   if (!s.nee)
-    for (std::string_view name : {"mis", "light_select", "triangle_sampling", "env_sampling"})
+    for (std::string_view name :
+         {"mis", "light_select", "light_visibility", "triangle_sampling", "env_sampling"})
       none.push_back({name, kWithoutNee});
+  const std::string& selector = s.lightSelect == kRisLightSelect ? s.risSource : s.lightSelect;
+  if (s.nee && selector == "uniform")
+    none.push_back({"light_visibility", "with uniform light selection (it weighs no power)"});
   if (!s.nee || s.lightSelect != kRisLightSelect)
     for (std::string_view name : {"ris_source", "ris_candidates", "ris_weight"})
       none.push_back({name, "without --light-select ris (and next event estimation)"});

@@ -105,6 +105,9 @@ struct Settings {
   // Where RIS draws its candidates from (a light sampler): bvh, the best at equal spp everywhere
   // measured and the only source with which RIS beats uniform selection on veach-mis (issue 24).
   std::string risSource = "bvh";
+  // The power-weighed light samplers (bvh, power) weigh each triangle light by the share of its
+  // emission that gets away from it (render/light_visibility.h; README "Many lights").
+  bool lightVisibility = true;
   int risCandidates = 8;  // RIS's M
   RisWeight risWeight = RisWeight::Talbot;
   TriangleSampling triangleSampling = TriangleSampling::Area;
