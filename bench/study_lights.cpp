@@ -156,8 +156,8 @@ void studyEqualTime(int k, const std::string& dir) {
   const std::vector<Selector> selectors = {
       {"uniform", "uniform", "power", 8, RisWeight::Talbot},
       {"power", "power", "power", 8, RisWeight::Talbot, false},
-      {"power, visible", "power", "power", 8, RisWeight::Talbot},
-      {"bvh, blind", "bvh", "power", 8, RisWeight::Talbot, false},
+      {"power (visibility)", "power", "power", 8, RisWeight::Talbot},
+      {"bvh (no visibility)", "bvh", "power", 8, RisWeight::Talbot, false},
       {"bvh", "bvh", "power", 8, RisWeight::Talbot},
       {"ris M=8 (bvh)", "ris", "bvh", 8, RisWeight::Talbot},
   };
@@ -172,7 +172,7 @@ void studyEqualTime(int k, const std::string& dir) {
       "\n#### Equal time ({} s, median of {} seeds): efficiency = 1 / (relMSE × measured "
       "seconds), and its ratio to `power` (the lecture's light array: no light_visibility)\n\n"
       "| scene | {} |\n|---|---|---|---|---|---|---|\n",
-      budget, kSeeds, "uniform | power | power, visible | bvh, blind | bvh | ris M=8 (bvh)");
+      budget, kSeeds, "uniform | power | power (visibility) | bvh (no visibility) | bvh | ris M=8 (bvh)");
   for (const char* name : scenes) {
     Scene scene = loadSceneByPathOrName(name);
     const int shrink = (scene.settings.width + 128 * k - 1) / (128 * k);

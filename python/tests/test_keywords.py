@@ -20,6 +20,7 @@ CASES = {
     "nee": (False, {"nee": "false"}),
     "mis": ("power", {"mis": "power"}),
     "light_select": ("ris", {"light_select": "ris"}),
+    "light_visibility": (False, {"light_visibility": "false"}),
     "ris_source": ("power", {"ris_source": "power"}),
     "ris_candidates": (4, {"ris_candidates": 4}),
     "ris_weight": ("slide-normalized", {"ris_weight": "slide-normalized"}),
@@ -44,7 +45,8 @@ def test_every_keyword_is_covered():
 
 def test_every_command_line_option_is_a_keyword_or_left_out_on_purpose():
     left_out = {"output", "stats", "checkpoint", "checkpoint_every", "resume", "debug_pixel",
-                "debug_sample", "exposure", "tone_map", "no_nee", "no_rr", "no_guiding"}
+                "debug_sample", "exposure", "tone_map", "no_nee", "no_rr", "no_guiding",
+                "no_light_visibility"}
     options = set(strata._core.command_options("render"))
     assert options == set(strata.render_keywords()) | left_out
 

@@ -397,6 +397,8 @@ int renderCommand(RenderArgs& args, std::chrono::steady_clock::time_point start)
   }
 
   RenderControl control = renderControl(args, start, &gStopRequested);
+  // The lights' visibility was measured after `start`, and the renderer counts it once more.
+  if (control.timeBudgetSeconds > 0) control.timeBudgetSeconds += scene.lightVisibilitySeconds();
   auto lastCheckpoint = std::chrono::steady_clock::now();
   if (!checkpointPath.empty())
     control.afterPass = [&](const Film& f) {

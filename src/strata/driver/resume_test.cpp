@@ -148,6 +148,7 @@ TEST(Resume, IdentityCoversEverySettingButSpp) {
       {"nee", [](Settings& s) { s.nee = !s.nee; }},
       {"mis", [](Settings& s) { s.mis = MisMode::Power; }},
       {"light_select", [](Settings& s) { s.lightSelect = "uniform"; }},
+      {"light_visibility", [](Settings& s) { s.lightVisibility = !s.lightVisibility; }},
       {"ris_source", [](Settings& s) { s.risSource = "uniform"; }},
       {"ris_candidates", [](Settings& s) { s.risCandidates += 1; }},
       {"ris_weight", [](Settings& s) { s.risWeight = RisWeight::Slide; }},

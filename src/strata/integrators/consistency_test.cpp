@@ -126,6 +126,13 @@ std::vector<Config> configs() {
                        s.mis = mis;
                      }});
   }
+  // The light array and the BVH by power alone (light_visibility off; on in every config above).
+  for (const char* select : {"power", "bvh"})
+    out.push_back({std::string("mis-") + select + "-no-visibility", [=](Settings& s) {
+                     s = withPreset(s, "mis");
+                     s.lightSelect = select;
+                     s.lightVisibility = false;
+                   }});
   // RIS (integrators/ris.h): under NEE and MIS, both unbiased weights, either source.
   auto ris = [](const char* preset, int m, RisWeight weight, const char* source) {
     return [=](Settings& s) {

@@ -137,7 +137,8 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
   EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
 }
 
-// Seen from afar (light_bvh.h, kFarRatio), a child's lights are drawn by power: pmf / φ is one
+// Seen from afar (light_bvh.h, kFarRatio), a child's lights are drawn by power (the visible power
+// the BVH weighs by, render/light_visibility.h): pmf / φ is one
 // value per child of the root, at most eight, where the walk to every light (one per leaf) would
 // give each light a value of its own. Inside the room most groups are near, and the values many;
 // a glossy receiver, whose lobe can tell a far group's lights apart, walks on to the leaves.
@@ -147,7 +148,7 @@ TEST(LightBvh, SeenFromAfarAChildsLightsAreDrawnInProportionToPower) {
     std::vector<double> values;
     for (const Light* l : scene.rs.lights())
       if (const float pmf = scene.rs.lightSampler().pmf(ctx, *l); pmf > 0 && l->bounds())
-        values.push_back(double(pmf) / double(l->bounds()->phi));
+        values.push_back(double(pmf) / (double(l->bounds()->phi) * l->visibility()));
     std::sort(values.begin(), values.end());
     int distinct = values.empty() ? 0 : 1;
     for (size_t i = 1; i < values.size(); ++i) distinct += values[i] > values[i - 1] * (1 + 1e-5);
