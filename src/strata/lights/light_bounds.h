@@ -46,11 +46,14 @@ struct LightBounds {
   float cosThetaE = 0;  // emission spread beyond the normals (0: a Lambertian emitter, θe = π/2)
   float phi = 0;        // power, luminance
   bool twoSided = false;  // emits from both sides of its normals
-  // Every emitter's normal is exactly w (a triangle; triangles with bit-identical normals): only
-  // then is the plane cull exact. A cone of angle ~0 is not enough: cos θo rounds to 1 below
-  // ~2.4e-4 rad, and a receiver just above a tilted neighbour's plane would be culled.
-  bool oneNormal = false;
+  // How far any emitter's unit normal n can be from w, |n − w| at most: 0 for a triangle; a group
+  // adds the distance between its halves' axes, so parallel emitters whose normals rounding left
+  // an ulp apart stay within ~1e-7 per level. Up to kPlaneTilt the plane cull holds, with that
+  // much more margin per unit of distance (light_bvh.cpp). A cone is not enough: cos θo rounds to
+  // 1 below ~2.4e-4 rad, and a receiver just above a tilted neighbour's plane would be culled.
+  float normalTilt = std::numeric_limits<float>::infinity();
 };
+inline constexpr float kPlaneTilt = 1e-4f;
 
 // The smallest cone holding both cones (pbrt-v4's DirectionCone::Union, written for θ = acos).
 inline void unionCone(Vec3& w, float& cosTheta, const Vec3& w2, float cosTheta2) {
@@ -64,9 +67,17 @@ inline void unionCone(Vec3& w, float& cosTheta, const Vec3& w2, float cosTheta2)
     return;
   }
   const double to = 0.5 * (ta + td + tb);
-  const Vec3 axis = cross(w, w2);
-  if (to >= M_PI || !(length(axis) > 1e-12f)) {
+  if (to >= M_PI) {
     cosTheta = -1;
+    return;
+  }
+  const Vec3 axis = cross(w, w2);
+  if (!(length(axis) > 1e-12f)) {
+    // Parallel or opposite to float precision, with no axis to turn about: two normals of
+    // parallel emitters that rounding left an ulp apart (dot 1 − 2⁻²⁴, so θd ≈ 3e-4) have a
+    // cross product of exactly 0. Parallel, the wider cone widened by θd holds both; opposite,
+    // only the whole sphere is certain.
+    cosTheta = dot(w, w2) > 0 ? float(std::cos(std::max(ta, tb) + td)) : -1;
     return;
   }
   // Rotate w towards w2 by θo − θa (Rodrigues, about the unit axis).
@@ -88,7 +99,8 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
   u.cosThetaE = std::min(a.cosThetaE, b.cosThetaE);
   u.phi = a.phi + b.phi;
   u.twoSided = a.twoSided || b.twoSided;
-  u.oneNormal = a.oneNormal && b.oneNormal && a.w == b.w;
+  // unionCone turns w by at most the angle between a.w and b.w, towards b.w.
+  u.normalTilt = std::max(a.normalTilt, b.normalTilt) + length(a.w - b.w);
   return u;
 }
 

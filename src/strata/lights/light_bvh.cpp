@@ -193,11 +193,7 @@ struct Receiver {
   std::memcpy(&twoSided, node.twoSided, sizeof twoSided);
   const Floats tx = rx.px - load(node.cx), ty = rx.py - load(node.cy), tz = rx.pz - load(node.cz);
   const Floats w0 = load(node.wx), w1 = load(node.wy), w2 = load(node.wz);
-  // One-sided emitters that all face one way (θo = 0: a triangle, or parallel ones) light nothing
-  // behind the lowest plane of their box along that normal — exact where the cone bound is loose
-  // (a point on the ceiling beside a ceiling light, which the box subtends widely).
   const Floats along = tx * w0 + ty * w1 + tz * w2;
-  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)));
   const Floats dist2 = tx * tx + ty * ty + tz * tz, radius2 = r * r;
   // Only at a receiver without a glossy lobe: a sharp lobe tells a far group's lights apart.
   far = rx.hasLobe ? Masks{} : radius2 < (LightBvh::kFarRatio * LightBvh::kFarRatio) * dist2;
@@ -209,6 +205,13 @@ struct Receiver {
   // importances), and this takes a square root, a reciprocal square root and a division off the
   // chain from the node's load to the importances.
   const Floats dist = sqrtOf(dist2);
+  // One-sided emitters that all face one way (a triangle, or parallel ones: normals n within
+  // kPlaneTilt of w) light nothing behind the lowest plane of their box along w — exact where the
+  // cone bound is loose (a point on the ceiling beside a ceiling light, which the box subtends
+  // widely). For x in the box, (p − x) · n ≤ along + reach + |p − x| · |n − w|, and
+  // |p − x| ≤ dist + r; kSlack covers the rounding.
+  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)) -
+                                                        kPlaneTilt * (dist + r));
   auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
   // sphere — the only place the cosines of differences are used.
@@ -327,7 +330,7 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
     node.phi[k] = l.phi > 0 ? l.phi : 0;
     node.twoSided[k] = l.twoSided ? -1 : 0;
     node.reach[k] =
-        l.oneNormal && !l.twoSided
+        l.normalTilt <= kPlaneTilt && !l.twoSided
             ? std::fabs(l.w.x) * half.x + std::fabs(l.w.y) * half.y + std::fabs(l.w.z) * half.z
             : -1;
     trail.push_back(uint8_t(k));

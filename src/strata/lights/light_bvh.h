@@ -56,8 +56,9 @@ class LightBvh : public LightSampler {
 
   // Eight children's bounds as the traversal reads them, struct of arrays: each box as its centre
   // and bounding sphere, the normal cone with its sine beside its cosine, the emission spread, the
-  // power, and the reach of the box along w for the exact plane cull (negative: no cull — two-sided
-  // emitters or normals that are not all parallel). An unused slot has power 0.
+  // power, and the reach of the box along w for the plane cull (negative: no cull — two-sided
+  // emitters or normals that are not all parallel, LightBounds::normalTilt). An unused slot has
+  // power 0.
   // The child indices and the leaf bits share the node's first cache line.
   struct Node {
     alignas(64) uint32_t child[kWidth];  // a node, or a light index where `leaves` has bit k

@@ -29,7 +29,7 @@ bool boundsCannotTellLightsApart(LightList lights) {
     if (!first) first = b;
     if (b->lo != first->lo || b->hi != first->hi || b->w != first->w ||
         b->cosThetaO != first->cosThetaO || b->cosThetaE != first->cosThetaE ||
-        b->twoSided != first->twoSided || b->oneNormal != first->oneNormal)
+        b->twoSided != first->twoSided || b->normalTilt != first->normalTilt)
       return false;
   }
   return first.has_value();

@@ -41,7 +41,7 @@ class TriangleLight : public AreaLight {
     b.lo = min(p0_, min(p1_, p2_));
     b.hi = max(p0_, max(p1_, p2_));
     b.w = n_;
-    b.oneNormal = true;
+    b.normalTilt = 0;
     b.twoSided = twoSided();
     b.phi = luminance(power());
     return b;
