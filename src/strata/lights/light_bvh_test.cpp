@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -135,6 +136,70 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
     }
   EXPECT_GT(lit, 1000);
   EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
+}
+
+// Parallel lights whose normals rounding left apart (normalize((0, −s², 0)) is not (0, −1, 0) for
+// every s, as in the rooms' quads) keep one narrow cone and the plane cull: a point just behind
+// their plane, inside their bounding sphere, gets pmf 0 from both (issue 24, seventh round: the
+// cones of the rooms' ceiling clusters were the whole sphere, and nothing was culled by plane).
+// A neighbour tilted by 1e-3 rad is more than kPlaneTilt off: no plane cull, and a point just
+// above the flat one's plane that the tilted one lights keeps a positive pmf.
+struct TwoTriangles {
+  TwoTriangles(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b)
+      : rs(scene(a, b), Settings{}) {}
+  static Scene scene(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    Scene s;
+    s.materials.resize(1);
+    s.materials[0].emission = Color(1.0f);
+    s.mesh.positions = {a[0], a[1], a[2], b[0], b[1], b[2]};
+    s.mesh.triangles = {{0, 1, 2}, {3, 4, 5}};
+    s.mesh.materialIds = {0, 0};
+    return s;
+  }
+  float pmf(const Vec3& p, int light) const {
+    return rs.lightSampler().pmf({p, {0, -1, 0}, 0}, *rs.lights()[size_t(light)]);
+  }
+  RenderScene rs;
+};
+
+TEST(LightBvh, ParallelLightsWhoseNormalsRoundingLeftApartKeepOneConeAndThePlaneCull) {
+  // A facing-down triangle of side s at x = 2: the first s whose normal rounds off (0, −1, 0).
+  auto down = [](float x0, float s) {
+    return std::array<Vec3, 3>{Vec3(x0, 0, 0), Vec3(x0 + s, 0, 0), Vec3(x0, 0, s)};
+  };
+  float side = 0.02f;
+  auto normalOf = [](const std::array<Vec3, 3>& t) {
+    return normalize(cross(t[1] - t[0], t[2] - t[0]));
+  };
+  while (normalOf(down(2, side)) == Vec3(0, -1, 0) && side < 1) side += 0.0001f;
+  const Vec3 ulpApart = normalOf(down(2, side));
+  ASSERT_NE(ulpApart, Vec3(0, -1, 0)) << "every size rounds to (0, -1, 0): no test";
+  ASSERT_EQ(normalOf(down(0, 1)), Vec3(0, -1, 0));
+
+  LightBounds a = *TwoTriangles(down(0, 1), down(2, side)).rs.lights()[0]->bounds();
+  LightBounds b = *TwoTriangles(down(0, 1), down(2, side)).rs.lights()[1]->bounds();
+  const LightBounds u = unite(a, b);
+  EXPECT_GT(u.cosThetaO, 0.9999f) << "one narrow cone, not the whole sphere";
+  EXPECT_LE(u.normalTilt, kPlaneTilt);
+
+  const TwoTriangles parallel(down(0, 1), down(2, side));
+  const Vec3 behind(1.5f, 0.002f, 0.3f), inFront(1.5f, -0.002f, 0.3f);  // inside the sphere
+  EXPECT_EQ(parallel.pmf(behind, 0), 0.0f);
+  EXPECT_EQ(parallel.pmf(behind, 1), 0.0f);
+  EXPECT_GT(parallel.pmf(inFront, 0), 0.0f);
+  EXPECT_GT(parallel.pmf(inFront, 1), 0.0f);
+
+  // Tilted: its corner at x = 3 is 1 mm up, its normal (1e-3, −1, 0) (unnormalised).
+  const std::array<Vec3, 3> tilted = {Vec3(2, 0, 0), Vec3(3, 0.001f, 0), Vec3(2, 0, 1)};
+  const TwoTriangles neighbours(down(0, 1), tilted);
+  EXPECT_GT(unite(*neighbours.rs.lights()[0]->bounds(), *neighbours.rs.lights()[1]->bounds())
+                .normalTilt,
+            kPlaneTilt);
+  const Vec3 p(3.5f, 0.0012f, 0.5f);  // above the flat plane, below the tilted one's
+  LightSampleContext ctx{p, {0, -1, 0}, 0};
+  const std::optional<LightLiSample> lit = neighbours.rs.lights()[1]->sampleLi(ctx, {0.9f, 0.05f});
+  ASSERT_TRUE(lit && !isBlack(lit->L)) << "the tilted light does light p";
+  EXPECT_GT(neighbours.pmf(p, 1), 0.0f);
 }
 
 // Seen from afar (light_bvh.h, kFarRatio), a child's lights are drawn by power (the visible power
