@@ -9,11 +9,12 @@
 // `independent` and `sobol` samples (veach.csv beside, plotted by scripts/plot-lights.py). Prints
 // Markdown. Not a test: run by hand (`make study-lights`), about 20 minutes on 2 cores.
 //
-// `--only time` is issue 24's equal-time table: uniform, power, bvh and RIS over BVH candidates
-// on six scenes, each scene's own settings under `mis` with `independent` samples at ≤ 128 pixels
-// wide, efficiency = 1 / (relMSE × seconds) with the seconds each render measured (what the EXR's
-// `strata:seconds` holds, not the budget), median of 3 seeds at 2 s each; references (2048 spp,
-// bvh) are cached as EXRs in CSV_DIR so that two builds compare against the same ones.
+// `--only time` is issue 24's equal-time table: uniform, power (the lecture's light array: no
+// light_visibility), power and bvh each with and without light_visibility, and RIS over BVH
+// candidates on six scenes, each scene's own settings under `mis` with `independent` samples at ≤
+// 128 pixels wide, efficiency = 1 / (relMSE × seconds) with the seconds each render measured (what
+// the EXR's `strata:seconds` holds, not the budget), median of 3 seeds at 2 s each; references
+// (2048 spp, bvh) are cached as EXRs in CSV_DIR so that two builds compare against the same ones.
 //
 //   strata_study_lights [--quick] [--only many|bvh|veach|time] [CSV_DIR]
 //
@@ -172,7 +173,8 @@ void studyEqualTime(int k, const std::string& dir) {
       "\n#### Equal time ({} s, median of {} seeds): efficiency = 1 / (relMSE × measured "
       "seconds), and its ratio to `power` (the lecture's light array: no light_visibility)\n\n"
       "| scene | {} |\n|---|---|---|---|---|---|---|\n",
-      budget, kSeeds, "uniform | power | power (visibility) | bvh (no visibility) | bvh | ris M=8 (bvh)");
+      budget, kSeeds,
+      "uniform | power | power (visibility) | bvh (no visibility) | bvh | ris M=8 (bvh)");
   for (const char* name : scenes) {
     Scene scene = loadSceneByPathOrName(name);
     const int shrink = (scene.settings.width + 128 * k - 1) / (128 * k);

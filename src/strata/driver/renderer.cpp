@@ -143,7 +143,7 @@ RenderStats renderSampleRange(const RenderScene& scene, Film& film, SampleRange 
   const AnySampler sampler = makeSampler(settings, replicate);
   const auto start = std::chrono::steady_clock::now();
   // The lights' visibility was measured for this render (render/light_visibility.h): its seconds
-  // count, in strata:seconds and against the time budget, as path guiding's training does.
+  // count as the render's own, in strata:seconds and against the time budget.
   const double measured = scene.lightVisibilitySeconds();
   auto elapsed = [&] {
     return measured +

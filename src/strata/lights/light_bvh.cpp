@@ -210,8 +210,8 @@ struct Receiver {
   // cone bound is loose (a point on the ceiling beside a ceiling light, which the box subtends
   // widely). For x in the box, (p − x) · n ≤ along + reach + |p − x| · |n − w|, and
   // |p − x| ≤ dist + r; kSlack covers the rounding.
-  const Masks behindPlane = (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)) -
-                                                        kPlaneTilt * (dist + r));
+  const Masks behindPlane =
+      (reach >= 0) & (along <= -reach - kSlack * (r + absOf(along)) - kPlaneTilt * (dist + r));
   auto timesSine = [&](Floats dotT) { return sqrtOf(maxOf(splat(0), dist2 - dotT * dotT)); };
   // 1 / max(|t|², r²): the 1/d² of the importance, and 1/|t|² wherever p is outside the bounding
   // sphere — the only place the cosines of differences are used.

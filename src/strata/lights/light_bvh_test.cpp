@@ -192,9 +192,9 @@ TEST(LightBvh, ParallelLightsWhoseNormalsRoundingLeftApartKeepOneConeAndThePlane
   // Tilted: its corner at x = 3 is 1 mm up, its normal (1e-3, −1, 0) (unnormalised).
   const std::array<Vec3, 3> tilted = {Vec3(2, 0, 0), Vec3(3, 0.001f, 0), Vec3(2, 0, 1)};
   const TwoTriangles neighbours(down(0, 1), tilted);
-  EXPECT_GT(unite(*neighbours.rs.lights()[0]->bounds(), *neighbours.rs.lights()[1]->bounds())
-                .normalTilt,
-            kPlaneTilt);
+  EXPECT_GT(
+      unite(*neighbours.rs.lights()[0]->bounds(), *neighbours.rs.lights()[1]->bounds()).normalTilt,
+      kPlaneTilt);
   const Vec3 p(3.5f, 0.0012f, 0.5f);  // above the flat plane, below the tilted one's
   LightSampleContext ctx{p, {0, -1, 0}, 0};
   const std::optional<LightLiSample> lit = neighbours.rs.lights()[1]->sampleLi(ctx, {0.9f, 0.05f});

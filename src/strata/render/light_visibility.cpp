@@ -1,9 +1,9 @@
 #include "strata/render/light_visibility.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <tbb/parallel_for.h>
 
 #include "strata/core/hash.h"
 #include "strata/core/ray.h"
@@ -29,9 +29,9 @@ float escapedShare(const Scene& scene, const Accel& accel, size_t tri, uint64_t 
     // row for each row of points), so that no row of points only ever looks one way.
     const int d = (5 * k) % LightVisibility::kRays;
     auto jittered = [&](int stratum, int dim) {
-      return Point2{(float(stratum % kSide) + toUnitFloat(counterBits(key, 4 * k + dim))) / kSide,
-                    (float(stratum / kSide) + toUnitFloat(counterBits(key, 4 * k + dim + 1))) /
-                        kSide};
+      return Point2{
+          (float(stratum % kSide) + toUnitFloat(counterBits(key, 4 * k + dim))) / kSide,
+          (float(stratum / kSide) + toUnitFloat(counterBits(key, 4 * k + dim + 1))) / kSide};
     };
     const Point2 u = sampleUniformTriangle(jittered(k, 0));  // (b0, b1)
     const float b[3] = {u.x, u.y, 1 - u.x - u.y};

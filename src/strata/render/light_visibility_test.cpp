@@ -168,8 +168,8 @@ TEST_F(ThroughASlit, WeighedByVisibilityTheSelectorsStayUnbiasedAndTheTwinWithou
     return std::make_unique<WithoutTheFloor>(lights);
   });
   const BlockZTest r = blockZTest(twin.film, reference.film, kBlock);
-  EXPECT_GT(std::fabs(r.worstZ), z) << "the twin went unnoticed: " << r.testMean << " vs "
-                                    << r.referenceMean;
+  EXPECT_GT(std::fabs(r.worstZ), z)
+      << "the twin went unnoticed: " << r.testMean << " vs " << r.referenceMean;
   RecordProperty("twin_max_abs_z", std::to_string(std::fabs(r.worstZ)));
 }
 

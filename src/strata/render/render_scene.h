@@ -63,8 +63,7 @@ class RenderScene {
 
  private:
   RenderScene(std::shared_ptr<const Scene> scene, const Settings& settings,
-              std::shared_ptr<const Accel> accel,
-              std::shared_ptr<const LightVisibility> visibility,
+              std::shared_ptr<const Accel> accel, std::shared_ptr<const LightVisibility> visibility,
               const LightSamplerFactory& lightSampler, const CameraDesc* camera = nullptr);
 
   std::shared_ptr<const Scene> scene_;  // shared with the accel, which reads its buffers

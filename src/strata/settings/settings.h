@@ -102,12 +102,12 @@ struct Settings {
   // Light selection: a name of lights/light_samplers.h, or kRisLightSelect; bvh by issue 9's
   // study and issue 24's equal-time table (README "Many lights").
   std::string lightSelect = "bvh";
-  // Where RIS draws its candidates from (a light sampler): bvh, the best at equal spp everywhere
-  // measured and the only source with which RIS beats uniform selection on veach-mis (issue 24).
-  std::string risSource = "bvh";
   // The power-weighed light samplers (bvh, power) weigh each triangle light by the share of its
   // emission that gets away from it (render/light_visibility.h; README "Many lights").
   bool lightVisibility = true;
+  // Where RIS draws its candidates from (a light sampler): bvh, the best at equal spp everywhere
+  // measured and the only source with which RIS beats uniform selection on veach-mis (issue 24).
+  std::string risSource = "bvh";
   int risCandidates = 8;  // RIS's M
   RisWeight risWeight = RisWeight::Talbot;
   TriangleSampling triangleSampling = TriangleSampling::Area;
