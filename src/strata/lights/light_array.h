@@ -1,6 +1,8 @@
 // `power` — the lecture's light array (slides 54–56): M = kSlotsPerLight · N slots, each light
 // owning a run of slots proportional to its coarse importance, its power Φ (area × brightness)
-// as luminance; at least one slot each. A uniform slot is drawn, so pmf = slots / M exactly.
+// as luminance, times the share of it that gets away from the light (Light::visibility(), 1 with
+// --no-light-visibility: render/light_visibility.h); at least one slot each. A uniform slot is
+// drawn, so pmf = slots / M exactly.
 //
 // The slots are shared out by largest remainder:
 //   quota_i = M · importance_i / Σ importance

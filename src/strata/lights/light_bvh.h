@@ -1,6 +1,7 @@
 // `bvh` — a light BVH (Conty Estevez & Kulla 2018; pbrt-v4's BVHLightSampler): the bounded lights
-// in a tree of LightBounds (lights/light_bounds.h), split where the surface area orientation
-// heuristic is lowest (12 centroid buckets per axis), one light per leaf. A pick walks down from
+// in a tree of LightBounds (lights/light_bounds.h), each light's power times Light::visibility()
+// (render/light_visibility.h), split where the surface area orientation heuristic is lowest (12
+// centroid buckets per axis), one light per leaf. A pick walks down from
 // the root, at each node choosing a child with probability proportional to its importance at the
 // shading point, so the probability of a light depends on where it is lit from — the many-lights
 // problem the light array cannot see (lecture slide 60). Infinite lights sit beside the tree: each

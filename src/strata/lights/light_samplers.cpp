@@ -48,7 +48,9 @@ const std::vector<LightSamplerInfo>& lightSamplerInfos() {
        "glossy BSDF's lobe (Conty & Kulla 2018); where all lights share one bound (one quad's "
        "triangles), the power array, whose distribution that is",
        makeBvh},
-      {"power", "the light array: probability proportional to power (area x luminance)",
+      {"power",
+       "the light array: probability proportional to power (area x luminance; with "
+       "--light-visibility, times the share of it that gets away from the light)",
        make<LightArray>},
       {"uniform", "every light with probability 1/N", make<UniformLightSampler>},
   };

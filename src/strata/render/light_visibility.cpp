@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "strata/core/hash.h"
 #include "strata/core/ray.h"
