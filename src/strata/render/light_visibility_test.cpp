@@ -7,12 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
 
-#include "strata/lights/light_array.h"
 #include "strata/settings/presets.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
