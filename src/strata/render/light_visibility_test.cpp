@@ -11,32 +11,13 @@
 #include <numeric>
 #include <string>
 
+#include "strata/scene/many_lights.h"
 #include "strata/settings/presets.h"
 #include "tests/support/render.h"
 #include "tests/support/stats.h"
 
 namespace strata {
 namespace {
-
-uint32_t addMaterial(Scene& scene, const Color& albedo, const Color& emission,
-                     bool twoSided = false) {
-  Material m;
-  m.kind = DiffuseMaterial{albedo};
-  m.emission = emission;
-  m.emissionTwoSided = twoSided;
-  scene.materials.push_back(m);
-  return uint32_t(scene.materials.size() - 1);
-}
-
-// A parallelogram p, p + a, p + a + b, p + b as two triangles, facing a × b.
-void addQuad(Scene& scene, const Vec3& p, const Vec3& a, const Vec3& b, uint32_t material) {
-  TriangleMesh& mesh = scene.mesh;
-  const auto base = uint32_t(mesh.positions.size());
-  mesh.positions.insert(mesh.positions.end(), {p, p + a, p + a + b, p + b});
-  mesh.triangles.push_back({base, base + 1, base + 2});
-  mesh.triangles.push_back({base, base + 2, base + 3});
-  mesh.materialIds.insert(mesh.materialIds.end(), {material, material});
-}
 
 // Unit quad lights in the plane y = 0, facing up (+y), at x = x0 … x0 + 1; an occluder 1 mm
 // above covers x0 − 0.2 … x0 + cover (and 0.2 beyond the light in z).
@@ -58,9 +39,9 @@ constexpr int kHalfCovered = 16;
 
 TEST(LightVisibility, OpenLightsOneCoveredOnesTheFloorHalfCoveredHalf) {
   Scene scene;
-  const uint32_t occluder = addMaterial(scene, Color(0.5f), Color(0.0f));
-  const uint32_t light = addMaterial(scene, Color(0.0f), Color(1.0f));
-  const uint32_t twoSided = addMaterial(scene, Color(0.0f), Color(1.0f), true);
+  const uint32_t occluder = addDiffuseMaterial(scene, "occluder", Color(0.5f), Color(0.0f));
+  const uint32_t light = addDiffuseMaterial(scene, "light", Color(0.0f), Color(1.0f));
+  const uint32_t twoSided = addDiffuseMaterial(scene, "twoSided", Color(0.0f), Color(1.0f), true);
   addLight(scene, 0, light);  // triangles 0, 1: open
   addLight(scene, 4, light);  // 2, 3: covered (by 4, 5)
   addCover(scene, 4, 1.2f, occluder);
@@ -126,10 +107,10 @@ class WithoutTheFloor : public LightSampler {
 class ThroughASlit : public testing::Test {
  protected:
   ThroughASlit() {
-    const uint32_t floor = addMaterial(scene_, Color(0.5f), Color(0.0f));
-    const uint32_t occluder = addMaterial(scene_, Color(0.0f), Color(0.0f));
-    const uint32_t open = addMaterial(scene_, Color(0.0f), Color(1.0f));
-    const uint32_t bright = addMaterial(scene_, Color(0.0f), Color(1000.0f));
+    const uint32_t floor = addDiffuseMaterial(scene_, "floor", Color(0.5f), Color(0.0f));
+    const uint32_t occluder = addDiffuseMaterial(scene_, "occluder", Color(0.0f), Color(0.0f));
+    const uint32_t open = addDiffuseMaterial(scene_, "open", Color(0.0f), Color(1.0f));
+    const uint32_t bright = addDiffuseMaterial(scene_, "bright", Color(0.0f), Color(1000.0f));
     addQuad(scene_, {-2, 0, -2}, {0, 0, 4}, {4, 0, 0}, floor);
     addQuad(scene_, {-0.25f, 1, -0.25f}, {0.5f, 0, 0}, {0, 0, 0.5f}, bright);  // facing down
     addQuad(scene_, {-0.45f, 0.999f, -0.45f}, {0.699f, 0, 0}, {0, 0, 0.9f}, occluder);

@@ -15,26 +15,6 @@ namespace {
 
 constexpr int kMaxLights = 65536;
 
-uint32_t addMaterial(Scene& scene, const std::string& name, const Color& albedo,
-                     const Color& emission) {
-  Material m;
-  m.name = name;
-  m.kind = DiffuseMaterial{albedo};
-  m.emission = emission;
-  scene.materials.push_back(m);
-  return uint32_t(scene.materials.size() - 1);
-}
-
-// A parallelogram p, p + a, p + a + b, p + b, emitting (for lights) towards a × b.
-void addQuad(Scene& scene, const Vec3& p, const Vec3& a, const Vec3& b, uint32_t material) {
-  TriangleMesh& mesh = scene.mesh;
-  const auto base = uint32_t(mesh.positions.size());
-  mesh.positions.insert(mesh.positions.end(), {p, p + a, p + a + b, p + b});
-  mesh.triangles.push_back({base, base + 1, base + 2});
-  mesh.triangles.push_back({base, base + 2, base + 3});
-  mesh.materialIds.insert(mesh.materialIds.end(), {material, material});
-}
-
 // Where each emitter quad lies out from its surface: 1 cm, plus 1 mm for every layer of the
 // earlier quads on the same surface it overlaps. Overlapping emitters must not be coplanar — NEE
 // would add the emission of both where a ray can only ever hit one — and 1 mm is more than a
@@ -82,7 +62,7 @@ Scene manyLights(int count, bool sun) {
   scene.settings.height = 240;
   scene.settings.spp = 64;
   scene.settings.maxDepth = 8;
-  const uint32_t wall = addMaterial(scene, "wall", Color(0.6f), Color(0.0f));
+  const uint32_t wall = addDiffuseMaterial(scene, "wall", Color(0.6f), Color(0.0f));
   // Room: floor y = 0, back wall z = −2, side walls x = ±3, ceiling y = 3 (all facing inwards).
   addQuad(scene, {-3, 0, -2}, {0, 0, 5}, {6, 0, 0}, wall);  // floor
   addQuad(scene, {-3, 0, -2}, {6, 0, 0}, {0, 3, 0}, wall);  // back
@@ -112,7 +92,7 @@ Scene manyLights(int count, bool sun) {
       colour = Color(0.1f * le);
       (c == 0 ? colour.x : c == 1 ? colour.y : colour.z) = le;
     }
-    const uint32_t m = addMaterial(scene, "light" + std::to_string(i), Color(0.0f), colour);
+    const uint32_t m = addDiffuseMaterial(scene, "light" + std::to_string(i), Color(0.0f), colour);
     const float kind = uniform(i, 4), u = uniform(i, 5), v = uniform(i, 6);
     if (kind < 0.1f) {  // close to the back wall, facing the room
       const float x = -2.9f + 5.8f * u, y = 0.1f + 2.7f * v;
@@ -127,7 +107,7 @@ Scene manyLights(int count, bool sun) {
     }
   }
   if (sun) {
-    const uint32_t m = addMaterial(scene, "sun", Color(0.0f), Color(30.0f, 28.0f, 24.0f));
+    const uint32_t m = addDiffuseMaterial(scene, "sun", Color(0.0f), Color(30.0f, 28.0f, 24.0f));
     // Below the small lights it overlaps, as they are below one another.
     addQuad(scene, {-0.5f, 3 - layers.place(2, -0.5f, -0.5f, 1, 1), -0.5f}, {1, 0, 0}, {0, 0, 1},
             m);
@@ -136,6 +116,26 @@ Scene manyLights(int count, bool sun) {
 }
 
 }  // namespace
+
+uint32_t addDiffuseMaterial(Scene& scene, const std::string& name, const Color& albedo,
+                            const Color& emission, bool twoSided) {
+  Material m;
+  m.name = name;
+  m.kind = DiffuseMaterial{albedo};
+  m.emission = emission;
+  m.emissionTwoSided = twoSided;
+  scene.materials.push_back(m);
+  return uint32_t(scene.materials.size() - 1);
+}
+
+void addQuad(Scene& scene, const Vec3& p, const Vec3& a, const Vec3& b, uint32_t material) {
+  TriangleMesh& mesh = scene.mesh;
+  const auto base = uint32_t(mesh.positions.size());
+  mesh.positions.insert(mesh.positions.end(), {p, p + a, p + a + b, p + b});
+  mesh.triangles.push_back({base, base + 1, base + 2});
+  mesh.triangles.push_back({base, base + 2, base + 3});
+  mesh.materialIds.insert(mesh.materialIds.end(), {material, material});
+}
 
 std::optional<Scene> generatedScene(const std::string& name) {
   for (const auto& [prefix, sun] : {std::pair{"many-lights:", false}, {"many-lights-sun:", true}}) {

@@ -18,4 +18,11 @@ namespace strata {
 // malformed count ("many-lights:0", "many-lights:abc").
 std::optional<Scene> generatedScene(const std::string& name);
 
+// The generator's building blocks, for tests that build their own rooms: a diffuse material
+// (emitting `emission` from the front, or both sides), its index; a parallelogram p, p + a,
+// p + a + b, p + b as two triangles, facing (and, as a light, emitting towards) a × b.
+uint32_t addDiffuseMaterial(Scene& scene, const std::string& name, const Color& albedo,
+                            const Color& emission, bool twoSided = false);
+void addQuad(Scene& scene, const Vec3& p, const Vec3& a, const Vec3& b, uint32_t material);
+
 }  // namespace strata
