@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "strata/sampling/alias_table.h"
 #include "strata/sampling/warps.h"
 
 namespace strata {
@@ -22,10 +23,11 @@ struct LightBvh::Tables {
   const Range* ranges;
   const double* powerBelow;
   const uint32_t* order;
+  const AliasBin* bins;
 };
 
 LightBvh::Tables LightBvh::tables() const {
-  return {nodes_.data(), ranges_.data(), powerBelow_.data(), order_.data()};
+  return {nodes_.data(), ranges_.data(), powerBelow_.data(), order_.data(), aliasBins_.data()};
 }
 
 LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
@@ -301,7 +303,7 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
-  ranges_.resize(nodes_.size() * kWidth, Range{0, 0});
+  ranges_.resize(nodes_.size() * kWidth, Range{0, 0, 0});
   for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
     if (k >= count) {  // unused: power 0, importance 0
@@ -314,8 +316,15 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
       continue;
     }
     const LightBounds& l = binary[slots[k]].bounds;
-    ranges_[index * kWidth + k] = {binary[slots[k]].begin,
-                                   binary[slots[k]].begin + binary[slots[k]].lightsBelow};
+    const Range range{binary[slots[k]].begin, binary[slots[k]].begin + binary[slots[k]].lightsBelow,
+                      uint32_t(aliasBins_.size())};
+    ranges_[index * kWidth + k] = range;
+    if (!binary[slots[k]].leaf) {  // it can be far: its lights by power
+      std::vector<double> power;
+      for (uint32_t i = range.first; i < range.end; ++i)
+        power.push_back(powerBelow_[i + 1] - powerBelow_[i]);
+      appendAliasTable(power, aliasBins_);
+    }
     const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
     node.cx[k] = centre.x;
     node.cy[k] = centre.y;
@@ -397,23 +406,14 @@ constexpr uint32_t kNoPick = ~0u;
          (t.powerBelow[range.end] - t.powerBelow[range.first]);
 }
 
-// The position whose part of the range's power holds x (x ∈ [0, 1), as a child is chosen by its
-// importance): its light index, its powerShare multiplied into pmf.
+// The position drawn by power with x ∈ [0, 1) from the range's alias table (one bin and its
+// alias: the prefix sums' binary search missed the cache at nearly every step): its light index,
+// its powerShare multiplied into pmf.
 [[gnu::always_inline]] inline uint32_t drawByPower(const LightBvh::Tables& t,
                                                    const LightBvh::Range& range, double x,
                                                    double& pmf) {
-  const double* below = t.powerBelow;
-  const double at = below[range.first] + x * (below[range.end] - below[range.first]);
-  // The last position with below[i] ≤ at: a binary search whose steps are selects, not branches
-  // (each step of std::upper_bound's goes either way at random).
-  const double* base = below + range.first;
-  for (uint32_t n = range.end - range.first; n > 1;) {
-    const uint32_t half = n / 2;
-    base = base[half] <= at ? base + half : base;
-    n -= half;
-  }
-  auto i = uint32_t(base - below);
-  while (!(below[i + 1] > below[i])) --i;  // past zero-power lights where at rounds to the end
+  const uint32_t i =
+      range.first + sampleAliasTable(t.bins + range.bins, range.end - range.first, x);
   pmf *= powerShare(t, range, i);
   return t.order[i];
 }
@@ -499,7 +499,8 @@ size_t LightBvh::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
          infinite_.capacity() * sizeof(const Light*) + trailStart_.capacity() * sizeof(uint32_t) +
          trailSlots_.capacity() + (order_.capacity() + positionOf_.capacity()) * sizeof(uint32_t) +
-         powerBelow_.capacity() * sizeof(double) + ranges_.capacity() * sizeof(Range);
+         powerBelow_.capacity() * sizeof(double) + ranges_.capacity() * sizeof(Range) +
+         aliasBins_.capacity() * sizeof(AliasBin);
 }
 
 double LightBvh::treeProbability() const {

@@ -29,8 +29,10 @@
 // group is large for its distance). Where a chosen child's bounding sphere has a radius below
 // kFarRatio times its distance to p, and the receiver has no glossy lobe (which can tell a far
 // group's lights apart), its light is drawn in proportion to power among the lights below it.
-// They are contiguous in the build's order, so that is a binary search in the power's prefix
-// sums, and a walk ends about where the groups start to look small. pmf() stops at the same
+// That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
+// child, O(lights × depth) in all), and the share is read from the power's prefix sums in the
+// build's order, where the child's lights are contiguous. A walk ends about where the groups
+// start to look small. pmf() stops at the same
 // level of the trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights"
 // (issue 24, sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
 #pragma once
@@ -39,6 +41,7 @@
 #include <vector>
 
 #include "strata/lights/light_sampler.h"
+#include "strata/sampling/alias_table.h"
 
 namespace strata {
 
@@ -94,13 +97,15 @@ class LightBvh : public LightSampler {
   std::vector<uint8_t> trailSlots_;
   // The bounded lights in the build's order, where every child's lights are a range:
   // order_[position], positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
-  // node and slot (node · kWidth + slot) the child's range [first, end) of positions.
+  // node and slot (node · kWidth + slot) the child's range [first, end) of positions, with an
+  // interior child's alias table of its lights' power at aliasBins_[bins] (sampling/alias_table.h).
   struct Range {
-    uint32_t first, end;
+    uint32_t first, end, bins;
   };
   std::vector<uint32_t> order_, positionOf_;
   std::vector<double> powerBelow_;
   std::vector<Range> ranges_;
+  std::vector<AliasBin> aliasBins_;
   int depth_ = 0;
 };
 
