@@ -13,10 +13,11 @@
 // light_visibility), power and bvh each with and without light_visibility, and RIS over BVH
 // candidates on six scenes, each scene's own settings under `mis` with `independent` samples at ≤
 // 128 pixels wide, efficiency = 1 / (relMSE × seconds) with the seconds each render measured (what
-// the EXR's `strata:seconds` holds, not the budget), median of 3 seeds at 2 s each; references
-// (2048 spp, bvh) are cached as EXRs in CSV_DIR so that two builds compare against the same ones.
+// the EXR's `strata:seconds` holds, not the budget), median of 3 seeds at 2 s each (`--seeds N`
+// for more; `--scene NAME` for one of the six); references (2048 spp, bvh) are cached as EXRs in
+// CSV_DIR so that two builds compare against the same ones.
 //
-//   strata_study_lights [--quick] [--only many|bvh|veach|time] [CSV_DIR]
+//   strata_study_lights [--quick] [--only many|bvh|veach|time] [--seeds N] [--scene NAME] [CSV_DIR]
 //
 // Every render: the `mis` preset, `independent` samples (the selectors alone), spherical
 // triangle sampling (the lights are small quads, often close to the surfaces they light: area
@@ -25,6 +26,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -153,7 +155,7 @@ void studyVeach(int k, const std::string& csvDir) {
 }
 
 // Equal time, every built-in kind of scene: efficiency from measured seconds.
-void studyEqualTime(int k, const std::string& dir) {
+void studyEqualTime(int k, const std::string& dir, int seeds, const std::string& only) {
   const std::vector<Selector> selectors = {
       {"uniform", "uniform", "power", 8, RisWeight::Talbot},
       {"power", "power", "power", 8, RisWeight::Talbot, false},
@@ -165,7 +167,6 @@ void studyEqualTime(int k, const std::string& dir) {
   const char* scenes[] = {"cornell-box",          "veach-mis",
                           "many-lights:1024",     "many-lights:16384",
                           "many-lights-sun:1024", "textured-room"};
-  constexpr int kSeeds = 3;
   const double budget = 2.0 / k;
   std::ofstream csv(dir + "/equal-time.csv");
   csv << "scene,selector,seed,spp,seconds,relmse,efficiency\n";
@@ -173,9 +174,10 @@ void studyEqualTime(int k, const std::string& dir) {
       "\n#### Equal time ({} s, median of {} seeds): efficiency = 1 / (relMSE × measured "
       "seconds), and its ratio to `power` (the lecture's light array: no light_visibility)\n\n"
       "| scene | {} |\n|---|---|---|---|---|---|---|\n",
-      budget, kSeeds,
+      budget, seeds,
       "uniform | power | power (visibility) | bvh (no visibility) | bvh | ris M=8 (bvh)");
   for (const char* name : scenes) {
+    if (!only.empty() && only != name) continue;
     Scene scene = loadSceneByPathOrName(name);
     const int shrink = (scene.settings.width + 128 * k - 1) / (128 * k);
     scene.settings.width /= shrink;
@@ -194,18 +196,24 @@ void studyEqualTime(int k, const std::string& dir) {
                refPath);
     }
     const Image reference = readExr(refPath);
-    std::vector<double> median;
-    for (const Selector& s : selectors) {
-      std::vector<double> efficiency;
-      for (int seed = 1; seed <= kSeeds; ++seed) {
+    // Seeds outer, selectors inner: a change in the shared machine's speed during a sitting then
+    // reaches every selector alike instead of the ones rendered after it.
+    std::vector<std::vector<double>> efficiency(selectors.size());
+    for (int seed = 1; seed <= seeds; ++seed) {
+      for (size_t i = 0; i < selectors.size(); ++i) {
+        const Selector& s = selectors[i];
         const Rendered t = renderWith(scene, settingsOf(s, kMaxSpp, seed), budget);
         const double e = debiasedError(imageFromFilm(t.film), reference).relMse;
-        efficiency.push_back(e > 0 ? 1 / (e * t.stats.seconds) : 0);
+        efficiency[i].push_back(e > 0 ? 1 / (e * t.stats.seconds) : 0);
         csv << name << ',' << s.name << ',' << seed << ',' << t.stats.spp << ',' << t.stats.seconds
-            << ',' << e << ',' << efficiency.back() << '\n';
+            << ',' << e << ',' << efficiency[i].back() << '\n';
       }
-      std::sort(efficiency.begin(), efficiency.end());
-      median.push_back(efficiency[kSeeds / 2]);
+    }
+    std::vector<double> median;
+    for (std::vector<double>& e : efficiency) {
+      std::sort(e.begin(), e.end());
+      const size_t half = e.size() / 2;
+      median.push_back(e.size() % 2 ? e[half] : (e[half - 1] + e[half]) / 2);
     }
     std::string row = fmt::format("| {} ", name);
     for (double m : median) row += fmt::format("| {:.4g} ({:.2f}×) ", m, m / median[1]);
@@ -218,19 +226,24 @@ void studyEqualTime(int k, const std::string& dir) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string only, csvDir = ".";
+  std::string only, scene, csvDir = ".";
+  int seeds = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--quick")
       quick = true;
     else if (arg == "--only" && i + 1 < argc)
       only = argv[++i];
+    else if (arg == "--seeds" && i + 1 < argc)
+      seeds = std::max(1, std::atoi(argv[++i]));
+    else if (arg == "--scene" && i + 1 < argc)
+      scene = argv[++i];
     else
       csvDir = arg;
   }
   const int k = quick ? 4 : 1;
   if (only == "time") {
-    studyEqualTime(k, csvDir);
+    studyEqualTime(k, csvDir, seeds, scene);
     return 0;
   }
   if (only.empty() || only == "veach") studyVeach(k, csvDir);
