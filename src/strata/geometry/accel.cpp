@@ -181,6 +181,34 @@ bool Accel::intersect(const Ray& ray, Hit& hit) const {
   return true;
 }
 
+uint32_t Accel::occludedMask(std::span<const Ray> rays) const {
+  if (rays.size() > kPacket) throw std::invalid_argument("occludedMask: more rays than a packet");
+  alignas(64) int valid[kPacket];
+  alignas(64) RTCRay16 packet;
+  for (size_t i = 0; i < kPacket; ++i) {
+    valid[i] = i < rays.size() ? -1 : 0;
+    const RTCRayHit rh = toRtcRayHit(i < rays.size() ? rays[i] : Ray{});
+    packet.org_x[i] = rh.ray.org_x;
+    packet.org_y[i] = rh.ray.org_y;
+    packet.org_z[i] = rh.ray.org_z;
+    packet.tnear[i] = rh.ray.tnear;
+    packet.dir_x[i] = rh.ray.dir_x;
+    packet.dir_y[i] = rh.ray.dir_y;
+    packet.dir_z[i] = rh.ray.dir_z;
+    packet.time[i] = rh.ray.time;
+    packet.tfar[i] = rh.ray.tfar;
+    packet.mask[i] = rh.ray.mask;
+    packet.id[i] = unsigned(i);
+    packet.flags[i] = rh.ray.flags;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded16(valid, impl_->scene, &context, &packet);
+  uint32_t mask = 0;
+  for (size_t i = 0; i < rays.size(); ++i) mask |= uint32_t(packet.tfar[i] < 0.0f) << i;
+  return mask;
+}
+
 bool Accel::occluded(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include "strata/core/ray.h"
 #include "strata/scene/scene.h"
@@ -33,6 +34,10 @@ class Accel {
   bool intersect(const Ray& ray, Hit& hit) const;
   // Whether anything lies in (0, ray.tMax): the shadow-ray query.
   bool occluded(const Ray& ray) const;
+  // occluded() of up to kPacket rays as one Embree packet: bit i is ray i's answer. Cheaper per ray
+  // where the rays start close together (a light's visibility rays, render/light_visibility.h).
+  static constexpr size_t kPacket = 16;
+  uint32_t occludedMask(std::span<const Ray> rays) const;
 
  private:
   struct Impl;

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <vector>
 
 #include "strata/core/random.h"
 #include "strata/geometry/interaction.h"
@@ -69,6 +71,40 @@ INSTANTIATE_TEST_SUITE_P(Scales, SelfIntersection, testing::Values(1e-3f, 1.0f, 
                            return "scale" +
                                   std::to_string(static_cast<int>(std::log10(info.param)) + 3);
                          });
+
+// A packet of rays answers as each ray alone: rays from points on the Cornell box's surfaces in
+// every direction, unbounded and very short (so that some are blocked and some not), also towards
+// the spheres, and packets not full.
+TEST(Accel, OccludedMaskOfAPacketIsEachRaysOccluded) {
+  const Scene scene = loadSceneByPathOrName("cornell-spheres");
+  const Accel accel(scene);
+  const Camera camera(scene.camera, 32, 32);
+  int blocked = 0, open = 0;
+  for (int packet = 0; packet < 256; ++packet) {
+    std::vector<Ray> rays;
+    RandomStream r(17, uint64_t(packet), 0);
+    const size_t n = 1 + packet % Accel::kPacket;
+    for (size_t i = 0; i < n; ++i) {
+      const Ray primary = camera.generateRay({packet % 32, (packet / 32 + int(i)) % 32},
+                                             CameraSample{r.get2D(), {}, 0});
+      Hit hit;
+      if (!accel.intersect(primary, hit)) continue;
+      const SurfaceInteraction s = makeSurfaceInteraction(scene, primary, hit);
+      const Vec3 w = Frame(s.frontFace ? s.ng : -s.ng).toWorld(sampleUniformHemisphere(r.get2D()));
+      // Unbounded (blocked unless it leaves by the open front) or a hair long (open).
+      rays.push_back({s.spawnOrigin(w), w, i % 2 ? std::numeric_limits<float>::infinity() : 1e-3f});
+    }
+    const uint32_t mask = accel.occludedMask(rays);
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const bool alone = accel.occluded(rays[i]);
+      EXPECT_EQ(bool(mask >> i & 1), alone) << "packet " << packet << ", ray " << i;
+      (alone ? blocked : open) += 1;
+    }
+    EXPECT_EQ(mask >> rays.size(), 0u);
+  }
+  EXPECT_GT(blocked, 200);  // both answers are exercised
+  EXPECT_GT(open, 200);
+}
 
 // Embree reads the scene's vertices and triangles where they lie, so the accel keeps them alive:
 // it outlives the scene it was built from, and a render scene made from another (the techniques

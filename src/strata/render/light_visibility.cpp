@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -24,7 +25,8 @@ float escapedShare(const Scene& scene, const Accel& accel, size_t tri, uint64_t 
   const float reach = std::max({length(p1 - p0), length(p2 - p1), length(p0 - p2)});
   const uint64_t key = hashCombine(seed, tri);
   constexpr int kSide = 4;  // kRays = kSide²
-  int escaped = 0;
+  static_assert(LightVisibility::kRays <= int(Accel::kPacket), "one packet a triangle");
+  Ray rays[LightVisibility::kRays];
   for (int k = 0; k < LightVisibility::kRays; ++k) {
     // The directions' strata in another order than the points' (5k mod 16 runs through every
     // row for each row of points), so that no row of points only ever looks one way.
@@ -39,10 +41,10 @@ float escapedShare(const Scene& scene, const Accel& accel, size_t tri, uint64_t 
     const Vec3 p = p0 * b[0] + p1 * b[1] + p2 * b[2];
     const Vec3 side = twoSided && k % 2 == 1 ? -n : n;
     const Vec3 w = Frame(side).toWorld(sampleCosineHemisphere(jittered(d, 2)));
-    Ray ray{offsetRayOrigin(p, triangleErrorBound(p0, p1, p2, b), n, w), w};
-    ray.tMax = reach;
-    if (!accel.occluded(ray)) ++escaped;
+    rays[k] = Ray{offsetRayOrigin(p, triangleErrorBound(p0, p1, p2, b), n, w), w, reach};
   }
+  // One packet: the rays leave one small triangle, so they share most of their traversal.
+  const int escaped = LightVisibility::kRays - std::popcount(accel.occludedMask(rays));
   return float(escaped + 1) / float(LightVisibility::kRays + 1);
 }
 
