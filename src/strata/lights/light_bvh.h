@@ -32,9 +32,9 @@
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
 // child, O(lights × depth) in all), and the share is read from the power's prefix sums in the
 // build's order, where the child's lights are contiguous. A walk ends about where the groups
-// start to look small. pmf() stops at the same
-// level of the trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights"
-// (issue 24, sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
+// start to look small. pmf() stops at the same level of the trail, by the same test on the same
+// floats. kFarRatio = 0.3: README "Many lights" (issue 24, sixth round: the largest of a sweep
+// that raised the relMSE on none of the rooms).
 #pragma once
 
 #include <cstdint>

@@ -19,9 +19,10 @@
 // each side. Moving triangles (the shutter's motion) and lights other than triangles keep 1.
 //
 // Deterministic: the rays of triangle i are a pure function of i, whatever the threads. Cost:
-// kRays occlusion rays per emissive triangle (47 ms for the 32,768 of many-lights:16384, on two
-// threads), counted in every render's seconds (RenderScene::lightVisibilitySeconds); measured in
-// README "Many lights" (issue 24, seventh round).
+// kRays occlusion rays per emissive triangle, one Embree packet (Accel::occludedMask; 28 ms for
+// the 32,768 of many-lights:16384 on two threads, 46 ms one ray at a time), counted in every
+// render's seconds (RenderScene::lightVisibilitySeconds); measured in README "Many lights" (issue
+// 24, seventh and eighth rounds).
 #pragma once
 
 #include <vector>

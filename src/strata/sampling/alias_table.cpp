@@ -26,7 +26,9 @@ void appendAliasTable(std::span<const double> weights, std::vector<AliasBin>& bi
   while (!small.empty() && !large.empty()) {
     const uint32_t s = small.back(), l = large.back();
     small.pop_back();
-    bins[base + s] = {uint32_t(std::min(std::ldexp(p[s], 32), 0x1p32 - 1)), l};
+    // Rounded down, but not to 0 from a positive weight: that weight keeps a chance.
+    const auto threshold = uint32_t(std::min(std::ldexp(p[s], 32), 0x1p32 - 1));
+    bins[base + s] = {p[s] > 0 ? std::max(threshold, 1u) : 0u, l};
     p[l] -= 1 - p[s];
     if (p[l] < 1) {
       large.pop_back();

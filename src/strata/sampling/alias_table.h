@@ -5,8 +5,9 @@
 //
 // x ∈ [0, 1) falls in bin ⌊x · n⌋; the fraction f within the bin keeps the bin's own index where
 // f < threshold / 2³² and takes its alias otherwise. Index i is drawn with probability
-// (tᵢ + Σ over bins j aliased to i of (2³² − tⱼ)) / (n · 2³²) = wᵢ / Σ w, up to the 2⁻³² fixed
-// point of each threshold — below the float a pmf is returned in. A zero weight is never drawn.
+// (tᵢ + Σ over bins j aliased to i of (2³² − tⱼ)) / (n · 2³²) = wᵢ / Σ w, up to the thresholds'
+// fixed point: at most 2⁻³² / n per bin, rounded so that a positive weight keeps a chance (a
+// light that can contribute is never left out) and a zero weight is never drawn.
 // χ²-tested, with a wrong twin, in alias_table_test.cpp.
 #pragma once
 

@@ -67,6 +67,15 @@ TEST(AliasTable, OneWeightIsAlwaysDrawn) {
     EXPECT_EQ(sampleAliasTable(bins.data(), 4, x), 2u) << x;
 }
 
+// A weight 10⁻¹² of the others' (below the thresholds' 2⁻³² fixed point) still has a bin that
+// keeps it; a zero does not.
+TEST(AliasTable, ATinyWeightKeepsAChanceAndAZeroNone) {
+  std::vector<AliasBin> bins;
+  appendAliasTable(std::vector<double>{1, 1e-12, 1, 0}, bins);
+  EXPECT_GT(bins[1].threshold, 0u);
+  EXPECT_EQ(bins[3].threshold, 0u);
+}
+
 TEST(AliasTable, WrongTwinWithThresholdsTwoPercentLowIsRejected) {
   std::vector<AliasBin> bins;
   appendAliasTable(manyWeights(), bins);
