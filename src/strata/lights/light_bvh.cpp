@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <span>
 #include <stdexcept>
 
 #include "strata/sampling/alias_table.h"
@@ -58,6 +59,15 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<std::vector<uint8_t>> trails(lights_.size());
   collapse(binary, 0, trail, trails);
   nodes_.shrink_to_fit();
+  // Every interior child (more than one light: it can be far) gets the alias table of its
+  // lights' power, the same weights whose shares powerShare() reads.
+  std::vector<double> power(order_.size());
+  for (size_t i = 0; i < power.size(); ++i) power[i] = powerBelow_[i + 1] - powerBelow_[i];
+  for (Range& range : ranges_) {
+    if (range.end - range.first < 2) continue;
+    range.bins = uint32_t(aliasBins_.size());
+    appendAliasTable(std::span(power).subspan(range.first, range.end - range.first), aliasBins_);
+  }
   trailStart_.assign(1, 0);
   for (const std::vector<uint8_t>& t : trails) {
     trailSlots_.insert(trailSlots_.end(), t.begin(), t.end());
@@ -316,15 +326,8 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
       continue;
     }
     const LightBounds& l = binary[slots[k]].bounds;
-    const Range range{binary[slots[k]].begin, binary[slots[k]].begin + binary[slots[k]].lightsBelow,
-                      uint32_t(aliasBins_.size())};
-    ranges_[index * kWidth + k] = range;
-    if (!binary[slots[k]].leaf) {  // it can be far: its lights by power
-      std::vector<double> power;
-      for (uint32_t i = range.first; i < range.end; ++i)
-        power.push_back(powerBelow_[i + 1] - powerBelow_[i]);
-      appendAliasTable(power, aliasBins_);
-    }
+    ranges_[index * kWidth + k] = {binary[slots[k]].begin,
+                                   binary[slots[k]].begin + binary[slots[k]].lightsBelow, 0};
     const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
     node.cx[k] = centre.x;
     node.cy[k] = centre.y;
