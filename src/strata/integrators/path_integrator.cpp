@@ -18,7 +18,6 @@ namespace {
 // occludes its own sample (relative, so it holds at every scene scale).
 constexpr float kShadowEpsilon = 1e-4f;
 
-// The light BVH weighs its nodes by a glossy BSDF's lobe (lights/light_bounds.h).
 // The light BVH weighs its nodes by the glossy lobe the material names, if any (scattering.h).
 GlossyLobe glossyLobeOf(const Material& material, const Vec3& woWorld, const Vec3& n) {
   const std::optional<float> alpha = material.glossyLobeAlpha(dot(woWorld, n));
@@ -36,7 +35,8 @@ struct PathIntegrator::Vertex {
         bsdf(scatteringAt(*hit.material, textures, hit.uv, hit.vertexColor), hit.frontFace),
         wo(frame.toLocal(woWorld)),
         ctx{hit.p, frame.n, hit.time,
-            nee ? glossyLobeOf(*hit.material, woWorld, frame.n) : GlossyLobe{}} {}
+            nee ? glossyLobeOf(*hit.material, woWorld, frame.n) : GlossyLobe{},
+            bsdf.reflectsOnly()} {}
 
   // The light-leak rule of geometry/interaction.h: local direction wi (world wiWorld) counts only
   // if the geometric surface agrees with the shading frame about the side it leaves on.

@@ -40,6 +40,9 @@ struct LightSampleContext {
   Vec3 n;
   float time = 0;        // the path's time: where moving lights are (lights/moving_light.h)
   GlossyLobe lobe = {};  // the BSDF's glossy lobe, which the light BVH weighs by (light_bounds.h)
+  // The BSDF reflects only (materials/scattering.h): light from behind the plane through p with
+  // normal n is never scattered, and the light BVH culls lights wholly behind it.
+  bool reflectsOnly = false;
 };
 
 struct LightLiSample {

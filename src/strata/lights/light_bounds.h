@@ -8,8 +8,10 @@
 // the emitters' normals can make with the direction to p — the angle to p, less θo, less the
 // angle θb the box subtends from p — and zero when even that is beyond θe: then no emitter in the
 // box faces p. A bound, never an estimate that could miss: a group that can light p always gets
-// importance > 0, so picking by importance is unbiased. The receiver's |cos θi| is bounded the
-// same way (|·|: light from below still reaches a refractive surface). Lights facing one way are
+// importance > 0, so picking by importance is unbiased. The receiver's cos θi is bounded the
+// same way, and a group wholly behind the receiver's plane is culled where its BSDF reflects only
+// (LightSampleContext::reflectsOnly; as Cycles' light tree does without transmission); elsewhere
+// |cos θi| (light from below still reaches a refractive surface). Lights facing one way are
 // also culled exactly behind their plane.
 //
 // At a glossy surface the BSDF matters more than distance: on veach-mis the big far fill light

@@ -23,13 +23,23 @@ struct LightBvh::Tables {
   const Node* nodes;
   const Range* ranges;
   const double* powerBelow;
-  const uint32_t* order;
-  const AliasBin* bins;
+  const FarBin* bins;
 };
 
 LightBvh::Tables LightBvh::tables() const {
-  return {nodes_.data(), ranges_.data(), powerBelow_.data(), order_.data(), aliasBins_.data()};
+  return {nodes_.data(), ranges_.data(), powerBelow_.data(), farBins_.data()};
 }
+
+namespace {
+
+// The share of a child's power (positions [range.first, range.end)) that is at `position`.
+[[gnu::always_inline]] inline double powerShare(const LightBvh::Tables& t,
+                                                const LightBvh::Range& range, uint32_t position) {
+  return (t.powerBelow[position + 1] - t.powerBelow[position]) /
+         (t.powerBelow[range.end] - t.powerBelow[range.first]);
+}
+
+}  // namespace
 
 LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<uint32_t> bounded;
@@ -47,12 +57,12 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   std::vector<BinaryNode> binary;
   binary.reserve(2 * bounded.size() - 1);
   buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
-  order_ = bounded;
+  const std::vector<uint32_t>& order = bounded;  // by position, where each child's are a range
   positionOf_.assign(lights_.size(), 0);
   powerBelow_.assign(1, 0.0);
-  for (size_t i = 0; i < order_.size(); ++i) {
-    positionOf_[order_[i]] = uint32_t(i);
-    const float phi = bounds[order_[i]].phi;
+  for (size_t i = 0; i < order.size(); ++i) {
+    positionOf_[order[i]] = uint32_t(i);
+    const float phi = bounds[order[i]].phi;
     powerBelow_.push_back(powerBelow_.back() + (phi > 0 ? double(phi) : 0.0));
   }
   std::vector<uint8_t> trail;
@@ -61,13 +71,22 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
   nodes_.shrink_to_fit();
   // Every interior child (more than one light: it can be far) gets the alias table of its
   // lights' power, the same weights whose shares powerShare() reads.
-  std::vector<double> power(order_.size());
+  std::vector<double> power(order.size());
   for (size_t i = 0; i < power.size(); ++i) power[i] = powerBelow_[i + 1] - powerBelow_[i];
+  std::vector<AliasBin> bins;
   for (Range& range : ranges_) {
     if (range.end - range.first < 2) continue;
-    range.bins = uint32_t(aliasBins_.size());
-    appendAliasTable(std::span(power).subspan(range.first, range.end - range.first), aliasBins_);
+    range.bins = uint32_t(farBins_.size());
+    bins.clear();
+    appendAliasTable(std::span(power).subspan(range.first, range.end - range.first), bins);
+    for (uint32_t i = 0; i < bins.size(); ++i) {
+      const uint32_t own = range.first + i, alias = range.first + bins[i].alias;
+      farBins_.push_back({bins[i].threshold,
+                          {order[own], order[alias]},
+                          {powerShare(tables(), range, own), powerShare(tables(), range, alias)}});
+    }
   }
+  farBins_.shrink_to_fit();
   trailStart_.assign(1, 0);
   for (const std::vector<uint8_t>& t : trails) {
     trailSlots_.insert(trailSlots_.end(), t.begin(), t.end());
@@ -179,17 +198,19 @@ struct Receiver {
         my(splat(ctx.lobe.mirror.y)),
         mz(splat(ctx.lobe.mirror.z)),
         hasNormal(ctx.n != Vec3(0.0f)),
+        reflectsOnly(hasNormal && ctx.reflectsOnly),
         hasLobe(ctx.lobe.alpha > 0) {
     const float alpha = std::max(ctx.lobe.alpha, 1e-4f);  // glossy.cpp's smallest α
     invAlpha2 = 1 / (alpha * alpha);
   }
   Floats px, py, pz, nx, ny, nz, mx, my, mz;
-  bool hasNormal, hasLobe;
+  bool hasNormal, reflectsOnly, hasLobe;
   float invAlpha2;
 };
 
-// light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded |cos θi| · the
-// glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p. Float
+// light_bounds.h's importance, per child: φ · cos θx / d² · the receiver's bounded cos θi · the
+// glossy lobe's weight, zero where the cone or the plane cull says no emitter faces p, or where
+// the box is wholly behind a receiver that reflects only. Float
 // arithmetic: for the eight, five square roots and one reciprocal (and one more reciprocal at a
 // glossy receiver). Rounding can only matter where the true bound is
 // within 1e-5 of "cannot light p", so the cone test keeps that much slack and such a group keeps
@@ -245,9 +266,15 @@ struct Receiver {
   const Floats cosX = clampedCosine(cosWo, sinWo);
   const Masks beyondSpread = cosX <= load(node.cosThetaE) - kSlack;
   Floats result = phi * invDist2 * maxOf(cosX, splat(kSlack));
+  Masks behindReceiver{};
   if (rx.hasNormal) {
+    // The direction to the box's centre is −t: |t| cos θi = −t · n, or its |·| where light from
+    // behind can be transmitted.
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
-    result *= maxOf(clampedCosine(absOf(alongN), timesSine(alongN)), splat(kSlack));
+    const Floats cosI =
+        clampedCosine(rx.reflectsOnly ? -alongN : absOf(alongN), timesSine(alongN));
+    if (rx.reflectsOnly) behindReceiver = cosI <= -kSlack;
+    result *= maxOf(cosI, splat(kSlack));
   }
   if (rx.hasLobe) {
     const Floats alongM = tx * rx.mx + ty * rx.my + tz * rx.mz;
@@ -256,7 +283,7 @@ struct Receiver {
     const Floats q = 0.5f * (1 + cosT) + 0.5f * (1 - cosT) * rx.invAlpha2;
     result *= maxOf(1 / (q * q), splat(kLobeFloor));
   }
-  return (phi > 0) & ~behindPlane & ~beyondSpread ? result : splat(0);
+  return (phi > 0) & ~behindPlane & ~beyondSpread & ~behindReceiver ? result : splat(0);
 }
 
 }  // namespace
@@ -403,22 +430,17 @@ constexpr uint32_t kNoPick = ~0u;
   return t.ranges[size_t(node - t.nodes) * kWidth + size_t(k)];
 }
 
-[[gnu::always_inline]] inline double powerShare(const LightBvh::Tables& t,
-                                                const LightBvh::Range& range, uint32_t position) {
-  return (t.powerBelow[position + 1] - t.powerBelow[position]) /
-         (t.powerBelow[range.end] - t.powerBelow[range.first]);
-}
-
-// The position drawn by power with x ∈ [0, 1) from the range's alias table (one bin and its
-// alias: the prefix sums' binary search missed the cache at nearly every step): its light index,
-// its powerShare multiplied into pmf.
+// The light drawn by power with x ∈ [0, 1) from the range's alias table (one bin, which holds
+// both outcomes: the prefix sums' binary search missed the cache at nearly every step, and a
+// lookup of the position's light and share two more times), its powerShare multiplied into pmf.
 [[gnu::always_inline]] inline uint32_t drawByPower(const LightBvh::Tables& t,
                                                    const LightBvh::Range& range, double x,
                                                    double& pmf) {
-  const uint32_t i =
-      range.first + sampleAliasTable(t.bins + range.bins, range.end - range.first, x);
-  pmf *= powerShare(t, range, i);
-  return t.order[i];
+  const LightBvh::FarBin* bins = t.bins + range.bins;
+  const AliasDraw draw = drawAliasBin(bins, range.end - range.first, x);
+  const int outcome = draw.own ? 0 : 1;
+  pmf *= bins[draw.bin].share[outcome];
+  return bins[draw.bin].light[outcome];
 }
 
 // sample()'s walk from the root with x ∈ [0, 1): the light index picked (kNoPick: every child of
@@ -501,9 +523,9 @@ size_t LightBvh::leafCount() const {
 size_t LightBvh::memoryBytes() const {
   return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
          infinite_.capacity() * sizeof(const Light*) + trailStart_.capacity() * sizeof(uint32_t) +
-         trailSlots_.capacity() + (order_.capacity() + positionOf_.capacity()) * sizeof(uint32_t) +
+         trailSlots_.capacity() + positionOf_.capacity() * sizeof(uint32_t) +
          powerBelow_.capacity() * sizeof(double) + ranges_.capacity() * sizeof(Range) +
-         aliasBins_.capacity() * sizeof(AliasBin);
+         farBins_.capacity() * sizeof(FarBin);
 }
 
 double LightBvh::treeProbability() const {

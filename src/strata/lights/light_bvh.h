@@ -30,8 +30,9 @@
 // kFarRatio times its distance to p, and the receiver has no glossy lobe (which can tell a far
 // group's lights apart), its light is drawn in proportion to power among the lights below it.
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
-// child, O(lights × depth) in all), and the share is read from the power's prefix sums in the
-// build's order, where the child's lights are contiguous. A walk ends about where the groups
+// child, O(lights × depth) in all), whose bins carry each outcome's light and share: one cache
+// line per draw. pmf() reads the share from the power's prefix sums in the build's order, where
+// the child's lights are contiguous — the same double the bin holds. A walk ends about where the groups
 // start to look small. pmf() stops at the same level of the trail, by the same test on the same
 // floats. kFarRatio = 0.3: README "Many lights" (issue 24, sixth round: the largest of a sweep
 // that raised the relMSE on none of the rooms).
@@ -96,16 +97,23 @@ class LightBvh : public LightSampler {
   std::vector<uint32_t> trailStart_;
   std::vector<uint8_t> trailSlots_;
   // The bounded lights in the build's order, where every child's lights are a range:
-  // order_[position], positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
+  // positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
   // node and slot (node · kWidth + slot) the child's range [first, end) of positions, with an
-  // interior child's alias table of its lights' power at aliasBins_[bins] (sampling/alias_table.h).
+  // interior child's alias table of its lights' power at farBins_[bins] (sampling/alias_table.h):
+  // each bin's threshold, and for its own outcome [0] and its alias [1] the light index and its
+  // share of the range's power (the double pmf() computes from powerBelow_).
   struct Range {
     uint32_t first, end, bins;
   };
-  std::vector<uint32_t> order_, positionOf_;
+  struct FarBin {
+    uint32_t threshold;
+    uint32_t light[2];
+    double share[2];
+  };
+  std::vector<uint32_t> positionOf_;
   std::vector<double> powerBelow_;
   std::vector<Range> ranges_;
-  std::vector<AliasBin> aliasBins_;
+  std::vector<FarBin> farBins_;
   int depth_ = 0;
 };
 

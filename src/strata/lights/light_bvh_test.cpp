@@ -41,7 +41,8 @@ struct BvhScene {
     return s;
   }
   // Shading points across the room, with normals in every direction; every other one glossy (a
-  // sharp or a rough GGX lobe about a random mirror direction), which the BVH weighs by.
+  // sharp or a rough GGX lobe about a random mirror direction), which the BVH weighs by; every
+  // third one reflects only (its BSDF is 0 below its plane), so lights behind it are culled.
   static std::vector<LightSampleContext> contexts() {
     std::vector<LightSampleContext> out;
     RandomStream r(5, 0, 0);
@@ -50,6 +51,7 @@ struct BvhScene {
       out.push_back({p, sampleUniformSphere(r.get2D()), 0});
       if (i % 2 == 1)
         out.back().lobe = {sampleUniformSphere(r.get2D()), i % 4 == 1 ? 0.005f : 0.1f};
+      out.back().reflectsOnly = i % 3 == 2;
     }
     out.push_back({{1.2f, 0.05f, -0.8f}, {0, 1, 0}, 0});   // inside the open box, on its floor
     out.push_back({{0.0f, 2.995f, 0.0f}, {0, -1, 0}, 0});  // on the ceiling, among its lights
@@ -105,7 +107,9 @@ TEST(LightBvh, PmfsAndNoPickSumToOneAndPicksFollowThemAtEveryShadingPoint) {
       for (const Light* l : lights) wrongSum += wrong[l->index()] = bvh.pmf(lobeless, *l);
       wrong.back() = std::max(0.0, 1 - wrongSum);
       ++glossy;
-      rejectedLobeless += frequencyChi2PValue(count, wrong, "bvh without the lobe (wrong)") < alpha;
+      // A no-pick the twin cannot make rejects it outright (the χ² helper fails on such a count).
+      rejectedLobeless += (wrong.back() == 0 && count.back() > 0) ||
+                          frequencyChi2PValue(count, wrong, "bvh without the lobe (wrong)") < alpha;
     }
   }
   EXPECT_EQ(rejectedWrong, int(contexts.size())) << "the test must tell the BVH from uniform";
@@ -113,21 +117,26 @@ TEST(LightBvh, PmfsAndNoPickSumToOneAndPicksFollowThemAtEveryShadingPoint) {
   RecordProperty("worst_no_pick_probability", std::to_string(noPick));
 }
 
-// The importance is a bound: a light that can light the shading point (one of 64 points sampled on
-// it sends radiance there, |cos| at the receiver > 0) never gets pmf 0.
+// Whether light l can light ctx: one of 64 points sampled on it sends radiance there from the side
+// of ctx.n the receiver scatters (either side, unless it reflects only).
+bool canLight(const Light& l, const LightSampleContext& ctx) {
+  for (int k = 0; k < 64; ++k) {
+    RandomStream r(3, k, l.index());
+    const std::optional<LightLiSample> s = l.sampleLi(ctx, r.get2D());
+    if (s && !isBlack(s->L) && (ctx.reflectsOnly ? dot(s->wi, ctx.n) > 0 : dot(s->wi, ctx.n) != 0))
+      return true;
+  }
+  return false;
+}
+
+// The importance is a bound: a light that can light the shading point never gets pmf 0.
 TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
   const BvhScene scene;
   int lit = 0, culled = 0;
   for (const LightSampleContext& ctx : BvhScene::contexts())
     for (const Light* l : scene.rs.lights()) {
-      bool contributes = false;
-      for (int k = 0; k < 64 && !contributes; ++k) {
-        RandomStream r(3, k, l->index());
-        const std::optional<LightLiSample> s = l->sampleLi(ctx, r.get2D());
-        contributes = s && !isBlack(s->L) && std::fabs(dot(s->wi, ctx.n)) > 0;
-      }
       const float pmf = scene.rs.lightSampler().pmf(ctx, *l);
-      if (contributes) {
+      if (canLight(*l, ctx)) {
         ++lit;
         EXPECT_GT(pmf, 0.0f) << "light " << l->index();
       } else {
@@ -136,6 +145,30 @@ TEST(LightBvh, NoLightThatCanContributeHasProbabilityZero) {
     }
   EXPECT_GT(lit, 1000);
   EXPECT_GT(culled, 0) << "the BVH culls lights that face away";
+}
+
+// A receiver that reflects only is lit from one side of its plane: the BVH culls lights behind it
+// that it would weigh at a receiver that transmits (the same point without the flag), and keeps
+// every light that can light it (the test above). That test can fail: the same points with the
+// normal turned over — a cull of the wrong side — leave lights that light them with pmf 0.
+TEST(LightBvh, AReceiverThatReflectsOnlyCullsLightsBehindItAndKeepsThoseInFront) {
+  const BvhScene scene;
+  const LightSampler& bvh = scene.rs.lightSampler();
+  int culledBehind = 0, missedByTheWrongSide = 0;
+  for (LightSampleContext ctx : BvhScene::contexts()) {
+    if (!ctx.reflectsOnly) continue;
+    LightSampleContext transmitting = ctx, wrongSide = ctx;
+    transmitting.reflectsOnly = false;
+    wrongSide.n = -ctx.n;
+    for (const Light* l : scene.rs.lights()) {
+      const bool lights = canLight(*l, ctx);
+      culledBehind += !lights && bvh.pmf(ctx, *l) == 0 && bvh.pmf(transmitting, *l) > 0;
+      missedByTheWrongSide += lights && bvh.pmf(wrongSide, *l) == 0;
+    }
+  }
+  EXPECT_GT(culledBehind, 100);
+  EXPECT_GT(missedByTheWrongSide, 100) << "the check must see a cull of the wrong side";
+  RecordProperty("culled_behind", culledBehind);
 }
 
 // Parallel lights whose normals rounding left apart (normalize((0, −s², 0)) is not (0, −1, 0) for

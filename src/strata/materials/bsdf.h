@@ -33,6 +33,17 @@ class Bsdf {
   bool isSpecular() const {
     return std::visit([](const auto& k) { return k.kSpecular; }, kind_);
   }
+  // eval is 0 wherever wi.z ≤ 0 (materials/scattering.h).
+  bool reflectsOnly() const {
+    return std::visit(
+        [](const auto& k) {
+          if constexpr (requires { k.kReflectsOnly; })
+            return k.kReflectsOnly;
+          else
+            return false;
+        },
+        kind_);
+  }
   // eval is 0 for every pair of directions (materials/scattering.h).
   bool reflectsNothing() const {
     return std::visit(

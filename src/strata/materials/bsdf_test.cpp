@@ -469,6 +469,39 @@ TEST(Bsdf, NonDeltaLobesVanishOffTheReflectionSide) {
   }
 }
 
+// Kinds that declare kReflectsOnly (scattering.h) let the light BVH cull every light behind the
+// shading point's plane, so their eval must be 0 for every wi below the surface, from any wo —
+// checked on 4,000 random pairs. The check can fail: a rough dielectric, which transmits (and
+// declares nothing), has eval > 0 below; a mirror and a dielectric declare nothing either.
+TEST(Bsdf, KindsThatReflectOnlyVanishForEveryDirectionBelowTheSurface) {
+  Material roughGlass;
+  roughGlass.kind = RoughDielectricMaterial{0.3f, 1.5f, Color(1.0f)};
+  auto nonzeroBelow = [](const Bsdf& bsdf) {
+    int nonzero = 0;
+    RandomStream r(11, 0, 0);
+    for (int k = 0; k < 4000; ++k) {
+      Vec3 wo = sampleUniformSphere(r.get2D()), wi = sampleUniformSphere(r.get2D());
+      if (wi.z > 0) wi.z = -wi.z;
+      nonzero += !isBlack(bsdf.eval(wo, wi));
+    }
+    return nonzero;
+  };
+  for (const Material& material :
+       {diffuse(Color(0.5f)), glossy(0.3f), glossy(1e-4f), metallicRoughness(Color(0.5f), 0.5f, 0.5f),
+        metallicRoughness(Color(0.9f), 1.0f, 0.05f)})
+    for (bool entering : {true, false}) {
+      const Bsdf bsdf(material, entering);
+      EXPECT_TRUE(bsdf.reflectsOnly()) << material.kindName();
+      EXPECT_EQ(nonzeroBelow(bsdf), 0) << material.kindName();
+    }
+  for (bool entering : {true, false}) {
+    EXPECT_FALSE(Bsdf(roughGlass, entering).reflectsOnly());
+    EXPECT_GT(nonzeroBelow(Bsdf(roughGlass, entering)), 100) << "the check must see transmission";
+  }
+  EXPECT_FALSE(Bsdf(mirror(Color(1.0f)), true).reflectsOnly());
+  EXPECT_FALSE(Bsdf(dielectric(1.5f), true).reflectsOnly());
+}
+
 // ---------------------------------------------------------------------------------------------
 // GGX against the literature, computed independently in double precision
 

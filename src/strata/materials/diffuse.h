@@ -14,6 +14,7 @@ struct DiffuseMaterial {
   static constexpr std::string_view kName = "diffuse";
   static constexpr std::array<const char*, 1> kFields = {"albedo"};
   static constexpr bool kSpecular = false;
+  static constexpr bool kReflectsOnly = true;  // eval is 0 wherever wi.z ≤ 0 (scattering.h)
   static DiffuseMaterial read(const ParameterReader& r) { return {r.color("albedo", 0, 1)}; }
 
   Color albedo{0.0f};

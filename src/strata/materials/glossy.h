@@ -29,6 +29,7 @@ struct GlossyMaterial {
   static constexpr std::string_view kName = "glossy";
   static constexpr std::array<const char*, 2> kFields = {"reflectance", "roughness"};
   static constexpr bool kSpecular = false;
+  static constexpr bool kReflectsOnly = true;  // eval is 0 wherever wi.z ≤ 0 (scattering.h)
   static GlossyMaterial read(const ParameterReader& r) {
     return {r.color("reflectance", 0, 1), r.number("roughness", 1e-4, 1.0)};
   }

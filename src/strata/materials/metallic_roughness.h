@@ -69,6 +69,7 @@ struct MetallicRoughnessMaterial {
   static constexpr std::string_view kName = "metallic_roughness";
   static constexpr std::array<const char*, 3> kFields = {"base_color", "metallic", "roughness"};
   static constexpr bool kSpecular = false;
+  static constexpr bool kReflectsOnly = true;  // eval is 0 wherever wi.z ≤ 0 (scattering.h)
   static MetallicRoughnessMaterial read(const ParameterReader& r) {
     return {r.color("base_color", 0, 1), r.number("metallic", 0, 1), r.number("roughness", 0, 1)};
   }

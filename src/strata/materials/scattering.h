@@ -18,7 +18,10 @@
 //   (lights/light_bounds.h) when a glossy lobe dominates the kind's sampling at cos θo; nullopt
 //   (or no member) where none does;
 // - reflectsNothing(): true only where eval is exactly 0 for every wo, wi (a black diffuse): NEE
-//   skips the light pick there (integrators/path_integrator.cpp); no member means false.
+//   skips the light pick there (integrators/path_integrator.cpp); no member means false;
+// - kReflectsOnly = true: eval is 0 wherever wi.z ≤ 0 (no transmission), so a light wholly behind
+//   the shading point's plane cannot light it and the light BVH culls it (lights/light_bounds.h);
+//   no member means false: lights on both sides are weighed, as a transmitting kind needs.
 // `entering`: wo is on the outside of the surface (its front face), as a dielectric needs.
 #pragma once
 

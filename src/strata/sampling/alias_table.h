@@ -26,12 +26,24 @@ struct AliasBin {
 // Appends the n = weights.size() bins of weights (finite, ≥ 0) to `bins`; all zero: uniform.
 void appendAliasTable(std::span<const double> weights, std::vector<AliasBin>& bins);
 
-// The index in [0, n) that x ∈ [0, 1) draws from the n bins at `bins`.
-inline uint32_t sampleAliasTable(const AliasBin* bins, uint32_t n, double x) {
+// The bin x ∈ [0, 1) falls in among n, and whether x keeps that bin's own index (true) or takes
+// its alias. Bin: AliasBin, or a copy of its `threshold` beside what the two outcomes stand for
+// (the light BVH's bins carry the light and its share: one cache line per draw).
+struct AliasDraw {
+  uint32_t bin;
+  bool own;
+};
+template <class Bin>
+inline AliasDraw drawAliasBin(const Bin* bins, uint32_t n, double x) {
   const double scaled = x * n;
   const uint32_t i = std::min(uint32_t(scaled), n - 1);
-  const AliasBin& bin = bins[i];
-  return uint64_t((scaled - i) * 0x1p32) < bin.threshold ? i : bin.alias;
+  return {i, uint64_t((scaled - i) * 0x1p32) < bins[i].threshold};
+}
+
+// The index in [0, n) that x ∈ [0, 1) draws from the n bins at `bins`.
+inline uint32_t sampleAliasTable(const AliasBin* bins, uint32_t n, double x) {
+  const AliasDraw d = drawAliasBin(bins, n, x);
+  return d.own ? d.bin : bins[d.bin].alias;
 }
 
 }  // namespace strata
