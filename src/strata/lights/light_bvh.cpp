@@ -24,19 +24,21 @@ struct LightBvh::Tables {
   const Range* ranges;
   const double* powerBelow;
   const FarBin* bins;
+  const Light* const* lights;
 };
 
 LightBvh::Tables LightBvh::tables() const {
-  return {nodes_.data(), ranges_.data(), powerBelow_.data(), farBins_.data()};
+  return {nodes_.data(), ranges_.data(), powerBelow_.data(), farBins_.data(), lights_.data()};
 }
 
 namespace {
 
-// The share of a child's power (positions [range.first, range.end)) that is at `position`.
-[[gnu::always_inline]] inline double powerShare(const LightBvh::Tables& t,
-                                                const LightBvh::Range& range, uint32_t position) {
-  return (t.powerBelow[position + 1] - t.powerBelow[position]) /
-         (t.powerBelow[range.end] - t.powerBelow[range.first]);
+// The share of a child's power (positions [range.first, range.end)) that is at `position`, as the
+// far bins hold it.
+[[gnu::always_inline]] inline float powerShare(const LightBvh::Tables& t,
+                                               const LightBvh::Range& range, uint32_t position) {
+  return float((t.powerBelow[position + 1] - t.powerBelow[position]) /
+               (t.powerBelow[range.end] - t.powerBelow[range.first]));
 }
 
 }  // namespace
@@ -82,8 +84,8 @@ LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
     for (uint32_t i = 0; i < bins.size(); ++i) {
       const uint32_t own = range.first + i, alias = range.first + bins[i].alias;
       farBins_.push_back({bins[i].threshold,
-                          {order[own], order[alias]},
-                          {powerShare(tables(), range, own), powerShare(tables(), range, alias)}});
+                          {powerShare(tables(), range, own), powerShare(tables(), range, alias)},
+                          {lights_[order[own]], lights_[order[alias]]}});
     }
   }
   farBins_.shrink_to_fit();
@@ -421,8 +423,6 @@ struct ChildProbabilities {
 #define STRATA_AVX2_CLONE
 #endif
 
-constexpr uint32_t kNoPick = ~0u;
-
 // A far child's lights, by power (light_bvh.h): the positions [range.first, range.end) of the
 // order, drawn by drawByPower with the probability powerShare gives.
 [[gnu::always_inline]] inline const LightBvh::Range& rangeOf(const LightBvh::Tables& t,
@@ -431,22 +431,22 @@ constexpr uint32_t kNoPick = ~0u;
 }
 
 // The light drawn by power with x ∈ [0, 1) from the range's alias table (one bin, which holds
-// both outcomes: the prefix sums' binary search missed the cache at nearly every step, and a
-// lookup of the position's light and share two more times), its powerShare multiplied into pmf.
-[[gnu::always_inline]] inline uint32_t drawByPower(const LightBvh::Tables& t,
-                                                   const LightBvh::Range& range, double x,
-                                                   double& pmf) {
+// both outcomes: the prefix sums' binary search missed the cache at nearly every step, and the
+// lookups of the position's light and share three more times), its powerShare multiplied into pmf.
+[[gnu::always_inline]] inline const Light* drawByPower(const LightBvh::Tables& t,
+                                                       const LightBvh::Range& range, double x,
+                                                       double& pmf) {
   const LightBvh::FarBin* bins = t.bins + range.bins;
   const AliasDraw draw = drawAliasBin(bins, range.end - range.first, x);
   const int outcome = draw.own ? 0 : 1;
-  pmf *= bins[draw.bin].share[outcome];
+  pmf *= double(bins[draw.bin].share[outcome]);
   return bins[draw.bin].light[outcome];
 }
 
-// sample()'s walk from the root with x ∈ [0, 1): the light index picked (kNoPick: every child of
-// the node reached has importance 0), its probability multiplied into pmf.
-STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSampleContext& ctx,
-                                      double x, double& pmf) {
+// sample()'s walk from the root with x ∈ [0, 1): the light picked (null: every child of the node
+// reached has importance 0), its probability multiplied into pmf.
+STRATA_AVX2_CLONE const Light* pickInTree(const LightBvh::Tables& t, const LightSampleContext& ctx,
+                                          double x, double& pmf) {
   const Receiver rx(ctx);
   const LightBvh::Node* node = t.nodes;
   for (;;) {
@@ -454,7 +454,7 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSamp
     // cache miss off the chain from one level's choice to the next level's load.
     __builtin_prefetch(node->child);
     const ChildProbabilities p(*node, rx);
-    if (!(p.sum() > 0)) return kNoPick;
+    if (!(p.sum() > 0)) return nullptr;
     // The child whose part of [0, sum) holds x · sum: a child of importance 0 has an empty part
     // and is never chosen, but where x · sum rounds up to the sum, the count gives the last slot
     // and the last child that can light ctx is taken. x is rescaled to [0, 1) within the part.
@@ -464,7 +464,7 @@ STRATA_AVX2_CLONE uint32_t pickInTree(const LightBvh::Tables& t, const LightSamp
     while (!(p.imp[k] > 0)) --k;
     x = std::clamp((target - p.below[k]) / double(p.imp[k]), 0.0, std::nextafter(1.0, 0.0));
     pmf *= p.of(k);
-    if (node->leaves >> k & 1) return node->child[k];
+    if (node->leaves >> k & 1) return t.lights[node->child[k]];
     if (p.far >> k & 1) return drawByPower(t, rangeOf(t, node, k), x, pmf);
     node = &t.nodes[node->child[k]];
   }
@@ -483,7 +483,7 @@ STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampl
     if (!(p.imp[k] > 0)) return 0;
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return pmf;
-    if (p.far >> k & 1) return pmf * powerShare(t, rangeOf(t, node, k), position);
+    if (p.far >> k & 1) return pmf * double(powerShare(t, rangeOf(t, node, k), position));
     node = &t.nodes[node->child[k]];
   }
 }
@@ -500,9 +500,9 @@ std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint
     return SampledLight{infinite_[i], float(pEach)};
   }
   double pmf = pTree;
-  const uint32_t light = pickInTree(tables(), ctx, x / pTree, pmf);
-  if (light == kNoPick) return std::nullopt;
-  return SampledLight{lights_[light], float(pmf)};
+  const Light* light = pickInTree(tables(), ctx, x / pTree, pmf);
+  if (!light) return std::nullopt;
+  return SampledLight{light, float(pmf)};
 }
 
 float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {

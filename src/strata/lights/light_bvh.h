@@ -32,7 +32,7 @@
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
 // child, O(lights × depth) in all), whose bins carry each outcome's light and share: one cache
 // line per draw. pmf() reads the share from the power's prefix sums in the build's order, where
-// the child's lights are contiguous — the same double the bin holds. A walk ends about where the groups
+// the child's lights are contiguous, rounded to the float the bin holds. A walk ends about where the groups
 // start to look small. pmf() stops at the same level of the trail, by the same test on the same
 // floats. kFarRatio = 0.3: README "Many lights" (issue 24, sixth round: the largest of a sweep
 // that raised the relMSE on none of the rooms).
@@ -100,15 +100,16 @@ class LightBvh : public LightSampler {
   // positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
   // node and slot (node · kWidth + slot) the child's range [first, end) of positions, with an
   // interior child's alias table of its lights' power at farBins_[bins] (sampling/alias_table.h):
-  // each bin's threshold, and for its own outcome [0] and its alias [1] the light index and its
-  // share of the range's power (the double pmf() computes from powerBelow_).
+  // each bin's threshold, and for its own outcome [0] and its alias [1] the light and its share
+  // of the range's power (rounded to float, as pmf() rounds what it computes from powerBelow_):
+  // 32 bytes, two bins to a cache line.
   struct Range {
     uint32_t first, end, bins;
   };
   struct FarBin {
     uint32_t threshold;
-    uint32_t light[2];
-    double share[2];
+    float share[2];
+    const Light* light[2];
   };
   std::vector<uint32_t> positionOf_;
   std::vector<double> powerBelow_;
