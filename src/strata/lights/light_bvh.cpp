@@ -22,78 +22,78 @@ struct LightBvh::BinaryNode {
 struct LightBvh::Tables {
   const Node* nodes;
   const Range* ranges;
-  const double* powerBelow;
   const FarBin* bins;
-  const Light* const* lights;
+  const LightRecord* records;
 };
 
 LightBvh::Tables LightBvh::tables() const {
-  return {nodes_.data(), ranges_.data(), powerBelow_.data(), farBins_.data(), lights_.data()};
+  return {nodes_.data(), ranges_.data(), farBins_.data(), records_.data()};
 }
 
 namespace {
 
-// The share of a child's power (positions [range.first, range.end)) that is at `position`, as the
-// far bins hold it.
-[[gnu::always_inline]] inline float powerShare(const LightBvh::Tables& t,
-                                               const LightBvh::Range& range, uint32_t position) {
-  return float((t.powerBelow[position + 1] - t.powerBelow[position]) /
-               (t.powerBelow[range.end] - t.powerBelow[range.first]));
+// The share of a far child's power that is a light's, as its bins hold it and pmf() replays it.
+[[gnu::always_inline]] inline float powerShare(float power, const LightBvh::Range& range) {
+  return range.power > 0 ? float(double(power) / double(range.power)) : 0.0f;
 }
 
 }  // namespace
 
-LightBvh::LightBvh(LightList lights) : lights_(lights.begin(), lights.end()) {
+LightBvh::LightBvh(LightList lights) {
   std::vector<uint32_t> bounded;
-  std::vector<LightBounds> bounds(lights_.size());
-  for (const Light* light : lights_) {
+  std::vector<LightBounds> bounds(lights.size());
+  records_.assign(lights.size() + 1, {nullptr, 0, 0.0f});
+  for (const Light* light : lights) {
+    LightRecord& record = records_[light->index()];
+    record.light = light;
     if (const std::optional<LightBounds> b = light->bounds()) {
       bounds[light->index()] = *b;
       bounds[light->index()].phi *= light->visibility();
+      const float phi = bounds[light->index()].phi;
+      record.power = phi > 0 ? phi : 0.0f;  // as the nodes hold it
       bounded.push_back(light->index());
     } else {
       infinite_.push_back(light);
     }
   }
-  if (bounded.empty()) return;
-  std::vector<BinaryNode> binary;
-  binary.reserve(2 * bounded.size() - 1);
-  buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
-  const std::vector<uint32_t>& order = bounded;  // by position, where each child's are a range
-  positionOf_.assign(lights_.size(), 0);
-  powerBelow_.assign(1, 0.0);
-  for (size_t i = 0; i < order.size(); ++i) {
-    positionOf_[order[i]] = uint32_t(i);
-    const float phi = bounds[order[i]].phi;
-    powerBelow_.push_back(powerBelow_.back() + (phi > 0 ? double(phi) : 0.0));
-  }
-  std::vector<uint8_t> trail;
-  std::vector<std::vector<uint8_t>> trails(lights_.size());
-  collapse(binary, 0, trail, trails);
-  nodes_.shrink_to_fit();
-  // Every interior child (more than one light: it can be far) gets the alias table of its
-  // lights' power, the same weights whose shares powerShare() reads.
-  std::vector<double> power(order.size());
-  for (size_t i = 0; i < power.size(); ++i) power[i] = powerBelow_[i + 1] - powerBelow_[i];
-  std::vector<AliasBin> bins;
-  for (Range& range : ranges_) {
-    if (range.end - range.first < 2) continue;
-    range.bins = uint32_t(farBins_.size());
-    bins.clear();
-    appendAliasTable(std::span(power).subspan(range.first, range.end - range.first), bins);
-    for (uint32_t i = 0; i < bins.size(); ++i) {
-      const uint32_t own = range.first + i, alias = range.first + bins[i].alias;
-      farBins_.push_back({bins[i].threshold,
-                          {powerShare(tables(), range, own), powerShare(tables(), range, alias)},
-                          {lights_[order[own]], lights_[order[alias]]}});
+  std::vector<std::vector<uint8_t>> trails(lights.size());
+  if (!bounded.empty()) {
+    std::vector<BinaryNode> binary;
+    binary.reserve(2 * bounded.size() - 1);
+    buildBinary(binary, bounded, 0, bounded.size(), 0, bounds);
+    std::vector<uint8_t> trail;
+    collapse(binary, 0, trail, trails);
+    nodes_.shrink_to_fit();
+    // Every child's lights are a range of the build's order: its total power, and an interior
+    // child's (more than one light: it can be far) alias table of its lights' powers.
+    const std::vector<uint32_t>& order = bounded;
+    std::vector<double> power(order.size());
+    for (size_t i = 0; i < order.size(); ++i) power[i] = records_[order[i]].power;
+    std::vector<AliasBin> bins;
+    for (Range& range : ranges_) {
+      const std::span<const double> weights = std::span(power).subspan(range.first, range.count);
+      double sum = 0;
+      for (double w : weights) sum += w;
+      range.power = float(sum);
+      if (range.count < 2) continue;
+      range.bins = uint32_t(farBins_.size());
+      bins.clear();
+      appendAliasTable(weights, bins);
+      for (uint32_t i = 0; i < bins.size(); ++i) {
+        const LightRecord &own = records_[order[range.first + i]],
+                          &alias = records_[order[range.first + bins[i].alias]];
+        farBins_.push_back({bins[i].threshold,
+                            {powerShare(own.power, range), powerShare(alias.power, range)},
+                            {own.light, alias.light}});
+      }
     }
+    farBins_.shrink_to_fit();
   }
-  farBins_.shrink_to_fit();
-  trailStart_.assign(1, 0);
-  for (const std::vector<uint8_t>& t : trails) {
-    trailSlots_.insert(trailSlots_.end(), t.begin(), t.end());
-    trailStart_.push_back(uint32_t(trailSlots_.size()));
+  for (size_t i = 0; i < trails.size(); ++i) {
+    records_[i].trailStart = uint32_t(trailSlots_.size());
+    trailSlots_.insert(trailSlots_.end(), trails[i].begin(), trails[i].end());
   }
+  records_.back().trailStart = uint32_t(trailSlots_.size());
 }
 
 namespace {
@@ -342,7 +342,7 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
   }
   const auto index = uint32_t(nodes_.size());
   nodes_.emplace_back();
-  ranges_.resize(nodes_.size() * kWidth, Range{0, 0, 0});
+  ranges_.resize(nodes_.size() * kWidth, Range{0, 0, 0, 0.0f});
   for (uint32_t k = 0; k < uint32_t(kWidth); ++k) {
     Node& node = nodes_[index];
     if (k >= count) {  // unused: power 0, importance 0
@@ -355,8 +355,7 @@ uint32_t LightBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t b,
       continue;
     }
     const LightBounds& l = binary[slots[k]].bounds;
-    ranges_[index * kWidth + k] = {binary[slots[k]].begin,
-                                   binary[slots[k]].begin + binary[slots[k]].lightsBelow, 0};
+    ranges_[index * kWidth + k] = {binary[slots[k]].begin, binary[slots[k]].lightsBelow, 0, 0.0f};
     const Vec3 centre = (l.lo + l.hi) * 0.5f, half = (l.hi - l.lo) * 0.5f;
     node.cx[k] = centre.x;
     node.cy[k] = centre.y;
@@ -423,8 +422,8 @@ struct ChildProbabilities {
 #define STRATA_AVX2_CLONE
 #endif
 
-// A far child's lights, by power (light_bvh.h): the positions [range.first, range.end) of the
-// order, drawn by drawByPower with the probability powerShare gives.
+// A far child's lights, by power (light_bvh.h), drawn by drawByPower with the probability
+// powerShare gives.
 [[gnu::always_inline]] inline const LightBvh::Range& rangeOf(const LightBvh::Tables& t,
                                                              const LightBvh::Node* node, int k) {
   return t.ranges[size_t(node - t.nodes) * kWidth + size_t(k)];
@@ -437,7 +436,7 @@ struct ChildProbabilities {
                                                        const LightBvh::Range& range, double x,
                                                        double& pmf) {
   const LightBvh::FarBin* bins = t.bins + range.bins;
-  const AliasDraw draw = drawAliasBin(bins, range.end - range.first, x);
+  const AliasDraw draw = drawAliasBin(bins, range.count, x);
   const int outcome = draw.own ? 0 : 1;
   pmf *= double(bins[draw.bin].share[outcome]);
   return bins[draw.bin].light[outcome];
@@ -464,17 +463,17 @@ STRATA_AVX2_CLONE const Light* pickInTree(const LightBvh::Tables& t, const Light
     while (!(p.imp[k] > 0)) --k;
     x = std::clamp((target - p.below[k]) / double(p.imp[k]), 0.0, std::nextafter(1.0, 0.0));
     pmf *= p.of(k);
-    if (node->leaves >> k & 1) return t.lights[node->child[k]];
+    if (node->leaves >> k & 1) return t.records[node->child[k]].light;
     if (p.far >> k & 1) return drawByPower(t, rangeOf(t, node, k), x, pmf);
     node = &t.nodes[node->child[k]];
   }
 }
 
 // pmf()'s walk along a trail of child slots: pmf times the probability of each (0 where one is
-// culled: sample() never picks the light there), to the leaf or to a far child, where the light
-// at `position` was drawn by power.
+// culled: sample() never picks the light there), to the leaf or to a far child, where the light,
+// of `power`, was drawn by power.
 STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampleContext& ctx,
-                                     const uint8_t* slot, uint32_t position, double pmf) {
+                                     const uint8_t* slot, float power, double pmf) {
   const Receiver rx(ctx);
   const LightBvh::Node* node = t.nodes;
   for (;; ++slot) {
@@ -483,7 +482,7 @@ STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampl
     if (!(p.imp[k] > 0)) return 0;
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return pmf;
-    if (p.far >> k & 1) return pmf * double(powerShare(t, rangeOf(t, node, k), position));
+    if (p.far >> k & 1) return pmf * double(powerShare(power, rangeOf(t, node, k)));
     node = &t.nodes[node->child[k]];
   }
 }
@@ -491,7 +490,7 @@ STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampl
 }  // namespace
 
 std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint64_t u) const {
-  if (lights_.empty()) return std::nullopt;
+  if (records_.size() < 2) return std::nullopt;
   const double pTree = treeProbability();
   const double x = double(u >> 11) * 0x1p-53;  // 53 bits: rescaled at every level
   if (x >= pTree) {
@@ -507,11 +506,12 @@ std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint
 
 float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
   const uint32_t index = light.index();
-  if (index >= lights_.size() || lights_[index] != &light) return 0;
-  if (trailStart_.empty() || trailStart_[index] == trailStart_[index + 1])
+  if (index + 1 >= records_.size() || records_[index].light != &light) return 0;
+  const LightRecord& record = records_[index];
+  if (record.trailStart == records_[index + 1].trailStart)
     return float((1 - treeProbability()) / double(infinite_.size()));
-  return float(replayTrail(tables(), ctx, trailSlots_.data() + trailStart_[index],
-                           positionOf_[index], treeProbability()));
+  return float(replayTrail(tables(), ctx, trailSlots_.data() + record.trailStart, record.power,
+                           treeProbability()));
 }
 
 size_t LightBvh::leafCount() const {
@@ -521,11 +521,9 @@ size_t LightBvh::leafCount() const {
 }
 
 size_t LightBvh::memoryBytes() const {
-  return nodes_.capacity() * sizeof(Node) + lights_.capacity() * sizeof(const Light*) +
-         infinite_.capacity() * sizeof(const Light*) + trailStart_.capacity() * sizeof(uint32_t) +
-         trailSlots_.capacity() + positionOf_.capacity() * sizeof(uint32_t) +
-         powerBelow_.capacity() * sizeof(double) + ranges_.capacity() * sizeof(Range) +
-         farBins_.capacity() * sizeof(FarBin);
+  return nodes_.capacity() * sizeof(Node) + records_.capacity() * sizeof(LightRecord) +
+         infinite_.capacity() * sizeof(const Light*) + trailSlots_.capacity() +
+         ranges_.capacity() * sizeof(Range) + farBins_.capacity() * sizeof(FarBin);
 }
 
 double LightBvh::treeProbability() const {

@@ -31,11 +31,10 @@
 // group's lights apart), its light is drawn in proportion to power among the lights below it.
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
 // child, O(lights × depth) in all), whose bins carry each outcome's light and share: one cache
-// line per draw. pmf() reads the share from the power's prefix sums in the build's order, where
-// the child's lights are contiguous, rounded to the float the bin holds. A walk ends about where the groups
-// start to look small. pmf() stops at the same level of the trail, by the same test on the same
-// floats. kFarRatio = 0.3: README "Many lights" (issue 24, sixth round: the largest of a sweep
-// that raised the relMSE on none of the rooms).
+// line per draw; pmf() computes the same float share from the light's power and the group's. A
+// walk ends about where the groups start to look small. pmf() stops at the same level of the
+// trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights" (issue 24,
+// sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
 #pragma once
 
 #include <cstdint>
@@ -89,30 +88,34 @@ class LightBvh : public LightSampler {
   // The probability of the tree (vs the infinite lights).
   double treeProbability() const;
 
-  std::vector<const Light*> lights_;  // by Light::index()
+  // Per light index, and one past the last: the light, its power as the tree weighs it, and
+  // where its trail of child slots starts — root first, in trailSlots_[trailStart, the next
+  // record's) (empty: not in the tree). One record, so pmf() reads one line for all three.
+  struct LightRecord {
+    const Light* light;
+    uint32_t trailStart;
+    float power;
+  };
+  std::vector<LightRecord> records_;
   std::vector<const Light*> infinite_;
   std::vector<Node> nodes_;
-  // Per light index: its child slots, root first, in trailSlots_[trailStart_[i], trailStart_[i+1])
-  // (empty: not in the tree).
-  std::vector<uint32_t> trailStart_;
   std::vector<uint8_t> trailSlots_;
-  // The bounded lights in the build's order, where every child's lights are a range:
-  // positionOf_[light index], powerBelow_[i] = Σ φ of positions < i, and per
-  // node and slot (node · kWidth + slot) the child's range [first, end) of positions, with an
-  // interior child's alias table of its lights' power at farBins_[bins] (sampling/alias_table.h):
-  // each bin's threshold, and for its own outcome [0] and its alias [1] the light and its share
-  // of the range's power (rounded to float, as pmf() rounds what it computes from powerBelow_):
-  // 32 bytes, two bins to a cache line.
+  // Per node and slot (node · kWidth + slot): the child's lights, positions [first, first +
+  // count) of the build's order (where every child's lights are a range), their total power
+  // (float, summed in double), and an interior child's alias table of their powers at
+  // farBins_[bins] (sampling/alias_table.h): each bin's threshold, and for its own outcome [0]
+  // and its alias [1] the light and its share of the range's power — 32 bytes, two bins to a
+  // cache line. A share is float(φ / range power), computed by one function for the bins and
+  // for pmf().
   struct Range {
-    uint32_t first, end, bins;
+    uint32_t first, count, bins;
+    float power;
   };
   struct FarBin {
     uint32_t threshold;
     float share[2];
     const Light* light[2];
   };
-  std::vector<uint32_t> positionOf_;
-  std::vector<double> powerBelow_;
   std::vector<Range> ranges_;
   std::vector<FarBin> farBins_;
   int depth_ = 0;
