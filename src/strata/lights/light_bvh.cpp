@@ -273,8 +273,7 @@ struct Receiver {
     // The direction to the box's centre is −t: |t| cos θi = −t · n, or its |·| where light from
     // behind can be transmitted.
     const Floats alongN = tx * rx.nx + ty * rx.ny + tz * rx.nz;
-    const Floats cosI =
-        clampedCosine(rx.reflectsOnly ? -alongN : absOf(alongN), timesSine(alongN));
+    const Floats cosI = clampedCosine(rx.reflectsOnly ? -alongN : absOf(alongN), timesSine(alongN));
     if (rx.reflectsOnly) behindReceiver = cosI <= -kSlack;
     result *= maxOf(cosI, splat(kSlack));
   }

@@ -487,8 +487,8 @@ TEST(Bsdf, KindsThatReflectOnlyVanishForEveryDirectionBelowTheSurface) {
     return nonzero;
   };
   for (const Material& material :
-       {diffuse(Color(0.5f)), glossy(0.3f), glossy(1e-4f), metallicRoughness(Color(0.5f), 0.5f, 0.5f),
-        metallicRoughness(Color(0.9f), 1.0f, 0.05f)})
+       {diffuse(Color(0.5f)), glossy(0.3f), glossy(1e-4f),
+        metallicRoughness(Color(0.5f), 0.5f, 0.5f), metallicRoughness(Color(0.9f), 1.0f, 0.05f)})
     for (bool entering : {true, false}) {
       const Bsdf bsdf(material, entering);
       EXPECT_TRUE(bsdf.reflectsOnly()) << material.kindName();
