@@ -428,9 +428,10 @@ struct ChildProbabilities {
   return t.ranges[size_t(node - t.nodes) * kWidth + size_t(k)];
 }
 
-// The light drawn by power with x ∈ [0, 1) from the range's alias table (one bin, which holds
-// both outcomes: the prefix sums' binary search missed the cache at nearly every step, and the
-// lookups of the position's light and share three more times), its powerShare multiplied into pmf.
+// The light drawn by power with x ∈ [0, 1) from the range's alias table, its powerShare
+// multiplied into pmf: one bin, which holds both outcomes' lights and shares (a binary search in
+// prefix sums missed the cache at nearly every step; reading the light and its share from tables
+// of their own missed three more times).
 [[gnu::always_inline]] inline const Light* drawByPower(const LightBvh::Tables& t,
                                                        const LightBvh::Range& range, double x,
                                                        double& pmf) {
