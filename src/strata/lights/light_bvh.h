@@ -41,7 +41,6 @@
 #include <vector>
 
 #include "strata/lights/light_sampler.h"
-#include "strata/sampling/alias_table.h"
 
 namespace strata {
 

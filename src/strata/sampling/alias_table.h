@@ -40,10 +40,4 @@ inline AliasDraw drawAliasBin(const Bin* bins, uint32_t n, double x) {
   return {i, uint64_t((scaled - i) * 0x1p32) < bins[i].threshold};
 }
 
-// The index in [0, n) that x ∈ [0, 1) draws from the n bins at `bins`.
-inline uint32_t sampleAliasTable(const AliasBin* bins, uint32_t n, double x) {
-  const AliasDraw d = drawAliasBin(bins, n, x);
-  return d.own ? d.bin : bins[d.bin].alias;
-}
-
 }  // namespace strata

@@ -30,6 +30,13 @@ std::vector<double> manyWeights() {
   return w;
 }
 
+// The index in [0, n) that x ∈ [0, 1) draws from the n bins at `bins` (as the light BVH's far
+// bins resolve it: the bin's own index, or its alias).
+uint32_t sampleAliasTable(const AliasBin* bins, uint32_t n, double x) {
+  const AliasDraw d = drawAliasBin(bins, n, x);
+  return d.own ? d.bin : bins[d.bin].alias;
+}
+
 std::vector<double> countDraws(const std::vector<AliasBin>& bins, int draws, uint64_t seed) {
   std::vector<double> count(bins.size(), 0.0);
   RandomStream rng(seed, 0, 0);
