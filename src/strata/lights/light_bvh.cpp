@@ -5,6 +5,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "strata/core/hash.h"
 #include "strata/sampling/alias_table.h"
 #include "strata/sampling/warps.h"
 
@@ -94,6 +95,8 @@ LightBvh::LightBvh(LightList lights) {
     trailSlots_.insert(trailSlots_.end(), trails[i].begin(), trails[i].end());
   }
   records_.back().trailStart = uint32_t(trailSlots_.size());
+  if (!nodes_.empty())
+    treeProbability_ = 1.0 - double(infinite_.size()) / double(infinite_.size() + 1);
 }
 
 namespace {
@@ -442,17 +445,27 @@ struct ChildProbabilities {
   return bins[draw.bin].light[outcome];
 }
 
-// sample()'s walk from the root with x ∈ [0, 1): the light picked (null: every child of the node
-// reached has importance 0), its probability multiplied into pmf.
+// sample()'s walk from the root with x ∈ [0, 1), and y ∈ [0, 1) for the draw in a far group: the
+// light picked (null: every child of the node reached has importance 0), its probability
+// multiplied into pmf.
 STRATA_AVX2_CLONE const Light* pickInTree(const LightBvh::Tables& t, const LightSampleContext& ctx,
-                                          double x, double& pmf) {
+                                          double x, double y, double& pmf) {
   const Receiver rx(ctx);
   const LightBvh::Node* node = t.nodes;
   for (;;) {
-    // The child indices are read only once the choice is made; fetching their line now takes a
-    // cache miss off the chain from one level's choice to the next level's load.
+    // The child indices and the children's ranges are read only once the importances are known;
+    // fetching their lines now takes their misses off the chain from one level to the next.
     __builtin_prefetch(node->child);
+    __builtin_prefetch(&rangeOf(t, node, 0));
+    __builtin_prefetch(&rangeOf(t, node, kWidth / 2));
     const ChildProbabilities p(*node, rx);
+    // The bin y falls in is known for every far child before the choice: fetching those (one
+    // line each) while the choice is worked out hides the draw's miss, which was a fifth of a
+    // pick at 16k lights (light_bvh.h).
+    for (uint32_t far = p.far; far; far &= far - 1) {
+      const LightBvh::Range& range = rangeOf(t, node, __builtin_ctz(far));
+      if (range.count > 1) __builtin_prefetch(t.bins + range.bins + uint32_t(y * range.count));
+    }
     if (!(p.sum() > 0)) return nullptr;
     // The child whose part of [0, sum) holds x · sum: a child of importance 0 has an empty part
     // and is never chosen, but where x · sum rounds up to the sum, the count gives the last slot
@@ -464,7 +477,7 @@ STRATA_AVX2_CLONE const Light* pickInTree(const LightBvh::Tables& t, const Light
     x = std::clamp((target - p.below[k]) / double(p.imp[k]), 0.0, std::nextafter(1.0, 0.0));
     pmf *= p.of(k);
     if (node->leaves >> k & 1) return t.records[node->child[k]].light;
-    if (p.far >> k & 1) return drawByPower(t, rangeOf(t, node, k), x, pmf);
+    if (p.far >> k & 1) return drawByPower(t, rangeOf(t, node, k), y, pmf);
     node = &t.nodes[node->child[k]];
   }
 }
@@ -491,7 +504,7 @@ STRATA_AVX2_CLONE double replayTrail(const LightBvh::Tables& t, const LightSampl
 
 std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint64_t u) const {
   if (records_.size() < 2) return std::nullopt;
-  const double pTree = treeProbability();
+  const double pTree = treeProbability_;
   const double x = double(u >> 11) * 0x1p-53;  // 53 bits: rescaled at every level
   if (x >= pTree) {
     const double pEach = (1 - pTree) / double(infinite_.size());
@@ -499,7 +512,10 @@ std::optional<SampledLight> LightBvh::sample(const LightSampleContext& ctx, uint
     return SampledLight{infinite_[i], float(pEach)};
   }
   double pmf = pTree;
-  const Light* light = pickInTree(tables(), ctx, x / pTree, pmf);
+  // The far draw's number: the same bits hashed (a bijection, so uniform; light_bvh.h).
+  const double y = double(counterBits(u, 1) >> 11) * 0x1p-53;
+  // Without infinite lights pTree is 1: x as it is, without a division on the walk's way in.
+  const Light* light = pickInTree(tables(), ctx, infinite_.empty() ? x : x / pTree, y, pmf);
   if (!light) return std::nullopt;
   return SampledLight{light, float(pmf)};
 }
@@ -509,9 +525,9 @@ float LightBvh::pmf(const LightSampleContext& ctx, const Light& light) const {
   if (index + 1 >= records_.size() || records_[index].light != &light) return 0;
   const LightRecord& record = records_[index];
   if (record.trailStart == records_[index + 1].trailStart)
-    return float((1 - treeProbability()) / double(infinite_.size()));
+    return float((1 - treeProbability_) / double(infinite_.size()));
   return float(replayTrail(tables(), ctx, trailSlots_.data() + record.trailStart, record.power,
-                           treeProbability()));
+                           treeProbability_));
 }
 
 size_t LightBvh::leafCount() const {
@@ -526,9 +542,5 @@ size_t LightBvh::memoryBytes() const {
          ranges_.capacity() * sizeof(Range) + farBins_.capacity() * sizeof(FarBin);
 }
 
-double LightBvh::treeProbability() const {
-  if (nodes_.empty()) return 0;
-  return 1.0 - double(infinite_.size()) / double(infinite_.size() + 1);
-}
 
 }  // namespace strata

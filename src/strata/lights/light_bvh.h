@@ -32,7 +32,13 @@
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
 // child, O(lights × depth) in all), whose bins carry each outcome's light and share: one cache
 // line per draw; pmf() computes the same float share from the light's power and the group's. A
-// walk ends about where the groups start to look small. pmf() stops at the same level of the
+// walk ends about where the groups start to look small. The draw's number y is not the walk's
+// rescaled x but the same 64 bits hashed (counterBits(u, 1), a bijection: uniform), so a far
+// child's bin is known before the level's choice, and the walk fetches the bins of every far
+// child while it works the choice out (the draw's miss was a fifth of a pick in a 16k render).
+// y is independent of x up to the hash's pseudo-random deviations: a light's probability differs
+// from its pmf by about (2⁶⁴ · pmf)^(−1/2) relative — 10⁻⁸ for a light picked once in a thousand,
+// 10⁻⁵ once in 10⁹ — far below any Monte Carlo error (issue 24, tenth round). pmf() stops at the same level of the
 // trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights" (issue 24,
 // sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
 #pragma once
@@ -84,8 +90,8 @@ class LightBvh : public LightSampler {
   uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t b, std::vector<uint8_t>& trail,
                     std::vector<std::vector<uint8_t>>& trails);
 
-  // The probability of the tree (vs the infinite lights).
-  double treeProbability() const;
+  // The probability of the tree (vs the infinite lights): 1 − i / (i + 1), 0 without a tree.
+  double treeProbability_ = 0;
 
   // Per light index, and one past the last: the light, its power as the tree weighs it, and
   // where its trail of child slots starts — root first, in trailSlots_[trailStart, the next

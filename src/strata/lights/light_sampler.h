@@ -3,7 +3,9 @@
 // light BVH (whose probabilities depend on the shading point) fits behind it.
 //
 // `sample(ctx, u)` draws from 64 random bits (sampleUniformIndex in sampling/warps.h), so that
-// pmf() is the probability of the pick to well below float resolution for any number of lights.
+// pmf() is the probability of the pick to well below float resolution for any number of lights
+// (the light BVH's draw in a far group: to about 10⁻⁸ for a light picked once in a thousand;
+// lights/light_bvh.h).
 // The kinds, by name, are the registry's (lights/light_samplers.h).
 #pragma once
 
