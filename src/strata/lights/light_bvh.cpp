@@ -542,5 +542,4 @@ size_t LightBvh::memoryBytes() const {
          ranges_.capacity() * sizeof(Range) + farBins_.capacity() * sizeof(FarBin);
 }
 
-
 }  // namespace strata

@@ -32,15 +32,17 @@
 // That is one draw from the child's alias table (sampling/alias_table.h; a table per interior
 // child, O(lights × depth) in all), whose bins carry each outcome's light and share: one cache
 // line per draw; pmf() computes the same float share from the light's power and the group's. A
-// walk ends about where the groups start to look small. The draw's number y is not the walk's
-// rescaled x but the same 64 bits hashed (counterBits(u, 1), a bijection: uniform), so a far
-// child's bin is known before the level's choice, and the walk fetches the bins of every far
-// child while it works the choice out (the draw's miss was a fifth of a pick in a 16k render).
-// y is independent of x up to the hash's pseudo-random deviations: a light's probability differs
-// from its pmf by about (2⁶⁴ · pmf)^(−1/2) relative — 10⁻⁸ for a light picked once in a thousand,
-// 10⁻⁵ once in 10⁹ — far below any Monte Carlo error (issue 24, tenth round). pmf() stops at the same level of the
+// walk ends about where the groups start to look small. pmf() stops at the same level of the
 // trail, by the same test on the same floats. kFarRatio = 0.3: README "Many lights" (issue 24,
 // sixth round: the largest of a sweep that raised the relMSE on none of the rooms).
+//
+// The far draw's number y is not the walk's rescaled x but the same 64 bits hashed
+// (counterBits(u, 1), a bijection: uniform). So a far child's bin is known before the level's
+// choice, and the walk fetches the bins of every far child while it works the choice out (the
+// draw's cache miss was a fifth of a pick in a 16k render; issue 24, tenth round). y is
+// independent of x up to the hash's pseudo-random deviations: a light's probability differs from
+// its pmf by about (2⁶⁴ · pmf)^(−1/2) relative — 10⁻⁸ for a light picked once in a thousand,
+// 10⁻⁵ for one picked once in 10⁹ — far below any Monte Carlo error.
 #pragma once
 
 #include <cstdint>
